@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Tomato builds and tests with, only those missing.
+# Idempotent and quiet when everything is already there (DESIGN.md "Dependencies").
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  flex bison
+  libeigen3-dev libsuitesparse-dev libopenblas-dev
+  libassimp-dev libpng-dev
+  libcli11-dev nlohmann-json3-dev libnanoflann-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
+  clang libclang-rt-14-dev
+  libbullet-dev
+  python3 python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "tomato: installing missing packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

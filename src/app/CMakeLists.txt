@@ -1,0 +1,18 @@
+# The `tomato` command-line tool. Commands live in tomato_app_lib so tests can call
+# them in process as well as through the binary.
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER app_sources EXCLUDE REGEX ".*/main\\.cpp$")
+if(app_sources)
+  add_library(tomato_app_lib STATIC ${app_sources})
+  target_include_directories(tomato_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+else()
+  add_library(tomato_app_lib INTERFACE)
+endif()
+target_link_libraries(tomato_app_lib INTERFACE tomato_io tomato_scene CLI11::CLI11)
+if(app_sources)
+  target_link_libraries(tomato_app_lib PUBLIC tomato_io tomato_scene CLI11::CLI11)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(tomato main.cpp)
+  target_link_libraries(tomato PRIVATE tomato_app_lib)
+endif()

@@ -1,0 +1,31 @@
+#include "core/error.h"
+
+namespace tomato {
+
+std::string SourceLocation::str() const {
+    if (line <= 0) return file;
+    return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+std::string Diagnostic::str() const {
+    return where.file.empty() ? "error: " + message : where.str() + ": error: " + message;
+}
+
+namespace {
+std::string join(const std::vector<Diagnostic>& ds) {
+    std::string out;
+    for (const auto& d : ds) {
+        if (!out.empty()) out += '\n';
+        out += d.str();
+    }
+    return out;
+}
+}  // namespace
+
+InputError::InputError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+InputError::InputError(const std::string& message)
+    : std::runtime_error("error: " + message), diagnostics_{Diagnostic{{}, message}} {}
+
+}  // namespace tomato

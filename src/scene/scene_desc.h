@@ -1,0 +1,178 @@
+#pragma once
+// SceneDesc: what the user asks for, as plain serialisable values in SI units — the
+// output of the scene-language parser (grammar/) and the input of the World builder
+// (scene/world.h). Kept apart from run-time state, as Jolt keeps creation settings
+// apart from motion properties. parse(write(s)) == s holds for every SceneDesc the
+// parser accepts (scene/scene_writer.h); source locations are provenance, not content,
+// and never take part in that comparison.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cloth/cloth_settings.h"
+#include "core/error.h"
+#include "core/types.h"
+
+namespace tomato {
+
+// Where an object and each of its keywords were written; used by validation to point
+// at the offending value. Compares equal to any other Provenance.
+struct Provenance {
+    SourceLocation loc;                            // the object's name (or keyword)
+    std::map<std::string, SourceLocation> keys;    // keyword -> its location
+    const SourceLocation& at(const std::string& key) const {
+        auto it = keys.find(key);
+        return it == keys.end() ? loc : it->second;
+    }
+    bool operator==(const Provenance&) const { return true; }
+};
+
+// ---- cloth ---------------------------------------------------------------------------
+
+enum class ClothShape { Grid, Mesh };
+enum class PinMode { None, Corners, Indices };
+
+struct ClothDesc {
+    std::string name;
+    ClothShape shape = ClothShape::Grid;
+    // grid: nx × ny vertices, size_x × size_y metres, horizontal (XZ plane) about center
+    int grid_nx = 32, grid_ny = 32;
+    Real size_x = 1.0, size_y = 1.0;
+    Vec3 center = Vec3::Zero();
+    // mesh: a triangle mesh file (OBJ, PLY, STL, ...), path as written in the scene and
+    // resolved against the scene file's folder; scaled then translated.
+    std::string mesh;
+    Real scale = 1.0;
+    Vec3 translate = Vec3::Zero();
+
+    cloth::Material material;
+    PinMode pin_mode = PinMode::None;
+    std::vector<int> pins;  // vertex indices when pin_mode == Indices
+    cloth::IntegratorSettings integrator;
+
+    Provenance where;
+    bool operator==(const ClothDesc&) const = default;
+};
+
+// ---- fluid (semantics: SPH issue) ----------------------------------------------------
+
+enum class EmitterKind { Block, Sphere, Nozzle };
+
+struct EmitterDesc {
+    EmitterKind kind = EmitterKind::Block;
+    Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // block
+    Vec3 center = Vec3::Zero();                    // sphere centre / nozzle position
+    Real radius = 0;                               // sphere / nozzle radius
+    Vec3 direction = Vec3(0, -1, 0);               // nozzle
+    Real speed = 0;                                // nozzle, m/s
+    Real from = 0, to = 0;                         // nozzle pouring interval, s
+    Real spacing = 0.01;                           // particle spacing, m
+    Vec3 velocity = Vec3::Zero();                  // initial velocity (block, sphere)
+    Provenance where;
+    bool operator==(const EmitterDesc&) const = default;
+};
+
+enum class FluidSolverKind { SPH, Clavet, DFSPH, IISPH };
+
+struct FluidDesc {
+    std::string name;
+    std::vector<EmitterDesc> emitters;
+    FluidSolverKind solver = FluidSolverKind::SPH;
+    Real rest_density = 1000;   // kg/m^3
+    Real stiffness = 20;        // state-equation constant
+    Real viscosity = 0.05;      // Pa s
+    Real surface_tension = 0;   // colour-field coefficient
+    Real radius = 0.04;         // smoothing radius h, m
+    Real dt = 0.0005;           // fixed step, s (used when cfl == 0)
+    Real cfl = 0;               // CFL factor; > 0 selects adaptive stepping
+    Real xsph = 0;              // XSPH coefficient; 0 = off
+    Provenance where;
+    bool operator==(const FluidDesc&) const = default;
+};
+
+// ---- obstacles -----------------------------------------------------------------------
+
+enum class ObstacleShape { Mesh, Box, Plane, Sphere };
+
+struct ObstacleDesc {
+    std::string name;
+    ObstacleShape shape = ObstacleShape::Plane;
+    std::string mesh;                                   // Mesh
+    Real scale = 1.0;
+    Vec3 translate = Vec3::Zero();
+    Vec3 min = Vec3::Zero(), max = Vec3::Zero();        // Box
+    bool inside = false;                                // Box: keep things inside it
+    Vec3 point = Vec3::Zero(), normal = Vec3(0, 1, 0);  // Plane
+    Vec3 center = Vec3::Zero();                         // Sphere
+    Real radius = 0;
+    std::string friction_map;  // "maps": PNG of per-texel friction (thesis 6.4)
+    std::string height_map;    // PNG height map (thesis 6.5)
+    Real static_friction = 0, dynamic_friction = 0;
+    Provenance where;
+    bool operator==(const ObstacleDesc&) const = default;
+};
+
+// ---- view and outputs ----------------------------------------------------------------
+
+struct CameraDesc {
+    Vec3 eye = Vec3(0, 1.5, 2.5);
+    Vec3 target = Vec3(0, 0.8, 0);
+    Vec3 up = Vec3(0, 1, 0);
+    Real fov = 45;  // vertical, degrees
+    Provenance where;
+    bool operator==(const CameraDesc&) const = default;
+};
+
+struct LightDesc {
+    Vec3 position = Vec3(2, 4, 2);
+    Real intensity = 1;
+    Vec3 color = Vec3(1, 1, 1);
+    Provenance where;
+    bool operator==(const LightDesc&) const = default;
+};
+
+struct OutputDesc {
+    bool obj = true;   // cloth_<name>_<frame>.obj
+    bool ply = false;  // fluid_<name>_<frame>.ply
+    bool png = false;  // frame_<frame>.png
+    int png_width = 640, png_height = 480;
+    bool rib = false;      // frame_<frame>.rib
+    bool surface = false;  // surface_<frame>.obj (marching cubes)
+    Real surface_resolution = 0.005;  // voxel size, m
+    bool visibility = true;           // visibility correction against membranes (ch. 7)
+    Provenance where;
+    bool operator==(const OutputDesc&) const = default;
+};
+
+// ---- the scene -----------------------------------------------------------------------
+
+struct SceneDesc {
+    std::string name;
+    Real duration = 1.0;  // s
+    Real fps = 30;
+    Vec3 gravity = Vec3(0, -9.81, 0);
+    std::vector<ClothDesc> cloths;
+    std::vector<FluidDesc> fluids;
+    std::vector<ObstacleDesc> obstacles;
+    std::optional<CameraDesc> camera;
+    std::vector<LightDesc> lights;
+    OutputDesc output;
+
+    // Not content: the file it came from, used to resolve relative mesh/map paths.
+    std::string source_file;
+    Provenance where;
+
+    int frameCount() const;  // ceil(duration * fps), at least 1
+    bool operator==(const SceneDesc& o) const {
+        return name == o.name && duration == o.duration && fps == o.fps &&
+               gravity == o.gravity && cloths == o.cloths && fluids == o.fluids &&
+               obstacles == o.obstacles && camera == o.camera && lights == o.lights &&
+               output == o.output;
+    }
+};
+
+// Resolves a path written in a scene against the folder of the scene file.
+std::string resolveScenePath(const SceneDesc& scene, const std::string& path);
+
+}  // namespace tomato

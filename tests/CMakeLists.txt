@@ -1,0 +1,27 @@
+# One GoogleTest executable per tests/test_<module>[_topic].cpp, registered with ctest.
+# A test links only the library of its module (tomato_<module>) when there is one, so a
+# module's tests build without the rest; test_cli and the like link the whole app.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${test_sources})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^test_([a-z]+).*$" "\\1" module ${name})
+  add_executable(${name} ${src})
+  if(TARGET tomato_${module} AND NOT module STREQUAL "app")
+    target_link_libraries(${name} PRIVATE tomato_${module})
+  else()
+    target_link_libraries(${name} PRIVATE tomato_app_lib)
+    if(TARGET tomato)
+      add_dependencies(${name} tomato)
+      target_compile_definitions(${name} PRIVATE TOMATO_BINARY="$<TARGET_FILE:tomato>")
+    endif()
+  endif()
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE TOMATO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()
+
+if(TOMATO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
