@@ -1,0 +1,126 @@
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/timer.h"
+#include "io/obj_writer.h"
+#include "io/report_writer.h"
+#include "scene/scene_parser.h"
+#include "scene/world.h"
+
+namespace tomato::app {
+
+namespace {
+
+std::string frameName(const std::string& prefix, int frame, const std::string& ext) {
+    std::ostringstream s;
+    s << prefix << std::setw(4) << std::setfill('0') << frame << ext;
+    return s.str();
+}
+
+void writeFrame(const World& world, const std::filesystem::path& dir, int frame) {
+    const SceneDesc& scene = world.scene();
+    if (scene.output.obj)
+        for (const auto& c : world.cloths())
+            io::writeObj((dir / frameName("cloth_" + c.name + "_", frame, ".obj")).string(), c.cloth.positions(),
+                         c.cloth.triangles(), true, c.name);
+}
+
+void fillReport(RunReport& report, const World& world, double wall) {
+    report.steps = world.steps();
+    report.simulated_seconds = world.time();
+    report.wall_seconds = wall;
+    report.stages.clear();
+    for (const auto& s : world.stages().entries()) report.stages.push_back({s.name, s.seconds});
+    report.events = world.events();
+}
+
+}  // namespace
+
+int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
+    namespace fs = std::filesystem;
+    if (opt.threads) {
+        if (*opt.threads < 1) {
+            err << "error: --threads must be >= 1, got " << *opt.threads << '\n';
+            return kBadInput;
+        }
+        omp_set_num_threads(*opt.threads);
+    }
+    if (opt.frames && *opt.frames < 1) {
+        err << "error: --frames must be >= 1, got " << *opt.frames << '\n';
+        return kBadInput;
+    }
+
+    // Everything that can reject the input happens before the output folder is touched.
+    std::optional<World> world;
+    try {
+        world.emplace(parseSceneFile(opt.scene));
+    } catch (const InputError& e) {
+        err << e.what() << '\n';
+        return kBadInput;
+    }
+    const SceneDesc& scene = world->scene();
+    const int frames = opt.frames ? std::min(*opt.frames, scene.frameCount()) : scene.frameCount();
+
+    const fs::path dir(opt.out_dir);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) {
+        err << "error: cannot create output folder " << dir.string() << ": " << ec.message() << '\n';
+        return kFailure;
+    }
+
+    RunReport report;
+    report.scene = scene.name;
+    report.threads = omp_get_max_threads();
+    Stopwatch wall;
+    const std::size_t output_stage = world->stages().slot("output");
+    int status = kOk;
+    try {
+        for (int f = 1; f <= frames; ++f) {
+            report.frames.push_back(world->advanceFrame());
+            {
+                ScopedStage stage(world->stages(), output_stage);
+                writeFrame(*world, dir, f);
+            }
+            if (opt.progress && !opt.quiet) {
+                err << "\r" << scene.name << ": frame " << f << "/" << frames << "  t = " << std::fixed
+                    << std::setprecision(3) << world->time() << " s  wall " << std::setprecision(1) << wall.seconds()
+                    << " s   " << std::defaultfloat << std::flush;
+            }
+        }
+        if (opt.progress && !opt.quiet) err << '\n';
+        report.message = "simulated " + std::to_string(frames) + " frame(s)";
+    } catch (const InstabilityError& e) {
+        if (opt.progress && !opt.quiet) err << '\n';
+        report.status = "unstable";
+        report.message = e.what();
+        err << "unstable: " << e.what() << '\n';
+        status = kUnstable;
+    } catch (const std::exception& e) {
+        if (opt.progress && !opt.quiet) err << '\n';
+        report.status = "error";
+        report.message = e.what();
+        err << "error: " << e.what() << '\n';
+        status = kFailure;
+    }
+    fillReport(report, *world, wall.seconds());
+    try {
+        io::writeReport((dir / "report.json").string(), report);
+    } catch (const std::exception& e) {
+        err << "error: cannot write report.json: " << e.what() << '\n';
+        return kFailure;
+    }
+    if (!opt.quiet && status == kOk)
+        out << scene.name << ": " << frames << " frame(s), " << report.steps << " steps, "
+            << std::setprecision(3) << report.wall_seconds << " s wall -> " << (dir / "report.json").string() << '\n';
+    return status;
+}
+
+}  // namespace tomato::app

@@ -1,0 +1,31 @@
+#pragma once
+// The subcommands of the `tomato` tool (DESIGN.md "The command line contract"), callable
+// in process by tests. Each returns the process exit status: 0 ok, 1 internal or I/O
+// failure, 2 bad input (nothing written), 3 the simulation went unstable.
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+namespace tomato::app {
+
+enum ExitStatus { kOk = 0, kFailure = 1, kBadInput = 2, kUnstable = 3 };
+
+// `tomato check SCENE`: parse and validate; prints a summary, or every error.
+int checkScene(const std::string& scene_path, std::ostream& out, std::ostream& err);
+
+struct RunOptions {
+    std::string scene;
+    std::string out_dir;
+    std::optional<int> frames;   // stop after this many frames
+    std::optional<int> threads;  // OpenMP threads; default: all cores
+    bool quiet = false;
+    bool progress = false;       // a live progress line (only on a terminal)
+};
+
+// `tomato run SCENE --out DIR`: simulate and write per-frame files and report.json.
+int runScene(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+// Builds the CLI11 application and runs it on argv.
+int runCommandLine(int argc, char** argv);
+
+}  // namespace tomato::app

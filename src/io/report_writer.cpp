@@ -1,0 +1,43 @@
+#include "io/report_writer.h"
+
+#include <cmath>
+
+#include "io/atomic_file.h"
+
+namespace tomato::io {
+
+namespace {
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json toJson(const RunReport& r) {
+    nlohmann::json j;
+    j["scene"] = r.scene;
+    j["status"] = r.status;
+    j["message"] = r.message;
+    j["steps"] = r.steps;
+    j["simulated_seconds"] = number(r.simulated_seconds);
+    j["wall_seconds"] = number(r.wall_seconds);
+    j["threads"] = r.threads;
+    j["stages"] = nlohmann::json::array();
+    for (const auto& s : r.stages) j["stages"].push_back({{"name", s.name}, {"seconds", number(s.seconds)}});
+    j["frames"] = nlohmann::json::array();
+    for (const auto& f : r.frames)
+        j["frames"].push_back({{"index", f.index},
+                               {"time", number(f.time)},
+                               {"kinetic_energy", number(f.kinetic_energy)},
+                               {"potential_energy", number(f.potential_energy)},
+                               {"error_estimate", number(f.error_estimate)},
+                               {"max_strain", number(f.max_strain)},
+                               {"leaks", f.leaks},
+                               {"wall_seconds", number(f.wall_seconds)}});
+    j["events"] = r.events;
+    return j;
+}
+
+void writeReport(const std::string& path, const RunReport& report) {
+    const std::string text = toJson(report).dump(2) + "\n";
+    writeFileAtomically(path, [&](std::ostream& out) { out << text; });
+}
+
+}  // namespace tomato::io

@@ -1,0 +1,15 @@
+#pragma once
+// report.json: the machine-readable account of a run (DESIGN.md "The command line
+// contract"). Non-finite numbers are written as null, never as NaN.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/run_report.h"
+
+namespace tomato::io {
+
+nlohmann::json toJson(const RunReport& report);
+void writeReport(const std::string& path, const RunReport& report);
+
+}  // namespace tomato::io

@@ -1,0 +1,93 @@
+#include "scene/mesh_import.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+
+namespace tomato {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+    throw InputError(std::vector<Diagnostic>{{{path, 0, 0}, what}});
+}
+
+}  // namespace
+
+TriangleMesh importMesh(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) fail(path, "mesh file not found; check the path (relative paths are resolved against the scene file's folder)");
+    if (!fs::is_regular_file(path, ec)) fail(path, "mesh path is not a regular file");
+    if (fs::file_size(path, ec) == 0) fail(path, "mesh file is empty; expected an OBJ, PLY or STL triangle mesh");
+    {
+        std::ifstream probe(path, std::ios::binary);
+        if (!probe) fail(path, "mesh file cannot be opened for reading; check its permissions");
+    }
+
+    Assimp::Importer importer;
+    // Points and lines are kept (not dropped) so that a file of lines is reported as
+    // such instead of as "empty".
+    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                           aiProcess_ValidateDataStructure;
+    const aiScene* scene = importer.ReadFile(path, flags);
+    if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
+        std::string why = importer.GetErrorString();
+        fail(path, "cannot read mesh (" + (why.empty() ? std::string("unknown format or corrupt file") : why) +
+                       "); expected an OBJ, PLY or STL triangle mesh");
+    }
+
+    TriangleMesh out;
+    std::size_t non_triangles = 0;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        const aiMesh* mesh = scene->mMeshes[m];
+        const auto base = static_cast<Index>(out.vertices.size());
+        for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+            const aiVector3D& p = mesh->mVertices[v];
+            Vec3 q(p.x, p.y, p.z);
+            if (!q.allFinite()) fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+            out.vertices.push_back(q);
+        }
+        for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+            const aiFace& face = mesh->mFaces[f];
+            if (face.mNumIndices != 3) {
+                ++non_triangles;
+                continue;
+            }
+            out.triangles.push_back({base + Index(face.mIndices[0]), base + Index(face.mIndices[1]),
+                                     base + Index(face.mIndices[2])});
+        }
+    }
+    if (out.triangles.empty()) {
+        if (non_triangles > 0)
+            fail(path, "mesh has no triangles, only " + std::to_string(non_triangles) +
+                           " point or line primitives; expected a triangle (or polygon) mesh");
+        fail(path, "mesh has no faces; expected a triangle mesh");
+    }
+    if (non_triangles > 0)
+        fail(path, "mesh mixes triangles with " + std::to_string(non_triangles) +
+                       " point or line primitives; remove them (a cloth or obstacle needs triangles only)");
+
+    // Drop vertices no triangle uses (e.g. from a stray point primitive) so that every
+    // cloth vertex gets mass from some triangle.
+    std::vector<Index> remap(out.vertices.size(), -1);
+    Vec3Array used;
+    for (auto& t : out.triangles)
+        for (Index& i : t) {
+            if (remap[i] < 0) {
+                remap[i] = Index(used.size());
+                used.push_back(out.vertices[i]);
+            }
+            i = remap[i];
+        }
+    out.vertices = std::move(used);
+    return out;
+}
+
+}  // namespace tomato

@@ -1,0 +1,40 @@
+#pragma once
+// What a run measured, as plain values: filled by the World and the runner, written as
+// report.json by io/report_writer.h (format: DESIGN.md "The command line contract").
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace tomato {
+
+struct FrameRecord {
+    int index = 0;      // 1-based
+    Real time = 0;      // simulated seconds at the end of the frame
+    Real kinetic_energy = 0;
+    Real potential_energy = 0;
+    Real error_estimate = 0;  // step doubling on the frame's first step, max over cloths
+    Real max_strain = 0;      // max |l - L| / L over every spring of every cloth
+    int leaks = 0;            // particles that crossed a membrane (contact issue)
+    Real wall_seconds = 0;    // wall time spent on this frame
+};
+
+struct StageRecord {
+    std::string name;
+    double seconds = 0;
+};
+
+struct RunReport {
+    std::string scene;
+    std::string status = "ok";  // "ok" | "unstable" | "error"
+    std::string message;
+    long long steps = 0;
+    Real simulated_seconds = 0;
+    double wall_seconds = 0;
+    int threads = 1;
+    std::vector<StageRecord> stages;
+    std::vector<FrameRecord> frames;
+    std::vector<std::string> events;  // what the solver changed on its own (halve_dt, implicit)
+};
+
+}  // namespace tomato
