@@ -3,6 +3,7 @@
 // flat (structure-of-arrays) containers that hold simulation state (DESIGN.md
 // "Conventions": state as flat arrays of Eigen vectors).
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 #include <cstdint>
 #include <vector>
 
