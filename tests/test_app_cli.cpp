@@ -1,0 +1,218 @@
+// The `tomato` command end to end, through the real binary: exit codes, messages, the
+// files `run` writes and the report.json contract (DESIGN.md "The command line contract").
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int status = -1;
+    std::string output;  // stdout and stderr together
+};
+
+Result tomato(const std::string& args) {
+    const std::string cmd = std::string(TOMATO_BINARY) + " " + args + " 2>&1";
+    Result r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    std::array<char, 4096> buf;
+    std::size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+    const int raw = pclose(p);
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return r;
+}
+
+std::string source(const std::string& rel) { return std::string(TOMATO_SOURCE_DIR) + "/" + rel; }
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("tomato_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    std::string writeScene(const std::string& name, const std::string& text) {
+        const auto p = dir_ / name;
+        std::ofstream(p) << text;
+        return p.string();
+    }
+    fs::path dir_;
+};
+
+nlohmann::json readJson(const fs::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST_F(Cli, CheckAcceptsEverySampleScene) {
+    for (const auto& e : fs::directory_iterator(source("scenes"))) {
+        if (e.path().extension() != ".tomato") continue;
+        const Result r = tomato("check " + e.path().string());
+        EXPECT_EQ(r.status, 0) << e.path() << ":\n" << r.output;
+        EXPECT_NE(r.output.find("ok"), std::string::npos) << r.output;
+    }
+}
+
+TEST_F(Cli, CheckRejectsEveryBrokenSceneWithLocation) {
+    int seen = 0;
+    for (const auto& e : fs::directory_iterator(source("scenes/errors"))) {
+        if (e.path().extension() != ".tomato") continue;
+        ++seen;
+        const Result r = tomato("check " + e.path().string());
+        EXPECT_EQ(r.status, 2) << e.path() << ":\n" << r.output;
+        // Every diagnostic names the file (file:line:col: error: ...).
+        EXPECT_NE(r.output.find(e.path().filename().string()), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("error:"), std::string::npos) << r.output;
+    }
+    EXPECT_GE(seen, 5);
+}
+
+TEST_F(Cli, CheckMissingFileIsBadInput) {
+    const Result r = tomato("check " + (dir_ / "missing.tomato").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.output.find("missing.tomato"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, UsageErrorsAreBadInput) {
+    EXPECT_EQ(tomato("").status, 2);
+    EXPECT_EQ(tomato("frobnicate").status, 2);
+    EXPECT_EQ(tomato("run " + source("scenes/handkerchief.tomato")).status, 2);  // --out missing
+    EXPECT_EQ(tomato("--help").status, 0);
+}
+
+TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + source("scenes/handkerchief.tomato") + " --out " + out.string() +
+                            " --frames 3 --quiet --threads 1");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(r.output.empty()) << "--quiet printed: " << r.output;
+    for (const char* f : {"cloth_hanky_0001.obj", "cloth_hanky_0002.obj", "cloth_hanky_0003.obj", "report.json"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_FALSE(fs::exists(out / "cloth_hanky_0004.obj"));
+
+    const auto j = readJson(out / "report.json");
+    EXPECT_EQ(j["scene"], "handkerchief");
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_EQ(j["threads"], 1);
+    EXPECT_GT(j["steps"].get<long long>(), 0);
+    EXPECT_NEAR(j["simulated_seconds"].get<double>(), 3.0 / 30.0, 1e-9);
+    EXPECT_GT(j["wall_seconds"].get<double>(), 0.0);
+    ASSERT_EQ(j["frames"].size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        const auto& f = j["frames"][i];
+        EXPECT_EQ(f["index"], i + 1);
+        EXPECT_NEAR(f["time"].get<double>(), (i + 1) / 30.0, 1e-9);
+        for (const char* key : {"kinetic_energy", "potential_energy", "error_estimate", "max_strain", "leaks"})
+            EXPECT_TRUE(f.contains(key) && f[key].is_number()) << key;
+    }
+    // Falling cloth gains kinetic energy frame over frame.
+    EXPECT_GT(j["frames"][2]["kinetic_energy"].get<double>(), j["frames"][0]["kinetic_energy"].get<double>());
+
+    // The handkerchief has only a cloth: a cloth stage ran, and no fluid, hash, contact
+    // or surface stage did.
+    bool cloth = false;
+    for (const auto& s : j["stages"]) {
+        const std::string name = s["name"];
+        EXPECT_TRUE(s["seconds"].is_number());
+        if (name == "cloth") cloth = true;
+        for (const char* absent : {"fluid", "hash", "broad_phase", "contact", "surface"}) EXPECT_NE(name, absent);
+    }
+    EXPECT_TRUE(cloth);
+
+    // The OBJ holds 32 x 32 vertices and 2 * 31 * 31 triangles.
+    std::ifstream obj(out / "cloth_hanky_0002.obj");
+    int v = 0, f = 0;
+    for (std::string line; std::getline(obj, line);) {
+        if (line.rfind("v ", 0) == 0) ++v;
+        if (line.rfind("f ", 0) == 0) ++f;
+    }
+    EXPECT_EQ(v, 32 * 32);
+    EXPECT_EQ(f, 2 * 31 * 31);
+}
+
+TEST_F(Cli, RunBadSceneWritesNothing) {
+    const std::string scene = writeScene("bad.tomato", "scene \"bad\" {\n  cloth \"c\" { grid 4 4 size 1 1 mass -1 }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("bad.tomato:2:"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, UnstableRunReportsAndExits3) {
+    // Stiff springs, light vertices and a dt far past the explicit limit.
+    const std::string scene = writeScene("unstable.tomato",
+        "scene \"boom\" {\n  duration 0.5 fps 10\n  cloth \"stiff\" {\n    grid 8 8 size 1 1 center 0 1 0\n"
+        "    mass 0.01 stretch 1e6 shear 1e5 bend 1e4 damping none 0\n    pin corners\n"
+        "    integrator symplectic_euler dt 0.01\n    on_instability stop\n  }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
+    EXPECT_EQ(r.status, 3) << r.output;
+    const auto j = readJson(out / "report.json");
+    EXPECT_EQ(j["status"], "unstable");
+    const std::string msg = j["message"];
+    EXPECT_NE(msg.find("stiff"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("step"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("dt"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("predicted"), std::string::npos) << msg;
+    // No NaN anywhere in what was written.
+    for (const auto& e : fs::directory_iterator(out)) {
+        std::ifstream in(e.path());
+        std::stringstream s;
+        s << in.rdbuf();
+        EXPECT_EQ(s.str().find("nan"), std::string::npos) << e.path();
+        EXPECT_EQ(s.str().find("inf"), std::string::npos) << e.path();
+    }
+}
+
+TEST_F(Cli, HalveDtRescuesAnExplicitRun) {
+    const std::string scene = writeScene("halve.tomato",
+        "scene \"halve\" {\n  duration 0.2 fps 10\n  cloth \"c\" {\n    grid 8 8 size 1 1 center 0 1 0\n"
+        "    mass 0.1 stretch 5000 shear 500 bend 50 damping projected 0.01\n    pin corners\n"
+        "    integrator symplectic_euler dt 0.01\n    on_instability halve_dt\n  }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
+    EXPECT_EQ(r.status, 0) << r.output;
+    const auto j = readJson(out / "report.json");
+    EXPECT_EQ(j["status"], "ok");
+    ASSERT_FALSE(j["events"].empty());
+    EXPECT_NE(j["events"][0].get<std::string>().find("halved"), std::string::npos);
+}
+
+TEST_F(Cli, ImplicitFallbackSwitchesIntegrator) {
+    const std::string scene = writeScene("implicit.tomato",
+        "scene \"implicit\" {\n  duration 0.2 fps 10\n  cloth \"c\" {\n    grid 8 8 size 1 1 center 0 1 0\n"
+        "    mass 0.1 stretch 5000 shear 500 bend 50 damping projected 0.01\n    pin corners\n"
+        "    integrator symplectic_euler dt 0.01\n    on_instability implicit\n  }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
+    EXPECT_EQ(r.status, 0) << r.output;
+    const auto j = readJson(out / "report.json");
+    ASSERT_FALSE(j["events"].empty());
+    EXPECT_NE(j["events"][0].get<std::string>().find("backward_euler"), std::string::npos);
+}
+
+TEST_F(Cli, ThreadsGiveEqualResults) {
+    const fs::path a = dir_ / "a", b = dir_ / "b";
+    const std::string scene = source("scenes/handkerchief.tomato");
+    ASSERT_EQ(tomato("run " + scene + " --out " + a.string() + " --frames 2 --quiet --threads 1").status, 0);
+    ASSERT_EQ(tomato("run " + scene + " --out " + b.string() + " --frames 2 --quiet --threads 2").status, 0);
+    std::ifstream fa(a / "cloth_hanky_0002.obj"), fb(b / "cloth_hanky_0002.obj");
+    std::stringstream sa, sb;
+    sa << fa.rdbuf();
+    sb << fb.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str());
+}
