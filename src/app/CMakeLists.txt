@@ -16,3 +16,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(tomato main.cpp)
   target_link_libraries(tomato PRIVATE tomato_app_lib)
 endif()
+# `tomato study --plot` runs scripts/plot_study.py from the source tree.
+if(app_sources)
+  target_compile_definitions(tomato_app_lib PRIVATE TOMATO_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts")
+endif()
