@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/study.h"
 
 namespace tomato::app {
 
@@ -25,6 +26,16 @@ int runCommandLine(int argc, char** argv) {
     auto* threads_opt = run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
     run->add_flag("--quiet", run_opt.quiet, "print nothing but errors");
 
+    StudyCommandOptions study_opt;
+    bool study_json = false;
+    auto* study = app.add_subcommand("study", "Error against run time of every cloth integrator (JSON on stdout)");
+    study->add_option("SCENE", study_opt.scene, "scene file")->required();
+    study->add_flag("--json", study_json, "print the JSON report (the only format; accepted for scripts)");
+    study->add_option("--plot", study_opt.plot, "also draw a log-log PNG of error against seconds");
+    study->add_option("--cloth", study_opt.cloth, "which cloth (default: the first)");
+    study->add_option("--duration", study_opt.study.duration, "simulated seconds (default: the scene's)");
+    study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")->check(CLI::PositiveNumber);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -41,6 +52,7 @@ int runCommandLine(int argc, char** argv) {
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
     }
+    if (*study) return studyScene(study_opt, std::cout, std::cerr);
     return kBadInput;
 }
 
