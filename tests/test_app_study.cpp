@@ -1,0 +1,56 @@
+// `tomato study`: error against run time. The error must fall as dt falls for a
+// convergent method, the reference must be the most expensive stable run, and explicit
+// runs past the stability limit must be marked unstable with no error.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+
+#include "app/study.h"
+#include "scene/scene_parser.h"
+
+using namespace tomato;
+
+namespace {
+SceneDesc smallSheet() {
+    return parseSceneFile(std::string(TOMATO_SOURCE_DIR) + "/tests/data/scenes/small_sheet.tomato");
+}
+}  // namespace
+
+TEST(Study, ErrorFallsWithDtAndExplicitRunsPastTheLimitAreUnstable) {
+    const SceneDesc scene = smallSheet();
+    app::StudyOptions opt;
+    opt.ladder_low = -3;
+    opt.ladder_high = 3;
+    const app::StudyResult r = app::studyCloth(scene, scene.cloths[0], opt);
+    ASSERT_GT(r.dt_anchor, 0);
+    EXPECT_LT(r.reference.dt, r.dt_anchor * std::ldexp(1.0, opt.ladder_low));
+
+    std::map<std::pair<std::string, Real>, std::vector<const app::StudyRun*>> curves;
+    for (const auto& run : r.runs) curves[{std::string(cloth::toString(run.settings.kind)), run.settings.filter}].push_back(&run);
+    // 4 explicit integrators x 2 lambdas + 2 implicit x 1, 7 dts each.
+    EXPECT_EQ(curves.size(), 10u);
+    for (const auto& [key, runs] : curves) {
+        ASSERT_EQ(runs.size(), 7u) << key.first;
+        // The smallest dt is stable for every method, and its error is below the largest
+        // stable dt's error (convergence).
+        ASSERT_TRUE(runs.front()->stable) << key.first << " lambda " << key.second;
+        const app::StudyRun* coarsest = nullptr;
+        for (const auto* run : runs)
+            if (run->stable) coarsest = run;
+        if (coarsest != runs.front()) EXPECT_LT(runs.front()->error, coarsest->error) << key.first;
+    }
+    // 8x the explicit limit: unfiltered symplectic Euler must blow up.
+    const auto& se = curves[{"symplectic_euler", 0.0}];
+    EXPECT_FALSE(se.back()->stable);
+    // Backward Euler is stable on the whole ladder.
+    for (const auto* run : curves[{"backward_euler", 0.0}]) EXPECT_TRUE(run->stable);
+
+    const auto j = app::toJson(r);
+    EXPECT_TRUE(j.contains("reference"));
+    ASSERT_EQ(j["runs"].size(), r.runs.size());
+    for (const auto& run : j["runs"]) {
+        for (const char* k : {"integrator", "lambda", "dt", "error", "seconds", "stable"}) EXPECT_TRUE(run.contains(k)) << k;
+        if (!run["stable"].get<bool>()) EXPECT_TRUE(run["error"].is_null());
+    }
+}
