@@ -1,0 +1,181 @@
+#include "cloth/cloth.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "cloth/springs.h"
+#include "cloth/stability.h"
+#include "core/error.h"
+
+namespace tomato::cloth {
+
+namespace {
+
+void validate(const Material& m) {
+    const auto need = [](bool ok, const std::string& what) {
+        if (!ok) throw InputError(what);
+    };
+    need(m.mass > 0 && std::isfinite(m.mass), "cloth mass must be > 0, got " + std::to_string(m.mass));
+    need(m.stretch >= 0 && std::isfinite(m.stretch), "cloth stretch stiffness must be >= 0");
+    need(m.shear >= 0 && std::isfinite(m.shear), "cloth shear stiffness must be >= 0");
+    need(m.bend >= 0 && std::isfinite(m.bend), "cloth bend stiffness must be >= 0");
+    need(m.damping >= 0 && std::isfinite(m.damping), "cloth damping must be >= 0");
+    need(m.air_friction >= 0 && std::isfinite(m.air_friction), "cloth air friction must be >= 0");
+    need(m.wind.allFinite(), "cloth wind must be finite");
+}
+
+void validate(const IntegratorSettings& s) {
+    if (!(s.dt > 0) || !std::isfinite(s.dt)) throw InputError("cloth dt must be > 0, got " + std::to_string(s.dt));
+    if (!(s.filter >= 0)) throw InputError("velocity filter lambda must be >= 0, got " + std::to_string(s.filter));
+    if (!(s.cg_tolerance > 0)) throw InputError("cg tolerance must be > 0");
+    if (s.cg_max_iterations < 1) throw InputError("cg max iterations must be >= 1");
+}
+
+bool finite(const Vec3Array& a) {
+    for (const Vec3& p : a)
+        if (!p.allFinite()) return false;
+    return true;
+}
+
+}  // namespace
+
+Cloth::Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned, const IntegratorSettings& settings)
+    : mesh_(std::move(mesh)), pinned_(std::move(pinned)), settings_(settings) {
+    validate(material);
+    validate(settings_);
+    auto masses = lumpedMasses(mesh_, material.mass);  // validates the mesh
+    const Index n = static_cast<Index>(mesh_.rest.size());
+    std::vector<char> mask(n, 0);
+    for (Index p : pinned_) {
+        if (p < 0 || p >= n)
+            throw InputError("pinned vertex " + std::to_string(p) + " outside 0.." + std::to_string(n - 1));
+        mask[p] = 1;
+    }
+    forces_ = std::make_unique<ForceModel>(buildSprings(mesh_, material), std::move(masses), std::move(mask), material);
+    state_.x = mesh_.rest;
+    state_.v.assign(n, Vec3::Zero());
+    integrator_ = makeIntegrator(settings_, *forces_);
+}
+
+Cloth::~Cloth() = default;
+Cloth::Cloth(Cloth&&) noexcept = default;
+Cloth& Cloth::operator=(Cloth&&) noexcept = default;
+
+void Cloth::setSettings(const IntegratorSettings& settings) {
+    validate(settings);
+    settings_ = settings;
+    integrator_ = makeIntegrator(settings_, *forces_);
+    estimator_.reset();
+    state_.has_history = false;
+}
+
+Real Cloth::freeEnergy() const {
+    return forces_->kineticEnergy(state_.v) + forces_->springEnergy(state_.x) + forces_->dragEnergy(state_.x);
+}
+
+bool Cloth::step(Real dt, const Vec3& gravity) {
+    if (!(dt > 0) || !std::isfinite(dt)) throw InputError("cloth time step must be > 0, got " + std::to_string(dt));
+    forces_->setGravity(gravity);
+    backup_.x = state_.x, backup_.v = state_.v;  // copies into warm buffers: no allocation
+    backup_.x_prev = state_.x_prev, backup_.v_prev = state_.v_prev;
+    backup_.has_history = state_.has_history;
+    const Real e0 = freeEnergy();
+    integrator_->step(state_, *forces_, dt);
+    bool ok = integrator_->lastSolveSucceeded() && finite(state_.x) && finite(state_.v);
+    if (ok) {
+        // Energy balance over the step: free energy (kinetic + springs + drag) after,
+        // minus the work of gravity, of the external buffer and of the wind's push on
+        // the displacement. Air friction and damping only take energy out, so on a stable
+        // step this stays near e0; an explosion multiplies it by orders of magnitude. The
+        // exchanged work is added to the reference so a cloth starting at rest is fine.
+        const auto& m = forces_->masses();
+        const Vec3Array& ext = forces_->externalForces();
+        const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
+        Real work = 0, exchanged = 0;
+        for (Index i = 0; i < vertexCount(); ++i) {
+            const Vec3 dx = state_.x[i] - backup_.x[i];
+            const Real w = (m[i] * gravity + ext[i] + wind_force).dot(dx);
+            work += w;
+            exchanged += std::abs(w);
+        }
+        const Real e1 = freeEnergy();
+        ok = std::isfinite(e1) && (e1 - work) <= 10 * (e0 + exchanged) + std::numeric_limits<Real>::min();
+    }
+    if (!ok) {
+        std::swap(state_, backup_);
+        return false;
+    }
+    return true;
+}
+
+Real Cloth::kineticEnergy() const { return forces_->kineticEnergy(state_.v); }
+
+Real Cloth::potentialEnergy(const Vec3& gravity) const {
+    Real e = forces_->springEnergy(state_.x);
+    const auto& m = forces_->masses();
+    for (Index i = 0; i < vertexCount(); ++i) e -= m[i] * gravity.dot(state_.x[i]);
+    return e;
+}
+
+Real Cloth::maxStrain() const {
+    Real s = 0;
+    for (const Spring& sp : forces_->springs())
+        if (sp.rest > 0) s = std::max(s, std::abs((state_.x[sp.j] - state_.x[sp.i]).norm() - sp.rest) / sp.rest);
+    return s;
+}
+
+Real Cloth::errorEstimate(Real dt, const Vec3& gravity) const {
+    if (!(dt > 0)) throw InputError("error estimate needs dt > 0");
+    if (!estimator_) estimator_ = makeIntegrator(settings_, *forces_);
+    const Vec3 g_saved = forces_->gravity();
+    forces_->setGravity(gravity);
+    estimate_one_ = state_;
+    estimate_two_ = state_;
+    estimator_->step(estimate_one_, *forces_, dt);
+    const bool ok1 = estimator_->lastSolveSucceeded();
+    estimator_->step(estimate_two_, *forces_, dt / 2);
+    estimator_->step(estimate_two_, *forces_, dt / 2);
+    const bool ok2 = estimator_->lastSolveSucceeded();
+    forces_->setGravity(g_saved);
+    if (!ok1 || !ok2) return std::numeric_limits<Real>::infinity();
+    Real sum = 0;
+    for (Index i = 0; i < vertexCount(); ++i) sum += (estimate_one_.x[i] - estimate_two_.x[i]).squaredNorm();
+    const Real e = std::sqrt(sum / std::max<Index>(vertexCount(), 1));
+    return std::isfinite(e) ? e : std::numeric_limits<Real>::infinity();
+}
+
+Real Cloth::k0() const {
+    if (k0_ < 0) k0_ = largestEigenvalue(*forces_, state_.x, 0);
+    return k0_;
+}
+
+Real Cloth::predictedMaxDt() const {
+    if (isImplicit(settings_.kind)) return std::numeric_limits<Real>::infinity();
+    Real k = 0;
+    if (settings_.filter > 0) {
+        if (k0_filter_lambda_ != settings_.filter) {
+            k0_filtered_ = largestEigenvalue(*forces_, state_.x, settings_.filter);
+            k0_filter_lambda_ = settings_.filter;
+        }
+        k = k0_filtered_;
+    } else {
+        k = k0();
+    }
+    return cloth::predictedMaxDt(settings_.kind, k);
+}
+
+Cloth::State Cloth::saveState() const {
+    return State{state_.x, state_.v, state_.x_prev, state_.v_prev, state_.has_history};
+}
+
+void Cloth::restoreState(const State& s) {
+    if (s.x.size() != state_.x.size() || s.v.size() != state_.v.size())
+        throw InputError("cloth state has " + std::to_string(s.x.size()) + " vertices, the cloth " +
+                         std::to_string(state_.x.size()));
+    state_.x = s.x, state_.v = s.v;
+    state_.x_prev = s.x_prev, state_.v_prev = s.v_prev;
+    state_.has_history = s.has_history && s.x_prev.size() == s.x.size();
+}
+
+}  // namespace tomato::cloth

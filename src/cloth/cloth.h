@@ -1,0 +1,86 @@
+#pragma once
+// The run-time cloth the World steps (thesis ch. 4 and 9.2): a mass-spring membrane built
+// from a ClothMesh and a Material, advanced by the integrator of its IntegratorSettings
+// (+ the velocity filter), with instability detection.
+//
+// What a caller may touch at run time: externalForces() (cleared by the caller, added to
+// every step: contact responses, picking), the drag forces, the settings (a new
+// integrator is made; BDF2 restarts from a backward-Euler step) and the state through
+// saveState/restoreState. Positions and velocities are read-only outside.
+#include <memory>
+#include <vector>
+
+#include "cloth/cloth_mesh.h"
+#include "cloth/cloth_settings.h"
+#include "cloth/cloth_state.h"
+#include "cloth/force_model.h"
+#include "cloth/integrator.h"
+
+namespace tomato::cloth {
+
+class Cloth {
+public:
+    // Throws InputError for a bad mesh, material, settings or pinned index.
+    Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned, const IntegratorSettings& settings);
+    ~Cloth();
+    Cloth(Cloth&&) noexcept;
+    Cloth& operator=(Cloth&&) noexcept;
+
+    // One step of the integrator (+ filter if settings.filter > 0) under gravity and the
+    // external force buffer. Returns false, and leaves the state as it was before the
+    // step, when the step produced a non-finite value, the linear solve failed, or the
+    // energy grew more than 10x without external work (see cloth.cpp for the measure).
+    bool step(Real dt, const Vec3& gravity);
+
+    const Vec3Array& positions() const { return state_.x; }
+    const Vec3Array& velocities() const { return state_.v; }
+    const std::vector<std::array<Index, 3>>& triangles() const { return mesh_.triangles; }
+    const ClothMesh& mesh() const { return mesh_; }
+    Index vertexCount() const { return static_cast<Index>(state_.x.size()); }
+    const std::vector<Index>& pinned() const { return pinned_; }
+    const Material& material() const { return forces_->material(); }
+    const ForceModel& forceModel() const { return *forces_; }
+    const std::vector<Spring>& springs() const { return forces_->springs(); }
+
+    Vec3Array& externalForces() { return forces_->externalForces(); }
+    void setDragForce(Index vertex, const Vec3& target, Real stiffness) { forces_->setDragForce(vertex, target, stiffness); }
+    void clearDrag() { forces_->clearDrag(); }
+
+    Real kineticEnergy() const;
+    Real potentialEnergy(const Vec3& gravity) const;  // springs + gravity (-sum m g.x)
+    Real maxStrain() const;                           // max |l - L| / L over springs with L > 0
+    // Step doubling: RMS over vertices of |one dt step - two dt/2 steps|; the state is not
+    // modified. Returns +infinity when either run fails.
+    Real errorEstimate(Real dt, const Vec3& gravity) const;
+
+    const IntegratorSettings& settings() const { return settings_; }
+    void setSettings(const IntegratorSettings& settings);
+    // From k0 of this cloth (current positions) for its current integrator and filter
+    // (stability.h); +infinity for implicit integrators. Cached until the filter changes.
+    Real predictedMaxDt() const;
+    Real k0() const;  // unfiltered largest eigenvalue of M^-1 K (cached)
+    int lastSolverIterations() const { return integrator_->lastIterations(); }
+
+    struct State {
+        Vec3Array x, v;
+        Vec3Array x_prev, v_prev;  // BDF2 history
+        bool has_history = false;
+    };
+    State saveState() const;
+    void restoreState(const State& s);
+
+private:
+    Real freeEnergy() const;  // kinetic + springs + drag (no gravity)
+
+    ClothMesh mesh_;
+    std::vector<Index> pinned_;
+    IntegratorSettings settings_;
+    std::unique_ptr<ForceModel> forces_;  // stable address: integrators keep a reference
+    std::unique_ptr<Integrator> integrator_;
+    ClothState state_, backup_;
+    mutable std::unique_ptr<Integrator> estimator_;  // separate workspace for errorEstimate
+    mutable ClothState estimate_one_, estimate_two_;
+    mutable Real k0_ = -1, k0_filtered_ = -1, k0_filter_lambda_ = -1;
+};
+
+}  // namespace tomato::cloth

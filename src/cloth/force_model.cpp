@@ -1,0 +1,149 @@
+#include "cloth/force_model.h"
+
+#include <omp.h>
+
+#include <string>
+
+#include "cloth/air_friction.h"
+#include "cloth/damping_force.h"
+#include "cloth/spring_force.h"
+#include "core/error.h"
+
+namespace tomato::cloth {
+
+ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses, std::vector<char> pinned,
+                       const Material& material)
+    : springs_(std::move(springs)), masses_(std::move(masses)), pinned_(std::move(pinned)), material_(material) {
+    const std::size_t n = masses_.size();
+    if (pinned_.empty()) pinned_.assign(n, 0);
+    if (pinned_.size() != n) throw InputError("pinned mask size does not match the vertex count");
+    inv_masses_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!(masses_[i] > 0) || !std::isfinite(masses_[i]))
+            throw InputError("cloth vertex " + std::to_string(i) + " has mass " + std::to_string(masses_[i]) +
+                             ", must be > 0");
+        inv_masses_[i] = pinned_[i] ? 0 : 1 / masses_[i];
+    }
+    external_.assign(n, Vec3::Zero());
+    // Vertex -> incident springs (counting sort keeps spring order inside each vertex).
+    incident_offsets_.assign(n + 1, 0);
+    for (const Spring& s : springs_) {
+        if (s.i < 0 || s.j < 0 || std::size_t(s.i) >= n || std::size_t(s.j) >= n || s.i == s.j)
+            throw InputError("spring joins invalid vertices " + std::to_string(s.i) + ", " + std::to_string(s.j));
+        ++incident_offsets_[s.i + 1], ++incident_offsets_[s.j + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) incident_offsets_[i + 1] += incident_offsets_[i];
+    incident_.resize(incident_offsets_[n]);
+    std::vector<Index> fill(incident_offsets_.begin(), incident_offsets_.end() - 1);
+    for (Index s = 0; s < Index(springs_.size()); ++s) {
+        incident_[fill[springs_[s].i]++] = 2 * s;
+        incident_[fill[springs_[s].j]++] = 2 * s + 1;
+    }
+    spring_force_.resize(springs_.size());
+}
+
+void ForceModel::setDragForce(Index vertex, const Vec3& target, Real stiffness) {
+    if (vertex < 0 || vertex >= vertexCount())
+        throw InputError("drag force on vertex " + std::to_string(vertex) + " outside the cloth");
+    for (DragForce& d : drags_)
+        if (d.vertex == vertex) {
+            d.target = target, d.stiffness = stiffness;
+            return;
+        }
+    drags_.push_back({vertex, target, stiffness});
+}
+
+void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f, bool vertex_terms) const {
+    const Index n = vertexCount();
+    f.resize(n);
+    const DampingModel dm = material_.damping_model;
+    const Real d = material_.damping;
+    const bool spring_damping = dm == DampingModel::Spring || dm == DampingModel::Projected;
+    // Per-vertex terms first: gravity, point damping (eq. 9.9), air friction, external buffer.
+    const Real point_d = (vertex_terms && dm == DampingModel::Point) ? d : 0;
+    const Real air = vertex_terms ? material_.air_friction : 0;
+    const Vec3 g = vertex_terms ? gravity_ : Vec3::Zero();
+    const auto vertexForce = [&](Index i) {
+        Vec3 fi = masses_[i] * g;
+        if (vertex_terms) fi += external_[i];
+        if (point_d != 0) fi -= point_d * v[i];
+        if (air != 0) fi += airFriction(air, v[i], material_.wind);
+        return fi;
+    };
+    const auto springTotal = [&](const Spring& s) {
+        Vec3 fs = springForce(x[s.i], x[s.j], s.stiffness, s.rest);
+        if (spring_damping) fs += dampingForce(dm, d, x[s.i], x[s.j], v[s.i], v[s.j]);
+        return fs;
+    };
+    const Index ns = static_cast<Index>(springs_.size());
+    if (omp_get_max_threads() == 1) {
+        for (Index i = 0; i < n; ++i) f[i] = vertexForce(i);
+        for (Index s = 0; s < ns; ++s) {
+            const Spring& sp = springs_[s];
+            const Vec3 fs = springTotal(sp);
+            f[sp.i] += fs;
+            f[sp.j] -= fs;
+        }
+    } else {
+#pragma omp parallel
+        {
+#pragma omp for schedule(static)
+            for (Index s = 0; s < ns; ++s) spring_force_[s] = springTotal(springs_[s]);
+#pragma omp for schedule(static)
+            for (Index i = 0; i < n; ++i) {
+                Vec3 fi = vertexForce(i);
+                for (Index e = incident_offsets_[i]; e < incident_offsets_[i + 1]; ++e) {
+                    const Index code = incident_[e];
+                    if (code & 1)
+                        fi -= spring_force_[code >> 1];
+                    else
+                        fi += spring_force_[code >> 1];
+                }
+                f[i] = fi;
+            }
+        }
+    }
+    if (vertex_terms)
+        for (const DragForce& dr : drags_) f[dr.vertex] += dr.stiffness * (dr.target - x[dr.vertex]);
+}
+
+void ForceModel::computeForces(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
+    accumulate(x, v, f, true);
+}
+
+void ForceModel::computeInternalForces(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
+    accumulate(x, v, f, false);
+}
+
+void ForceModel::computeAccelerations(const Vec3Array& x, const Vec3Array& v, Vec3Array& a) const {
+    computeForces(x, v, a);
+    const Index n = vertexCount();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) a[i] *= inv_masses_[i];
+}
+
+Real ForceModel::kineticEnergy(const Vec3Array& v) const {
+    Real e = 0;
+    for (Index i = 0; i < vertexCount(); ++i) e += 0.5 * masses_[i] * v[i].squaredNorm();
+    return e;
+}
+
+Real ForceModel::springEnergy(const Vec3Array& x) const {
+    Real e = 0;
+    for (const Spring& s : springs_) e += cloth::springEnergy(x[s.i], x[s.j], s.stiffness, s.rest);
+    return e;
+}
+
+Real ForceModel::gravityEnergy(const Vec3Array& x) const {
+    Real e = 0;
+    for (Index i = 0; i < vertexCount(); ++i) e -= masses_[i] * gravity_.dot(x[i]);
+    return e;
+}
+
+Real ForceModel::dragEnergy(const Vec3Array& x) const {
+    Real e = 0;
+    for (const DragForce& d : drags_) e += 0.5 * d.stiffness * (d.target - x[d.vertex]).squaredNorm();
+    return e;
+}
+
+}  // namespace tomato::cloth

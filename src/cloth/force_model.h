@@ -1,0 +1,80 @@
+#pragma once
+// All the forces on one cloth's vertices (thesis 9.2 and sec. 4.4.2.3): springs (eq. 9.7)
+// with the chosen damping model (eqs. 9.8-9.10), air friction against a still or moving
+// medium, gravity, user drag forces (the studio's vertex picking) and an external
+// per-vertex force buffer (contact responses). The force Jacobians used by the implicit
+// integrators are assembled by cloth/jacobian_assembly.h from the same terms.
+//
+// Callers may touch, between steps: externalForces() (cleared by the caller, added every
+// evaluation), the drag forces and the gravity. Springs, masses and pins are fixed at
+// construction. computeForces is not re-entrant on one object (it uses a scratch buffer).
+//
+// Determinism: with one OpenMP thread the springs scatter into the vertices; with more,
+// per-spring forces are computed in parallel and gathered per vertex in spring order.
+// Both add the same terms in the same order, so results are bitwise equal.
+#include <vector>
+
+#include "cloth/cloth_settings.h"
+#include "cloth/springs.h"
+
+namespace tomato::cloth {
+
+struct DragForce {
+    Index vertex = 0;
+    Vec3 target = Vec3::Zero();
+    Real stiffness = 0;  // N/m: f = k (target - x)
+};
+
+class ForceModel {
+public:
+    ForceModel(std::vector<Spring> springs, std::vector<Real> masses, std::vector<char> pinned,
+               const Material& material);
+
+    Index vertexCount() const { return static_cast<Index>(masses_.size()); }
+    const std::vector<Spring>& springs() const { return springs_; }
+    const std::vector<Real>& masses() const { return masses_; }
+    const std::vector<Real>& inverseMasses() const { return inv_masses_; }  // 0 when pinned
+    bool isPinned(Index i) const { return pinned_[i] != 0; }
+    const std::vector<char>& pinnedMask() const { return pinned_; }
+    const Material& material() const { return material_; }
+
+    void setGravity(const Vec3& g) { gravity_ = g; }
+    const Vec3& gravity() const { return gravity_; }
+    Vec3Array& externalForces() { return external_; }
+    const Vec3Array& externalForces() const { return external_; }
+    void setDragForce(Index vertex, const Vec3& target, Real stiffness);
+    void clearDrag() { drags_.clear(); }
+    const std::vector<DragForce>& drags() const { return drags_; }
+
+    // Total force on every vertex (pinned ones included; integrators ignore them).
+    void computeForces(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const;
+    // Only the internal spring + spring-damping forces (they sum to zero).
+    void computeInternalForces(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const;
+    // a = M^-1 f, zero for pinned vertices.
+    void computeAccelerations(const Vec3Array& x, const Vec3Array& v, Vec3Array& a) const;
+
+    Real kineticEnergy(const Vec3Array& v) const;
+    Real springEnergy(const Vec3Array& x) const;
+    Real gravityEnergy(const Vec3Array& x) const;  // -sum m g.x
+    Real dragEnergy(const Vec3Array& x) const;
+
+    // Springs incident to each vertex, in increasing spring order: entry e of vertex i
+    // (incidentBegin(i) <= e < incidentBegin(i+1)) is 2*s + (i is the spring's j end).
+    Index incidentBegin(Index i) const { return incident_offsets_[i]; }
+    Index incidentEntry(Index e) const { return incident_[e]; }
+
+private:
+    void accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f, bool vertex_terms) const;
+
+    std::vector<Spring> springs_;
+    std::vector<Real> masses_, inv_masses_;
+    std::vector<char> pinned_;
+    Material material_;
+    Vec3 gravity_ = Vec3::Zero();
+    Vec3Array external_;
+    std::vector<DragForce> drags_;
+    std::vector<Index> incident_offsets_, incident_;
+    mutable Vec3Array spring_force_;  // scratch for the parallel gather
+};
+
+}  // namespace tomato::cloth

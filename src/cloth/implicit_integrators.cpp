@@ -1,0 +1,83 @@
+#include "cloth/implicit_integrators.h"
+
+#include "core/error.h"
+
+namespace tomato::cloth {
+
+namespace {
+
+class ImplicitIntegrator final : public Integrator {
+public:
+    ImplicitIntegrator(IntegratorKind kind, const ForceModel& forces, std::unique_ptr<LinearSolver> solver)
+        : kind_(kind), assembly_(forces), solver_(std::move(solver)) {
+        const Index n = forces.vertexCount();
+        f0_.assign(n, Vec3::Zero()), w_.assign(n, Vec3::Zero()), jw_.assign(n, Vec3::Zero());
+        b_.setZero(3 * n), dv_.setZero(3 * n);
+    }
+    IntegratorKind kind() const override { return kind_; }
+    int lastIterations() const override { return solver_->iterations(); }
+    bool lastSolveSucceeded() const override { return ok_; }
+
+    void step(ClothState& s, const ForceModel& f, Real h) override {
+        const Index n = f.vertexCount();
+        const bool bdf2 = kind_ == IntegratorKind::BDF2 && s.has_history && h == last_dt_;
+        const Real hh = bdf2 ? 2 * h / 3 : h;
+        f.computeForces(s.x, s.v, f0_);
+        assembly_.fill(s.x, s.v, 1, -hh, -hh * hh, JacobianMode::Definite, true);
+        // w = the velocity-like vector multiplied by df/dx on the right-hand side.
+        if (bdf2) {
+#pragma omp parallel for schedule(static)
+            for (Index i = 0; i < n; ++i) w_[i] = (s.x[i] - s.x_prev[i]) / 3 + hh * s.v[i];
+        } else {
+            w_ = s.v;
+        }
+        assembly_.applyPositionJacobian(w_, jw_);
+        const auto& m = f.masses();
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Vec3 r = Vec3::Zero();
+            if (!f.isPinned(i)) {
+                r = hh * (f0_[i] + jw_[i]);
+                if (bdf2) r += m[i] * (s.v[i] - s.v_prev[i]) / 3;
+            }
+            b_.segment<3>(3 * i) = r;
+        }
+        // dv_ keeps the previous step's solution: a warm start for CG.
+        ok_ = solver_->solve(assembly_.matrix(), b_, dv_);
+        if (!ok_) dv_.setZero();  // the caller (Cloth::step) rejects the step
+        if (kind_ == IntegratorKind::BDF2) {
+            s.x_prev = s.x, s.v_prev = s.v;
+            s.has_history = true;
+        }
+        last_dt_ = h;
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            if (f.isPinned(i)) continue;
+            const Vec3 v1 = s.v[i] + dv_.segment<3>(3 * i);
+            if (bdf2)
+                s.x[i] = (4 * s.x[i] - s.x_prev[i]) / 3 + hh * v1;  // x_prev now holds x0
+            else
+                s.x[i] += h * v1;
+            s.v[i] = v1;
+        }
+    }
+
+private:
+    IntegratorKind kind_;
+    JacobianAssembly assembly_;
+    std::unique_ptr<LinearSolver> solver_;
+    Vec3Array f0_, w_, jw_;
+    VectorX b_, dv_;
+    Real last_dt_ = 0;
+    bool ok_ = true;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeImplicitIntegrator(IntegratorKind kind, const ForceModel& forces,
+                                                   std::unique_ptr<LinearSolver> solver) {
+    if (!isImplicit(kind)) throw InputError("not an implicit integrator: " + std::string(toString(kind)));
+    return std::make_unique<ImplicitIntegrator>(kind, forces, std::move(solver));
+}
+
+}  // namespace tomato::cloth
