@@ -1,0 +1,225 @@
+#include "fluid/dfsph_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tomato::fluid {
+
+DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
+
+Real DfsphSolver::particleMass(Real spacing) const {
+    return s_.rest_density / latticeKernelSum(s_.radius, spacing, [&](Real r) { return W_.W(r); });
+}
+
+void DfsphSolver::setup(const WallSet& walls, Real spacing) {
+    walls_ = WallField(&walls, s_.radius, spacing, particleMass(spacing), [&](Real r) { return W_.W(r); },
+                       [&](Real r) { return W_.dW(r); });
+}
+
+void DfsphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists& nl) const {
+    for (Index i = 0; i < b.size(); ++i) {
+        Real sum = 0;
+        for (Index k = nl.begin(i); k < nl.end(i); ++k) sum += W_.W((b.x[i] - b.x[nl.indices[k]]).norm());
+        b.psi[i] = s_.rest_density / sum;
+    }
+}
+
+void DfsphSolver::resize(Index n) {
+    const std::size_t old = alpha_.size();
+    alpha_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n);
+    kappa_.resize(n), kappa_v_.resize(n), kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
+    for (std::size_t i = old; i < std::size_t(n); ++i) kappa_sum_[i] = kappa_v_sum_[i] = 0;
+}
+
+void DfsphSolver::permute(const std::vector<Index>& order) {
+    // Warm-start values follow their particles.
+    auto apply = [&](std::vector<Real>& a) {
+        std::vector<Real>& tmp = error_;
+        for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
+        std::swap(a, tmp);
+    };
+    apply(kappa_sum_);
+    apply(kappa_v_sum_);
+}
+
+Real DfsphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const {
+    // No sound speed: the solver removes compression instead of propagating it.
+    const Real vmax = std::max(maxSpeed(p), std::sqrt(gravity.norm() * s_.radius) * 0.5);
+    return cfl * s_.radius / (vmax + 1e-12);
+}
+
+void DfsphSolver::applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt) {
+    FluidParticles& p = c.p;
+    const Index n = p.size();
+    const auto& nl = c.nl;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Vec3 xi = p.x[i];
+        const Real ki = kappa[i] / p.density[i];
+        Vec3 dv = Vec3::Zero();
+        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+            const Index j = nl.indices[e];
+            if (j >= n || j == i) continue;
+            const Vec3 r = xi - p.x[j];
+            dv += p.mass[j] * (ki + kappa[j] / p.density[j]) * W_.grad(r, r.norm());
+        }
+        dv += ki * boundary_grad_[i];
+        acc_[i] = dv;
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) p.v[i] -= dt * acc_[i];
+}
+
+template <bool Density>
+Real DfsphSolver::iterate(const StepContext& c) {
+    FluidParticles& p = c.p;
+    const Index n = p.size();
+    const auto& nl = c.nl;
+    const auto& bs = c.boundary;
+    const Real dt = c.dt, rho0 = s_.rest_density;
+    std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
+    std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Vec3 xi = p.x[i], vi = p.v[i];
+        // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
+        Real drho = 0;
+        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+            const Index j = nl.indices[e];
+            if (j == i) continue;
+            if (j < n) {
+                const Vec3 r = xi - p.x[j];
+                drho += p.mass[j] * (vi - p.v[j]).dot(W_.grad(r, r.norm()));
+            }
+        }
+        // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
+        // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
+        drho += vi.dot(boundary_grad_[i]);
+        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+            const Index j = nl.indices[e];
+            if (j < n) continue;
+            const Index b = j - n;
+            if (bs.v[b].squaredNorm() == 0) continue;
+            const Vec3 r = xi - bs.x[b];
+            drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
+        }
+        Real source;
+        if constexpr (Density) {
+            // Predicted density after this step; only compression is corrected.
+            source = std::max<Real>(p.density[i] + dt * drho - rho0, 0);
+            kappa[i] = source * alpha_[i] / (dt * dt);
+        } else {
+            source = std::max<Real>(drho, 0);
+            kappa[i] = source * alpha_[i] / dt;
+            source *= dt;  // density change over the step, comparable to the other solver
+        }
+        ksum[i] += kappa[i];
+        error_[i] = source / rho0;
+    }
+    applyKappa(c, kappa, dt);
+    Real sum = 0;
+    for (Index i = 0; i < n; ++i) sum += error_[i];
+    return n ? sum / n : 0;
+}
+
+StepResult DfsphSolver::step(const StepContext& c) {
+    FluidParticles& p = c.p;
+    const Index n = p.size();
+    resize(n);
+    const auto& nl = c.nl;
+    const auto& bs = c.boundary;
+    const Real rho0 = s_.rest_density, dt = c.dt;
+
+    // Density and the DFSPH factor alpha_i = rho_i / (|sum m grad W|^2 + sum |m grad W|^2)
+    // (Bender & Koschier 2015, eq. 8); boundary gradients join the first sum.
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Vec3 xi = p.x[i];
+        Real rho = 0, sq = 0;
+        Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
+        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+            const Index j = nl.indices[e];
+            if (j < n) {
+                const Vec3 r = xi - p.x[j];
+                const Real rl = r.norm();
+                rho += p.mass[j] * W_.W(rl);
+                if (j == i) continue;
+                const Vec3 gj = p.mass[j] * W_.grad(r, rl);
+                g += gj;
+                sq += gj.squaredNorm();
+            } else {
+                const Index b = j - n;
+                const Vec3 r = xi - bs.x[b];
+                const Real rl = r.norm();
+                rho += bs.psi[b] * W_.W(rl);
+                gb += bs.psi[b] * W_.grad(r, rl);
+            }
+        }
+        walls_.add(xi, rho, gb);
+        p.density[i] = rho;
+        boundary_grad_[i] = gb;
+        const Real denom = (g + gb).squaredNorm() + sq;
+        // A particle with (almost) no neighbours cannot be compressed: no correction.
+        alpha_[i] = denom > 1e-6 * rho0 * rho0 / std::pow(s_.radius, 2) ? rho / denom : 0;
+    }
+    StepResult result;
+    {
+        Real sum = 0;
+        for (Index i = 0; i < n; ++i) {
+            const Real e = std::max<Real>(p.density[i] - rho0, 0) / rho0;
+            result.max_density_error = std::max(result.max_density_error, e);
+            sum += e;
+        }
+        result.mean_density_error = n ? sum / n : 0;
+    }
+
+    // Divergence-free solver, warm-started with half of last step's kappa sum.
+    for (Index i = 0; i < n; ++i) kappa_v_[i] = 0.5 * kappa_v_sum_[i], kappa_v_sum_[i] = 0;
+    applyKappa(c, kappa_v_, dt);
+    for (Index i = 0; i < n; ++i) kappa_v_sum_[i] = kappa_v_[i];
+    int iters = 0;
+    for (int it = 0; it < s_.max_iterations; ++it) {
+        ++iters;
+        if (iterate<false>(c) <= s_.divergence_tolerance && it >= 0) break;
+    }
+
+    // Non-pressure accelerations: gravity and the viscosity of SPlisHSPlasH's
+    // "standard" model (momentum conserving), then v* = v + dt a.
+    const Real nu = s_.viscosity / rho0, h2 = s_.radius * s_.radius;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        const Vec3 xi = p.x[i], vi = p.v[i];
+        Vec3 a = c.gravity;
+        if (nu > 0)
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j >= n || j == i) continue;
+                const Vec3 r = xi - p.x[j];
+                const Real rl = r.norm();
+                a += 10 * nu * (p.mass[j] / p.density[j]) * (vi - p.v[j]).dot(r) /
+                     (rl * rl + 0.01 * h2) * W_.grad(r, rl);
+            }
+        acc_[i] = a;
+    }
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) p.v[i] += dt * acc_[i];
+
+    // Constant-density solver, warm-started likewise.
+    for (Index i = 0; i < n; ++i) kappa_[i] = 0.5 * kappa_sum_[i], kappa_sum_[i] = 0;
+    applyKappa(c, kappa_, dt);
+    for (Index i = 0; i < n; ++i) kappa_sum_[i] = kappa_[i];
+    for (int it = 0; it < s_.max_iterations; ++it) {
+        ++iters;
+        if (iterate<true>(c) <= s_.density_tolerance && it >= 1) break;
+    }
+    result.iterations = iters;
+
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);
+        p.x[i] += dt * p.v[i];
+    }
+    return result;
+}
+
+}  // namespace tomato::fluid

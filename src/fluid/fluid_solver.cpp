@@ -1,0 +1,48 @@
+#include "fluid/fluid_solver.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "fluid/clavet_solver.h"
+#include "fluid/dfsph_solver.h"
+#include "fluid/sph_solver.h"
+
+namespace tomato::fluid {
+
+const char* solverName(SolverKind kind) {
+    switch (kind) {
+        case SolverKind::SPH: return "sph";
+        case SolverKind::Clavet: return "clavet";
+        case SolverKind::DFSPH: return "dfsph";
+        case SolverKind::IISPH: return "iisph";
+    }
+    return "?";
+}
+
+std::unique_ptr<FluidSolver> makeSolver(const FluidSettings& s) {
+    switch (s.solver) {
+        case SolverKind::SPH: return std::make_unique<SphSolver>(s);
+        case SolverKind::Clavet: return std::make_unique<ClavetSolver>(s);
+        case SolverKind::DFSPH: return std::make_unique<DfsphSolver>(s);
+        case SolverKind::IISPH: break;
+    }
+    throw InputError("fluid '" + s.name + "': solver iisph is not available yet; use dfsph "
+                     "(incompressible), sph or clavet");
+}
+
+Real latticeKernelSum(Real h, Real spacing, const std::function<Real(Real)>& W) {
+    const int m = int(std::ceil(h / spacing));
+    Real sum = 0;
+    for (int k = -m; k <= m; ++k)
+        for (int j = -m; j <= m; ++j)
+            for (int i = -m; i <= m; ++i) sum += W(spacing * std::sqrt(Real(i * i + j * j + k * k)));
+    return sum;
+}
+
+Real maxSpeed(const FluidParticles& p) {
+    Real v2 = 0;
+    for (const Vec3& v : p.v) v2 = std::max(v2, v.squaredNorm());
+    return std::sqrt(v2);
+}
+
+}  // namespace tomato::fluid

@@ -1,0 +1,54 @@
+#pragma once
+// The interface every SPH pressure solver implements (thesis 9.1): one time step over
+// the particles, given full neighbour lists over [fluid particles | boundary samples]
+// (an index j >= n names boundary sample j - n). Solvers gather per particle and never
+// scatter, so one and two threads give the same result.
+#include <functional>
+#include <memory>
+
+#include "fluid/fluid_particles.h"
+#include "fluid/fluid_settings.h"
+#include "fluid/walls.h"
+#include "spatial/neighbour_lists.h"
+
+namespace tomato::fluid {
+
+struct StepContext {
+    FluidParticles& p;
+    const spatial::NeighbourLists& nl;
+    const BoundarySamples& boundary;
+    Real dt;
+    Vec3 gravity;
+};
+
+struct StepResult {
+    Real max_density_error = 0;   // max_i max(rho_i - rho0, 0) / rho0
+    Real mean_density_error = 0;  // mean of the same
+    int iterations = 0;           // pressure-solver iterations (0 for explicit solvers)
+};
+
+class FluidSolver {
+public:
+    virtual ~FluidSolver() = default;
+    // Called once the walls and particle spacing are known, before any step.
+    virtual void setup(const WallSet& walls, Real spacing) = 0;
+    // Mass of one particle of a lattice at this spacing, so that an interior particle
+    // of a block emitter starts exactly at the rest density.
+    virtual Real particleMass(Real spacing) const = 0;
+    // psi of boundary samples (Akinci 2012 eq. 4): rho0 / sum_k W(x_b - x_k).
+    virtual void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const = 0;
+    virtual StepResult step(const StepContext& c) = 0;
+    // Largest step allowed by the CFL condition with factor cfl.
+    virtual Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const = 0;
+    // Particle count changed (emission) or order changed: resize / permute own state.
+    virtual void resize(Index n) { (void)n; }
+    virtual void permute(const std::vector<Index>& order) { (void)order; }
+};
+
+std::unique_ptr<FluidSolver> makeSolver(const FluidSettings& settings);
+
+// Helpers shared by the solvers.
+Real latticeKernelSum(Real h, Real spacing, const std::function<Real(Real)>& W);
+Real maxSpeed(const FluidParticles& p);
+
+}  // namespace tomato::fluid

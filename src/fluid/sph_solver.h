@@ -1,0 +1,34 @@
+#pragma once
+// Weakly compressible SPH after Müller et al. 2003 (thesis 9.1, eqs. 9.4-9.6): density
+// by the poly6 kernel (eq. 9.6), pressure from the state equation p = k (rho - rho0)
+// (clamped at 0 against tensile clumping), pressure force with the spiky gradient in
+// the symmetric form of eq. 9.5 (so pairs exchange equal and opposite momentum),
+// viscosity with the viscosity kernel's Laplacian, surface tension from the colour
+// field, optional XSPH, symplectic Euler.
+#include "fluid/fluid_solver.h"
+#include "fluid/kernels.h"
+
+namespace tomato::fluid {
+
+class SphSolver final : public FluidSolver {
+public:
+    explicit SphSolver(const FluidSettings& s);
+    void setup(const WallSet& walls, Real spacing) override;
+    Real particleMass(Real spacing) const override;
+    void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
+    StepResult step(const StepContext& c) override;
+    Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
+    void resize(Index n) override;
+
+private:
+    FluidSettings s_;
+    Poly6Kernel poly6_;
+    SpikyKernel spiky_;
+    ViscosityKernel visc_;
+    WallField walls_;
+    Real mass_ = 0;
+    Vec3Array acc_, boundary_grad_, smoothed_;
+    std::vector<Real> error_;
+};
+
+}  // namespace tomato::fluid
