@@ -95,9 +95,10 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
         Real work = 0, exchanged = 0;
         for (Index i = 0; i < vertexCount(); ++i) {
             const Vec3 dx = state_.x[i] - backup_.x[i];
-            const Real w = (m[i] * gravity + ext[i] + wind_force).dot(dx);
-            work += w;
-            exchanged += std::abs(w);
+            const Vec3 force = m[i] * gravity + ext[i] + wind_force;
+            work += force.dot(dx);
+            // Forward Euler gains speed before it moves: count the work over h |v1| too.
+            exchanged += force.norm() * (dx.norm() + dt * state_.v[i].norm());
         }
         const Real e1 = freeEnergy();
         ok = std::isfinite(e1) && (e1 - work) <= 10 * (e0 + exchanged) + std::numeric_limits<Real>::min();

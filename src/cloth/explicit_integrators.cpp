@@ -1,4 +1,5 @@
 #include "cloth/explicit_integrators.h"
+#include "cloth/parallel.h"
 
 #include "core/error.h"
 
@@ -32,7 +33,7 @@ public:
     void step(ClothState& s, const ForceModel& f, Real h) override {
         f.computeAccelerations(s.x, s.v, a_);  // eq. 4.9: everything from time t
         const Index n = count(s.x);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
             s.x[i] += h * s.v[i];
             s.v[i] += h * a_[i];
@@ -49,7 +50,7 @@ public:
         f.computeAccelerations(s.x, s.v, a_);
         const Index n = count(s.x);
         if (!filter_) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
             for (Index i = 0; i < n; ++i) {
                 s.v[i] += h * a_[i];
                 s.x[i] += h * s.v[i];  // the new velocity: forward-backward Euler
@@ -57,10 +58,10 @@ public:
             return;
         }
         // Sec. 4.4.2: new velocity, then filter, then positions with the filtered velocity.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.v[i] += h * a_[i];
         filter(s.v);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.x[i] += h * s.v[i];
     }
 };
@@ -74,13 +75,13 @@ public:
         // the half-step velocity (velocity-dependent forces make a cached value inexact).
         const Index n = count(s.x);
         f.computeAccelerations(s.x, s.v, a_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
             s.v[i] += 0.5 * h * a_[i];
             s.x[i] += h * s.v[i];
         }
         f.computeAccelerations(s.x, s.v, a_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.v[i] += 0.5 * h * a_[i];
         filter(s.v);
     }
@@ -100,7 +101,7 @@ public:
         for (int k = 0; k < 4; ++k) {
             // Slope k is (v2, a) where v2 is the stage velocity (s.v for k = 0).
             const Vec3Array& vk = (k == 0) ? s.v : v2_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
             for (Index i = 0; i < n; ++i) {
                 const Vec3 kv = vk[i], ka = a_[i];
                 if (k == 0) dx_[i] = kv, dv_[i] = ka;
@@ -115,7 +116,7 @@ public:
                 f.computeAccelerations(x2_, v2_, a_);
             }
         }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
             s.x[i] += (h / 6) * dx_[i];
             s.v[i] += (h / 6) * dv_[i];

@@ -1,4 +1,5 @@
 #include "cloth/force_model.h"
+#include "cloth/parallel.h"
 
 #include <omp.h>
 
@@ -85,7 +86,7 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
             f[sp.j] -= fs;
         }
     } else {
-#pragma omp parallel
+#pragma omp parallel if (n >= kParallelMinimum)
         {
 #pragma omp for schedule(static)
             for (Index s = 0; s < ns; ++s) spring_force_[s] = springTotal(springs_[s]);
@@ -118,7 +119,7 @@ void ForceModel::computeInternalForces(const Vec3Array& x, const Vec3Array& v, V
 void ForceModel::computeAccelerations(const Vec3Array& x, const Vec3Array& v, Vec3Array& a) const {
     computeForces(x, v, a);
     const Index n = vertexCount();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
     for (Index i = 0; i < n; ++i) a[i] *= inv_masses_[i];
 }
 

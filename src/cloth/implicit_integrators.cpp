@@ -1,4 +1,5 @@
 #include "cloth/implicit_integrators.h"
+#include "cloth/parallel.h"
 
 #include "core/error.h"
 
@@ -26,14 +27,15 @@ public:
         assembly_.fill(s.x, s.v, 1, -hh, -hh * hh, JacobianMode::Definite, true);
         // w = the velocity-like vector multiplied by df/dx on the right-hand side.
         if (bdf2) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
             for (Index i = 0; i < n; ++i) w_[i] = (s.x[i] - s.x_prev[i]) / 3 + hh * s.v[i];
         } else {
-            w_ = s.v;
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+            for (Index i = 0; i < n; ++i) w_[i] = hh * s.v[i];  // rhs h (f0 + df/dx h v0)
         }
         assembly_.applyPositionJacobian(w_, jw_);
         const auto& m = f.masses();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
             Vec3 r = Vec3::Zero();
             if (!f.isPinned(i)) {
@@ -45,21 +47,25 @@ public:
         // dv_ keeps the previous step's solution: a warm start for CG.
         ok_ = solver_->solve(assembly_.matrix(), b_, dv_);
         if (!ok_) dv_.setZero();  // the caller (Cloth::step) rejects the step
+        // New state into the scratch buffers first: BDF2 still needs x_-1 here.
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+        for (Index i = 0; i < n; ++i) {
+            if (f.isPinned(i)) {
+                w_[i] = s.x[i], jw_[i] = s.v[i];
+                continue;
+            }
+            const Vec3 v1 = s.v[i] + dv_.segment<3>(3 * i);
+            w_[i] = bdf2 ? Vec3((4 * s.x[i] - s.x_prev[i]) / 3 + hh * v1) : Vec3(s.x[i] + h * v1);
+            jw_[i] = v1;
+        }
         if (kind_ == IntegratorKind::BDF2) {
-            s.x_prev = s.x, s.v_prev = s.v;
+            s.x_prev.swap(s.x), s.v_prev.swap(s.v);  // history = the state at the step's start
             s.has_history = true;
+            s.x = w_, s.v = jw_;
+        } else {
+            s.x.swap(w_), s.v.swap(jw_);
         }
         last_dt_ = h;
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            if (f.isPinned(i)) continue;
-            const Vec3 v1 = s.v[i] + dv_.segment<3>(3 * i);
-            if (bdf2)
-                s.x[i] = (4 * s.x[i] - s.x_prev[i]) / 3 + hh * v1;  // x_prev now holds x0
-            else
-                s.x[i] += h * v1;
-            s.v[i] = v1;
-        }
     }
 
 private:

@@ -1,4 +1,5 @@
 #include "cloth/jacobian_assembly.h"
+#include "cloth/parallel.h"
 
 #include <algorithm>
 
@@ -73,7 +74,7 @@ void JacobianAssembly::fill(const Vec3Array& x, const Vec3Array& v, Real a, Real
     const Index ns = static_cast<Index>(springs.size());
     const Index n = forces_.vertexCount();
     const auto pinned = [&](Index i) { return eliminate_pinned && forces_.isPinned(i); };
-#pragma omp parallel
+#pragma omp parallel if (n >= kParallelMinimum)
     {
         // Off-diagonal blocks: each spring owns its (i,j) and (j,i) blocks (pairs are unique).
 #pragma omp for schedule(static)
@@ -116,7 +117,7 @@ void JacobianAssembly::applyPositionJacobian(const Vec3Array& w, Vec3Array& out)
     const Index n = forces_.vertexCount();
     out.resize(n);
     // Gathered per vertex in spring order: deterministic for any thread count.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
     for (Index i = 0; i < n; ++i) {
         Vec3 r = Vec3::Zero();
         for (Index e = forces_.incidentBegin(i); e < forces_.incidentBegin(i + 1); ++e) {

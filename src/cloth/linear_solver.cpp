@@ -2,6 +2,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
+#include <algorithm>
 
 #include "core/error.h"
 
@@ -11,7 +12,7 @@ namespace {
 
 class CgSolver final : public LinearSolver {
 public:
-    CgSolver(Real tolerance, int max_iterations) {
+    CgSolver(Real tolerance, int max_iterations) : tolerance_(tolerance) {
         cg_.setTolerance(tolerance);
         cg_.setMaxIterations(max_iterations);
     }
@@ -22,7 +23,14 @@ public:
             return true;
         }
         cg_.compute(A);  // only the Jacobi preconditioner: the pattern is not analysed
-        x = cg_.solveWithGuess(b, x);
+        // Eigen stops at |r| < tol |b|. With a warm start and a right-hand side near zero
+        // (a step that changes nothing) that asks for round-off below |b| and CG wanders;
+        // measure the tolerance against the larger of |b| and |A x0| instead.
+        const Real bnorm = b.norm();
+        const Real scale = std::max(bnorm, Real((A * x).norm()));
+        cg_.setTolerance(tolerance_ * scale / bnorm);
+        guess_ = x;
+        x = cg_.solveWithGuess(b, guess_);
         iterations_ = int(cg_.iterations());
         residual_ = cg_.error();
         // A solve stopped by the iteration cap is still a valid (inexact) step unless it
@@ -36,6 +44,8 @@ private:
     // Lower|Upper on the full matrix lets Eigen run the product multithreaded (row-major
     // view of the symmetric matrix), with a deterministic per-row sum.
     Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>> cg_;
+    Real tolerance_;
+    VectorX guess_;
     int iterations_ = 0;
     Real residual_ = 0;
 };

@@ -2,13 +2,14 @@
 // Hooke spring force of the mass-spring model (thesis eq. 9.7) and its exact Jacobian.
 // For the spring (i, j) with r = x_j - x_i, l = |r|, u = r / l:
 //   f_i = k (l - L) u = k (1 - L/l) r,   f_j = -f_i
-//   df_i/dx_j = k [ (1 - L/l) I + (L/l) u u^T ] = -df_i/dx_i
+//   df_i/dx_j = k [ u u^T + (1 - L/l) (I - u u^T) ] = -df_i/dx_i
 // Zero rest length (L = 0) is an ordinary linear spring, f_i = k r, Jacobian k I, defined
 // even at l = 0. A spring with L > 0 whose two ends coincide (l below 1e-12 L) has no
 // direction: it exerts no force and contributes a zero Jacobian, so a collapsed spring
 // never produces NaN.
-// The "definite" Jacobian clamps (1 - L/l) at 0 for compressed springs (Baraff-Witkin,
-// Choi-Ko): it keeps the implicit system matrix symmetric positive definite.
+// The "definite" Jacobian clamps the transverse factor (1 - L/l) at 0 for compressed
+// springs (Choi-Ko's buckling fix): the axial stiffness k u u^T stays exact and the
+// implicit system matrix stays symmetric positive definite.
 #include <algorithm>
 #include <cmath>
 
@@ -41,7 +42,8 @@ inline Mat3 springJacobian(const Vec3& xi, const Vec3& xj, Real k, Real rest, bo
     const Vec3 u = r / l;
     Real a = 1 - rest / l;
     if (definite) a = std::max<Real>(a, 0);
-    return k * (a * Mat3::Identity() + (rest / l) * (u * u.transpose()));
+    const Mat3 uu = u * u.transpose();
+    return k * (uu + a * (Mat3::Identity() - uu));
 }
 
 }  // namespace tomato::cloth

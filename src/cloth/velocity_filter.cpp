@@ -1,4 +1,5 @@
 #include "cloth/velocity_filter.h"
+#include "cloth/parallel.h"
 
 #include <omp.h>
 
@@ -45,7 +46,7 @@ void VelocityFilter::apply(Vec3Array& v) const {
             out[springs[s].j] -= wj_[s] * d;
         }
     } else {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
             Vec3 vi = v[i];
             for (Index e = forces_.incidentBegin(i); e < forces_.incidentBegin(i + 1); ++e) {

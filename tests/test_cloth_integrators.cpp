@@ -1,0 +1,254 @@
+// Integrators against analytic solutions (thesis ch. 2 and 4): the single spring
+// oscillator, y' = -10 y (fig. 2.2), CG against CHOLMOD, pins, energy conservation.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "cloth/cloth.h"
+#include "cloth/explicit_integrators.h"
+#include "cloth/implicit_integrators.h"
+#include "cloth/integrator.h"
+#include "cloth/stability.h"
+
+using namespace tomato;
+using namespace tomato::cloth;
+
+namespace {
+
+// Vertex 0 pinned at the origin, vertex 1 (mass m) on a spring k, rest L, displaced by A
+// along x: x(t) = L + A cos(w t), w = sqrt(k / m). The spring is linear along its axis.
+struct Oscillator {
+    Real k = 100, m = 1, L = 1, A = 0.1;
+    Real w() const { return std::sqrt(k / m); }
+    ForceModel forces() const {
+        Material mat;
+        mat.damping_model = DampingModel::None;
+        return ForceModel({Spring{0, 1, L, k, SpringKind::Structural}}, {1.0, m}, {1, 0}, mat);
+    }
+    ClothState start() const {
+        ClothState s;
+        s.x = {Vec3::Zero(), Vec3(L + A, 0, 0)};
+        s.v = {Vec3::Zero(), Vec3::Zero()};
+        return s;
+    }
+    Real energy(const ClothState& s) const {
+        const Real e = s.x[1].x() - L;
+        return 0.5 * m * s.v[1].squaredNorm() + 0.5 * k * e * e;
+    }
+};
+
+std::unique_ptr<Integrator> make(IntegratorKind kind, const ForceModel& f, Real lambda = 0) {
+    if (isImplicit(kind)) return makeImplicitIntegrator(kind, f, makeCgSolver(1e-14, 100));
+    return makeExplicitIntegrator(kind, f, lambda);
+}
+
+}  // namespace
+
+TEST(Oscillator, ForwardEulerAmplitudeGrowsByItsKnownFactor) {
+    Oscillator o;
+    const ForceModel f = o.forces();
+    auto integ = make(IntegratorKind::ForwardEuler, f);
+    ClothState s = o.start();
+    const Real h = 0.01, e0 = o.energy(s);
+    for (int n = 0; n < 200; ++n) integ->step(s, f, h);
+    // Forward Euler on an undamped oscillator: energy x (1 + h^2 w^2) every step (200
+    // steps keep the amplitude below L, where the spring stays linear).
+    EXPECT_NEAR(o.energy(s) / e0, std::pow(1 + h * h * o.w() * o.w(), 200), 1e-9 * o.energy(s) / e0);
+    EXPECT_GT(o.energy(s), 1.5 * e0);
+}
+
+TEST(Oscillator, SymplecticEulerKeepsBoundedEnergyAndTracksTheSolution) {
+    Oscillator o;
+    const ForceModel f = o.forces();
+    auto integ = make(IntegratorKind::SymplecticEuler, f);
+    ClothState s = o.start();
+    const Real h = 0.005, e0 = o.energy(s);
+    Real worst = 0;
+    for (int n = 1; n <= 20000; ++n) {  // ~160 periods
+        integ->step(s, f, h);
+        worst = std::max(worst, std::abs(o.energy(s) / e0 - 1));
+    }
+    EXPECT_LT(worst, h * o.w());  // bounded, O(h w), no drift
+    // One period later the phase error is small.
+    ClothState p = o.start();
+    const Real T = 2 * M_PI / o.w();
+    const int steps = int(std::round(T / h));
+    for (int n = 0; n < steps; ++n) integ->step(p, f, h);
+    EXPECT_NEAR(p.x[1].x(), o.L + o.A * std::cos(o.w() * steps * h), 0.05 * o.A);
+}
+
+TEST(Oscillator, BackwardEulerDecaysByItsKnownFactor) {
+    for (Real h : {0.01, 0.1, 1.0}) {
+        Oscillator o;
+        const ForceModel f = o.forces();
+        auto integ = make(IntegratorKind::BackwardEuler, f);
+        ClothState s = o.start();
+        const Real e0 = o.energy(s);
+        for (int n = 0; n < 50; ++n) integ->step(s, f, h);
+        // (x, v) -> (I - hA)^-1 (x, v): energy / (1 + h^2 w^2) every step (the linearisation
+        // is exact for this linear force).
+        EXPECT_NEAR(o.energy(s) / e0, std::pow(1 + h * h * o.w() * o.w(), -50), 1e-8) << "h = " << h;
+    }
+}
+
+TEST(Oscillator, SecondAndFourthOrderMethodsMatchTheAnalyticSolution) {
+    struct Case {
+        IntegratorKind kind;
+        Real tolerance;  // |x - exact| after one period, relative to A
+    };
+    for (Case c : {Case{IntegratorKind::Verlet, 2e-3}, Case{IntegratorKind::RK4, 1e-6}, Case{IntegratorKind::BDF2, 3e-2}}) {
+        Oscillator o;
+        const ForceModel f = o.forces();
+        auto integ = make(c.kind, f);
+        ClothState s = o.start();
+        const Real h = 0.002;
+        const int steps = 314;  // about one period (T = 0.628 s)
+        for (int n = 0; n < steps; ++n) integ->step(s, f, h);
+        const Real exact = o.L + o.A * std::cos(o.w() * steps * h);
+        EXPECT_NEAR(s.x[1].x(), exact, c.tolerance * o.A) << toString(c.kind);
+    }
+}
+
+TEST(Oscillator, Bdf2IsSecondOrderAndDissipative) {
+    Oscillator o;
+    const ForceModel f = o.forces();
+    Real err[2];
+    for (int r = 0; r < 2; ++r) {
+        const Real h = r == 0 ? 0.004 : 0.002;
+        auto integ = make(IntegratorKind::BDF2, f);
+        ClothState s = o.start();
+        const int steps = int(std::round(0.4 / h));
+        for (int n = 0; n < steps; ++n) integ->step(s, f, h);
+        err[r] = std::abs(s.x[1].x() - (o.L + o.A * std::cos(o.w() * 0.4)));
+    }
+    EXPECT_GT(err[0] / err[1], 3.0);  // ~4 for second order (first step is backward Euler)
+    auto integ = make(IntegratorKind::BDF2, f);
+    ClothState s = o.start();
+    for (int n = 0; n < 200; ++n) integ->step(s, f, 0.05);
+    EXPECT_LT(o.energy(s), o.energy(o.start()));
+}
+
+// y' = -10 y as a point-damped particle: m v' = -d v with d / m = 10 (thesis fig. 2.2).
+TEST(LinearDecay, ForwardAndBackwardEulerAtFigure22Steps) {
+    Material mat;
+    mat.damping_model = DampingModel::Point;
+    mat.damping = 10;
+    const ForceModel f({}, {1.0}, {}, mat);
+    for (Real h : {0.1, 0.15, 0.2}) {
+        for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::BackwardEuler}) {
+            auto integ = make(kind, f);
+            ClothState s;
+            s.x = {Vec3::Zero()};
+            s.v = {Vec3(1, 0, 0)};
+            const Real factor = kind == IntegratorKind::ForwardEuler ? 1 - 10 * h : 1 / (1 + 10 * h);
+            for (int n = 1; n <= 10; ++n) {
+                integ->step(s, f, h);
+                EXPECT_NEAR(s.v[0].x(), std::pow(factor, n), 1e-12) << toString(kind) << " h=" << h << " n=" << n;
+            }
+        }
+    }
+    // dt = 0.2: forward Euler oscillates with constant amplitude (|1 - 10 h| = 1).
+}
+
+TEST(LinearSolvers, CgAndCholmodGiveTheSameStep) {
+    const ClothMesh mesh = makeGrid(12, 12, 1, 1, Vec3::Zero());
+    Material mat;
+    mat.stretch = 5000;
+    std::vector<char> pins(144, 0);
+    pins[0] = pins[11] = 1;
+    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+    f.setGravity(Vec3(0, -9.81, 0));
+    for (IntegratorKind kind : {IntegratorKind::BackwardEuler, IntegratorKind::BDF2}) {
+        auto cg = makeImplicitIntegrator(kind, f, makeCgSolver(1e-15, 5000));
+        auto chol = makeImplicitIntegrator(kind, f, makeCholmodSolver());
+        auto amd = makeImplicitIntegrator(kind, f, makeCholmodSolver(CholmodOrdering::Amd));
+        ClothState a, b, c;
+        a.x = b.x = c.x = mesh.rest;
+        a.v = b.v = c.v = Vec3Array(144, Vec3::Zero());
+        for (int n = 0; n < 5; ++n) {
+            cg->step(a, f, 0.01);
+            chol->step(b, f, 0.01);
+            amd->step(c, f, 0.01);
+            ASSERT_TRUE(cg->lastSolveSucceeded() && chol->lastSolveSucceeded());
+        }
+        for (Index i = 0; i < 144; ++i) {
+            EXPECT_LT((a.x[i] - b.x[i]).norm(), 1e-8);
+            EXPECT_LT((a.v[i] - b.v[i]).norm(), 1e-8);
+            EXPECT_LT((c.v[i] - b.v[i]).norm(), 1e-8);
+        }
+    }
+}
+
+TEST(Pins, APinnedVertexNeverMovesUnderAnyIntegrator) {
+    for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler, IntegratorKind::Verlet,
+                                IntegratorKind::RK4, IntegratorKind::BackwardEuler, IntegratorKind::BDF2}) {
+        for (Real lambda : {0.0, 1.0}) {
+            IntegratorSettings s;
+            s.kind = kind;
+            // Forward Euler grows at any dt: keep its growth over 100 steps small.
+            s.dt = isImplicit(kind) ? 0.01 : kind == IntegratorKind::ForwardEuler ? 2e-5 : 2e-4;
+            s.filter = isImplicit(kind) ? 0 : lambda;
+            s.solver = kind == IntegratorKind::BDF2 ? LinearSolverKind::Cholmod : LinearSolverKind::CG;
+            const auto corners = gridCorners(8, 8);
+            Cloth cloth(makeGrid(8, 8, 1, 1, Vec3(0, 1, 0)), Material{}, {corners[0], corners[1]}, s);
+            const Vec3 p0 = cloth.positions()[corners[0]], p1 = cloth.positions()[corners[1]];
+            cloth.externalForces()[corners[0]] = Vec3(100, 100, 100);  // even when pushed
+            for (int n = 0; n < 100; ++n) ASSERT_TRUE(cloth.step(s.dt, Vec3(0, -9.81, 0))) << toString(kind);
+            EXPECT_EQ(cloth.positions()[corners[0]], p0) << toString(kind);
+            EXPECT_EQ(cloth.positions()[corners[1]], p1) << toString(kind);
+            EXPECT_EQ(cloth.velocities()[corners[0]], Vec3::Zero());
+            EXPECT_LT(cloth.positions()[corners[3]].y(), 1.0);  // the free corner fell
+        }
+    }
+}
+
+TEST(Energy, UndampedUnforcedClothConservesEnergyOverThousandSteps) {
+    Material mat;
+    mat.damping_model = DampingModel::None;
+    mat.air_friction = 0;
+    const ClothMesh mesh = makeGrid(10, 10, 1, 1, Vec3::Zero());
+    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::Verlet, IntegratorKind::RK4}) {
+        IntegratorSettings s;
+        s.kind = kind;
+        Cloth cloth(mesh, mat, {}, s);
+        const Real dt = 0.05 * cloth.predictedMaxDt();
+        // A smooth initial deformation: stretched by 2 % and bulged.
+        auto st = cloth.saveState();
+        for (Vec3& p : st.x) p = Vec3(1.02 * p.x(), 0.05 * std::cos(M_PI * p.x()) * std::cos(M_PI * p.z()), 1.02 * p.z());
+        cloth.restoreState(st);
+        const Vec3 g = Vec3::Zero();
+        const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(g);
+        Real worst = 0;
+        for (int n = 0; n < 1000; ++n) {
+            ASSERT_TRUE(cloth.step(dt, g));
+            worst = std::max(worst, std::abs(cloth.kineticEnergy() + cloth.potentialEnergy(g) - e0) / e0);
+        }
+        EXPECT_LT(worst, 0.01) << toString(kind);
+        EXPECT_GT(cloth.kineticEnergy(), 0.01 * e0);  // it did move
+    }
+}
+
+TEST(Threads, OneAndTwoThreadsGiveEqualResults) {
+    const auto run = [](int threads, IntegratorKind kind, Real lambda) {
+        omp_set_num_threads(threads);
+        IntegratorSettings s;
+        s.kind = kind;
+        s.filter = lambda;
+        s.dt = isImplicit(kind) ? 0.005 : 1e-4;
+        Material mat;
+        mat.air_friction = 0.01;
+        // 64^2 = 4096 vertices: large enough for the parallel paths (parallel.h).
+        const auto c = gridCorners(64, 64);
+        Cloth cloth(makeGrid(64, 64, 1, 1, Vec3::Zero()), mat, {c[0], c[1]}, s);
+        for (int n = 0; n < 4; ++n) cloth.step(s.dt, Vec3(0, -9.81, 0));
+        return cloth.positions();
+    };
+    const int saved = omp_get_max_threads();
+    for (auto [kind, lambda] : {std::pair{IntegratorKind::SymplecticEuler, 1.0}, std::pair{IntegratorKind::RK4, 0.0},
+                                std::pair{IntegratorKind::BackwardEuler, 0.0}}) {
+        const Vec3Array one = run(1, kind, lambda), two = run(2, kind, lambda);
+        for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << toString(kind) << " vertex " << i;
+    }
+    omp_set_num_threads(saved);
+}
