@@ -1,0 +1,138 @@
+#pragma once
+// HierarchicalHash: the acceleration structure of thesis ch. 5 (sec. 5.3), one structure
+// for the three queries of a step: SPH neighbour lists, broad-phase candidate pairs
+// (particle|vertex, triangle) for continuous collision detection, and point queries for
+// the surface extraction of ch. 7.
+//
+// Classes (sec. 5.3.1). Each element's class is the power of two 2^dim(t) with
+// dim(t) = ceil(log2(largest edge of its box)) (eq. 5.1). The classes are the distinct
+// dims found at the first step, the particle class C^p = dim(r), and one sentinel class
+// twice as large as the largest (so a triangle that grows a little needs no new table).
+// A triangle that outgrows the sentinel at run time adds a class (counted in
+// classesAddedAtRunTime()). C^p must be the smallest class (sec. 5.3.3.2): triangles
+// smaller than r are stored in C^p.
+//
+// Tables (sec. 5.3.2). One table per class, of m cells with m a prime >= the element
+// count. A voxel v of class c is stored at key h^c(v) = (sum over the classes i from the
+// largest down to c of h~^i(ancestor of v in class i)) mod m (eq. 5.3, with h~ of eq.
+// 5.2): cells of different parents are shifted apart, which lowers conflicts. Each cell
+// has a triangle list, a particle list and a child-presence flag ("a triangle is stored
+// below this cell"), which lets a query stop descending early. Lists and flags carry the
+// step's timestamp: a stale cell reads as empty, so nothing is cleared or reallocated
+// between steps.
+//
+// A step, in this order:
+//   beginStep();                                    new timestamp, no triangle
+//   triangles().add(xStart, xEnd, tris, epsilon()); per mesh: swept prism boxes
+//   insertTriangles();                              classify (eq. 5.1) and insert
+//   collectParticleCandidates(p0, p1, pairs);       paths traversed, particles inserted
+//   collectVertexCandidates(v0, v1, pairs);         paths traversed, vertices not inserted
+//   build(p1, r, lists);                            SPH neighbour lists (any time)
+// Particle and vertex paths are walked voxel by voxel in class C^p (Amanatides-Woo,
+// voxel_traversal.h); at each voxel the classes are visited from the largest to C^p.
+//
+// Neighbour lists (build): particles are sorted into cells of size r in cell order
+// (particle_cell_grid.h); order() gives that order so the SPH solver can reorder its
+// own arrays. Lists are returned in the caller's indexing.
+//
+// A caller may touch nothing inside; all inputs are passed per call. Not thread-safe.
+#include <cstdint>
+#include <vector>
+
+#include "core/aabb.h"
+#include "core/types.h"
+#include "spatial/cell_hash.h"
+#include "spatial/neighbour_lists.h"
+#include "spatial/particle_cell_grid.h"
+#include "spatial/swept_triangles.h"
+
+namespace tomato::spatial {
+
+class HierarchicalHash : public NeighbourSearch {
+public:
+    struct Settings {
+        Real particleRadius = 0;  // SPH radius r, defines C^p = dim(r); 0: no particles
+        Real epsilon = 1e-6;      // enlargement of every swept triangle box (sec. 5.3.3.1)
+    };
+    HierarchicalHash() = default;
+    explicit HierarchicalHash(const Settings& settings) : settings_(settings) {}
+
+    // --- neighbour lists (NeighbourSearch) ---
+    void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
+    const char* name() const override { return "hierarchical"; }
+    // Caller index of the p-th particle in the structure's (cell) order, from the last build().
+    const std::vector<Index>& order() const { return grid_.order(); }
+    // Caller indices of the particles of the last build() within `radius` of the box.
+    void particlesNearBox(const AABB& box, Real radius, std::vector<Index>& out) const {
+        grid_.particlesNearBox(box, radius, out);
+    }
+
+    // --- broad phase ---
+    void setParticleRadius(Real r) { settings_.particleRadius = r; }
+    Real epsilon() const { return settings_.epsilon; }
+    void beginStep();
+    SweptTriangles& triangles() { return triangles_; }
+    // Classifies (eq. 5.1) and inserts every triangle added since beginStep().
+    void insertTriangles();
+    // Particles: path xStart[i] -> xEnd[i] checked against all triangles, and particle
+    // i inserted in its C^p cell at xEnd. Appends (i, triangle) pairs, each pair once.
+    void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2).
+    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    // Particles inserted this step in the C^p cell containing p (conflicting cells of the
+    // same table cell included: the caller tests distances).
+    template <class Visit>
+    void forEachParticleInCell(const Vec3& p, Visit&& visit) const;
+
+    // --- introspection (tests, benchmarks, docs) ---
+    std::vector<int> classExponents() const;  // largest first; the last is C^p
+    int particleClassExponent() const { return particleExponent_; }
+    int classesAddedAtRunTime() const { return addedAtRunTime_; }
+    std::uint64_t tableSize() const { return tableSize_; }
+    std::size_t memoryBytes() const;
+
+private:
+    struct ClassTable {
+        int exponent = 0;
+        Real inverseCell = 1;
+        std::vector<std::uint32_t> triangleStamp, childStamp, particleStamp;
+        std::vector<Index> triangleHead, particleHead;
+    };
+    struct Node {
+        Index item, next;
+    };
+    int classOfBox(const AABB& box) const;
+    void setUpClasses();
+    void addClass(int exponent);
+    void resizeTables(std::uint64_t m);
+    int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
+    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
+    std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
+
+    Settings settings_;
+    SweptTriangles triangles_;
+    std::vector<ClassTable> classes_;  // largest exponent first, C^p last
+    int particleExponent_ = 0;
+    int addedAtRunTime_ = 0;
+    std::uint64_t tableSize_ = 0;
+    std::uint32_t stamp_ = 0;
+    bool inserted_ = false;
+    Index particleCountHint_ = 0;
+    std::vector<int> triangleClass_;
+    std::vector<Node> triangleNodes_, particleNodes_;
+    std::vector<std::uint32_t> seenBy_;  // per triangle: last query point that collected it
+    std::uint32_t queryStamp_ = 0;
+    ParticleCellGrid grid_;
+};
+
+template <class Visit>
+void HierarchicalHash::forEachParticleInCell(const Vec3& p, Visit&& visit) const {
+    if (classes_.empty()) return;
+    const int c = int(classes_.size()) - 1;
+    const ClassTable& t = classes_[c];
+    const std::uint64_t key = keyOf(voxelOf(p, t.inverseCell), c);
+    if (t.particleStamp[key] != stamp_) return;
+    for (Index n = t.particleHead[key]; n >= 0; n = particleNodes_[n].next) visit(particleNodes_[n].item);
+}
+
+}  // namespace tomato::spatial

@@ -1,0 +1,34 @@
+#include "spatial/swept_triangles.h"
+
+#include "core/error.h"
+
+namespace tomato::spatial {
+
+Index SweptTriangles::add(const Vec3Array& xStart, const Vec3Array& xEnd,
+                          const std::vector<TriangleIndices>& triangles, Real epsilon) {
+    if (xStart.size() != xEnd.size())
+        throw InputError("swept triangles: start and end positions differ in size (" +
+                         std::to_string(xStart.size()) + " vs " + std::to_string(xEnd.size()) + ")");
+    const Index first = count();
+    const Index n = Index(xStart.size());
+    for (const TriangleIndices& t : triangles) {
+        AABB box;
+        for (Index v : t) {
+            if (v < 0 || v >= n)
+                throw InputError("swept triangles: vertex index " + std::to_string(v) + " out of range [0, " +
+                                 std::to_string(n) + ")");
+            box.expand(xStart[v]);
+            box.expand(xEnd[v]);
+        }
+        box.inflate(epsilon);
+        boxes_.push_back(box);
+    }
+    return first;
+}
+
+Index SweptTriangles::addBox(const AABB& box) {
+    boxes_.push_back(box);
+    return count() - 1;
+}
+
+}  // namespace tomato::spatial

@@ -1,0 +1,164 @@
+#include "spatial/uniform_hash.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "spatial/distance.h"
+#include "spatial/prime.h"
+#include "spatial/search_range.h"
+#include "spatial/voxel_traversal.h"
+
+namespace tomato::spatial {
+
+namespace {
+template <class T>
+std::size_t bytesOf(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+void UniformHash::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
+    if (!(radius > 0)) throw InputError("uniform hash: radius must be > 0, got " + std::to_string(radius));
+    const Index n = Index(points.size());
+    const Real cell = cell_ > 0 ? cell_ : radius;
+    const Real inv = 1 / cell;
+    const std::uint64_t m = nextPrime(std::max<std::uint64_t>(std::uint64_t(n), 61));
+    keys_.resize(std::size_t(n));
+    bucketStart_.assign(m + 1, 0);
+    for (Index i = 0; i < n; ++i) {
+        keys_[i] = std::uint32_t(hashVoxel(voxelOf(points[i], inv), m));
+        ++bucketStart_[keys_[i] + 1];
+    }
+    for (std::uint64_t k = 0; k < m; ++k) bucketStart_[k + 1] += bucketStart_[k];
+    bucketItems_.resize(std::size_t(n));
+    for (Index i = 0; i < n; ++i) bucketItems_[bucketStart_[keys_[i]]++] = i;
+    for (std::uint64_t k = m; k > 0; --k) bucketStart_[k] = bucketStart_[k - 1];
+    bucketStart_[0] = 0;
+    if (visitStamp_.size() != m) {
+        visitStamp_.assign(m, 0);
+        visit_ = 0;
+    }
+
+    const Real r2 = radius * radius;
+    const Real slack = searchSlack(radius, maxAbsCoordinate(points));
+    out.offsets.resize(std::size_t(n) + 1);
+    out.indices.clear();
+    out.offsets[0] = 0;
+    for (Index i = 0; i < n; ++i) {
+        if (++visit_ == 0) {
+            std::fill(visitStamp_.begin(), visitStamp_.end(), 0);
+            visit_ = 1;
+        }
+        const Vec3& p = points[i];
+        Voxel lo, hi;
+        searchVoxels(p, slack, inv, lo, hi);
+        for (VoxelIndex z = lo.z; z <= hi.z; ++z)
+            for (VoxelIndex y = lo.y; y <= hi.y; ++y)
+                for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
+                    const std::uint64_t k = hashVoxel({x, y, z}, m);
+                    if (visitStamp_[k] == visit_) continue;  // bucket shared with a visited cell
+                    visitStamp_[k] = visit_;
+                    for (Index s = bucketStart_[k]; s < bucketStart_[k + 1]; ++s) {
+                        const Index j = bucketItems_[s];
+                        if (withinRadius(p, points[j], r2)) out.indices.push_back(j);
+                    }
+                }
+        out.offsets[i + 1] = Index(out.indices.size());
+    }
+}
+
+void UniformHash::beginStep() {
+    triangles_.clear();
+    inserted_ = false;
+    if (++stamp_ == 0) {
+        std::fill(triangleStamp_.begin(), triangleStamp_.end(), 0);
+        std::fill(particleStamp_.begin(), particleStamp_.end(), 0);
+        stamp_ = 1;
+    }
+}
+
+void UniformHash::insertTriangles() {
+    if (!(cell_ > 0)) throw InputError("uniform hash: the broad phase needs a cell size > 0");
+    const Index nTriangles = triangles_.count();
+    const std::uint64_t elements = std::uint64_t(nTriangles) + std::uint64_t(particleCountHint_);
+    if (elements > tableSize_ || tableSize_ == 0) {
+        tableSize_ = nextPrime(std::max<std::uint64_t>(elements, 61));
+        triangleStamp_.assign(tableSize_, 0);
+        particleStamp_.assign(tableSize_, 0);
+        triangleHead_.assign(tableSize_, -1);
+        particleHead_.assign(tableSize_, -1);
+    }
+    const Real inv = 1 / cell_;
+    triangleNodes_.clear();
+    particleNodes_.clear();
+    for (Index t = 0; t < nTriangles; ++t) {
+        const AABB& box = triangles_.boxes()[t];
+        const Voxel lo = voxelOf(box.min, inv), hi = voxelOf(box.max, inv);
+        for (VoxelIndex z = lo.z; z <= hi.z; ++z)
+            for (VoxelIndex y = lo.y; y <= hi.y; ++y)
+                for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
+                    const std::uint64_t k = hashVoxel({x, y, z}, tableSize_);
+                    if (triangleStamp_[k] != stamp_) {
+                        triangleStamp_[k] = stamp_;
+                        triangleHead_[k] = -1;
+                    }
+                    triangleNodes_.push_back({t, triangleHead_[k]});
+                    triangleHead_[k] = Index(triangleNodes_.size() - 1);
+                }
+    }
+    if (seenBy_.size() < std::size_t(nTriangles)) seenBy_.resize(std::size_t(nTriangles), 0);
+    inserted_ = true;
+}
+
+void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert,
+                          std::vector<CandidatePair>& out) {
+    if (xStart.size() != xEnd.size()) throw InputError("uniform hash: start and end positions differ in size");
+    if (!inserted_) insertTriangles();
+    const Index n = Index(xStart.size());
+    const Real inv = 1 / cell_;
+    for (Index i = 0; i < n; ++i) {
+        if (++queryStamp_ == 0) {
+            std::fill(seenBy_.begin(), seenBy_.end(), 0);
+            queryStamp_ = 1;
+        }
+        traverseVoxels(xStart[i], xEnd[i], cell_, [&](const Voxel& v) {
+            const std::uint64_t k = hashVoxel(v, tableSize_);
+            if (triangleStamp_[k] != stamp_) return;
+            for (Index e = triangleHead_[k]; e >= 0; e = triangleNodes_[e].next) {
+                const Index tri = triangleNodes_[e].item;
+                if (seenBy_[tri] != queryStamp_) {
+                    seenBy_[tri] = queryStamp_;
+                    out.push_back({i, tri});
+                }
+            }
+        });
+        if (insert) {
+            const std::uint64_t k = hashVoxel(voxelOf(xEnd[i], inv), tableSize_);
+            if (particleStamp_[k] != stamp_) {
+                particleStamp_[k] = stamp_;
+                particleHead_[k] = -1;
+            }
+            particleNodes_.push_back({i, particleHead_[k]});
+            particleHead_[k] = Index(particleNodes_.size() - 1);
+        }
+    }
+    if (insert) particleCountHint_ = std::max(particleCountHint_, n);
+}
+
+void UniformHash::collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                            std::vector<CandidatePair>& out) {
+    collect(xStart, xEnd, true, out);
+}
+
+void UniformHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                          std::vector<CandidatePair>& out) {
+    collect(xStart, xEnd, false, out);
+}
+
+std::size_t UniformHash::memoryBytes() const {
+    return bytesOf(keys_) + bytesOf(visitStamp_) + bytesOf(bucketStart_) + bytesOf(bucketItems_) +
+           triangles_.memoryBytes() + bytesOf(triangleStamp_) + bytesOf(particleStamp_) + bytesOf(seenBy_) +
+           bytesOf(triangleHead_) + bytesOf(particleHead_) + bytesOf(triangleNodes_) + bytesOf(particleNodes_);
+}
+
+}  // namespace tomato::spatial

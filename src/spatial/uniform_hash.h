@@ -1,0 +1,60 @@
+#pragma once
+// UniformHash: the thesis' reference structure (sec. 5.4), the spatial hash of Teschner
+// et al. 2003 with one cell size for everything: one prime-sized table (eq. 5.2 keys),
+// per-cell lists with timestamps. Triangles are inserted in every cell their swept
+// box covers, particle and vertex paths are walked cell by cell (Amanatides-Woo), and
+// neighbour lists are queried particle by particle in the caller's order. The cell
+// size is a parameter the user must tune (fig. 5.6 sweeps it from 2^-3 to 2^3); the
+// hierarchical hash needs none.
+#include <cstdint>
+#include <vector>
+
+#include "core/types.h"
+#include "spatial/cell_hash.h"
+#include "spatial/neighbour_lists.h"
+#include "spatial/swept_triangles.h"
+
+namespace tomato::spatial {
+
+class UniformHash : public NeighbourSearch {
+public:
+    // cellSize 0: neighbour lists use cells of the search radius (Teschner's choice).
+    explicit UniformHash(Real cellSize = 0, Real epsilon = 1e-6) : cell_(cellSize), epsilon_(epsilon) {}
+
+    void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
+    const char* name() const override { return "uniform"; }
+
+    void beginStep();
+    Real epsilon() const { return epsilon_; }
+    SweptTriangles& triangles() { return triangles_; }
+    void insertTriangles();
+    void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+
+    Real cellSize() const { return cell_; }
+    std::size_t memoryBytes() const;
+
+private:
+    struct Node {
+        Index item, next;
+    };
+    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
+
+    Real cell_, epsilon_;
+    // neighbour lists
+    std::vector<std::uint32_t> keys_, visitStamp_;
+    std::vector<Index> bucketStart_, bucketItems_;
+    std::uint32_t visit_ = 0;
+    // broad phase
+    SweptTriangles triangles_;
+    std::uint64_t tableSize_ = 0;
+    std::uint32_t stamp_ = 0;
+    bool inserted_ = false;
+    Index particleCountHint_ = 0;
+    std::vector<std::uint32_t> triangleStamp_, particleStamp_, seenBy_;
+    std::vector<Index> triangleHead_, particleHead_;
+    std::vector<Node> triangleNodes_, particleNodes_;
+    std::uint32_t queryStamp_ = 0;
+};
+
+}  // namespace tomato::spatial
