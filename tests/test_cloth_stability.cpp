@@ -1,0 +1,276 @@
+// Velocity filter (sec. 4.4.2, Algorithm 1), power method and predicted dt_max (sec. 4.4.3,
+// Algorithm 2, eq. 4.18), Boxerman criterion (eq. 4.6), and stiff / extreme cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "cloth/cloth.h"
+#include "cloth/springs.h"
+#include "cloth/stability.h"
+#include "cloth/velocity_filter.h"
+#include "core/error.h"
+
+using namespace tomato;
+using namespace tomato::cloth;
+
+namespace {
+
+Material undamped(Real k = 2000) {
+    Material m;
+    m.stretch = k, m.shear = k / 10, m.bend = k / 100;
+    m.damping_model = DampingModel::None;
+    m.air_friction = 0;
+    return m;
+}
+
+// A grid with jittered rest positions: unequal masses and neighbour counts.
+ClothMesh jitteredGrid(int n) {
+    ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<Real> u(-0.3, 0.3);
+    for (Vec3& p : mesh.rest) p += Vec3(u(rng), 0, u(rng)) / n;
+    return mesh;
+}
+
+Vec3 momentum(const ForceModel& f, const Vec3Array& v) {
+    Vec3 p = Vec3::Zero();
+    for (Index i = 0; i < f.vertexCount(); ++i) p += f.masses()[i] * v[i];
+    return p;
+}
+
+}  // namespace
+
+TEST(VelocityFilter, PreservesLinearMomentumWithUnequalMasses) {
+    const ClothMesh mesh = jitteredGrid(9);
+    const Material mat = undamped();
+    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), {}, mat);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    Vec3Array v(f.vertexCount());
+    for (Vec3& q : v) q = Vec3(u(rng), u(rng), u(rng));
+    const Vec3 p0 = momentum(f, v);
+    Real spread0 = 0;
+    for (const Vec3& q : v) spread0 += (q - p0 / mat.mass).squaredNorm();
+    for (Real lambda : {0.5, 1.0, 4.0}) {
+        VelocityFilter filter(f, lambda);
+        Vec3Array w = v;
+        filter.apply(w);
+        EXPECT_LT((momentum(f, w) - p0).norm(), 1e-14) << lambda;
+        Real spread = 0;
+        for (const Vec3& q : w) spread += (q - p0 / mat.mass).squaredNorm();
+        EXPECT_LT(spread, 0.8 * spread0);  // it smooths
+    }
+    // A uniform velocity is left alone.
+    VelocityFilter filter(f, 1.0);
+    Vec3Array w(f.vertexCount(), Vec3(1, 2, 3));
+    filter.apply(w);
+    for (const Vec3& q : w) EXPECT_LT((q - Vec3(1, 2, 3)).norm(), 1e-14);
+}
+
+TEST(VelocityFilter, EqualMassesReproduceAlgorithmOne) {
+    // A chain of three equal masses at distance d: vertex 1 has two neighbours.
+    Material mat = undamped();
+    const Real d = 0.1, lambda = 2;
+    ForceModel f({Spring{0, 1, d, 1, SpringKind::Structural}, Spring{1, 2, d, 1, SpringKind::Structural}},
+                 {1.0, 1.0, 1.0}, {}, mat);
+    Vec3Array v = {Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 4)};
+    VelocityFilter(f, lambda).apply(v);
+    const Real beta = lambda * std::exp(-lambda * d);
+    // Middle vertex (norm = lambda + 2 beta, the ends have lambda + beta, so min picks the
+    // middle's share): v1 = (lambda v1 + beta (v0+v1)/2 + beta (v2+v1)/2) / norm1.
+    const Vec3 expect1 = (beta * Vec3(1, 0, 0) / 2 + beta * Vec3(0, 0, 4) / 2) / (lambda + 2 * beta);
+    EXPECT_LT((v[1] - expect1).norm(), 1e-14);
+}
+
+TEST(PowerMethod, MatchesDenseEigenSolveOnSmallMeshes) {
+    for (int n : {4, 6, 9}) {
+        const ClothMesh mesh = jitteredGrid(n);
+        const Material mat = undamped();
+        const auto corners = gridCorners(n, n);
+        std::vector<char> pins(n * n, 0);
+        pins[corners[0]] = pins[corners[1]] = 1;
+        ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+        const Real dense = denseLargestEigenvalue(f, mesh.rest);
+        const Real power = largestEigenvalue(f, mesh.rest);
+        EXPECT_NEAR(power, dense, 2e-3 * dense) << n;
+        // The filtered k0 (Algorithm 2) is smaller: the filter damps the stiffest modes.
+        EXPECT_LT(largestEigenvalue(f, mesh.rest, 1.0), power);
+    }
+}
+
+TEST(PredictedDt, SymplecticEulerWithinTenPercentOfEmpirical) {
+    const ClothMesh mesh = makeGrid(8, 8, 1, 1, Vec3::Zero());
+    const auto c = gridCorners(8, 8);
+    IntegratorSettings s;
+    s.kind = IntegratorKind::SymplecticEuler;
+    const Material mat = undamped();
+    Cloth cloth(mesh, mat, {c[0], c[1]}, s);
+    const Real predicted = cloth.predictedMaxDt();
+    EmpiricalOptions o;
+    o.steps = 600;
+    const Real empirical = empiricalMaxDt(mesh, mat, {c[0], c[1]}, s, o);
+    EXPECT_NEAR(predicted, empirical, 0.1 * empirical) << predicted << " vs " << empirical;
+    EXPECT_NEAR(predicted, 2 / std::sqrt(cloth.k0()), 1e-15);
+}
+
+TEST(PredictedDt, BoundsAndBoxerman) {
+    EXPECT_DOUBLE_EQ(predictedMaxDt(IntegratorKind::SymplecticEuler, 1e6), 2e-3);
+    EXPECT_DOUBLE_EQ(predictedMaxDt(IntegratorKind::RK4, 1e6), 2 * std::sqrt(2.0) * 1e-3);
+    EXPECT_TRUE(std::isinf(predictedMaxDt(IntegratorKind::BackwardEuler, 1e6)));
+    EXPECT_TRUE(std::isinf(predictedMaxDt(IntegratorKind::SymplecticEuler, 0)));
+    const Real dt = boxermanMaxDt(1e6, 3.0);
+    EXPECT_NEAR(dt * (dt * 1e6 + 2 * 3.0), 0.5, 1e-12);  // eq. 4.6 at equality
+    EXPECT_TRUE(boxermanStable(0.99 * dt, 1e6, 3.0));
+    EXPECT_FALSE(boxermanStable(1.01 * dt, 1e6, 3.0));
+}
+
+TEST(Stiffness, FromOneHundredToOneHundredMillion) {
+    const auto c = gridCorners(8, 8);
+    for (Real k : {1e2, 1e4, 1e6, 1e8}) {
+        Material mat;
+        mat.stretch = k, mat.shear = k / 10, mat.bend = k / 100;
+        IntegratorSettings be;
+        be.kind = IntegratorKind::BackwardEuler;
+        be.solver = LinearSolverKind::Cholmod;
+        Cloth implicit(makeGrid(8, 8, 1, 1, Vec3(0, 1, 0)), mat, {c[0], c[1]}, be);
+        for (int n = 0; n < 50; ++n) ASSERT_TRUE(implicit.step(0.01, Vec3(0, -9.81, 0))) << k;
+        EXPECT_LT(implicit.maxStrain(), 2.0) << k;  // bounded; stiff cloths barely stretch
+        if (k >= 1e6) {
+            EXPECT_LT(implicit.maxStrain(), 0.01) << k;
+        }
+        IntegratorSettings se;
+        Cloth explicit_cloth(makeGrid(8, 8, 1, 1, Vec3(0, 1, 0)), mat, {c[0], c[1]}, se);
+        const Real dt = 0.5 * explicit_cloth.predictedMaxDt();
+        for (int n = 0; n < 200; ++n) ASSERT_TRUE(explicit_cloth.step(dt, Vec3(0, -9.81, 0))) << k;
+    }
+}
+
+TEST(Extreme, TenTimesPastTheLimitExplicitFailsImplicitStaysBounded) {
+    const auto c = gridCorners(8, 8);
+    const Material mat;
+    IntegratorSettings se;
+    Cloth cloth(makeGrid(8, 8, 1, 1, Vec3::Zero()), mat, {c[0], c[1]}, se);
+    const Real dt = 10 * cloth.predictedMaxDt();
+    bool failed = false;
+    for (int n = 0; n < 300 && !failed; ++n) failed = !cloth.step(dt, Vec3(0, -9.81, 0));
+    EXPECT_TRUE(failed);
+    for (const Vec3& p : cloth.positions()) EXPECT_TRUE(p.allFinite());  // the last good state
+    IntegratorSettings be;
+    be.kind = IntegratorKind::BackwardEuler;
+    Cloth implicit(makeGrid(8, 8, 1, 1, Vec3::Zero()), mat, {c[0], c[1]}, be);
+    for (int n = 0; n < 300; ++n) ASSERT_TRUE(implicit.step(dt, Vec3(0, -9.81, 0)));
+    for (const Vec3& p : implicit.positions()) EXPECT_LT(p.norm(), 3.0);  // hangs, bounded
+}
+
+TEST(Extreme, EveryVertexPinned) {
+    const ClothMesh mesh = makeGrid(4, 4, 1, 1, Vec3::Zero());
+    std::vector<Index> all(16);
+    for (Index i = 0; i < 16; ++i) all[i] = i;
+    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::RK4, IntegratorKind::BackwardEuler}) {
+        IntegratorSettings s;
+        s.kind = kind;
+        Cloth cloth(mesh, Material{}, all, s);
+        for (int n = 0; n < 10; ++n) ASSERT_TRUE(cloth.step(0.01, Vec3(0, -9.81, 0)));
+        EXPECT_EQ(cloth.positions(), mesh.rest);
+        EXPECT_EQ(cloth.k0(), 0);
+        EXPECT_TRUE(std::isinf(cloth.predictedMaxDt()));
+    }
+}
+
+TEST(Extreme, ZeroRestLengthSpringsAndCollinearTriangles) {
+    ClothMesh mesh;  // vertex 4 sits on vertex 0; triangle 1-2-5 is collinear
+    mesh.rest = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 0), Vec3(1.5, 0, 0)};
+    mesh.triangles = {{0, 1, 3}, {4, 3, 1}, {1, 2, 5}, {1, 3, 2}};
+    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::BackwardEuler}) {
+        IntegratorSettings s;
+        s.kind = kind;
+        Cloth cloth(mesh, Material{}, {3}, s);
+        bool has_zero = false;
+        for (const Spring& sp : cloth.springs()) has_zero |= sp.rest == 0;
+        EXPECT_TRUE(has_zero);
+        const Real dt = kind == IntegratorKind::BackwardEuler ? 0.01 : 0.2 * cloth.predictedMaxDt();
+        for (int n = 0; n < 200; ++n) ASSERT_TRUE(cloth.step(dt, Vec3(0, -9.81, 0))) << toString(kind);
+        for (const Vec3& p : cloth.positions()) EXPECT_TRUE(p.allFinite());
+        EXPECT_TRUE(std::isfinite(cloth.maxStrain()));
+    }
+}
+
+TEST(Extreme, MassRatioOfOneMillion) {
+    // Heterogeneous mesh: one tiny triangle fan against big ones gives a 1e6 mass ratio.
+    ClothMesh mesh;
+    mesh.rest = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(1e-3, 0, 1e-3)};
+    mesh.triangles = {{0, 1, 2}, {0, 3, 1}};
+    Material mat;
+    Cloth probe(mesh, mat, {1, 2}, IntegratorSettings{});
+    const auto& m = probe.forceModel().masses();
+    EXPECT_GT(*std::max_element(m.begin(), m.end()) / *std::min_element(m.begin(), m.end()), 1e3);
+    // Exact 1e6 ratio from the force model directly: a light vertex between two heavy ones.
+    ForceModel f({Spring{0, 1, 0.1, 1000, SpringKind::Structural}, Spring{1, 2, 0.1, 1000, SpringKind::Structural}},
+                 {1.0, 1e-6, 1.0}, {}, undamped());
+    const Real k0 = largestEigenvalue(f, {Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0.2, 0, 0)});
+    EXPECT_NEAR(k0, 2 * 1000 / 1e-6, 0.01 * 2e9);  // the light vertex sets the limit
+    IntegratorSettings be;
+    be.kind = IntegratorKind::BackwardEuler;
+    Cloth implicit(mesh, mat, {1, 2}, be);
+    for (int n = 0; n < 100; ++n) ASSERT_TRUE(implicit.step(0.01, Vec3(0, -9.81, 0)));
+    IntegratorSettings se;
+    Cloth explicit_cloth(mesh, mat, {1, 2}, se);
+    const Real dt = 0.5 * explicit_cloth.predictedMaxDt();
+    for (int n = 0; n < 500; ++n) ASSERT_TRUE(explicit_cloth.step(dt, Vec3(0, -9.81, 0)));
+}
+
+TEST(Extreme, VertexLaunchedAtOneThousandMetresPerSecond) {
+    const auto c = gridCorners(8, 8);
+    for (IntegratorKind kind : {IntegratorKind::BackwardEuler, IntegratorKind::SymplecticEuler}) {
+        IntegratorSettings s;
+        s.kind = kind;
+        Cloth cloth(makeGrid(8, 8, 1, 1, Vec3::Zero()), Material{}, {c[0], c[1]}, s);
+        auto st = cloth.saveState();
+        st.v[27] = Vec3(0, 1e3, 0);
+        cloth.restoreState(st);
+        const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(Vec3::Zero());
+        const Real dt = kind == IntegratorKind::BackwardEuler ? 1e-3 : 0.5 * cloth.predictedMaxDt();
+        for (int n = 0; n < 300; ++n) ASSERT_TRUE(cloth.step(dt, Vec3::Zero())) << toString(kind) << " step " << n;
+        // Projected damping only removes energy: never more than at launch.
+        EXPECT_LE(cloth.kineticEnergy() + cloth.potentialEnergy(Vec3::Zero()), 1.001 * e0) << toString(kind);
+        for (const Vec3& p : cloth.positions()) EXPECT_TRUE(p.allFinite());
+    }
+}
+
+TEST(ClothObject, StateRoundTripAndErrorEstimate) {
+    const auto c = gridCorners(8, 8);
+    IntegratorSettings s;
+    s.kind = IntegratorKind::BDF2;
+    Cloth cloth(makeGrid(8, 8, 1, 1, Vec3::Zero()), Material{}, {c[0], c[1]}, s);
+    for (int n = 0; n < 5; ++n) cloth.step(0.01, Vec3(0, -9.81, 0));
+    const auto saved = cloth.saveState();
+    const Real err = cloth.errorEstimate(0.01, Vec3(0, -9.81, 0));
+    EXPECT_GT(err, 0);
+    EXPECT_EQ(cloth.positions(), saved.x);  // not modified
+    // Smaller dt, smaller error (first order at least).
+    EXPECT_LT(cloth.errorEstimate(0.0025, Vec3(0, -9.81, 0)), err);
+    cloth.step(0.01, Vec3(0, -9.81, 0));
+    const Vec3Array after = cloth.positions();
+    cloth.restoreState(saved);
+    cloth.step(0.01, Vec3(0, -9.81, 0));
+    EXPECT_EQ(cloth.positions(), after);  // history restored too: same BDF2 step
+    EXPECT_THROW(Cloth(makeGrid(3, 3, 1, 1, Vec3::Zero()), Material{}, {9}, s), InputError);
+    Material bad;
+    bad.mass = -1;
+    EXPECT_THROW(Cloth(makeGrid(3, 3, 1, 1, Vec3::Zero()), bad, {}, s), InputError);
+}
+
+TEST(ClothObject, DragForcePullsTheVertex) {
+    IntegratorSettings s;
+    s.kind = IntegratorKind::BackwardEuler;
+    Cloth cloth(makeGrid(6, 6, 1, 1, Vec3::Zero()), Material{}, {}, s);
+    cloth.setDragForce(14, Vec3(0, 0.5, 0), 50);
+    for (int n = 0; n < 200; ++n) ASSERT_TRUE(cloth.step(0.01, Vec3::Zero()));
+    EXPECT_GT(cloth.positions()[14].y(), 0.2);
+    cloth.clearDrag();
+    cloth.externalForces()[14] = Vec3(0, -1, 0);
+    const Real y = cloth.positions()[14].y();
+    for (int n = 0; n < 20; ++n) ASSERT_TRUE(cloth.step(0.01, Vec3::Zero()));
+    EXPECT_LT(cloth.positions()[14].y(), y);
+}
