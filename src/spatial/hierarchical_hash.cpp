@@ -128,6 +128,9 @@ void HierarchicalHash::insertTriangles() {
             addedAtRunTime_ += 1;
         }
     }
+    // Headroom so that a count varying from step to step stops reallocating after warm-up.
+    if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
+        triangleNodes_.reserve(2 * triangleNodes_.size());
     triangleNodes_.clear();
     const std::uint64_t m = tableSize_;
     for (Index t = 0; t < nTriangles; ++t) {
@@ -156,6 +159,8 @@ void HierarchicalHash::insertTriangles() {
                 }
     }
     if (seenBy_.size() < std::size_t(nTriangles)) seenBy_.resize(std::size_t(nTriangles), 0);
+    if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
+        particleNodes_.reserve(2 * std::size_t(particleCountHint_));
     particleNodes_.clear();
     inserted_ = true;
 }

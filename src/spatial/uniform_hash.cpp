@@ -89,6 +89,11 @@ void UniformHash::insertTriangles() {
         particleHead_.assign(tableSize_, -1);
     }
     const Real inv = 1 / cell_;
+    // Headroom so that a count varying from step to step stops reallocating after warm-up.
+    if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
+        triangleNodes_.reserve(2 * triangleNodes_.size());
+    if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
+        particleNodes_.reserve(2 * std::size_t(particleCountHint_));
     triangleNodes_.clear();
     particleNodes_.clear();
     for (Index t = 0; t < nTriangles; ++t) {
