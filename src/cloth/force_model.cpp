@@ -71,10 +71,21 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
         if (air != 0) fi += airFriction(air, v[i], material_.wind);
         return fi;
     };
-    const auto springTotal = [&](const Spring& s) {
-        Vec3 fs = springForce(x[s.i], x[s.j], s.stiffness, s.rest);
-        if (spring_damping) fs += dampingForce(dm, d, x[s.i], x[s.j], v[s.i], v[s.j]);
-        return fs;
+    const auto springTotal = [&](const Spring& s) -> Vec3 {
+        if (dm != DampingModel::Projected) {
+            Vec3 fs = springForce(x[s.i], x[s.j], s.stiffness, s.rest);
+            if (spring_damping) fs += dampingForce(dm, d, x[s.i], x[s.j], v[s.i], v[s.j]);
+            return fs;
+        }
+        // Eq. 9.7 + eq. 9.10 fused: one length and one division for both terms (the hot
+        // loop of every explicit step). Same values as springForce + dampingForce.
+        const Vec3 r = x[s.j] - x[s.i];
+        const Real l = r.norm();
+        if (l == 0) return s.rest == 0 ? Vec3(s.stiffness * r) : Vec3::Zero();
+        const Real inv_l = 1 / l;
+        const Real spring = springHasDirection(l, s.rest) ? s.stiffness * (l - s.rest) : 0;
+        const Real damp = d * (v[s.j] - v[s.i]).dot(r) * inv_l;
+        return ((spring + damp) * inv_l) * r;
     };
     const Index ns = static_cast<Index>(springs_.size());
     if (omp_get_max_threads() == 1) {
