@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/stability_report.h"
 #include "app/study.h"
 
 namespace tomato::app {
@@ -36,6 +37,15 @@ int runCommandLine(int argc, char** argv) {
     study->add_option("--duration", study_opt.study.duration, "simulated seconds (default: the scene's)");
     study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")->check(CLI::PositiveNumber);
 
+    StabilityOptions stab_opt;
+    bool stab_json = false;
+    auto* stability = app.add_subcommand("stability", "Predicted vs empirical largest stable dt (JSON on stdout)");
+    stability->add_option("SCENE", stab_opt.scene, "scene file")->required();
+    stability->add_flag("--json", stab_json, "print the JSON report (the only format; accepted for scripts)");
+    stability->add_option("--cloth", stab_opt.cloth, "which cloth (default: the first)");
+    stability->add_option("--lambda", stab_opt.lambdas, "filter strengths to analyse (default: 0 1)");
+    stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")->check(CLI::PositiveNumber);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -52,6 +62,7 @@ int runCommandLine(int argc, char** argv) {
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
     }
+    if (*stability) return stabilityCommand(stab_opt, std::cout, std::cerr);
     if (*study) return studyScene(study_opt, std::cout, std::cerr);
     return kBadInput;
 }

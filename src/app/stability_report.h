@@ -1,0 +1,25 @@
+#pragma once
+// `tomato stability SCENE --json` (issue 3, item 4; thesis sec. 4.4.3): for one cloth of
+// a scene, k0 of M^-1 K, and per explicit integrator and filter lambda the largest stable
+// dt predicted from k0 (eq. 4.18, the RK4 bound; Algorithm 2 with the filter) beside the
+// empirical one found by bisection.
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "scene/scene_desc.h"
+
+namespace tomato::app {
+
+struct StabilityOptions {
+    std::string scene;
+    std::string cloth;                  // empty: the first cloth
+    std::vector<Real> lambdas{0, 1};    // filter strengths to analyse (0 = no filter)
+    int steps = 400;                    // steps per bisection trial
+};
+
+nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& options);
+int stabilityCommand(const StabilityOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace tomato::app
