@@ -10,4 +10,22 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene.y AND EXISTS ${CMAKE_CURRENT_SOURCE_
     DEFINES_FILE ${gen}/scene_scanner.hpp)
   ADD_FLEX_BISON_DEPENDENCY(SceneScanner SceneParser)
   set(TOMATO_GRAMMAR_SOURCES ${BISON_SceneParser_OUTPUTS} ${FLEX_SceneScanner_OUTPUTS} PARENT_SCOPE)
+
+  # A custom command only gets a build rule in its own directory: tomato_scene (in
+  # src/scene) depends on this target so the files exist before it compiles them.
+  add_custom_target(tomato_grammar_sources
+    DEPENDS ${BISON_SceneParser_OUTPUTS} ${FLEX_SceneScanner_OUTPUTS})
+  # Once src/scene is configured: the dependency, and warnings off for the Flex output
+  # only (its skeleton has unused functions and signed/unsigned comparisons).
+  set_property(GLOBAL PROPERTY TOMATO_GRAMMAR_SCANNER_SOURCES ${FLEX_SceneScanner_OUTPUTS})
+  function(tomato_grammar_attach)
+    if(TARGET tomato_scene)
+      get_property(scanner GLOBAL PROPERTY TOMATO_GRAMMAR_SCANNER_SOURCES)
+      add_dependencies(tomato_scene tomato_grammar_sources)
+      set_source_files_properties(${scanner}
+        TARGET_DIRECTORY tomato_scene
+        PROPERTIES COMPILE_OPTIONS "-w")
+    endif()
+  endfunction()
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL tomato_grammar_attach)
 endif()

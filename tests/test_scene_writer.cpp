@@ -1,0 +1,149 @@
+// Scene writer (scene/scene_writer.h): parse(write(s)) == s for every sample scene and
+// for hand-built descs with unusual values; the text is a fixed point of write∘parse.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "scene/scene_parser.h"
+#include "scene/scene_writer.h"
+
+using namespace tomato;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRoot = TOMATO_SOURCE_DIR;
+
+// Round trip through text, the written text parsed as if it stood where `file` does
+// (so relative mesh paths still resolve).
+SceneDesc roundTrip(const SceneDesc& s, const std::string& file = "<string>") {
+    const std::string text = writeScene(s);
+    try {
+        return parseSceneString(text, file);
+    } catch (const InputError& e) {
+        ADD_FAILURE() << "written scene does not parse:\n" << e.what() << "\n" << text;
+        return {};
+    }
+}
+
+std::vector<std::string> sampleScenes() {
+    std::vector<std::string> files;
+    for (const std::string dir : {kRoot + "/scenes", kRoot + "/tests/data/scenes"}) {
+        if (!fs::is_directory(dir)) continue;
+        for (const auto& e : fs::directory_iterator(dir))
+            if (e.path().extension() == ".tomato") files.push_back(e.path().string());
+    }
+    return files;
+}
+
+}  // namespace
+
+TEST(SceneWriter, RoundTripsEverySampleScene) {
+    const auto files = sampleScenes();
+    ASSERT_GE(files.size(), 3u);
+    for (const auto& f : files) {
+        SCOPED_TRACE(f);
+        const SceneDesc s = parseSceneFile(f);
+        const SceneDesc back = roundTrip(s, f);
+        EXPECT_TRUE(back == s) << writeScene(s) << "\n---\n" << writeScene(back);
+        // The text is a fixed point.
+        EXPECT_EQ(writeScene(back), writeScene(s));
+    }
+}
+
+TEST(SceneWriter, RoundTripsUnusualValues) {
+    SceneDesc s;
+    s.name = std::string("a \"quoted\" \\ name\twith\nnewlines ") + std::string(300, 'x');
+    s.duration = 1e-300;
+    s.fps = 1.7976931348623157e308 / 1e10;
+    s.gravity = Vec3(-0.0, 0.1 + 0.2, 5e-324);
+    ClothDesc c;
+    c.name = "c\"1";
+    c.grid_nx = 2;
+    c.grid_ny = 100000;
+    c.size_x = 1.0 / 3.0;
+    c.center = Vec3(-1e-17, 123456789.123456789, -0.0);
+    c.material.damping_model = cloth::DampingModel::Point;
+    c.material.damping = 0;
+    c.pin_mode = PinMode::Indices;
+    c.pins = {0, 1, 199999};
+    c.integrator.kind = cloth::IntegratorKind::Verlet;
+    c.integrator.dt = std::nextafter(1e-4, 1.0);
+    c.integrator.solver = cloth::LinearSolverKind::Cholmod;
+    c.integrator.cg_max_iterations = 2147483647;
+    s.cloths.push_back(c);
+    ClothDesc m;
+    m.name = "mesh";
+    m.shape = ClothShape::Mesh;
+    m.mesh = kRoot + "/tests/data/scenes/meshes/quad.obj";
+    m.scale = 2.5;
+    m.pin_mode = PinMode::None;
+    s.cloths.push_back(m);
+    FluidDesc f;
+    f.name = "f";
+    f.solver = FluidSolverKind::Clavet;
+    EmitterDesc e;
+    e.kind = EmitterKind::Nozzle;
+    e.center = Vec3(0, 1, 0);
+    e.radius = 0.25;
+    e.speed = 3;
+    e.from = 0;
+    e.to = 1e300;
+    f.emitters.push_back(e);
+    EmitterDesc b;
+    b.kind = EmitterKind::Block;
+    b.min = Vec3(-1, -1, -1);
+    b.max = Vec3(1, 1, 1);
+    b.spacing = 0.1;
+    f.emitters.push_back(b);
+    s.fluids.push_back(f);
+    for (auto shape : {ObstacleShape::Box, ObstacleShape::Plane, ObstacleShape::Sphere}) {
+        ObstacleDesc o;
+        o.name = "o" + std::to_string(static_cast<int>(shape));
+        o.shape = shape;
+        // Only the fields of the shape: the writer writes no others.
+        if (shape == ObstacleShape::Box) {
+            o.max = Vec3(1, 2, 3);
+            o.inside = true;
+        }
+        if (shape == ObstacleShape::Plane) o.normal = Vec3(0, 0, -1);
+        if (shape == ObstacleShape::Sphere) o.radius = 1e-5;
+        o.static_friction = 0.5;
+        o.dynamic_friction = 0.25;
+        s.obstacles.push_back(o);
+    }
+    s.camera = CameraDesc{};
+    s.camera->fov = 179.99999999999997;
+    s.lights.push_back(LightDesc{});
+    s.lights.push_back(LightDesc{});
+    s.lights[1].color = Vec3(0, 0, 0);
+    s.output.obj = false;
+    s.output.ply = true;
+    s.output.png = true;
+    s.output.png_width = 1;
+    s.output.png_height = 16384;
+    s.output.visibility = false;
+
+    const SceneDesc back = roundTrip(s);
+    EXPECT_TRUE(back == s) << writeScene(s) << "\n---\n" << writeScene(back);
+    EXPECT_EQ(back.name, s.name);
+    EXPECT_TRUE(std::signbit(back.gravity.x()));  // -0 survives
+    EXPECT_EQ(back.gravity.z(), 5e-324);
+    EXPECT_EQ(back.cloths[0].integrator.dt, c.integrator.dt);
+}
+
+TEST(SceneWriter, FormatsNumbersShortestAndExact) {
+    EXPECT_EQ(formatReal(0.1), "0.1");
+    EXPECT_EQ(formatReal(-0.0), "-0");
+    EXPECT_EQ(formatReal(30), "30");
+    EXPECT_EQ(formatReal(1e-300), "1e-300");
+    EXPECT_EQ(quoteString("a\"b\\c\n"), "\"a\\\"b\\\\c\\n\"");
+}
+
+TEST(SceneWriter, AnEmptyOutputBlockStaysEmpty) {
+    SceneDesc s = parseSceneString("scene \"o\" { output { } }");
+    EXPECT_TRUE(roundTrip(s) == s);
+    EXPECT_FALSE(roundTrip(s).output.obj);
+}
