@@ -1,3 +1,4 @@
+
 #include "fluid/dfsph_solver.h"
 
 #include <algorithm>
@@ -63,6 +64,8 @@ void DfsphSolver::applyKappa(const StepContext& c, const std::vector<Real>& kapp
             const Vec3 r = xi - p.x[j];
             dv += p.mass[j] * (ki + kappa[j] / p.density[j]) * W_.grad(r, r.norm());
         }
+        // Boundary term as in Bender & Koschier 2015 with Akinci samples (kappa_i only;
+        // mirroring it, 2 kappa_i, was measured to pump energy into tank edges).
         dv += ki * boundary_grad_[i];
         acc_[i] = dv;
     }

@@ -143,15 +143,19 @@ void Fluid::buildNeighbours() {
     }
 }
 
-void Fluid::enforceBoundaries() {
+void Fluid::enforceBoundaries(Real dt) {
     const Index n = p_.size();
     const Real dmin = 0.25 * spacing_;
     const bool walls = !walls_.empty(), meshes = !meshes_.empty();
     if (!walls && !meshes) return;
+    const Real friction = settings_.wall_friction;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         if (meshes) meshes_.sweep(x_old_[i], p_.x[i], p_.v[i]);
-        if (walls) walls_.clamp(p_.x[i], p_.v[i], dmin);
+        if (walls) {
+            if (friction > 0) walls_.damp(p_.x[i], p_.v[i], settings_.radius, friction * dt);
+            walls_.clamp(p_.x[i], p_.v[i], dmin);
+        }
     }
 }
 
@@ -189,7 +193,7 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         x_old_.assign(p_.x.begin(), p_.x.end());
         StepContext ctx{p_, lists_, meshes_.samples(), dt, gravity};
         const StepResult r = solver_->step(ctx);
-        enforceBoundaries();
+        enforceBoundaries(dt);
         checkFinite(t + dt, dt);
         t += dt;
         ++steps_;

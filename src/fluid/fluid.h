@@ -53,7 +53,7 @@ private:
     void emitUntil(Real t);
     void reorder();
     void buildNeighbours();
-    void enforceBoundaries();
+    void enforceBoundaries(Real dt);
     void checkFinite(Real t, Real dt) const;
 
     FluidSettings settings_;

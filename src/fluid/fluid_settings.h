@@ -34,6 +34,7 @@ struct FluidSettings {
     Real cfl = 0;              // > 0: adaptive dt = cfl * h / (vmax [+ sound speed])
     Real min_dt = 1e-6;        // adaptive stepping never goes below this
     Real xsph = 0;             // XSPH velocity smoothing coefficient, 0 = off
+    Real wall_friction = 0;    // boundary viscosity near boxes/planes, 1/s (0 = free slip)
     // DFSPH: mean compression tolerated by the constant-density solver (fraction of
     // rho0) and by the divergence-free solver (per step), and the iteration cap.
     Real density_tolerance = 0.0005;

@@ -1,3 +1,4 @@
+
 #include "fluid/sph_solver.h"
 
 #include <algorithm>
@@ -97,7 +98,9 @@ StepResult SphSolver::step(const StepContext& c) {
                 lap_c += (mj / rhoj) * poly6_.laplacian(r2);
             }
         }
-        a_p -= pi_r2 * boundary_grad_[i];  // Akinci 2012: boundary feels p_i only
+        // Akinci 2012: the boundary term is the derivative of the wall density, so the
+        // force stays conservative (a mirrored 2 p_i injects energy at tank edges).
+        a_p -= pi_r2 * boundary_grad_[i];
         Vec3 a = c.gravity + a_p + (mu / rhoi) * a_v;
         if (sigma > 0) {
             // Colour field: force density -sigma lap(c) n/|n| where the surface is.

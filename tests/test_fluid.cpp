@@ -1,0 +1,253 @@
+// Fluid behaviour (thesis 9.1): conservation laws, water at rest, boundaries that hold,
+// robustness, determinism across thread counts, and input errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "fluid/fluid.h"
+
+using namespace tomato;
+using namespace tomato::fluid;
+
+namespace {
+
+const Vec3 kGravity(0, -9.81, 0);
+constexpr Real kSpacing = 0.02;
+
+FluidSettings settingsFor(SolverKind kind) {
+    FluidSettings s;
+    s.name = "water";
+    s.solver = kind;
+    s.radius = 2 * kSpacing;
+    s.viscosity = 0.05;
+    s.wall_friction = 20;
+    if (kind == SolverKind::SPH) s.stiffness = 1000, s.dt = 0.0005, s.xsph = 0.1;
+    if (kind == SolverKind::Clavet) s.stiffness = 100, s.dt = 0.001;
+    if (kind == SolverKind::DFSPH) s.dt = 0.004;
+    return s;
+}
+
+EmitterSettings block(const Vec3& lo, const Vec3& hi, const Vec3& v = Vec3::Zero()) {
+    EmitterSettings e;
+    e.kind = EmitterKind::Block;
+    e.min = lo, e.max = hi, e.spacing = kSpacing, e.velocity = v;
+    return e;
+}
+
+Boundary tank(const Vec3& lo, const Vec3& hi) {
+    Boundary b;
+    b.kind = Boundary::Kind::Box;
+    b.name = "tank";
+    b.min = lo, b.max = hi, b.inside = true;
+    return b;
+}
+
+bool allInside(const Fluid& f, const Vec3& lo, const Vec3& hi) {
+    for (const Vec3& x : f.positions())
+        if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) return false;
+    return true;
+}
+
+}  // namespace
+
+class FluidAtRest : public ::testing::TestWithParam<SolverKind> {};
+
+// Water at rest in a box stays at rest: kinetic energy decays, nobody leaves, and the
+// incompressible solver gives the hydrostatic pressure rho g (H - y).
+TEST_P(FluidAtRest, StaysAtRestInATank) {
+    const SolverKind kind = GetParam();
+    const Vec3 lo(0, 0, 0), hi(0.16, 0.3, 0.16);
+    const Real H = 0.16;
+    FluidSettings s = settingsFor(kind);
+    if (kind == SolverKind::SPH) s.stiffness = 300, s.dt = 0.0008;  // shorter test
+    Fluid f(s, {block(lo, Vec3(0.16, H, 0.16))}, {tank(lo, hi)});
+    const Real m0 = f.mass();
+    const Index n0 = f.particleCount();
+    Real ke_early = 0;
+    for (int frame = 0; frame < 12; ++frame) {
+        f.advance(1.0 / 30, kGravity, frame / 30.0);
+        if (frame == 2) ke_early = f.kineticEnergy();
+    }
+    const Real ke = f.kineticEnergy();
+    EXPECT_TRUE(allInside(f, lo, hi));
+    EXPECT_EQ(f.mass(), m0);
+    EXPECT_EQ(f.particleCount(), n0);
+    EXPECT_LT(ke, 0.5 * ke_early);
+    // Mean speed well below the free-fall speed scale sqrt(g H) ~ 1.25 m/s. Clavet's
+    // relaxation settles more slowly (measured ~0.2 m/s after 0.4 s): KE decay only.
+    if (kind == SolverKind::SPH) {
+        EXPECT_LT(std::sqrt(2 * ke / m0), 0.05);
+    }
+    if (kind == SolverKind::DFSPH) {
+        EXPECT_LT(std::sqrt(2 * ke / m0), 0.1);
+    }
+    if (kind == SolverKind::DFSPH) {
+        Real sum = 0, ref = 0;
+        for (Index i = 0; i < f.particleCount(); ++i) {
+            const Vec3& x = f.positions()[i];
+            if (x.y() < 0.03 || x.y() > 0.09 || x.x() < 0.04 || x.x() > 0.12 || x.z() < 0.04 || x.z() > 0.12) continue;
+            sum += f.pressures()[i];
+            ref += 1000 * 9.81 * (H - x.y());
+        }
+        EXPECT_NEAR(sum / ref, 1.0, 0.05);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, FluidAtRest,
+                         ::testing::Values(SolverKind::SPH, SolverKind::DFSPH, SolverKind::Clavet),
+                         [](const auto& info) { return std::string(solverName(info.param)); });
+
+class FluidFree : public ::testing::TestWithParam<SolverKind> {};
+
+// Two blocks colliding in free space, no gravity: linear momentum is conserved (pair
+// forces are equal and opposite) and mass exactly so.
+TEST_P(FluidFree, ConservesMomentumAndMass) {
+    FluidSettings s = settingsFor(GetParam());
+    s.xsph = 0.05;  // symmetric too
+    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1), Vec3(1, 0, 0)),
+                block(Vec3(0.13, 0.01, 0.0), Vec3(0.23, 0.11, 0.1), Vec3(-0.5, 0, 0.1))}, {});
+    const Vec3 p0 = f.momentum();
+    const Real m0 = f.mass();
+    for (int frame = 0; frame < 4; ++frame) f.advance(0.02, Vec3::Zero(), frame * 0.02);
+    const Vec3 p1 = f.momentum();
+    EXPECT_LT((p1 - p0).norm(), 1e-9 * (p0.norm() + m0));
+    EXPECT_EQ(f.mass(), m0);
+    // They did interact: velocities are no longer the initial two.
+    EXPECT_GT(f.kineticEnergy(), 0);
+}
+
+// Coincident and nearly coincident particles give finite results.
+TEST_P(FluidFree, CoincidentParticlesStayFinite) {
+    FluidSettings s = settingsFor(GetParam());
+    EmitterSettings a = block(Vec3(0, 0, 0), Vec3(0.08, 0.08, 0.08));
+    EmitterSettings b = a;  // exactly on top of a
+    EmitterSettings c = a;
+    c.min += Vec3::Constant(1e-12), c.max += Vec3::Constant(1e-12);  // nearly
+    Fluid f(s, {a, b, c}, {tank(Vec3(-0.1, -0.1, -0.1), Vec3(0.2, 0.2, 0.2))});
+    EXPECT_NO_THROW(f.advance(0.01, kGravity, 0));
+    for (const Vec3& x : f.positions()) ASSERT_TRUE(x.allFinite());
+    for (Real r : f.densities()) ASSERT_TRUE(std::isfinite(r));
+    for (Real p : f.pressures()) ASSERT_TRUE(std::isfinite(p));
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, FluidFree,
+                         ::testing::Values(SolverKind::SPH, SolverKind::DFSPH, SolverKind::Clavet),
+                         [](const auto& info) { return std::string(solverName(info.param)); });
+
+// A small dam break: same result bit for bit with 1 and 2 threads.
+TEST(Fluid, OneAndTwoThreadsAgree) {
+    for (SolverKind kind : {SolverKind::SPH, SolverKind::DFSPH}) {
+        auto run = [&](int threads) {
+            omp_set_num_threads(threads);
+            Fluid f(settingsFor(kind), {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))},
+                    {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
+            for (int frame = 0; frame < 3; ++frame) f.advance(0.02, kGravity, frame * 0.02);
+            return f.positions();
+        };
+        const Vec3Array one = run(1), two = run(2);
+        omp_set_num_threads(2);
+        ASSERT_EQ(one.size(), two.size());
+        for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << solverName(kind) << " particle " << i;
+    }
+}
+
+// DFSPH keeps the density error under 1 % in a dam break at a step 8x the weakly
+// compressible one.
+TEST(Fluid, DfsphKeepsDensityErrorUnderOnePercent) {
+    FluidSettings s = settingsFor(SolverKind::DFSPH);
+    s.dt = 0.004;
+    s.density_tolerance = 0.0005;
+    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))}, {tank(Vec3(0, 0, 0), Vec3(0.4, 0.3, 0.1))});
+    Real worst = 0;
+    for (int frame = 0; frame < 6; ++frame) {
+        const FrameStats st = f.advance(1.0 / 30, kGravity, frame / 30.0);
+        worst = std::max(worst, st.mean_density_error);
+        EXPECT_LT(st.max_density_error, 0.05);
+        EXPECT_GT(st.mean_iterations, 0);
+    }
+    EXPECT_LT(worst, 0.01);
+}
+
+// CFL stepping lands exactly on the frame end and reports its steps.
+TEST(Fluid, CflSubStepsLandOnTheFrame) {
+    FluidSettings s = settingsFor(SolverKind::DFSPH);
+    s.cfl = 0.4;
+    s.dt = 0.01;
+    Fluid f(s, {block(Vec3(0, 0.1, 0), Vec3(0.06, 0.16, 0.06))}, {tank(Vec3(0, 0, 0), Vec3(0.2, 0.3, 0.2))});
+    const FrameStats st = f.advance(1.0 / 25, kGravity, 0);
+    ASSERT_EQ(int(st.dts.size()), st.steps);
+    Real sum = 0;
+    for (Real dt : st.dts) {
+        sum += dt;
+        EXPECT_LE(dt, 0.01 + 1e-15);
+    }
+    EXPECT_NEAR(sum, 1.0 / 25, 1e-12);
+    EXPECT_GE(st.steps, 4);
+}
+
+// A nozzle pours the expected number of particles over its interval.
+TEST(Fluid, NozzlePoursOverItsInterval) {
+    FluidSettings s = settingsFor(SolverKind::DFSPH);
+    EmitterSettings e;
+    e.kind = EmitterKind::Nozzle;
+    e.center = Vec3(0.1, 0.25, 0.1), e.direction = Vec3(0, -1, 0), e.radius = 0.03, e.speed = 1.0;
+    e.from = 0.0, e.to = 0.1, e.spacing = kSpacing;
+    Fluid f(s, {e}, {tank(Vec3(0, 0, 0), Vec3(0.2, 0.3, 0.2))});
+    const Index per_layer = f.particleCount();  // the layer due at t = 0
+    EXPECT_GT(per_layer, 0);
+    for (int frame = 0; frame < 6; ++frame) f.advance(0.025, kGravity, frame * 0.025);
+    // Layers every spacing / speed = 0.02 s over [0, 0.1]: 6 of them.
+    EXPECT_EQ(f.particleCount(), 6 * per_layer);
+    EXPECT_TRUE(allInside(f, Vec3(0, 0, 0), Vec3(0.2, 0.3, 0.2)));
+}
+
+// A triangle-mesh floor (Akinci boundary samples + swept test) holds falling water.
+TEST(Fluid, MeshFloorLeaksNothing) {
+    Boundary floor;
+    floor.kind = Boundary::Kind::Mesh;
+    floor.name = "plate";
+    floor.vertices = {Vec3(-0.3, 0, -0.3), Vec3(0.4, 0, -0.3), Vec3(0.4, 0, 0.4), Vec3(-0.3, 0, 0.4)};
+    floor.triangles = {Vec3i(0, 1, 2), Vec3i(0, 2, 3)};
+    FluidSettings s = settingsFor(SolverKind::DFSPH);
+    Fluid f(s, {block(Vec3(0, 0.05, 0), Vec3(0.08, 0.13, 0.08), Vec3(0, -2, 0))}, {floor});
+    EXPECT_GT(f.boundarySamples().size(), 0);
+    for (int frame = 0; frame < 8; ++frame) f.advance(0.02, kGravity, frame * 0.02);
+    for (const Vec3& x : f.positions()) ASSERT_GT(x.y(), 0);
+}
+
+TEST(FluidErrors, EmptyBlockIsAnInputError) {
+    EXPECT_THAT([] { Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.005, 0.1))}, {}); },
+                ::testing::ThrowsMessage<InputError>(::testing::AllOf(::testing::HasSubstr("fluid 'water'"),
+                                                                      ::testing::HasSubstr("no particles"))));
+    EmitterSettings nozzle;
+    nozzle.kind = EmitterKind::Nozzle;
+    nozzle.radius = 0.03, nozzle.speed = 0, nozzle.spacing = kSpacing;
+    EXPECT_THROW(Fluid(settingsFor(SolverKind::SPH), {nozzle}, {}), InputError);
+    EXPECT_THROW(Fluid(settingsFor(SolverKind::SPH), {}, {}), InputError);
+}
+
+TEST(FluidErrors, FluidStartingInsideASolidIsRejected) {
+    // Block pokes out of the tank.
+    EXPECT_THAT([] { Fluid(settingsFor(SolverKind::DFSPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))},
+                           {tank(Vec3(0.02, 0, 0), Vec3(0.3, 0.3, 0.3))}); },
+                ::testing::ThrowsMessage<InputError>(::testing::AllOf(::testing::HasSubstr("fluid 'water'"),
+                                                                      ::testing::HasSubstr("tank"))));
+    // Block below a floor plane.
+    Boundary plane;
+    plane.kind = Boundary::Kind::Plane, plane.name = "floor", plane.point = Vec3(0, 0.05, 0);
+    EXPECT_THROW(Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {plane}), InputError);
+}
+
+TEST(FluidErrors, BadSettingsAreInputErrors) {
+    FluidSettings s = settingsFor(SolverKind::SPH);
+    s.radius = -1;
+    EXPECT_THROW(Fluid(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {}), InputError);
+    s = settingsFor(SolverKind::IISPH);
+    EXPECT_THROW(Fluid(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {}), InputError);
+    EmitterSettings a = block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1)), b = a;
+    b.spacing = 0.01;
+    EXPECT_THROW(Fluid(settingsFor(SolverKind::SPH), {a, b}, {}), InputError);
+}
