@@ -1,0 +1,228 @@
+#include "app/bench_hash.h"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <memory>
+
+#include "core/rng.h"
+#include "core/timer.h"
+#include "spatial/hierarchical_hash.h"
+#include "spatial/kd_tree_search.h"
+#include "spatial/sorted_cell_list.h"
+#include "spatial/uniform_hash.h"
+
+namespace tomato::app {
+
+using namespace tomato::spatial;
+
+namespace {
+
+double threadCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// A membrane: a grid of (n+1)^2 vertices, 2 n^2 triangles, side `size`, centred at c.
+struct Mesh {
+    Vec3Array x0, x1;
+    std::vector<TriangleIndices> triangles;
+};
+
+void addGrid(Mesh& m, int n, Real size, const Vec3& centre) {
+    const Index base = Index(m.x0.size());
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+            m.x0.push_back(centre + Vec3((Real(i) / n - 0.5) * size, 0, (Real(j) / n - 0.5) * size));
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const Index a = base + j * (n + 1) + i;
+            m.triangles.push_back({a, a + 1, a + n + 1});
+            m.triangles.push_back({a + 1, a + n + 2, a + n + 1});
+        }
+    m.x1 = m.x0;
+}
+
+// One thesis scene, simulated kinematically: the membranes wave (each step's vertex
+// motion), the particles fall under gravity. What is timed is only the structures.
+struct HashScene {
+    std::string name;
+    Mesh mesh;
+    bool waving = false;
+    Vec3Array p0, p1, v;
+    Real radius = 0.25, dt = 0.01;
+
+    void reset(Rng& rng, const Vec3& blockMin, Real spacing, int perAxis) {
+        p0.clear();
+        v.clear();
+        for (int z = 0; z < perAxis; ++z)
+            for (int y = 0; y < perAxis; ++y)
+                for (int x = 0; x < perAxis; ++x) {
+                    p0.push_back(blockMin + spacing * Vec3(x, y, z) +
+                                 rng.uniformVec(Vec3::Constant(-0.1 * spacing), Vec3::Constant(0.1 * spacing)));
+                    v.push_back(Vec3(0, -3, 0));
+                }
+        p1 = p0;
+    }
+    void advance(int step) {
+        mesh.x0 = mesh.x1;
+        if (waving)
+            for (Vec3& x : mesh.x1) x.y() = 0.3 * std::sin(0.7 * step + 0.5 * x.x()) * std::cos(0.4 * x.z());
+        p0 = p1;
+        for (std::size_t i = 0; i < p1.size(); ++i) {
+            v[i].y() -= 9.81 * dt;
+            p1[i] += dt * v[i];
+        }
+    }
+};
+
+HashScene makeClothScene(Rng& rng) {
+    // Fig. 5.5: a cloth of ~1k triangles (size 2^-1, 99 % of the polygons in the
+    // thesis) and ~1k particles falling on it.
+    HashScene s;
+    s.name = "cloth";
+    s.waving = true;
+    addGrid(s.mesh, 23, 11.5, Vec3(0, 0, 0));
+    s.reset(rng, Vec3(-0.6, 1.0, -0.6), 0.125, 10);
+    return s;
+}
+
+HashScene makePlatesScene(Rng& rng) {
+    // Fig. 5.1: plates of the same triangle count, each twice the size of the one
+    // above, so the triangles spread evenly over the classes; ~2k triangles.
+    HashScene s;
+    s.name = "plates";
+    for (int k = 0; k < 4; ++k) addGrid(s.mesh, 16, std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
+    s.reset(rng, Vec3(-0.6, 3.5, -0.6), 0.125, 10);
+    return s;
+}
+
+template <class Hash>
+void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& sphSeconds) {
+    NeighbourLists lists;
+    std::vector<CandidatePair> pairs;
+    seconds = sphSeconds = 0;
+    for (int k = 0; k < steps; ++k) {
+        scene.advance(k);
+        Stopwatch w;
+        hash.beginStep();
+        hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, hash.epsilon());
+        hash.insertTriangles();
+        pairs.clear();
+        hash.collectParticleCandidates(scene.p0, scene.p1, pairs);
+        hash.collectVertexCandidates(scene.mesh.x0, scene.mesh.x1, pairs);
+        seconds += w.seconds();
+        Stopwatch ws;
+        hash.build(scene.p1, scene.radius, lists);
+        sphSeconds += ws.seconds();
+    }
+}
+
+template <class MakeHash>
+void bestOf(int repeats, const HashScene& scene, int steps, MakeHash make, double& seconds, double& sph) {
+    seconds = sph = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < repeats; ++r) {
+        auto hash = make();
+        double s = 0, p = 0;
+        timeScene(scene, *hash, steps, s, p);
+        seconds = std::min(seconds, s);
+        sph = std::min(sph, p);
+    }
+}
+
+nlohmann::json runScene(const HashScene& scene, int steps, int repeats) {
+    nlohmann::json j;
+    j["name"] = scene.name;
+    j["triangles"] = scene.mesh.triangles.size();
+    j["vertices"] = scene.mesh.x0.size();
+    j["particles"] = scene.p0.size();
+    j["steps"] = steps;
+    j["uniform"] = nlohmann::json::array();
+    for (int e = -3; e <= 3; ++e) {
+        const Real cell = std::ldexp(1.0, e);
+        double s = 0, p = 0;
+        bestOf(repeats, scene, steps, [&] { return std::make_unique<UniformHash>(cell); }, s, p);
+        j["uniform"].push_back({{"cell", cell}, {"seconds", s}, {"sph_seconds", p}});
+    }
+    double s = 0, p = 0;
+    const HierarchicalHash::Settings settings{.particleRadius = scene.radius};
+    bestOf(repeats, scene, steps, [&] { return std::make_unique<HierarchicalHash>(settings); }, s, p);
+    HierarchicalHash probe(settings);  // one step, to report the classes it chose
+    double probeSeconds = 0, probeSph = 0;
+    timeScene(scene, probe, 1, probeSeconds, probeSph);
+    j["hierarchical"] = {{"seconds", s}, {"sph_seconds", p}, {"classes", probe.classExponents()}};
+    return j;
+}
+
+// Jittered grid (spacing a, jitter +-0.25 a), shuffled; r = 2.2 a gives ~40 neighbours.
+Vec3Array scalePoints(long n, Real& radius) {
+    const int side = int(std::ceil(std::cbrt(double(n))));
+    const Real a = 1.0 / side;
+    radius = 2.2 * a;
+    Rng rng(0x5ca1e);
+    Vec3Array p;
+    p.reserve(std::size_t(n));
+    for (int z = 0; z < side && long(p.size()) < n; ++z)
+        for (int y = 0; y < side && long(p.size()) < n; ++y)
+            for (int x = 0; x < side && long(p.size()) < n; ++x)
+                p.push_back(a * Vec3(x, y, z) + rng.uniformVec(Vec3::Constant(-0.25 * a), Vec3::Constant(0.25 * a)));
+    std::shuffle(p.begin(), p.end(), rng.engine());
+    return p;
+}
+
+template <class Search>
+nlohmann::json runScale(long n, const Vec3Array& points, Real radius) {
+    Search search;
+    NeighbourLists lists;
+    Stopwatch first;
+    search.build(points, radius, lists);
+    const double firstSeconds = first.seconds();
+    Stopwatch again;
+    const double cpu0 = threadCpuSeconds();
+    search.build(points, radius, lists);
+    const double cpu = threadCpuSeconds() - cpu0;
+    const double seconds = again.seconds();
+    const std::size_t bytes = search.memoryBytes() + lists.offsets.capacity() * sizeof(Index) +
+                              lists.indices.capacity() * sizeof(Index);
+    return {{"n", n},
+            {"structure", search.name()},
+            {"seconds", seconds},
+            {"first_seconds", firstSeconds},
+            {"cpu_seconds", cpu},
+            {"bytes", bytes},
+            {"neighbours_per_particle", double(lists.indices.size()) / double(std::max<long>(n, 1))}};
+}
+
+bool wanted(const BenchHashOptions& o, const std::string& s) {
+    return o.structures.empty() || std::find(o.structures.begin(), o.structures.end(), s) != o.structures.end();
+}
+
+}  // namespace
+
+nlohmann::json benchHash(const BenchHashOptions& options) {
+    const int steps = options.steps > 0 ? options.steps : (options.quick ? 2 : 20);
+    const int repeats = options.repeats > 0 ? options.repeats : (options.quick ? 1 : 3);
+    nlohmann::json out;
+    out["scenes"] = nlohmann::json::array();
+    if (options.scenes) {
+        Rng rng(55);
+        out["scenes"].push_back(runScene(makeClothScene(rng), steps, repeats));
+        out["scenes"].push_back(runScene(makePlatesScene(rng), steps, repeats));
+    }
+    std::vector<long> sizes = options.scaleSizes;
+    if (sizes.empty()) sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000, 1000000};
+    out["scale"] = nlohmann::json::array();
+    for (long n : sizes) {
+        Real radius = 0;
+        const Vec3Array points = scalePoints(n, radius);
+        if (wanted(options, "hierarchical")) out["scale"].push_back(runScale<HierarchicalHash>(n, points, radius));
+        if (wanted(options, "uniform")) out["scale"].push_back(runScale<UniformHash>(n, points, radius));
+        if (wanted(options, "cell_list")) out["scale"].push_back(runScale<SortedCellList>(n, points, radius));
+        if (wanted(options, "nanoflann")) out["scale"].push_back(runScale<KdTreeSearch>(n, points, radius));
+    }
+    return out;
+}
+
+}  // namespace tomato::app

@@ -1,0 +1,36 @@
+#pragma once
+// `tomato bench hash --json`: the reproduction of thesis fig. 5.6 (hierarchical hash
+// against the uniform hash at cell sizes 2^-3 .. 2^3 on the scenes of figs. 5.5 and
+// 5.1) and a neighbour-list scale benchmark against the references (uniform hash,
+// sorted cell list, nanoflann kd-tree). Results: docs/benchmarks.md "## Spatial hash".
+//
+// JSON (names are a contract):
+//   {"scenes": [{"name", "triangles", "vertices", "particles", "steps",
+//                "uniform": [{"cell", "seconds", "sph_seconds"}],
+//                "hierarchical": {"seconds", "sph_seconds", "classes"}}],
+//    "scale": [{"n", "structure", "seconds", "first_seconds", "cpu_seconds", "bytes",
+//               "neighbours_per_particle"}]}
+// scenes: "seconds" is creation + requests (triangle insertion, particle and vertex path
+// queries) summed over the steps, "sph_seconds" the neighbour lists over the same steps.
+// scale: "seconds" is one full neighbour-list build by a structure reused from a
+// previous step (as in a simulation), "first_seconds" the first build of a fresh one
+// (allocation included), "cpu_seconds" the thread CPU time of the reused build (robust
+// on a shared machine), "bytes" the capacity of the structure's arrays plus the lists.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace tomato::app {
+
+struct BenchHashOptions {
+    bool quick = false;                   // tiny sizes: for tests (well under a second)
+    bool scenes = true;                   // run the fig. 5.6 scenes
+    std::vector<long> scaleSizes;         // empty: 1e4, 1e5, 1e6 (quick: 2000)
+    std::vector<std::string> structures;  // scale structures; empty: all four
+    int steps = 0;                        // scene steps; 0: 20 (quick: 2)
+    int repeats = 0;                      // best of; 0: 3 (quick: 1)
+};
+
+nlohmann::json benchHash(const BenchHashOptions& options);
+
+}  // namespace tomato::app

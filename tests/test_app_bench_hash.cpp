@@ -1,0 +1,34 @@
+// `tomato bench hash --json` in quick mode: the JSON contract of docs/benchmarks.md and
+// sane values (every structure finds the same neighbour count).
+#include <gtest/gtest.h>
+
+#include "app/bench_hash.h"
+
+TEST(AppBenchHash, QuickModeHasTheContractedFields) {
+    tomato::app::BenchHashOptions o;
+    o.quick = true;
+    const nlohmann::json j = tomato::app::benchHash(o);
+    ASSERT_EQ(j.at("scenes").size(), 2u);
+    for (const auto& s : j.at("scenes")) {
+        EXPECT_TRUE(s.contains("name"));
+        ASSERT_EQ(s.at("uniform").size(), 7u);  // cells 2^-3 .. 2^3
+        EXPECT_DOUBLE_EQ(s.at("uniform")[0].at("cell").get<double>(), 0.125);
+        for (const auto& u : s.at("uniform")) {
+            EXPECT_GT(u.at("seconds").get<double>(), 0);
+            EXPECT_GT(u.at("sph_seconds").get<double>(), 0);
+        }
+        EXPECT_GT(s.at("hierarchical").at("seconds").get<double>(), 0);
+        EXPECT_GT(s.at("hierarchical").at("sph_seconds").get<double>(), 0);
+    }
+    ASSERT_EQ(j.at("scale").size(), 4u);
+    const double perParticle = j.at("scale")[0].at("neighbours_per_particle").get<double>();
+    EXPECT_GT(perParticle, 30);
+    EXPECT_LT(perParticle, 50);
+    for (const auto& r : j.at("scale")) {
+        EXPECT_DOUBLE_EQ(r.at("neighbours_per_particle").get<double>(), perParticle) << r.at("structure");
+        EXPECT_GT(r.at("bytes").get<double>(), 0);
+        EXPECT_GT(r.at("seconds").get<double>(), 0);
+        EXPECT_EQ(r.at("n").get<long>(), 2000);
+    }
+    EXPECT_EQ(j.at("scale")[0].at("structure"), "hierarchical");
+}
