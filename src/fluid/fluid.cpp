@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "fluid/sorted_grid_search.h"
+#include "spatial/hierarchical_hash.h"
 
 namespace tomato::fluid {
 namespace {
@@ -70,7 +71,9 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
     solver_ = makeSolver(s);
     solver_->setup(walls_, spacing_);
     mass_ = solver_->particleMass(spacing_);
-    search_ = std::make_unique<SortedGridSearch>();
+    spatial::HierarchicalHash::Settings hs;
+    hs.particleRadius = s.radius;
+    search_ = std::make_unique<spatial::HierarchicalHash>(hs);
     if (!meshes_.empty()) {
         BoundarySamples& bs = meshes_.samples();
         spatial::NeighbourLists nl;
@@ -136,9 +139,12 @@ void Fluid::buildNeighbours() {
     }
     search_->build(*pts, settings_.radius, lists_);
     order_.clear();
-    if (auto* grid = dynamic_cast<SortedGridSearch*>(search_.get())) {
+    const std::vector<Index>* order = nullptr;
+    if (auto* grid = dynamic_cast<SortedGridSearch*>(search_.get())) order = &grid->order();
+    if (auto* hh = dynamic_cast<spatial::HierarchicalHash*>(search_.get())) order = &hh->order();
+    if (order) {
         order_.reserve(n);
-        for (Index k : grid->order())
+        for (Index k : *order)
             if (k < n) order_.push_back(k);
     }
 }

@@ -45,7 +45,8 @@ public:
     const BoundarySamples& boundarySamples() const { return meshes_.samples(); }
 
     // Swap the neighbour search (benchmarks, comparisons). Default: spatial's
-    // hierarchical hash when linked in, else fluid::SortedGridSearch.
+    // spatial::HierarchicalHash (its cell order also drives the particle reordering);
+    // fluid::SortedGridSearch is the in-module alternative with the same property.
     void setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search);
     const char* neighbourSearchName() const { return search_->name(); }
 
