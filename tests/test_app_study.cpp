@@ -32,13 +32,17 @@ TEST(Study, ErrorFallsWithDtAndExplicitRunsPastTheLimitAreUnstable) {
     EXPECT_EQ(curves.size(), 10u);
     for (const auto& [key, runs] : curves) {
         ASSERT_EQ(runs.size(), 7u) << key.first;
-        // The smallest dt is stable for every method, and its error is below the largest
-        // stable dt's error (convergence).
+        // The smallest dt is stable for every method. Unfiltered methods converge: the
+        // error at the smallest dt is below the error at the largest stable dt. The
+        // filter is not consistent (it smooths velocities once per step, so more steps
+        // smooth more), hence no convergence claim for the filtered runs.
         ASSERT_TRUE(runs.front()->stable) << key.first << " lambda " << key.second;
         const app::StudyRun* coarsest = nullptr;
         for (const auto* run : runs)
             if (run->stable) coarsest = run;
-        if (coarsest != runs.front()) EXPECT_LT(runs.front()->error, coarsest->error) << key.first;
+        if (key.second == 0 && coarsest != runs.front()) {
+            EXPECT_LT(runs.front()->error, coarsest->error) << key.first;
+        }
     }
     // 8x the explicit limit: unfiltered symplectic Euler must blow up.
     const auto& se = curves[{"symplectic_euler", 0.0}];
@@ -51,6 +55,8 @@ TEST(Study, ErrorFallsWithDtAndExplicitRunsPastTheLimitAreUnstable) {
     ASSERT_EQ(j["runs"].size(), r.runs.size());
     for (const auto& run : j["runs"]) {
         for (const char* k : {"integrator", "lambda", "dt", "error", "seconds", "stable"}) EXPECT_TRUE(run.contains(k)) << k;
-        if (!run["stable"].get<bool>()) EXPECT_TRUE(run["error"].is_null());
+        if (!run["stable"].get<bool>()) {
+            EXPECT_TRUE(run["error"].is_null());
+        }
     }
 }
