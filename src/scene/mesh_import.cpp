@@ -15,7 +15,7 @@ namespace tomato {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-    throw InputError(std::vector<Diagnostic>{{{path, 0, 0}, what}});
+    throw InputError(std::vector<Diagnostic>{Diagnostic{SourceLocation{path, 0, 0}, what}});
 }
 
 }  // namespace
