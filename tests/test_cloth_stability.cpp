@@ -52,14 +52,27 @@ TEST(VelocityFilter, PreservesLinearMomentumWithUnequalMasses) {
     const Vec3 p0 = momentum(f, v);
     Real spread0 = 0;
     for (const Vec3& q : v) spread0 += (q - p0 / mat.mass).squaredNorm();
-    for (Real lambda : {0.5, 1.0, 4.0}) {
+    Real previous_spread = 0;
+    for (Real lambda : {4.0, 1.0, 0.5}) {  // decreasing lambda: stronger filtering
         VelocityFilter filter(f, lambda);
         Vec3Array w = v;
         filter.apply(w);
         EXPECT_LT((momentum(f, w) - p0).norm(), 1e-14) << lambda;
         Real spread = 0;
         for (const Vec3& q : w) spread += (q - p0 / mat.mass).squaredNorm();
-        EXPECT_LT(spread, 0.8 * spread0);  // it smooths
+        EXPECT_LT(spread, 0.95 * spread0) << lambda;  // it smooths
+        if (previous_spread > 0) {
+            EXPECT_LT(spread, previous_spread) << lambda;  // lambda controls the strength
+        }
+        previous_spread = spread;
+    }
+    {
+        VelocityFilter filter(f, 1.0);
+        Vec3Array w = v;
+        filter.apply(w);
+        Real spread = 0;
+        for (const Vec3& q : w) spread += (q - p0 / mat.mass).squaredNorm();
+        EXPECT_LT(spread, 0.5 * spread0);  // lambda = 1 is a strong low-pass
     }
     // A uniform velocity is left alone.
     VelocityFilter filter(f, 1.0);
@@ -68,19 +81,82 @@ TEST(VelocityFilter, PreservesLinearMomentumWithUnequalMasses) {
     for (const Vec3& q : w) EXPECT_LT((q - Vec3(1, 2, 3)).norm(), 1e-14);
 }
 
-TEST(VelocityFilter, EqualMassesReproduceAlgorithmOne) {
-    // A chain of three equal masses at distance d: vertex 1 has two neighbours.
+TEST(VelocityFilter, EqualMassesReproduceTheKernelWeightedAverage) {
+    // A chain of three equal masses at distance d: vertex 1 has two neighbours. The rest
+    // spacing is d, so the kernel sees d = 1 (distances in rest-spacing units).
     Material mat = undamped();
     const Real d = 0.1, lambda = 2;
     ForceModel f({Spring{0, 1, d, 1, SpringKind::Structural}, Spring{1, 2, d, 1, SpringKind::Structural}},
                  {1.0, 1.0, 1.0}, {}, mat);
-    Vec3Array v = {Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 4)};
-    VelocityFilter(f, lambda).apply(v);
-    const Real beta = lambda * std::exp(-lambda * d);
+    Vec3Array v = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 4)};
+    VelocityFilter filter(f, lambda);
+    EXPECT_DOUBLE_EQ(filter.restSpacing(), d);
+    EXPECT_EQ(filter.capScale(), 1);
+    filter.apply(v);
+    const Real beta = lambda * std::exp(-lambda * 1.0);  // eq. 4.17 at one spacing
     // Middle vertex (norm = lambda + 2 beta, the ends have lambda + beta, so min picks the
-    // middle's share): v1 = (lambda v1 + beta (v0+v1)/2 + beta (v2+v1)/2) / norm1.
-    const Vec3 expect1 = (beta * Vec3(1, 0, 0) / 2 + beta * Vec3(0, 0, 4) / 2) / (lambda + 2 * beta);
+    // middle's share): v1 = (lambda v1 + beta v0 + beta v2) / norm1.
+    const Vec3 expect1 = (lambda * Vec3(0, 1, 0) + beta * Vec3(1, 0, 0) + beta * Vec3(0, 0, 4)) / (lambda + 2 * beta);
     EXPECT_LT((v[1] - expect1).norm(), 1e-14);
+    // End 0 exchanges the same momentum with 1: v0 = 1 + beta/norm1 (v1 - v0).
+    const Vec3 expect0 = Vec3(1, 0, 0) + beta / (lambda + 2 * beta) * (Vec3(0, 1, 0) - Vec3(1, 0, 0));
+    EXPECT_LT((v[0] - expect0).norm(), 1e-14);
+}
+
+TEST(VelocityFilter, NeverReversesAVelocityMode) {
+    // Excessive filtering (lambda << 1) would flip the sign of the roughest modes; the cap
+    // keeps every mode's factor >= 1 - kMaxRemoval. Power iteration on -F: no direction
+    // has v . M F v < -tiny.
+    const int n = 12;
+    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
+    const Material mat = undamped();
+    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), {}, mat);
+    for (Real lambda : {0.05, 0.3, 1.0}) {
+        VelocityFilter filter(f, lambda);
+        if (lambda < 0.5) {
+            EXPECT_LT(filter.capScale(), 1) << lambda;
+        }
+        // The alternating (checkerboard) velocity and random ones.
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<Real> u(-1, 1);
+        for (int trial = 0; trial < 4; ++trial) {
+            Vec3Array v(f.vertexCount());
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i)
+                    v[i + n * j] = trial == 0 ? Vec3(((i + j) % 2) ? 1 : -1, 0, 0) : Vec3(u(rng), u(rng), u(rng));
+            // Iterate G = I - F a few times to approach its top mode, then check F there.
+            for (int it = 0; it < 60; ++it) {
+                Vec3Array w = v;
+                filter.apply(w);
+                Real scale = 0;
+                for (Index i = 0; i < f.vertexCount(); ++i) v[i] -= w[i], scale = std::max(scale, v[i].norm());
+                for (Vec3& q : v) q /= scale;
+            }
+            Vec3Array w = v;
+            filter.apply(w);
+            Real vfv = 0, vv = 0;
+            for (Index i = 0; i < f.vertexCount(); ++i) vfv += f.masses()[i] * v[i].dot(w[i]), vv += f.masses()[i] * v[i].squaredNorm();
+            EXPECT_GT(vfv / vv, -1e-3) << lambda << " trial " << trial;
+        }
+    }
+}
+
+TEST(VelocityFilter, LambdaOneGivesAtLeastAQuarterMoreDtAndAlgorithmTwoPredictsIt) {
+    // Sec. 4.4.4.1: every experiment allowed at least 25 % more dt; sec. 4.4.3: Algorithm 2
+    // predicts the filtered limit (here with the symplectic-Euler bound of stability.h).
+    const int n = 10;
+    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
+    const auto c = gridCorners(n, n);
+    const Material mat = undamped();
+    IntegratorSettings plain, filtered;
+    filtered.filter = 1.0;
+    EmpiricalOptions o;
+    o.steps = 500;
+    const Real e_plain = empiricalMaxDt(mesh, mat, {c[0], c[1]}, plain, o);
+    const Real e_filtered = empiricalMaxDt(mesh, mat, {c[0], c[1]}, filtered, o);
+    EXPECT_GE(e_filtered / e_plain, 1.25) << e_filtered << " vs " << e_plain;
+    Cloth cloth(mesh, mat, {c[0], c[1]}, filtered);
+    EXPECT_NEAR(cloth.predictedMaxDt(), e_filtered, 0.1 * e_filtered);
 }
 
 TEST(PowerMethod, MatchesDenseEigenSolveOnSmallMeshes) {

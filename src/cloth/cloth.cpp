@@ -80,28 +80,57 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
     backup_.x = state_.x, backup_.v = state_.v;  // copies into warm buffers: no allocation
     backup_.x_prev = state_.x_prev, backup_.v_prev = state_.v_prev;
     backup_.has_history = state_.has_history;
-    const Real e0 = freeEnergy();
+    // e0 = kinetic + springs + drag at the step's start. The spring part (one length per
+    // spring, the costly term) comes from the step's first force pass when that pass
+    // records it (ForceModel::armSpringEnergyRecord), else from a separate pass.
+    const Real e0_vertex = forces_->kineticEnergy(state_.v) + forces_->dragEnergy(state_.x);
+    const Vec3* x0 = state_.x.data();
+    forces_->armSpringEnergyRecord();
     integrator_->step(state_, *forces_, dt);
-    bool ok = integrator_->lastSolveSucceeded() && finite(state_.x) && finite(state_.v);
+    Real spring0 = 0;
+    if (!forces_->recordedSpringEnergy(x0, spring0)) spring0 = forces_->springEnergy(backup_.x);
+    const Real e0 = e0_vertex + spring0;
+    bool ok = integrator_->lastSolveSucceeded();
     if (ok) {
         // Energy balance over the step: free energy (kinetic + springs + drag) after,
         // minus the work of gravity, of the external buffer and of the wind's push on
         // the displacement. Air friction and damping only take energy out, so on a stable
         // step this stays near e0; an explosion multiplies it by orders of magnitude. The
         // exchanged work is added to the reference so a cloth starting at rest is fine.
+        // One pass over the vertices: finiteness, work and kinetic energy together.
         const auto& m = forces_->masses();
         const Vec3Array& ext = forces_->externalForces();
         const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
-        Real work = 0, exchanged = 0;
+        Real work = 0, exchanged = 0, kinetic = 0, finite_sum = 0, moved = 0;
         for (Index i = 0; i < vertexCount(); ++i) {
-            const Vec3 dx = state_.x[i] - backup_.x[i];
+            const Vec3& x1 = state_.x[i];
+            const Vec3& v1 = state_.v[i];
+            finite_sum += x1.sum() + v1.sum();  // NaN/inf anywhere makes the sum non-finite
+            const Vec3 dx = x1 - backup_.x[i];
             const Vec3 force = m[i] * gravity + ext[i] + wind_force;
             work += force.dot(dx);
+            kinetic += m[i] * v1.squaredNorm();
+            moved += forces_->incidentStiffness(i) * dx.squaredNorm();
             // Forward Euler gains speed before it moves: count the work over h |v1| too.
-            exchanged += force.norm() * (dx.norm() + dt * state_.v[i].norm());
+            const Real fn = force.squaredNorm();
+            if (fn != 0) exchanged += std::sqrt(fn) * (dx.norm() + dt * v1.norm());
         }
-        const Real e1 = freeEnergy();
-        ok = std::isfinite(e1) && (e1 - work) <= 10 * (e0 + exchanged) + std::numeric_limits<Real>::min();
+        // A finite overflow in the sum (|x| ~ 1e308) is caught by the finite() fallback.
+        ok = std::isfinite(finite_sum) || (finite(state_.x) && finite(state_.v));
+        if (ok) {
+            // The spring energy after the step without a pass over the springs when a bound
+            // settles it: |l1 - L| <= |l0 - L| + |dx_i| + |dx_j| gives
+            //   E1 <= 2 E0 + 2 sum_i K_i |dx_i|^2   (K_i: stiffness sum at vertex i).
+            // Accepting on the bound accepts only steps the exact energy accepts; when the
+            // bound is inconclusive the exact energy decides. Same decisions, cheaper.
+            const Real limit = 10 * (e0 + exchanged) + std::numeric_limits<Real>::min();
+            const Real e1_vertex = 0.5 * kinetic + forces_->dragEnergy(state_.x);
+            const Real bound = e1_vertex + 2 * spring0 + 2 * moved;
+            if (!(std::isfinite(bound) && bound - work <= limit)) {
+                const Real e1 = e1_vertex + forces_->springEnergy(state_.x);
+                ok = std::isfinite(e1) && (e1 - work) <= limit;
+            }
+        }
     }
     if (!ok) {
         std::swap(state_, backup_);
@@ -156,10 +185,11 @@ Real Cloth::predictedMaxDt() const {
     Real k = 0;
     if (settings_.filter > 0) {
         if (k0_filter_lambda_ != settings_.filter) {
-            k0_filtered_ = largestEigenvalue(*forces_, state_.x, settings_.filter);
+            const FilteredSpectrum sp = filteredSpectrum(*forces_, state_.x, settings_.filter);
+            k0_filtered_ = sp.k0, filter_factor_ = sp.filter_factor;
             k0_filter_lambda_ = settings_.filter;
         }
-        k = k0_filtered_;
+        return cloth::predictedMaxDt(settings_.kind, k0_filtered_, filter_factor_);
     } else {
         k = k0();
     }

@@ -80,7 +80,7 @@ private:
     ClothState state_, backup_;
     mutable std::unique_ptr<Integrator> estimator_;  // separate workspace for errorEstimate
     mutable ClothState estimate_one_, estimate_two_;
-    mutable Real k0_ = -1, k0_filtered_ = -1, k0_filter_lambda_ = -1;
+    mutable Real k0_ = -1, k0_filtered_ = -1, k0_filter_lambda_ = -1, filter_factor_ = 1;
 };
 
 }  // namespace tomato::cloth

@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <string>
 
 #include "cloth/air_friction.h"
@@ -41,6 +42,42 @@ ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses, st
         incident_[fill[springs_[s].j]++] = 2 * s + 1;
     }
     spring_force_.resize(springs_.size());
+    packed_.reserve(springs_.size());
+    incident_stiffness_.assign(n, 0);
+    for (const Spring& sp : springs_) {
+        packed_.push_back({sp.i, sp.j, sp.stiffness, sp.rest});
+        incident_stiffness_[sp.i] += sp.stiffness, incident_stiffness_[sp.j] += sp.stiffness;
+    }
+}
+
+void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
+    // Eq. 9.7 + eq. 9.10 fused, on raw arrays: one length and one division per spring for
+    // both terms. Same values, same order as the generic springTotal path.
+    const Real d = material_.damping;
+    const Real* xp = x.data()->data();
+    const Real* vp = v.data()->data();
+    Real* fp = f.data()->data();
+    Real energy = 0;
+    for (const PackedSpring& s : packed_) {
+        const Index a = 3 * s.i, b = 3 * s.j;
+        const Real rx = xp[b] - xp[a], ry = xp[b + 1] - xp[a + 1], rz = xp[b + 2] - xp[a + 2];
+        const Real l = std::sqrt(rx * rx + ry * ry + rz * rz);
+        energy += s.stiffness * (l - s.rest) * (l - s.rest);
+        Real c;
+        if (l != 0) [[likely]] {
+            const Real inv_l = 1 / l;
+            const Real spring = springHasDirection(l, s.rest) ? s.stiffness * (l - s.rest) : 0;
+            const Real dv = (vp[b] - vp[a]) * rx + (vp[b + 1] - vp[a + 1]) * ry + (vp[b + 2] - vp[a + 2]) * rz;
+            const Real damp = d * dv * inv_l;
+            c = (spring + damp) * inv_l;
+        } else {
+            c = s.rest == 0 ? s.stiffness : 0;
+        }
+        const Real fx = c * rx, fy = c * ry, fz = c * rz;
+        fp[a] += fx, fp[a + 1] += fy, fp[a + 2] += fz;
+        fp[b] -= fx, fp[b + 1] -= fy, fp[b + 2] -= fz;
+    }
+    if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
 }
 
 void ForceModel::setDragForce(Index vertex, const Vec3& target, Real stiffness) {
@@ -90,11 +127,15 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
     const Index ns = static_cast<Index>(springs_.size());
     if (omp_get_max_threads() == 1) {
         for (Index i = 0; i < n; ++i) f[i] = vertexForce(i);
-        for (Index s = 0; s < ns; ++s) {
+        if (dm == DampingModel::Projected) {
+            scatterProjected(x, v, f);  // records the spring energy when armed
+        } else {
+            for (Index s = 0; s < ns; ++s) {
             const Spring& sp = springs_[s];
             const Vec3 fs = springTotal(sp);
             f[sp.i] += fs;
             f[sp.j] -= fs;
+            }
         }
     } else {
 #pragma omp parallel if (n >= kParallelMinimum)
@@ -115,6 +156,7 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
             }
         }
     }
+    record_armed_ = false;  // only the first pass of a step may record
     if (vertex_terms)
         for (const DragForce& dr : drags_) f[dr.vertex] += dr.stiffness * (dr.target - x[dr.vertex]);
 }
@@ -141,9 +183,15 @@ Real ForceModel::kineticEnergy(const Vec3Array& v) const {
 }
 
 Real ForceModel::springEnergy(const Vec3Array& x) const {
+    const Real* xp = x.data()->data();
     Real e = 0;
-    for (const Spring& s : springs_) e += cloth::springEnergy(x[s.i], x[s.j], s.stiffness, s.rest);
-    return e;
+    for (const PackedSpring& s : packed_) {
+        const Index a = 3 * s.i, b = 3 * s.j;
+        const Real rx = xp[b] - xp[a], ry = xp[b + 1] - xp[a + 1], rz = xp[b + 2] - xp[a + 2];
+        const Real stretch = std::sqrt(rx * rx + ry * ry + rz * rz) - s.rest;
+        e += s.stiffness * stretch * stretch;
+    }
+    return 0.5 * e;
 }
 
 Real ForceModel::gravityEnergy(const Vec3Array& x) const {

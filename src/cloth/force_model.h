@@ -58,6 +58,18 @@ public:
     Real gravityEnergy(const Vec3Array& x) const;  // -sum m g.x
     Real dragEnergy(const Vec3Array& x) const;
 
+    // Spring energy recorded as a by-product of a force pass (the one-thread projected
+    // pass computes every length anyway): armSpringEnergyRecord() makes the next pass
+    // record it; recordedSpringEnergy tells whether that pass ran on the array `x`
+    // (same buffer) and gives the energy. Cloth::step uses it for its energy check.
+    void armSpringEnergyRecord() const { record_armed_ = true, recorded_x_ = nullptr; }
+    bool recordedSpringEnergy(const Vec3* x, Real& energy) const {
+        energy = recorded_energy_;
+        return recorded_x_ != nullptr && recorded_x_ == x;
+    }
+    // Sum of the stiffnesses of the springs at vertex i (bounds the energy change).
+    Real incidentStiffness(Index i) const { return incident_stiffness_[i]; }
+
     // Springs incident to each vertex, in increasing spring order: entry e of vertex i
     // (incidentBegin(i) <= e < incidentBegin(i+1)) is 2*s + (i is the spring's j end).
     Index incidentBegin(Index i) const { return incident_offsets_[i]; }
@@ -65,6 +77,14 @@ public:
 
 private:
     void accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f, bool vertex_terms) const;
+    // One-thread spring pass for the projected model (the hot loop of every explicit step).
+    void scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const;
+
+    // Springs as the hot loops read them: 24 bytes, no kind.
+    struct PackedSpring {
+        Index i, j;
+        Real stiffness, rest;
+    };
 
     std::vector<Spring> springs_;
     std::vector<Real> masses_, inv_masses_;
@@ -74,6 +94,11 @@ private:
     Vec3Array external_;
     std::vector<DragForce> drags_;
     std::vector<Index> incident_offsets_, incident_;
+    std::vector<PackedSpring> packed_;
+    std::vector<Real> incident_stiffness_;
+    mutable bool record_armed_ = false;
+    mutable const Vec3* recorded_x_ = nullptr;
+    mutable Real recorded_energy_ = 0;
     mutable Vec3Array spring_force_;  // scratch for the parallel gather
 };
 

@@ -52,10 +52,10 @@ private:
 
 class CholmodSolver final : public LinearSolver {
 public:
-    explicit CholmodSolver(CholmodOrdering ordering) {
+    explicit CholmodSolver(const CholmodOptions& o) : options_(o) {
         cholmod_common& c = llt_.cholmod();
         c.nmethods = 1;
-        c.method[0].ordering = ordering == CholmodOrdering::Metis ? CHOLMOD_METIS : CHOLMOD_AMD;
+        c.method[0].ordering = o.ordering == CholmodOrdering::Metis ? CHOLMOD_METIS : CHOLMOD_AMD;
         c.postorder = 1;
     }
     bool solve(const SparseMatrix& A, const VectorX& b, VectorX& x) override {
@@ -63,15 +63,60 @@ public:
             llt_.analyzePattern(A);  // once: the pattern never changes (JacobianAssembly)
             analysed_ = true;
         }
+        iterations_ = 0;
+        if (options_.refactor_iterations > 0 && factored_ && preconditionedCg(A, b, x)) return true;
+        return factorAndSolve(A, b, x);
+    }
+    int iterations() const override { return iterations_; }
+    int factorizations() const override { return factorizations_; }
+
+private:
+    bool factorAndSolve(const SparseMatrix& A, const VectorX& b, VectorX& x) {
         llt_.factorize(A);
-        if (llt_.info() != Eigen::Success) return false;
+        ++factorizations_;
+        factored_ = llt_.info() == Eigen::Success;
+        if (!factored_) return false;
         x = llt_.solve(b);
         return llt_.info() == Eigen::Success && x.allFinite();
     }
+    // CG on A x = b preconditioned by the kept factor; false when it needs more than
+    // refactor_iterations iterations (x is then left for factorAndSolve to overwrite).
+    bool preconditionedCg(const SparseMatrix& A, const VectorX& b, VectorX& x) {
+        const Real bnorm = b.norm();
+        if (bnorm == 0) {
+            x.setZero();
+            return true;
+        }
+        // A is stored full (both triangles): A^T x = A x runs as a row-major product, which
+        // Eigen parallelises with a fixed per-row sum (deterministic for any thread count).
+        r_.noalias() = b - A.transpose() * x;
+        const Real target = options_.tolerance * std::max(bnorm, Real((b - r_).norm()));  // as CgSolver
+        if (r_.norm() <= target) return true;
+        z_ = llt_.solve(r_);
+        p_ = z_;
+        Real rz = r_.dot(z_);
+        for (int k = 1; k <= options_.refactor_iterations; ++k) {
+            q_.noalias() = A.transpose() * p_;
+            const Real pq = p_.dot(q_);
+            if (!(pq > 0)) return false;
+            const Real alpha = rz / pq;
+            x += alpha * p_;
+            r_ -= alpha * q_;
+            iterations_ = k;
+            if (r_.norm() <= target) return x.allFinite();
+            z_ = llt_.solve(r_);
+            const Real rz_next = r_.dot(z_);
+            p_ = z_ + (rz_next / rz) * p_;
+            rz = rz_next;
+        }
+        return false;
+    }
 
-private:
+    CholmodOptions options_;
     Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt_;
-    bool analysed_ = false;
+    VectorX r_, z_, p_, q_;
+    bool analysed_ = false, factored_ = false;
+    int iterations_ = 0, factorizations_ = 0;
 };
 
 }  // namespace
@@ -83,11 +128,24 @@ std::unique_ptr<LinearSolver> makeCgSolver(Real tolerance, int max_iterations) {
 }
 
 std::unique_ptr<LinearSolver> makeCholmodSolver(CholmodOrdering ordering) {
-    return std::make_unique<CholmodSolver>(ordering);
+    CholmodOptions o;
+    o.ordering = ordering;
+    return std::make_unique<CholmodSolver>(o);
+}
+
+std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options) {
+    if (options.refactor_iterations < 0) throw InputError("cholmod refactor iterations must be >= 0");
+    if (!(options.tolerance > 0)) throw InputError("cholmod tolerance must be > 0");
+    return std::make_unique<CholmodSolver>(options);
 }
 
 std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& s) {
-    if (s.solver == LinearSolverKind::Cholmod) return makeCholmodSolver();
+    if (s.solver == LinearSolverKind::Cholmod) {
+        CholmodOptions o;
+        o.refactor_iterations = 8;
+        o.tolerance = std::min<Real>(s.cg_tolerance, 1e-8);
+        return makeCholmodSolver(o);
+    }
     return makeCgSolver(s.cg_tolerance, s.cg_max_iterations);
 }
 

@@ -1,6 +1,7 @@
 #include "cloth/stability.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -25,7 +26,12 @@ bool anyFree(const ForceModel& f) {
 
 Real largestEigenvalue(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
                        const PowerMethodOptions& options) {
-    if (!anyFree(forces) || forces.springs().empty()) return 0;
+    return filteredSpectrum(forces, x, filter_lambda, options).k0;
+}
+
+FilteredSpectrum filteredSpectrum(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
+                                  const PowerMethodOptions& options) {
+    if (!anyFree(forces) || forces.springs().empty()) return {};
     const Index n = forces.vertexCount();
     JacobianAssembly assembly(forces);
     // K = -df/dx (definite). Pinned rows/columns are cut; M^-1 is zero there.
@@ -43,7 +49,7 @@ Real largestEigenvalue(const ForceModel& forces, const Vec3Array& x, Real filter
     VectorX v(3 * n), y(3 * n);
     for (Index i = 0; i < 3 * n; ++i) v[i] = inv_m[i / 3] > 0 ? uni(rng) : 0;
     Vec3Array as_vec3(n);
-    Real estimate = 0, previous = -1;
+    Real estimate = 0, previous = -1, factor = 1;
     for (int it = 0; it < options.max_iterations; ++it) {
         y.noalias() = K * v;  // line 3: v <- A v, with A = M^-1 K
         Real quotient_num = v.dot(y), quotient_den = 0;
@@ -52,7 +58,7 @@ Real largestEigenvalue(const ForceModel& forces, const Vec3Array& x, Real filter
             y[i] *= inv_m[i / 3];
         }
         const Real alpha = y.cwiseAbs().maxCoeff();  // line 4
-        if (!(alpha > 0)) return 0;
+        if (!(alpha > 0)) return {};
         // Without the filter the Rayleigh quotient v.Kv / v.Mv (M^-1 K is symmetric in the
         // M inner product) is the sharper estimate; with it, Algorithm 2's alpha.
         estimate = filter ? alpha : quotient_num / quotient_den;
@@ -60,12 +66,19 @@ Real largestEigenvalue(const ForceModel& forces, const Vec3Array& x, Real filter
         if (filter) {   // line 6
             for (Index i = 0; i < n; ++i) as_vec3[i] = v.segment<3>(3 * i);
             filter->apply(as_vec3);
-            for (Index i = 0; i < n; ++i) v.segment<3>(3 * i) = as_vec3[i];
+            Real num = 0, den = 0;  // the filter's factor on this mode, M inner product
+            for (Index i = 0; i < n; ++i) {
+                const Vec3 u = v.segment<3>(3 * i);
+                num += m[i] * u.dot(as_vec3[i]);
+                den += m[i] * u.squaredNorm();
+                v.segment<3>(3 * i) = as_vec3[i];
+            }
+            if (den > 0) factor = std::clamp<Real>(num / den, 1e-12, 1);
         }
         if (it > 10 && std::abs(estimate - previous) <= options.tolerance * estimate) break;
         previous = estimate;
     }
-    return estimate;
+    return {estimate, filter ? factor : 1};
 }
 
 Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x) {
@@ -87,9 +100,10 @@ Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x) {
     return es.eigenvalues().maxCoeff();
 }
 
-Real predictedMaxDt(IntegratorKind kind, Real k0) {
+Real predictedMaxDt(IntegratorKind kind, Real k0, Real g) {
     if (isImplicit(kind) || !(k0 > 0)) return kInfinity;
     if (kind == IntegratorKind::RK4) return 2 * std::sqrt(2.0) / std::sqrt(k0);
+    if (kind == IntegratorKind::SymplecticEuler && g < 1) return std::sqrt(2 * (1 + g) / k0);
     return 2 / std::sqrt(k0);  // eq. 4.18
 }
 

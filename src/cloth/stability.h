@@ -28,6 +28,15 @@ struct PowerMethodOptions {
 Real largestEigenvalue(const ForceModel& forces, const Vec3Array& x, Real filter_lambda = 0,
                        const PowerMethodOptions& options = {});
 
+// Algorithm 2 with the filter, and the filter's factor on the dominant mode:
+// filter_factor = (u . M F u) / (u . M u) for the converged u = M^-1 K v (1 without filter).
+struct FilteredSpectrum {
+    Real k0 = 0;             // largest eigenvalue of F M^-1 K (Algorithm 2's alpha)
+    Real filter_factor = 1;  // g of that mode, in (0, 1]
+};
+FilteredSpectrum filteredSpectrum(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
+                                  const PowerMethodOptions& options = {});
+
 // Reference: dense symmetric eigen-solve of M^-1/2 K M^-1/2 (small meshes only).
 Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x);
 
@@ -37,7 +46,15 @@ Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x);
 // damped systems); +infinity for the implicit methods and for k0 = 0. Note: undamped
 // forward Euler is unstable at every dt (its amplitude grows by sqrt(1 + dt^2 k0) per
 // step); eq. 4.18 is the bound of the oscillation, not of energy growth.
-Real predictedMaxDt(IntegratorKind kind, Real k0);
+//
+// With the filter, k0 is the filtered one (Algorithm 2) and g its mode's filter factor.
+// Symplectic Euler filters the new velocity before the position update: on a mode
+// (stiffness w^2, factor g) the step v' = g (v - h w^2 x), x' = x + h v' has
+// trace 1 + g - g h^2 w^2 and determinant g, stable while g h^2 w^2 <= 2 (1 + g); with
+// k0 = g w^2 that is dt <= sqrt(2 (1 + g) / k0), eq. 4.18 again at g = 1 (eq. 4.18
+// applied to the filtered k0 alone over-predicts by up to sqrt(2 / (1 + g))). The other
+// explicit methods filter after the step: eq. 4.18 / the RK4 bound on the filtered k0.
+Real predictedMaxDt(IntegratorKind kind, Real k0, Real filter_factor = 1);
 
 // Boxerman criterion (eq. 4.6): (dt/m)(dt k + 2 d) <= 0.5, written with k/m = k0 and
 // d/m = damping_per_mass (s^-1). boxermanMaxDt is its largest dt.

@@ -5,18 +5,37 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/error.h"
 
 namespace tomato::cloth {
 
+namespace {
+
+// Rest spacing h: mean rest length of the structural springs (mesh edges); falls back to
+// all springs with L > 0, then to 1 m.
+Real meanRestSpacing(const std::vector<Spring>& springs) {
+    for (bool structural_only : {true, false}) {
+        Real sum = 0;
+        std::size_t count = 0;
+        for (const Spring& s : springs)
+            if (s.rest > 0 && (!structural_only || s.kind == SpringKind::Structural)) sum += s.rest, ++count;
+        if (count > 0) return sum / Real(count);
+    }
+    return 1;
+}
+
+}  // namespace
+
 VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(forces), lambda_(lambda) {
     if (!(lambda > 0)) throw InputError("velocity filter lambda must be > 0, got " + std::to_string(lambda));
     const auto& springs = forces.springs();
     const Index n = forces.vertexCount();
-    std::vector<Real> beta(springs.size()), norm(n, lambda);
+    spacing_ = meanRestSpacing(springs);
+    std::vector<Real> beta(springs.size()), norm(n, lambda);  // norm starts at beta(0) = lambda
     for (std::size_t s = 0; s < springs.size(); ++s) {
-        beta[s] = lambda * std::exp(-lambda * std::abs(springs[s].rest));  // eq. 4.17
+        beta[s] = lambda * std::exp(-lambda * std::abs(springs[s].rest / spacing_));  // eq. 4.17
         norm[springs[s].i] += beta[s];
         norm[springs[s].j] += beta[s];
     }
@@ -24,29 +43,59 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(
     const auto& m = forces.masses();
     for (std::size_t s = 0; s < springs.size(); ++s) {
         const Index i = springs[s].i, j = springs[s].j;
-        Real c = 0.5 * beta[s] * std::min(m[i] / norm[i], m[j] / norm[j]);
+        Real c = beta[s] * std::min(m[i] / norm[i], m[j] / norm[j]);
         if (forces.isPinned(i) || forces.isPinned(j)) c = 0;
         wi_[s] = c / m[i];
         wj_[s] = c / m[j];
     }
     scratch_.resize(n);
+    // Largest eigenvalue of G = I - F (self-adjoint in the mass inner product) by power
+    // iteration from a fixed random start; Rayleigh quotient in the M norm.
+    if (springs.empty() || n == 0) return;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    Vec3Array q(n), fq(n);
+    for (Vec3& e : q) e = Vec3(u(rng), u(rng), u(rng));
+    Real rho = 0;
+    for (int it = 0; it < 200; ++it) {
+        applyTo(q, fq);
+        Real num = 0, den = 0;
+        for (Index i = 0; i < n; ++i) {
+            fq[i] = q[i] - fq[i];  // G q
+            num += m[i] * q[i].dot(fq[i]);
+            den += m[i] * q[i].squaredNorm();
+        }
+        if (!(den > 0)) break;
+        const Real next = num / den;
+        Real scale = 0;
+        for (Index i = 0; i < n; ++i) scale = std::max(scale, fq[i].cwiseAbs().maxCoeff());
+        if (!(scale > 0)) break;
+        for (Index i = 0; i < n; ++i) q[i] = fq[i] / scale;
+        const bool converged = it > 20 && std::abs(next - rho) <= 1e-4 * next;
+        rho = next;
+        if (converged) break;
+    }
+    if (rho > kMaxRemoval) {
+        cap_scale_ = kMaxRemoval / rho;
+        for (std::size_t s = 0; s < springs.size(); ++s) wi_[s] *= cap_scale_, wj_[s] *= cap_scale_;
+    }
 }
 
-void VelocityFilter::apply(Vec3Array& v) const {
+void VelocityFilter::applyTo(const Vec3Array& v, Vec3Array& out) const {
     const auto& springs = forces_.springs();
     const Index n = forces_.vertexCount();
     const Index ns = static_cast<Index>(springs.size());
-    Vec3Array& out = scratch_;
     // Same terms in the same order on both paths: bitwise equal for any thread count.
-    if (omp_get_max_threads() == 1) {
+    if (omp_get_max_threads() == 1 || n < kParallelMinimum) {
         std::copy(v.begin(), v.end(), out.begin());
         for (Index s = 0; s < ns; ++s) {
-            const Vec3 d = v[springs[s].j] - v[springs[s].i];
-            out[springs[s].i] += wi_[s] * d;
-            out[springs[s].j] -= wj_[s] * d;
+            const Index i = springs[s].i, j = springs[s].j;
+            const Vec3 d = v[j] - v[i];
+            out[i] += wi_[s] * d;
+            out[j] -= wj_[s] * d;
         }
     } else {
-#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+#pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Vec3 vi = v[i];
             for (Index e = forces_.incidentBegin(i); e < forces_.incidentBegin(i + 1); ++e) {
@@ -60,7 +109,11 @@ void VelocityFilter::apply(Vec3Array& v) const {
             out[i] = vi;
         }
     }
-    v.swap(out);
+}
+
+void VelocityFilter::apply(Vec3Array& v) const {
+    applyTo(v, scratch_);
+    v.swap(scratch_);
 }
 
 }  // namespace tomato::cloth
