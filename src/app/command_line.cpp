@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/bench_hash.h"
 #include "app/commands.h"
 #include "app/stability_report.h"
 #include "app/study.h"
@@ -46,6 +47,15 @@ int runCommandLine(int argc, char** argv) {
     stability->add_option("--lambda", stab_opt.lambdas, "filter strengths to analyse (default: 0 1)");
     stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")->check(CLI::PositiveNumber);
 
+    std::string bench_what;
+    bool bench_json = false, bench_quick = false;
+    std::vector<long> bench_sizes;
+    auto* bench = app.add_subcommand("bench", "Thesis reproductions and scale benchmarks (JSON on stdout)");
+    bench->add_option("WHAT", bench_what, "hash")->required()->check(CLI::IsMember({"hash"}));
+    bench->add_flag("--json", bench_json, "print the JSON report (the only format; accepted for scripts)");
+    bench->add_flag("--quick", bench_quick, "tiny sizes (a smoke test, seconds)");
+    bench->add_option("--sizes", bench_sizes, "particle counts of the scale runs (default 1e4 1e5 1e6)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -61,6 +71,13 @@ int runCommandLine(int argc, char** argv) {
         if (*threads_opt) run_opt.threads = threads;
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
+    }
+    if (*bench) {
+        BenchHashOptions o;
+        o.quick = bench_quick;
+        o.scaleSizes = bench_sizes;
+        std::cout << benchHash(o).dump(2) << '\n';
+        return kOk;
     }
     if (*stability) return stabilityCommand(stab_opt, std::cout, std::cerr);
     if (*study) return studyScene(study_opt, std::cout, std::cerr);
