@@ -1,0 +1,18 @@
+#pragma once
+// Fluid particles as binary little-endian PLY (fluid_<name>_<frame>.ply; thesis 9.1's
+// particles for Blender, Houdini and ParaView). One vertex element, float properties
+// x y z vx vy vz density pressure; header documented in docs/fluid.md. Needs only core.
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace tomato::io {
+
+// Writes through a temporary file renamed into place. Throws tomato::InputError when the
+// arrays differ in length or a value is not finite (nothing is written then), and
+// std::runtime_error when the file cannot be written.
+void writeFluidPly(const std::string& path, const Vec3Array& x, const Vec3Array& v,
+                   const std::vector<Real>& density, const std::vector<Real>& pressure);
+
+}  // namespace tomato::io

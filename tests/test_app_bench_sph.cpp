@@ -1,0 +1,75 @@
+// `tomato bench sph` in quick mode, and the fluid PLY writer (src/io, reached through
+// the app library).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "app/bench_sph.h"
+#include "core/error.h"
+#include "io/ply_writer.h"
+
+using namespace tomato;
+
+TEST(BenchSph, QuickRunReportsEveryCase) {
+    app::BenchSphOptions o;
+    o.quick = true;
+    o.threads = {1};
+    const nlohmann::json j = app::benchSph(o);
+    ASSERT_EQ(j["runs"].size(), 3u);
+    for (const auto& r : j["runs"]) {
+        EXPECT_GT(r["particles"].get<long>(), 1000);
+        EXPECT_EQ(r["steps"].get<int>(), 2);
+        EXPECT_GT(r["us_per_particle_step"].get<double>(), 0);
+        EXPECT_GT(r["sim_seconds_per_wall_second"].get<double>(), 0);
+        EXPECT_LT(r["max_density_error"].get<double>(), 0.5);
+    }
+    EXPECT_THROW(app::benchSph({.quick = true, .solvers = {"nonsense"}}), InputError);
+}
+
+TEST(FluidPly, WritesBinaryLittleEndianWithTheDocumentedHeader) {
+    const std::string path = (std::filesystem::temp_directory_path() / "tomato_test_fluid.ply").string();
+    Vec3Array x = {Vec3(1, 2, 3), Vec3(-1, 0.5, 0)}, v = {Vec3(0.1, 0.2, 0.3), Vec3(0, 0, -1)};
+    std::vector<Real> rho = {1000, 998.5}, p = {12.5, 0};
+    io::writeFluidPly(path, x, v, rho, p);
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string all = ss.str();
+    const std::string end = "end_header\n";
+    const auto at = all.find(end);
+    ASSERT_NE(at, std::string::npos);
+    const std::string header = all.substr(0, at + end.size());
+    EXPECT_EQ(header.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+    EXPECT_NE(header.find("element vertex 2\n"), std::string::npos);
+    EXPECT_NE(header.find("property float x\nproperty float y\nproperty float z\nproperty float vx\n"
+                          "property float vy\nproperty float vz\nproperty float density\nproperty float pressure\n"),
+              std::string::npos);
+    ASSERT_EQ(all.size() - header.size(), 2u * 8u * 4u);
+    auto f = [&](int k) {
+        const unsigned char* b = reinterpret_cast<const unsigned char*>(all.data() + header.size() + 4 * k);
+        const std::uint32_t u = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 |
+                                std::uint32_t(b[3]) << 24;  // little endian by construction
+        float r;
+        std::memcpy(&r, &u, 4);
+        return r;
+    };
+    EXPECT_EQ(f(0), 1.0f);
+    EXPECT_EQ(f(2), 3.0f);
+    EXPECT_EQ(f(6), 1000.0f);
+    EXPECT_EQ(f(7), 12.5f);
+    EXPECT_EQ(f(8), -1.0f);
+    EXPECT_EQ(f(14), 998.5f);
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+
+    // Non-finite values: an error, and the previous file is untouched.
+    rho[1] = std::numeric_limits<Real>::quiet_NaN();
+    EXPECT_THROW(io::writeFluidPly(path, x, v, rho, p), InputError);
+    EXPECT_EQ(std::filesystem::file_size(path), all.size());
+    rho.pop_back();
+    EXPECT_THROW(io::writeFluidPly(path, x, v, rho, p), InputError);
+    std::filesystem::remove(path);
+}
