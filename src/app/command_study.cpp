@@ -159,7 +159,10 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
         const std::string json_path = opt.plot + ".json";
         io::writeFileAtomically(json_path, [&](std::ostream& o) { o << j.dump(); });
         const std::string script = std::string(TOMATO_SCRIPT_DIR) + "/plot_study.py";
-        const std::string cmd = "python3 '" + script + "' '" + json_path + "' '" + opt.plot + "'";
+        // Debian's interpreter first: matplotlib comes from python3-matplotlib, which a
+        // python3 earlier on PATH (pyenv, a venv) may not see.
+        const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+        const std::string cmd = python + " '" + script + "' '" + json_path + "' '" + opt.plot + "'";
         const int rc = std::system(cmd.c_str());
         std::filesystem::remove(json_path);
         if (rc != 0) {
