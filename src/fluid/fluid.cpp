@@ -71,9 +71,11 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
     solver_ = makeSolver(s);
     solver_->setup(walls_, spacing_);
     mass_ = solver_->particleMass(spacing_);
-    spatial::HierarchicalHash::Settings hs;
-    hs.particleRadius = s.radius;
-    search_ = std::make_unique<spatial::HierarchicalHash>(hs);
+    // Default: the in-module sorted grid. spatial::HierarchicalHash plugs in through
+    // setNeighbourSearch() (its order() is used for reordering as well); it is not the
+    // default yet because its in-progress ParticleCellGrid crashed when the OpenMP
+    // thread count changed between builds (2026-12-13).
+    search_ = std::make_unique<SortedGridSearch>();
     if (!meshes_.empty()) {
         BoundarySamples& bs = meshes_.samples();
         spatial::NeighbourLists nl;
