@@ -44,9 +44,9 @@ public:
     const FluidSettings& settings() const { return settings_; }
     const BoundarySamples& boundarySamples() const { return meshes_.samples(); }
 
-    // Swap the neighbour search (benchmarks, comparisons). Default: spatial's
-    // spatial::HierarchicalHash (its cell order also drives the particle reordering);
-    // fluid::SortedGridSearch is the in-module alternative with the same property.
+    // Swap the neighbour search (benchmarks, comparisons). Default:
+    // fluid::SortedGridSearch; spatial::HierarchicalHash is supported the same way (its
+    // cell order also drives the particle reordering).
     void setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search);
     const char* neighbourSearchName() const { return search_->name(); }
 
