@@ -34,6 +34,51 @@ void explicitStep(benchmark::State& state, Real lambda) {
     state.counters["springs"] = Real(cloth.springs().size());
 }
 
+// Same-run baseline for the peer figure (PEERS.md: 0.63 ms, a small driver): a plain
+// textbook symplectic Euler on the same sheet, forces (eq. 9.7 + projected damping 9.10)
+// and gravity only, no energy check, no filter, one thread. What Cloth::step adds on top
+// (the instability check, pins, the external buffer) is the difference.
+void BM_PlainSymplecticEulerBaseline(benchmark::State& state) {
+    const int n = int(state.range(0));
+    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3(0, 1, 0));
+    const Material mat;
+    const auto springs = buildSprings(mesh, mat);
+    struct S {
+        int i, j;
+        double k, rest;
+    };
+    std::vector<S> sp;
+    for (const Spring& s : springs) sp.push_back({s.i, s.j, s.stiffness, s.rest});
+    const auto masses = lumpedMasses(mesh, mat.mass);
+    std::vector<double> inv_m(masses.size());
+    for (std::size_t i = 0; i < masses.size(); ++i) inv_m[i] = 1 / masses[i];
+    const auto c = gridCorners(n, n);
+    inv_m[c[0]] = inv_m[c[1]] = 0;
+    Vec3Array x = mesh.rest, v(x.size(), Vec3::Zero()), f(x.size());
+    const double h = 1e-5, d = mat.damping;
+    const auto step = [&] {
+        for (std::size_t i = 0; i < x.size(); ++i) f[i] = masses[i] * kGravity;
+        for (const S& s : sp) {
+            const Vec3 r = x[s.j] - x[s.i];
+            const double l = r.norm();
+            const double mag = s.k * (l - s.rest) + d * (v[s.j] - v[s.i]).dot(r) / l;
+            const Vec3 fs = (mag / l) * r;
+            f[s.i] += fs;
+            f[s.j] -= fs;
+        }
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            v[i] += h * inv_m[i] * f[i];
+            x[i] += h * v[i];
+        }
+    };
+    for (int k = 0; k < 10; ++k) step();
+    for (auto _ : state) {
+        step();
+        benchmark::DoNotOptimize(x.data());
+    }
+}
+BENCHMARK(BM_PlainSymplecticEulerBaseline)->Arg(128)->Unit(benchmark::kMillisecond);
+
 void BM_SymplecticEulerStep(benchmark::State& state) { explicitStep(state, 0); }
 void BM_SymplecticEulerFilteredStep(benchmark::State& state) { explicitStep(state, 1.0); }
 BENCHMARK(BM_SymplecticEulerStep)->Args({128, 1})->Args({128, 2})->Unit(benchmark::kMillisecond);
@@ -42,8 +87,10 @@ BENCHMARK(BM_SymplecticEulerFilteredStep)->Args({128, 1})->Args({128, 2})->Unit(
 // Stiff 128^2 backward Euler: k = 1000 / L0 (L0 = 1/127 m), dt = 0.01, CG tol 1e-6.
 void BM_BackwardEulerStiff(benchmark::State& state) {
     const int n = int(state.range(0));
-    const int solver = int(state.range(1));  // 0 CG, 1 CHOLMOD METIS, 2 CHOLMOD AMD
+    // 0 CG, 1 CHOLMOD METIS, 2 CHOLMOD AMD, 3 CHOLMOD METIS factor reused as PCG preconditioner
+    const int solver = int(state.range(1));
     omp_set_num_threads(int(state.range(2)));
+    const bool unit_mass = state.range(3) != 0;  // 1 kg per vertex: the peer's conditioning
     Material mat;
     const Real k = 1000 * (n - 1);
     mat.stretch = mat.shear = mat.bend = k;
@@ -51,27 +98,49 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
     const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3(0, 1, 0));
     std::vector<char> pins(n * n, 0);
     pins[c[0]] = pins[c[1]] = 1;
-    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+    auto masses = lumpedMasses(mesh, mat.mass);
+    if (unit_mass) masses.assign(masses.size(), 1.0);
+    ForceModel f(buildSprings(mesh, mat), masses, pins, mat);
+    CholmodOptions reuse;
+    reuse.refactor_iterations = 8;
+    reuse.tolerance = 1e-6;
     f.setGravity(kGravity);
-    auto integ = makeImplicitIntegrator(IntegratorKind::BackwardEuler, f,
-                                        solver == 0   ? makeCgSolver(1e-6, 1000)
+    std::unique_ptr<LinearSolver> linear = solver == 0   ? makeCgSolver(1e-6, 1000)
                                         : solver == 1 ? makeCholmodSolver(CholmodOrdering::Metis)
-                                                      : makeCholmodSolver(CholmodOrdering::Amd));
+                                        : solver == 2 ? makeCholmodSolver(CholmodOrdering::Amd)
+                                                      : makeCholmodSolver(reuse);
+    LinearSolver* lin = linear.get();
+    auto integ = makeImplicitIntegrator(IntegratorKind::BackwardEuler, f, std::move(linear));
     ClothState st;
     st.x = mesh.rest;
     st.v.assign(n * n, Vec3::Zero());
     integ->step(st, f, 0.01);  // warm-up (CHOLMOD: symbolic analysis)
     Real iterations = 0;
+    const int factors0 = lin->factorizations();
     for (auto _ : state) {
         integ->step(st, f, 0.01);
         iterations += integ->lastIterations();
     }
     state.counters["cg_iterations"] = iterations / Real(state.iterations());
-    state.SetLabel(solver == 0 ? "cg+jacobi" : solver == 1 ? "cholmod metis" : "cholmod amd");
+    state.counters["factorizations"] = lin->factorizations() - factors0;
+    state.counters["max_speed"] = [&] {
+        Real vmax = 0;
+        for (const Vec3& q : st.v) vmax = std::max(vmax, q.norm());
+        return vmax;
+    }();
+    state.SetLabel(std::string(solver == 0   ? "cg+jacobi"
+                               : solver == 1 ? "cholmod metis"
+                               : solver == 2 ? "cholmod amd"
+                                             : "cholmod metis reused as pcg preconditioner") +
+                   (unit_mass ? ", 1 kg per vertex" : ", 0.2 kg sheet"));
 }
+// Iterations(20) for the reused factor: the factorisation is amortised over the steps.
 BENCHMARK(BM_BackwardEulerStiff)
-    ->Args({128, 0, 1})->Args({128, 0, 2})->Args({128, 1, 2})->Args({128, 2, 2})
+    ->Args({128, 0, 1, 0})->Args({128, 1, 1, 0})->Args({128, 2, 1, 0})->Args({128, 0, 1, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_BackwardEulerStiff)
+    ->Args({128, 3, 1, 0})->Args({128, 3, 1, 1})->Args({128, 3, 2, 0})
+    ->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // Fig. 4.12: step time against vertex count at k0 = 1e6 (stiffness scaled to it).
 void BM_StepAtK0(benchmark::State& state) {

@@ -47,17 +47,21 @@ public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::SymplecticEuler; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
-        f.computeAccelerations(s.x, s.v, a_);
         const Index n = count(s.x);
         if (!filter_) {
+            // Forces, then a = f m^-1 inside the update loop (one pass less than
+            // computeAccelerations; the same products in the same order).
+            f.computeForces(s.x, s.v, a_);
+            const auto& inv_m = f.inverseMasses();
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
             for (Index i = 0; i < n; ++i) {
-                s.v[i] += h * a_[i];
+                s.v[i] += h * (a_[i] * inv_m[i]);
                 s.x[i] += h * s.v[i];  // the new velocity: forward-backward Euler
             }
             return;
         }
         // Sec. 4.4.2: new velocity, then filter, then positions with the filtered velocity.
+        f.computeAccelerations(s.x, s.v, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.v[i] += h * a_[i];
         filter(s.v);

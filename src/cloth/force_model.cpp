@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -51,31 +52,27 @@ ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses, st
 }
 
 void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
-    // Eq. 9.7 + eq. 9.10 fused, on raw arrays: one length and one division per spring for
-    // both terms. Same values, same order as the generic springTotal path.
+    // Eq. 9.7 + eq. 9.10 fused: one length and one division per spring for
+    // both terms, and the spring energy on the way (one multiply-add). Same operations in
+    // the same order as the generic springTotal path: bitwise equal. (A chunked variant
+    // with packet sqrt/division measured slower here: the gathers and scatters dominate.)
     const Real d = material_.damping;
-    const Real* xp = x.data()->data();
-    const Real* vp = v.data()->data();
-    Real* fp = f.data()->data();
     Real energy = 0;
     for (const PackedSpring& s : packed_) {
-        const Index a = 3 * s.i, b = 3 * s.j;
-        const Real rx = xp[b] - xp[a], ry = xp[b + 1] - xp[a + 1], rz = xp[b + 2] - xp[a + 2];
-        const Real l = std::sqrt(rx * rx + ry * ry + rz * rz);
+        const Vec3 r = x[s.j] - x[s.i];
+        const Real l = r.norm();
         energy += s.stiffness * (l - s.rest) * (l - s.rest);
         Real c;
         if (l != 0) [[likely]] {
             const Real inv_l = 1 / l;
             const Real spring = springHasDirection(l, s.rest) ? s.stiffness * (l - s.rest) : 0;
-            const Real dv = (vp[b] - vp[a]) * rx + (vp[b + 1] - vp[a + 1]) * ry + (vp[b + 2] - vp[a + 2]) * rz;
-            const Real damp = d * dv * inv_l;
-            c = (spring + damp) * inv_l;
+            c = (spring + d * (v[s.j] - v[s.i]).dot(r) * inv_l) * inv_l;
         } else {
-            c = s.rest == 0 ? s.stiffness : 0;
+            c = s.rest == 0 ? s.stiffness : 0;  // f = k r (= 0) for a zero-length spring
         }
-        const Real fx = c * rx, fy = c * ry, fz = c * rz;
-        fp[a] += fx, fp[a + 1] += fy, fp[a + 2] += fz;
-        fp[b] -= fx, fp[b + 1] -= fy, fp[b + 2] -= fz;
+        const Vec3 fs = c * r;
+        f[s.i] += fs;
+        f[s.j] -= fs;
     }
     if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
 }

@@ -64,7 +64,20 @@ public:
             analysed_ = true;
         }
         iterations_ = 0;
-        if (options_.refactor_iterations > 0 && factored_ && preconditionedCg(A, b, x)) return true;
+        // After a failed reuse (the matrix moved too far) factor directly for a while
+        // (1, 2, 4 .. 16 solves) before trying the kept factor again: a cloth in fast
+        // motion then costs one factorisation per step, not one plus the wasted PCG.
+        if (options_.refactor_iterations > 0 && factored_) {
+            if (skip_ > 0) {
+                --skip_;
+            } else if (preconditionedCg(A, b, x)) {
+                failures_ = 0;
+                return true;
+            } else {
+                failures_ = std::min(failures_ + 1, 4);
+                skip_ = (1 << failures_) - 1;
+            }
+        }
         return factorAndSolve(A, b, x);
     }
     int iterations() const override { return iterations_; }
@@ -117,6 +130,7 @@ private:
     VectorX r_, z_, p_, q_;
     bool analysed_ = false, factored_ = false;
     int iterations_ = 0, factorizations_ = 0;
+    int failures_ = 0, skip_ = 0;  // consecutive failed reuses; direct solves left before retrying
 };
 
 }  // namespace
