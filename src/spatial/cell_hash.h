@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/types.h"
+#include "spatial/prime.h"
 
 namespace tomato::spatial {
 
@@ -28,13 +29,16 @@ inline constexpr std::uint64_t kHashGamma = 83492791ULL;
 inline constexpr Real kMaxVoxelCoordinate = 4.0e15;
 
 // floor(v / cell) as an integer; throws when the coordinate is too far out for the
-// chosen cell size (a scene many orders of magnitude larger than its elements).
+// chosen cell size (a scene many orders of magnitude larger than its elements). The
+// floor is a truncation corrected by one below zero: std::floor is a library call on
+// baseline x86-64 (no SSE4.1 round instruction), and this runs for every voxel lookup.
 inline VoxelIndex voxelCoordinate(Real v, Real inverseCell) {
-    const Real q = std::floor(v * inverseCell);
+    const Real q = v * inverseCell;
     if (!(std::abs(q) < kMaxVoxelCoordinate))
         throw InputError("spatial hash: coordinate " + std::to_string(v) +
                          " is not finite or too large for cell size " + std::to_string(1 / inverseCell));
-    return VoxelIndex(q);
+    const VoxelIndex t = VoxelIndex(q);  // toward zero
+    return t - VoxelIndex(Real(t) > q);
 }
 
 inline Voxel voxelOf(const Vec3& p, Real inverseCell) {
@@ -48,6 +52,8 @@ inline std::uint64_t hashVoxelRaw(const Voxel& v) {
 }
 
 inline std::uint64_t hashVoxel(const Voxel& v, std::uint64_t tableSize) { return hashVoxelRaw(v) % tableSize; }
+// The same, reduced by a precomputed reciprocal (no division): equal results.
+inline std::uint64_t hashVoxel(const Voxel& v, const PrimeModulus& m) { return m.reduce(hashVoxelRaw(v)); }
 
 // The parent voxel `levels` classes up: classes are powers of two, so a voxel of class
 // c lies in exactly one voxel of class c + levels (thesis definition 5.1). An arithmetic

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include "core/error.h"
 #include "spatial/prime.h"
 #include "spatial/voxel_traversal.h"
@@ -36,11 +38,7 @@ void HierarchicalHash::beginStep() {
     inserted_ = false;
     if (++stamp_ == 0) {
         // Timestamp wrapped (after 4e9 steps): clear once so no stale cell reads as live.
-        for (ClassTable& t : classes_) {
-            std::fill(t.triangleStamp.begin(), t.triangleStamp.end(), 0);
-            std::fill(t.childStamp.begin(), t.childStamp.end(), 0);
-            std::fill(t.particleStamp.begin(), t.particleStamp.end(), 0);
-        }
+        for (ClassTable& t : classes_) std::fill(t.cells.begin(), t.cells.end(), Cell{});
         stamp_ = 1;
     }
 }
@@ -59,25 +57,15 @@ void HierarchicalHash::addClass(int exponent) {
     ClassTable t;
     t.exponent = exponent;
     t.inverseCell = std::ldexp(Real(1), -exponent);
-    const std::uint64_t m = tableSize_;
-    t.triangleStamp.assign(m, 0);
-    t.childStamp.assign(m, 0);
-    t.particleStamp.assign(m, 0);
-    t.triangleHead.assign(m, -1);
-    t.particleHead.assign(m, -1);
+    t.cells.assign(tableSize_, Cell{});
     auto at = std::find_if(classes_.begin(), classes_.end(), [&](const ClassTable& c) { return c.exponent < exponent; });
     classes_.insert(at, std::move(t));
 }
 
 void HierarchicalHash::resizeTables(std::uint64_t m) {
     tableSize_ = m;
-    for (ClassTable& t : classes_) {
-        t.triangleStamp.assign(m, 0);
-        t.childStamp.assign(m, 0);
-        t.particleStamp.assign(m, 0);
-        t.triangleHead.assign(m, -1);
-        t.particleHead.assign(m, -1);
-    }
+    modulus_ = PrimeModulus(m);
+    for (ClassTable& t : classes_) t.cells.assign(m, Cell{});
 }
 
 void HierarchicalHash::setUpClasses() {
@@ -91,6 +79,45 @@ void HierarchicalHash::setUpClasses() {
     if (exponents.empty()) return;
     exponents.push_back(exponents.back() + 1);  // the sentinel
     for (int e : exponents) addClass(e);
+}
+
+std::uint64_t HierarchicalHash::keyOf(const Voxel& v, int c) const {
+    std::uint64_t key = 0;
+    for (int i = 0; i <= c; ++i) key = modulus_.add(key, hashVoxel(parentVoxel(v, levels(i, c)), modulus_));
+    return key;
+}
+
+std::uint64_t HierarchicalHash::memoKey(const Voxel& v, int c, KeyMemo* memo) const {
+    // Eq. 5.3 from the largest class down; an ancestor met just before keeps its key.
+    std::uint64_t key = 0;
+    for (int i = 0; i <= c; ++i) {
+        const Voxel a = parentVoxel(v, levels(i, c));
+        KeyMemo& m = memo[i];
+        const int w = KeyMemo::way(a);
+        if (m.voxel[w] == a) {
+            key = m.key[w];
+        } else {
+            key = modulus_.add(key, hashVoxel(a, modulus_));
+            m.voxel[w] = a;
+            m.key[w] = key;
+        }
+    }
+    return key;
+}
+
+std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c) {
+    // The key of voxel a of class c as the ancestor of an inserted triangle voxel: its
+    // cell learns it has a child. Memoised, so each ancestor is marked once per run of
+    // voxels sharing it (the memo is reset with every insertTriangles()).
+    KeyMemo& m = insertMemo_[std::size_t(c)];
+    const int w = KeyMemo::way(a);
+    if (m.voxel[w] == a) return m.key[w];
+    std::uint64_t key = hashVoxel(a, modulus_);
+    if (c > 0) key = modulus_.add(ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1), key);
+    classes_[c].cells[key].childStamp = stamp_;
+    m.voxel[w] = a;
+    m.key[w] = key;
+    return key;
 }
 
 void HierarchicalHash::insertTriangles() {
@@ -132,45 +159,79 @@ void HierarchicalHash::insertTriangles() {
     if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
         triangleNodes_.reserve(2 * triangleNodes_.size());
     triangleNodes_.clear();
-    const std::uint64_t m = tableSize_;
+    insertMemo_.assign(classes_.size(), KeyMemo{});
     for (Index t = 0; t < nTriangles; ++t) {
         const int c = findClass(triangleClass_[t]);
-        const ClassTable& table = classes_[c];
+        ClassTable& table = classes_[c];
         const AABB& box = triangles_.boxes()[t];
         const Voxel lo = voxelOf(box.min, table.inverseCell), hi = voxelOf(box.max, table.inverseCell);
+        const int up = c > 0 ? levels(c - 1, c) : 0;
         for (VoxelIndex z = lo.z; z <= hi.z; ++z)
             for (VoxelIndex y = lo.y; y <= hi.y; ++y)
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
                     const Voxel v{x, y, z};
-                    // Eq. 5.3, descending from the largest class: each ancestor's key
-                    // shifts the next, and each ancestor learns it has a child.
-                    std::uint64_t key = 0;
-                    for (int i = 0; i <= c; ++i) {
-                        key = (key + hashVoxel(parentVoxel(v, classes_[i].exponent - table.exponent), m)) % m;
-                        if (i < c) classes_[i].childStamp[key] = stamp_;
+                    // Eq. 5.3: the parent's key (which marks every ancestor's child flag)
+                    // shifts this voxel's own eq. 5.2 hash.
+                    std::uint64_t key = hashVoxel(v, modulus_);
+                    if (c > 0) key = modulus_.add(ancestorKey(parentVoxel(v, up), c - 1), key);
+                    Cell& cell = table.cells[key];
+                    if (cell.triangleStamp != stamp_) {
+                        cell.triangleStamp = stamp_;
+                        cell.triangleHead = -1;
                     }
-                    ClassTable& target = classes_[c];
-                    if (target.triangleStamp[key] != stamp_) {
-                        target.triangleStamp[key] = stamp_;
-                        target.triangleHead[key] = -1;
-                    }
-                    triangleNodes_.push_back({t, target.triangleHead[key]});
-                    target.triangleHead[key] = Index(triangleNodes_.size() - 1);
+                    triangleNodes_.push_back({t, cell.triangleHead});
+                    cell.triangleHead = Index(triangleNodes_.size() - 1);
                 }
     }
-    if (seenBy_.size() < std::size_t(nTriangles)) seenBy_.resize(std::size_t(nTriangles), 0);
     if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
         particleNodes_.reserve(2 * std::size_t(particleCountHint_));
     particleNodes_.clear();
     inserted_ = true;
 }
 
-std::uint64_t HierarchicalHash::keyOf(const Voxel& v, int c) const {
-    const std::uint64_t m = tableSize_;
+void HierarchicalHash::visitVoxel(const Voxel& v, Index point, QueryScratch& q,
+                                  std::vector<CandidatePair>& out) const {
+    // Classes from the largest to C^p (fig. 5.4); a cell whose child flag is off has no
+    // triangle below it, so the smaller classes are skipped.
+    const int p = int(classes_.size()) - 1;
     std::uint64_t key = 0;
-    for (int i = 0; i <= c; ++i)
-        key = (key + hashVoxel(parentVoxel(v, classes_[i].exponent - classes_[c].exponent), m)) % m;
-    return key;
+    for (int c = 0; c <= p; ++c) {
+        const Voxel a = parentVoxel(v, levels(c, p));
+        KeyMemo& m = q.memo[std::size_t(c)];
+        const int w = KeyMemo::way(a);
+        if (m.voxel[w] == a) {
+            key = m.key[w];
+        } else {
+            key = modulus_.add(key, hashVoxel(a, modulus_));
+            m.voxel[w] = a;
+            m.key[w] = key;
+        }
+        const Cell& cell = classes_[c].cells[key];
+        if (cell.triangleStamp == stamp_)
+            for (Index k = cell.triangleHead; k >= 0; k = triangleNodes_[k].next) {
+                const Index tri = triangleNodes_[k].item;
+                if (q.seenBy[tri] != q.stamp) {
+                    q.seenBy[tri] = q.stamp;
+                    out.push_back({point, tri});
+                }
+            }
+        if (c < p && cell.childStamp != stamp_) break;
+    }
+}
+
+void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
+                                  QueryScratch& q, std::vector<CandidatePair>& out) {
+    const int p = int(classes_.size()) - 1;  // C^p, the smallest class
+    const Real cell = std::ldexp(Real(1), classes_[p].exponent);
+    for (Index i = begin; i < end; ++i) {
+        if (++q.stamp == 0) {
+            std::fill(q.seenBy.begin(), q.seenBy.end(), 0);
+            q.stamp = 1;
+        }
+        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) { visitVoxel(v, i, q, out); });
+        // The last voxel visited is the end voxel: its ancestors' keys are memoised.
+        if (insert) endKey_[i] = std::uint32_t(memoKey(voxelOf(xEnd[i], classes_[p].inverseCell), p, q.memo.data()));
+    }
 }
 
 void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert,
@@ -180,45 +241,47 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
                          std::to_string(xStart.size()) + " vs " + std::to_string(xEnd.size()) + ")");
     if (!inserted_) insertTriangles();
     if (classes_.empty()) return;
-    const int p = int(classes_.size()) - 1;  // C^p, the smallest class
-    const Real cell = std::ldexp(Real(1), classes_[p].exponent);
-    const std::uint64_t m = tableSize_;
     const Index n = Index(xStart.size());
-    for (Index i = 0; i < n; ++i) {
-        if (++queryStamp_ == 0) {
-            std::fill(seenBy_.begin(), seenBy_.end(), 0);
-            queryStamp_ = 1;
-        }
-        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) {
-            // Classes from the largest to C^p (fig. 5.4); a cell whose child flag is off
-            // has no triangle below it, so the smaller classes are skipped.
-            std::uint64_t key = 0;
-            for (int c = 0; c <= p; ++c) {
-                const ClassTable& t = classes_[c];
-                key = (key + hashVoxel(parentVoxel(v, t.exponent - classes_[p].exponent), m)) % m;
-                if (t.triangleStamp[key] == stamp_)
-                    for (Index k = t.triangleHead[key]; k >= 0; k = triangleNodes_[k].next) {
-                        const Index tri = triangleNodes_[k].item;
-                        if (seenBy_[tri] != queryStamp_) {
-                            seenBy_[tri] = queryStamp_;
-                            out.push_back({i, tri});
-                        }
-                    }
-                if (c < p && t.childStamp[key] != stamp_) break;
-            }
-        });
-        if (insert) {
-            ClassTable& t = classes_[p];
-            const std::uint64_t key = keyOf(voxelOf(xEnd[i], t.inverseCell), p);
-            if (t.particleStamp[key] != stamp_) {
-                t.particleStamp[key] = stamp_;
-                t.particleHead[key] = -1;
-            }
-            particleNodes_.push_back({i, t.particleHead[key]});
-            t.particleHead[key] = Index(particleNodes_.size() - 1);
-        }
+    if (insert && endKey_.size() < std::size_t(n)) endKey_.resize(std::size_t(n) + std::size_t(n) / 8);
+    // Below a few hundred points a parallel region costs more than it saves.
+    const int threads = n >= 256 ? omp_get_max_threads() : 1;
+    if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
+    for (int t = 0; t < threads; ++t) {
+        QueryScratch& q = scratch_[std::size_t(t)];
+        q.memo.assign(classes_.size(), KeyMemo{});  // classes may have changed
+        if (q.seenBy.size() < std::size_t(triangles_.count())) q.seenBy.resize(std::size_t(triangles_.count()), 0);
     }
-    if (insert) particleCountHint_ = std::max(particleCountHint_, n);
+    if (threads == 1) {
+        queryRange(xStart, xEnd, 0, n, insert, scratch_[0], out);
+    } else {
+        int used = 1;
+#pragma omp parallel num_threads(threads)
+        {
+            const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+            if (t == 0) used = nt;
+            QueryScratch& q = scratch_[std::size_t(t)];
+            q.pairs.clear();
+            // Contiguous ranges, concatenated in order below: the same sequence of pairs
+            // as one thread would give.
+            queryRange(xStart, xEnd, Index(std::int64_t(n) * t / nt), Index(std::int64_t(n) * (t + 1) / nt), insert,
+                       q, q.pairs);
+        }
+        for (int t = 0; t < used; ++t) out.insert(out.end(), scratch_[t].pairs.begin(), scratch_[t].pairs.end());
+    }
+    if (insert) {
+        // Linked in order, so a cell's list does not depend on the number of threads.
+        ClassTable& t = classes_.back();
+        for (Index i = 0; i < n; ++i) {
+            Cell& cell = t.cells[endKey_[i]];
+            if (cell.particleStamp != stamp_) {
+                cell.particleStamp = stamp_;
+                cell.particleHead = -1;
+            }
+            particleNodes_.push_back({i, cell.particleHead});
+            cell.particleHead = Index(particleNodes_.size() - 1);
+        }
+        particleCountHint_ = std::max(particleCountHint_, n);
+    }
 }
 
 void HierarchicalHash::collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
@@ -239,10 +302,9 @@ std::vector<int> HierarchicalHash::classExponents() const {
 
 std::size_t HierarchicalHash::memoryBytes() const {
     std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(triangleNodes_) +
-                        bytesOf(particleNodes_) + bytesOf(seenBy_) + grid_.memoryBytes();
-    for (const ClassTable& t : classes_)
-        bytes += bytesOf(t.triangleStamp) + bytesOf(t.childStamp) + bytesOf(t.particleStamp) +
-                 bytesOf(t.triangleHead) + bytesOf(t.particleHead);
+                        bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
+    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
+    for (const ClassTable& t : classes_) bytes += bytesOf(t.cells);
     return bytes;
 }
 

@@ -35,8 +35,17 @@
 // (particle_cell_grid.h); order() gives that order so the SPH solver can reorder its
 // own arrays. Lists are returned in the caller's indexing.
 //
-// A caller may touch nothing inside; all inputs are passed per call. Not thread-safe.
+// Cost (sec. 5.3.2 in practice): "mod m" is a multiply by a precomputed reciprocal
+// (prime.h), not a division; the keys of a voxel's ancestors are memoised per class
+// (neighbouring voxels share them); and a query stops at the first class whose cell has
+// no child flag. Path queries run in parallel (OpenMP) over contiguous ranges of points,
+// each range's pairs appended in order: the pairs come out in the same sequence for any
+// number of threads. Neighbour lists are built in parallel too (particle_cell_grid.h).
+//
+// A caller may touch nothing inside; all inputs are passed per call. Not thread-safe:
+// one call at a time (each call uses the OpenMP threads itself).
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/aabb.h"
@@ -44,6 +53,7 @@
 #include "spatial/cell_hash.h"
 #include "spatial/neighbour_lists.h"
 #include "spatial/particle_cell_grid.h"
+#include "spatial/prime.h"
 #include "spatial/swept_triangles.h"
 
 namespace tomato::spatial {
@@ -92,14 +102,41 @@ public:
     std::size_t memoryBytes() const;
 
 private:
+    // One cell of a class table: its triangle list, its particle list and its child flag,
+    // each valid only when its stamp is the current step's. Kept together (20 bytes) so
+    // that a query touches one cache line per class, not five arrays.
+    struct Cell {
+        std::uint32_t triangleStamp = 0, childStamp = 0, particleStamp = 0;
+        Index triangleHead = -1, particleHead = -1;
+    };
     struct ClassTable {
         int exponent = 0;
         Real inverseCell = 1;
-        std::vector<std::uint32_t> triangleStamp, childStamp, particleStamp;
-        std::vector<Index> triangleHead, particleHead;
+        std::vector<Cell> cells;
     };
     struct Node {
         Index item, next;
+    };
+    // Recently met voxels of one class and their eq. 5.3 keys, direct-mapped by the
+    // parities of the voxel's coordinates: the 2x2x2 neighbours of a box or of a path
+    // never evict each other, and they share most of their ancestors, whose keys are then
+    // reused instead of recomputed.
+    struct KeyMemo {
+        static constexpr int kWays = 8;
+        Voxel voxel[kWays];
+        std::uint64_t key[kWays];
+        KeyMemo() {
+            for (Voxel& v : voxel) v = {kNoVoxel, kNoVoxel, kNoVoxel};
+        }
+        static int way(const Voxel& v) { return int((v.x & 1) | ((v.y & 1) << 1) | ((v.z & 1) << 2)); }
+    };
+    static constexpr VoxelIndex kNoVoxel = std::numeric_limits<VoxelIndex>::min();
+    // What one thread needs to answer path queries.
+    struct QueryScratch {
+        std::vector<KeyMemo> memo;            // per class
+        std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
+        std::uint32_t stamp = 0;
+        std::vector<CandidatePair> pairs;     // this thread's share of the output
     };
     int classOfBox(const AABB& box) const;
     void setUpClasses();
@@ -107,7 +144,13 @@ private:
     void resizeTables(std::uint64_t m);
     int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
     void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
+    void queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
+                    QueryScratch& q, std::vector<CandidatePair>& out);
+    void visitVoxel(const Voxel& v, Index point, QueryScratch& q, std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
+    std::uint64_t memoKey(const Voxel& v, int classIndex, KeyMemo* memo) const;
+    std::uint64_t ancestorKey(const Voxel& a, int classIndex);
+    int levels(int from, int to) const { return classes_[from].exponent - classes_[to].exponent; }
 
     Settings settings_;
     SweptTriangles triangles_;
@@ -115,13 +158,15 @@ private:
     int particleExponent_ = 0;
     int addedAtRunTime_ = 0;
     std::uint64_t tableSize_ = 0;
+    PrimeModulus modulus_;
     std::uint32_t stamp_ = 0;
     bool inserted_ = false;
     Index particleCountHint_ = 0;
     std::vector<int> triangleClass_;
     std::vector<Node> triangleNodes_, particleNodes_;
-    std::vector<std::uint32_t> seenBy_;  // per triangle: last query point that collected it
-    std::uint32_t queryStamp_ = 0;
+    std::vector<KeyMemo> insertMemo_;       // ancestors of the triangle voxels being inserted
+    std::vector<QueryScratch> scratch_;     // per thread
+    std::vector<std::uint32_t> endKey_;     // per particle: its C^p cell at the end of the step
     ParticleCellGrid grid_;
 };
 
@@ -131,8 +176,8 @@ void HierarchicalHash::forEachParticleInCell(const Vec3& p, Visit&& visit) const
     const int c = int(classes_.size()) - 1;
     const ClassTable& t = classes_[c];
     const std::uint64_t key = keyOf(voxelOf(p, t.inverseCell), c);
-    if (t.particleStamp[key] != stamp_) return;
-    for (Index n = t.particleHead[key]; n >= 0; n = particleNodes_[n].next) visit(particleNodes_[n].item);
+    if (t.cells[key].particleStamp != stamp_) return;
+    for (Index n = t.cells[key].particleHead; n >= 0; n = particleNodes_[n].next) visit(particleNodes_[n].item);
 }
 
 }  // namespace tomato::spatial

@@ -4,6 +4,8 @@
 #include <cfloat>
 #include <cmath>
 
+#include <omp.h>
+
 #include "core/error.h"
 #include "spatial/prime.h"
 #include "spatial/radius_kernel.h"
@@ -25,8 +27,10 @@ void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
 }  // namespace
 
 std::size_t ParticleCellGrid::memoryBytes() const {
-    return bytesOf(keys_) + bytesOf(cellStart_) + bytesOf(sx_) + bytesOf(sy_) + bytesOf(sz_) + bytesOf(sortedId_) +
-           bytesOf(sortedStart_) + bytesOf(scratch_);
+    std::size_t bytes = bytesOf(keys_) + bytesOf(cellStart_) + bytesOf(sx_) + bytesOf(sy_) + bytesOf(sz_) +
+                        bytesOf(sortedId_);
+    for (const std::vector<Index>& b : buffers_) bytes += bytesOf(b);
+    return bytes;
 }
 
 Voxel ParticleCellGrid::voxelOfPoint(Real x, Real y, Real z) const {
@@ -100,7 +104,7 @@ void ParticleCellGrid::sort(const Vec3Array& points, Real radius) {
     cellStart_[0] = 0;
 }
 
-int ParticleCellGrid::gatherHashed(const Voxel& c, Range* ranges) const {
+int ParticleCellGrid::gatherHashed(const Voxel& c, Row* rows) const {
     // Several neighbour cells may share a bucket (a hash conflict): visit it once.
     std::uint64_t seen[27];
     int nSeen = 0, count = 0;
@@ -111,84 +115,53 @@ int ParticleCellGrid::gatherHashed(const Voxel& c, Range* ranges) const {
                 if (std::find(seen, seen + nSeen, k) != seen + nSeen) continue;
                 seen[nSeen++] = k;
                 const Index b = cellStart_[k], e = cellStart_[k + 1];
-                if (b < e) ranges[count++] = {b, e};
+                if (b < e) rows[count++] = {b, e, false, 0, 0, 0, 0};
             }
     return count;
 }
 
-void ParticleCellGrid::reserveLists(std::size_t needed) {
-    if (needed > scratch_.size()) {
-        // Grows keeping the lists written so far; after the first step it is big enough.
-        const std::size_t grown = std::max(needed, scratch_.size() + scratch_.size() / 2);
-        scratch_.reserve(grown);
-        scratch_.resize(grown);
-    }
+int ParticleCellGrid::gatherDense(VoxelIndex x, VoxelIndex y, VoxelIndex z, Row* rows) const {
+    // One row = the cells x-1, x, x+1 at one (y, z): contiguous in cell order.
+    int nRows = 0;
+    for (VoxelIndex rz = std::max<VoxelIndex>(z - 1, 0); rz <= std::min(z + 1, dims_[2] - 1); ++rz)
+        for (VoxelIndex ry = std::max<VoxelIndex>(y - 1, 0); ry <= std::min(y + 1, dims_[1] - 1); ++ry) {
+            const VoxelIndex row = dims_[0] * (ry + dims_[1] * rz);
+            Row& r = rows[nRows];
+            r.begin = cellStart_[row + std::max<VoxelIndex>(x - 1, 0)];
+            r.end = cellStart_[row + std::min(x + 1, dims_[0] - 1) + 1];
+            if (r.begin == r.end) continue;
+            // A corner row (both y and z differ) may be out of reach of a given particle.
+            r.prune = ry != y && rz != z;
+            r.ylo = origin_.y() + Real(ry) * cell_;
+            r.yhi = r.ylo + cell_;
+            r.zlo = origin_.z() + Real(rz) * cell_;
+            r.zhi = r.zlo + cell_;
+            ++nRows;
+        }
+    return nRows;
 }
 
-void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
-    sort(points, radius);
-    const Real r2 = radius * radius;
-    // Bound of the corner-row pruning: wider than r by more than rounding (see cell_).
-    const Real rs2 = cell_ * cell_;
-    const RadiusKernel kernel = bestRadiusKernel();
-    resizeWithHeadroom(sortedStart_, n_ + 1);
-    // First guess for the lists: 32 neighbours per particle (grows by half when short).
-    if (scratch_.size() < std::size_t(n_) * 32) scratch_.resize(std::size_t(n_) * 32 + 64);
-    std::size_t written = 0;
-    const Real* X = sx_.data();
-    const Real* Y = sy_.data();
-    const Real* Z = sz_.data();
-    const Index* ids = sortedId_.data();
-
+template <class PerCell>
+void ParticleCellGrid::forEachCell(PerCell&& perCell) const {
+    // Work items are independent (each particle's list depends only on the positions),
+    // so any schedule gives the same lists; dynamic balances clustered inputs.
+    Row rows[27];
     if (dense_) {
-        // One row = the cells x-1, x, x+1 at one (y, z): contiguous in cell order.
-        struct Row {
-            Index left, rightEnd;     // the row's run in sorted order
-            Real ylo, yhi, zlo, zhi;  // its extent across y and z
-        };
-        Row rows[9];
-        for (VoxelIndex z = 0; z < dims_[2]; ++z)
-            for (VoxelIndex y = 0; y < dims_[1]; ++y)
-                for (VoxelIndex x = 0; x < dims_[0]; ++x) {
-                    const std::uint64_t k = std::uint64_t(x + dims_[0] * (y + dims_[1] * z));
-                    const Index a = cellStart_[k], b = cellStart_[k + 1];
-                    if (a == b) continue;
-                    int nRows = 0;
-                    std::size_t total = 0;
-                    for (VoxelIndex rz = std::max<VoxelIndex>(z - 1, 0); rz <= std::min(z + 1, dims_[2] - 1); ++rz)
-                        for (VoxelIndex ry = std::max<VoxelIndex>(y - 1, 0); ry <= std::min(y + 1, dims_[1] - 1);
-                             ++ry) {
-                            const VoxelIndex row = dims_[0] * (ry + dims_[1] * rz);
-                            Row& r = rows[nRows];
-                            r.left = cellStart_[row + std::max<VoxelIndex>(x - 1, 0)];
-                            r.rightEnd = cellStart_[row + std::min(x + 1, dims_[0] - 1) + 1];
-                            if (r.left == r.rightEnd) continue;
-                            r.ylo = origin_.y() + Real(ry) * cell_;
-                            r.yhi = r.ylo + cell_;
-                            r.zlo = origin_.z() + Real(rz) * cell_;
-                            r.zhi = r.zlo + cell_;
-                            total += std::size_t(r.rightEnd - r.left);
-                            ++nRows;
-                        }
-                    reserveLists(written + std::size_t(b - a) * total + 4);
-                    Index* const base = scratch_.data();
-                    Index* dst = base + written;
-                    for (Index p = a; p < b; ++p) {
-                        sortedStart_[p] = Index(dst - base);
-                        const Real px = X[p], py = Y[p], pz = Z[p];
-                        for (int i = 0; i < nRows; ++i) {
-                            Row& r = rows[i];
-                            const Real dy = std::max({r.ylo - py, py - r.yhi, Real(0)});
-                            const Real dz = std::max({r.zlo - pz, pz - r.zhi, Real(0)});
-                            if (dy * dy + dz * dz > rs2) continue;  // a corner row out of reach
-                            dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.left, r.rightEnd, dst);
-                        }
-                    }
-                    written = std::size_t(dst - base);
-                }
+        const VoxelIndex nzy = dims_[1] * dims_[2];
+#pragma omp for schedule(dynamic, 4)
+        for (VoxelIndex zy = 0; zy < nzy; ++zy) {
+            const VoxelIndex y = zy % dims_[1], z = zy / dims_[1];
+            for (VoxelIndex x = 0; x < dims_[0]; ++x) {
+                const std::uint64_t k = std::uint64_t(x + dims_[0] * zy);
+                const Index a = cellStart_[k], b = cellStart_[k + 1];
+                if (a == b) continue;
+                perCell(a, b, rows, gatherDense(x, y, z, rows));
+            }
+        }
     } else {
-        Range ranges[27];
-        for (std::uint64_t k = 0; k < buckets_; ++k) {
+        const std::int64_t nb = std::int64_t(buckets_);
+#pragma omp for schedule(dynamic, 64)
+        for (std::int64_t k = 0; k < nb; ++k) {
             Index a = cellStart_[k];
             const Index bucketEnd = cellStart_[k + 1];
             while (a < bucketEnd) {
@@ -196,34 +169,80 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
                 const Voxel c = voxelOfSorted(a);
                 Index b = a + 1;
                 while (b < bucketEnd && voxelOfSorted(b) == c) ++b;
-                const int nRanges = gatherHashed(c, ranges);
-                std::size_t total = 0;
-                for (int r = 0; r < nRanges; ++r) total += std::size_t(ranges[r].end - ranges[r].begin);
-                reserveLists(written + std::size_t(b - a) * total + 4);
-                Index* const base = scratch_.data();
-                Index* dst = base + written;
-                for (Index p = a; p < b; ++p) {
-                    sortedStart_[p] = Index(dst - base);
-                    for (int r = 0; r < nRanges; ++r)
-                        dst = kernel(X[p], Y[p], Z[p], r2, X, Y, Z, ids, ranges[r].begin, ranges[r].end, dst);
-                }
-                written = std::size_t(dst - base);
+                perCell(a, b, rows, gatherHashed(c, rows));
                 a = b;
             }
         }
     }
-    sortedStart_[n_] = Index(written);
+}
 
-    // Back to the caller's indexing: offsets by caller index, then each list copied.
+// A corner row of the dense grid out of reach of (py, pz): skipped by both passes alike.
+// Bound: the cell size, wider than r by more than rounding (see cell_).
+static inline bool rowOutOfReach(bool prune, Real ylo, Real yhi, Real zlo, Real zhi, Real py, Real pz, Real rs2) {
+    if (!prune) return false;
+    const Real dy = std::max({ylo - py, py - yhi, Real(0)});
+    const Real dz = std::max({zlo - pz, pz - zhi, Real(0)});
+    return dy * dy + dz * dz > rs2;
+}
+
+void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
+    sort(points, radius);
+    const Real r2 = radius * radius;
+    const Real rs2 = cell_ * cell_;
+    const RadiusKernel kernel = bestRadiusKernel();
+    const RadiusCounter counter = bestRadiusCounter();
+    const Real* X = sx_.data();
+    const Real* Y = sy_.data();
+    const Real* Z = sz_.data();
+    const Index* ids = sortedId_.data();
     resizeWithHeadroom(out.offsets, std::size_t(n_) + 1);
-    out.offsets[0] = 0;
-    for (Index p = 0; p < n_; ++p) out.offsets[sortedId_[p] + 1] = sortedStart_[p + 1] - sortedStart_[p];
-    for (Index i = 0; i < n_; ++i) out.offsets[i + 1] += out.offsets[i];
-    if (written > out.indices.capacity()) out.indices.reserve(written + written / 16);
-    out.indices.resize(written);
-    for (Index p = 0; p < n_; ++p)
-        std::copy(scratch_.begin() + sortedStart_[p], scratch_.begin() + sortedStart_[p + 1],
-                  out.indices.begin() + out.offsets[sortedId_[p]]);
+    Index* offsets = out.offsets.data();
+    const int threads = omp_get_max_threads();
+    if (int(buffers_.size()) < threads) buffers_.resize(std::size_t(threads));
+
+    // Count pass (in parallel): the length of every list, stored at its caller index.
+    offsets[0] = 0;
+#pragma omp parallel
+    forEachCell([&](Index a, Index b, const Row* rows, int nRows) {
+        for (Index p = a; p < b; ++p) {
+            const Real px = X[p], py = Y[p], pz = Z[p];
+            Index count = 0;
+            for (int i = 0; i < nRows; ++i) {
+                const Row& r = rows[i];
+                if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
+                count += counter(px, py, pz, r2, X, Y, Z, r.begin, r.end);
+            }
+            offsets[ids[p] + 1] = count;
+        }
+    });
+    for (Index i = 0; i < n_; ++i) offsets[i + 1] += offsets[i];
+    const std::size_t total = std::size_t(offsets[n_]);
+    if (total > out.indices.capacity()) out.indices.reserve(total + total / 16);
+    out.indices.resize(total);
+    Index* indices = out.indices.data();
+
+    // Fill pass (in parallel): each list written to a per-thread buffer (the kernel may
+    // write a few ids past the hits), then copied to its final place.
+#pragma omp parallel
+    {
+        std::vector<Index>& buffer = buffers_[std::size_t(omp_get_thread_num())];
+        forEachCell([&](Index a, Index b, const Row* rows, int nRows) {
+            std::size_t candidates = 4;
+            for (int i = 0; i < nRows; ++i) candidates += std::size_t(rows[i].end - rows[i].begin);
+            if (buffer.size() < candidates) buffer.resize(candidates + candidates / 2);
+            for (Index p = a; p < b; ++p) {
+                const Real px = X[p], py = Y[p], pz = Z[p];
+                Index* dst = buffer.data();
+                for (int i = 0; i < nRows; ++i) {
+                    const Row& r = rows[i];
+                    if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
+                    dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.begin, r.end, dst);
+                }
+                const Index begin = offsets[ids[p]];
+                std::copy(buffer.data(), dst, indices + begin);
+            }
+        });
+    }
 }
 
 void ParticleCellGrid::particlesNearBox(const AABB& box, Real radius, std::vector<Index>& out) const {

@@ -12,6 +12,11 @@
 // clusters at +-1e6) cells are hashed with eq. 5.2 into a prime-sized table and the few
 // conflicting cells in a bucket are told apart by their coordinates.
 //
+// Lists are built in two passes over the cells, both parallel (OpenMP): a count pass
+// gives every list's length, hence the offsets; a fill pass writes each list straight
+// into its final place. No intermediate copy of the lists: memory is the lists plus ~40
+// bytes per particle, and the result is the same for any number of threads.
+//
 // Reuse: every buffer is kept between calls; after a warm-up step of the same size no
 // allocation happens. Not thread-safe for concurrent build(); queries are const.
 #include <cstdint>
@@ -47,14 +52,22 @@ public:
     std::size_t memoryBytes() const;
 
 private:
-    struct Range {
+    // A contiguous run [begin, end) of sorted particles to test; in the dense grid the
+    // cells x-1..x+1 of one (y, z) row, with its y/z extent for pruning corner rows.
+    struct Row {
         Index begin, end;
+        bool prune;
+        Real ylo, yhi, zlo, zhi;
     };
     Voxel voxelOfSorted(Index p) const;
     Voxel voxelOfPoint(Real x, Real y, Real z) const;
     std::uint64_t bucketOf(const Voxel& v) const;
-    void reserveLists(std::size_t needed);
-    int gatherHashed(const Voxel& c, Range* ranges) const;
+    int gatherHashed(const Voxel& c, Row* rows) const;
+    int gatherDense(VoxelIndex x, VoxelIndex y, VoxelIndex z, Row* rows) const;
+    // Calls perCell(begin, end, rows, nRows) for every non-empty cell; an "omp for"
+    // inside: call it from within a parallel region (or alone, for one thread).
+    template <class PerCell>
+    void forEachCell(PerCell&& perCell) const;
 
     Real cell_ = 0, inverseCell_ = 0;
     Vec3 origin_ = Vec3::Zero();
@@ -67,8 +80,7 @@ private:
     std::vector<Index> cellStart_;        // buckets_ + 1: the sorted range of each bucket
     std::vector<Real> sx_, sy_, sz_;      // positions in cell order
     std::vector<Index> sortedId_;         // caller index of each sorted particle
-    std::vector<Index> sortedStart_;      // n + 1: lists in cell order, in scratch_
-    std::vector<Index> scratch_;
+    std::vector<std::vector<Index>> buffers_;  // per thread: one list being written
 };
 
 }  // namespace tomato::spatial

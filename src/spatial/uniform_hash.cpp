@@ -23,10 +23,11 @@ void UniformHash::build(const Vec3Array& points, Real radius, NeighbourLists& ou
     const Real cell = cell_ > 0 ? cell_ : radius;
     const Real inv = 1 / cell;
     const std::uint64_t m = nextPrime(std::max<std::uint64_t>(std::uint64_t(n), 61));
+    const PrimeModulus mod(m);
     keys_.resize(std::size_t(n));
     bucketStart_.assign(m + 1, 0);
     for (Index i = 0; i < n; ++i) {
-        keys_[i] = std::uint32_t(hashVoxel(voxelOf(points[i], inv), m));
+        keys_[i] = std::uint32_t(hashVoxel(voxelOf(points[i], inv), mod));
         ++bucketStart_[keys_[i] + 1];
     }
     for (std::uint64_t k = 0; k < m; ++k) bucketStart_[k + 1] += bucketStart_[k];
@@ -55,7 +56,7 @@ void UniformHash::build(const Vec3Array& points, Real radius, NeighbourLists& ou
         for (VoxelIndex z = lo.z; z <= hi.z; ++z)
             for (VoxelIndex y = lo.y; y <= hi.y; ++y)
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
-                    const std::uint64_t k = hashVoxel({x, y, z}, m);
+                    const std::uint64_t k = hashVoxel({x, y, z}, mod);
                     if (visitStamp_[k] == visit_) continue;  // bucket shared with a visited cell
                     visitStamp_[k] = visit_;
                     for (Index s = bucketStart_[k]; s < bucketStart_[k + 1]; ++s) {
@@ -71,8 +72,7 @@ void UniformHash::beginStep() {
     triangles_.clear();
     inserted_ = false;
     if (++stamp_ == 0) {
-        std::fill(triangleStamp_.begin(), triangleStamp_.end(), 0);
-        std::fill(particleStamp_.begin(), particleStamp_.end(), 0);
+        std::fill(cells_.begin(), cells_.end(), Cell{});
         stamp_ = 1;
     }
 }
@@ -83,10 +83,8 @@ void UniformHash::insertTriangles() {
     const std::uint64_t elements = std::uint64_t(nTriangles) + std::uint64_t(particleCountHint_);
     if (elements > tableSize_ || tableSize_ == 0) {
         tableSize_ = nextPrime(std::max<std::uint64_t>(elements, 61));
-        triangleStamp_.assign(tableSize_, 0);
-        particleStamp_.assign(tableSize_, 0);
-        triangleHead_.assign(tableSize_, -1);
-        particleHead_.assign(tableSize_, -1);
+        modulus_ = PrimeModulus(tableSize_);
+        cells_.assign(tableSize_, Cell{});
     }
     const Real inv = 1 / cell_;
     // Headroom so that a count varying from step to step stops reallocating after warm-up.
@@ -102,13 +100,13 @@ void UniformHash::insertTriangles() {
         for (VoxelIndex z = lo.z; z <= hi.z; ++z)
             for (VoxelIndex y = lo.y; y <= hi.y; ++y)
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
-                    const std::uint64_t k = hashVoxel({x, y, z}, tableSize_);
-                    if (triangleStamp_[k] != stamp_) {
-                        triangleStamp_[k] = stamp_;
-                        triangleHead_[k] = -1;
+                    Cell& cell = cells_[hashVoxel({x, y, z}, modulus_)];
+                    if (cell.triangleStamp != stamp_) {
+                        cell.triangleStamp = stamp_;
+                        cell.triangleHead = -1;
                     }
-                    triangleNodes_.push_back({t, triangleHead_[k]});
-                    triangleHead_[k] = Index(triangleNodes_.size() - 1);
+                    triangleNodes_.push_back({t, cell.triangleHead});
+                    cell.triangleHead = Index(triangleNodes_.size() - 1);
                 }
     }
     if (seenBy_.size() < std::size_t(nTriangles)) seenBy_.resize(std::size_t(nTriangles), 0);
@@ -127,9 +125,9 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
             queryStamp_ = 1;
         }
         traverseVoxels(xStart[i], xEnd[i], cell_, [&](const Voxel& v) {
-            const std::uint64_t k = hashVoxel(v, tableSize_);
-            if (triangleStamp_[k] != stamp_) return;
-            for (Index e = triangleHead_[k]; e >= 0; e = triangleNodes_[e].next) {
+            const Cell& cell = cells_[hashVoxel(v, modulus_)];
+            if (cell.triangleStamp != stamp_) return;
+            for (Index e = cell.triangleHead; e >= 0; e = triangleNodes_[e].next) {
                 const Index tri = triangleNodes_[e].item;
                 if (seenBy_[tri] != queryStamp_) {
                     seenBy_[tri] = queryStamp_;
@@ -138,13 +136,13 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
             }
         });
         if (insert) {
-            const std::uint64_t k = hashVoxel(voxelOf(xEnd[i], inv), tableSize_);
-            if (particleStamp_[k] != stamp_) {
-                particleStamp_[k] = stamp_;
-                particleHead_[k] = -1;
+            Cell& cell = cells_[hashVoxel(voxelOf(xEnd[i], inv), modulus_)];
+            if (cell.particleStamp != stamp_) {
+                cell.particleStamp = stamp_;
+                cell.particleHead = -1;
             }
-            particleNodes_.push_back({i, particleHead_[k]});
-            particleHead_[k] = Index(particleNodes_.size() - 1);
+            particleNodes_.push_back({i, cell.particleHead});
+            cell.particleHead = Index(particleNodes_.size() - 1);
         }
     }
     if (insert) particleCountHint_ = std::max(particleCountHint_, n);
@@ -162,8 +160,8 @@ void UniformHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Arr
 
 std::size_t UniformHash::memoryBytes() const {
     return bytesOf(keys_) + bytesOf(visitStamp_) + bytesOf(bucketStart_) + bytesOf(bucketItems_) +
-           triangles_.memoryBytes() + bytesOf(triangleStamp_) + bytesOf(particleStamp_) + bytesOf(seenBy_) +
-           bytesOf(triangleHead_) + bytesOf(particleHead_) + bytesOf(triangleNodes_) + bytesOf(particleNodes_);
+           triangles_.memoryBytes() + bytesOf(cells_) + bytesOf(seenBy_) + bytesOf(triangleNodes_) +
+           bytesOf(particleNodes_);
 }
 
 }  // namespace tomato::spatial

@@ -12,6 +12,7 @@
 #include "core/types.h"
 #include "spatial/cell_hash.h"
 #include "spatial/neighbour_lists.h"
+#include "spatial/prime.h"
 #include "spatial/swept_triangles.h"
 
 namespace tomato::spatial {
@@ -38,6 +39,12 @@ private:
     struct Node {
         Index item, next;
     };
+    // Same cell layout and the same division-free "mod m" as the hierarchical hash, so
+    // that bench hash compares the algorithms, not their implementations.
+    struct Cell {
+        std::uint32_t triangleStamp = 0, particleStamp = 0;
+        Index triangleHead = -1, particleHead = -1;
+    };
     void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
 
     Real cell_, epsilon_;
@@ -51,8 +58,9 @@ private:
     std::uint32_t stamp_ = 0;
     bool inserted_ = false;
     Index particleCountHint_ = 0;
-    std::vector<std::uint32_t> triangleStamp_, particleStamp_, seenBy_;
-    std::vector<Index> triangleHead_, particleHead_;
+    PrimeModulus modulus_;
+    std::vector<Cell> cells_;
+    std::vector<std::uint32_t> seenBy_;
     std::vector<Node> triangleNodes_, particleNodes_;
     std::uint32_t queryStamp_ = 0;
 };
