@@ -12,3 +12,17 @@ foreach(src ${bench_sources})
     target_link_libraries(${name} PRIVATE tomato_app_lib benchmark::benchmark)
   endif()
 endforeach()
+
+# Bullet soft-body comparison (bench_cloth_bullet.cpp, cloth engineer): Debian's
+# libbullet-dev; its BulletConfig.cmake has relative paths, so link the plain names.
+if(TARGET bench_cloth_bullet)
+  find_path(BULLET_SOFTBODY_INCLUDE BulletSoftBody/btSoftBody.h PATH_SUFFIXES bullet)
+  find_library(BULLET_SOFTBODY_LIBRARY BulletSoftBody)
+  if(BULLET_SOFTBODY_INCLUDE AND BULLET_SOFTBODY_LIBRARY)
+    target_include_directories(bench_cloth_bullet SYSTEM PRIVATE ${BULLET_SOFTBODY_INCLUDE})
+    target_link_libraries(bench_cloth_bullet PRIVATE BulletSoftBody BulletDynamics BulletCollision LinearMath)
+  else()
+    message(STATUS "Bullet not found: bench_cloth_bullet is not built by default")
+    set_target_properties(bench_cloth_bullet PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  endif()
+endif()

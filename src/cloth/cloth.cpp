@@ -101,8 +101,7 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
         const auto& m = forces_->masses();
         const Vec3Array& ext = forces_->externalForces();
         const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
-        Real work = 0, exchanged_low = 0, kinetic = 0, finite_sum = 0, moved = 0;
-        const auto maxNorm = [](const Vec3& a) { return a.cwiseAbs().maxCoeff(); };  // <= |a|
+        Real work = 0, kinetic = 0, finite_sum = 0, moved = 0;
         for (Index i = 0; i < vertexCount(); ++i) {
             const Vec3& x1 = state_.x[i];
             const Vec3& v1 = state_.v[i];
@@ -112,9 +111,6 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
             work += force.dot(dx);
             kinetic += m[i] * v1.squaredNorm();
             moved += forces_->incidentStiffness(i) * dx.squaredNorm();
-            // Forward Euler gains speed before it moves: the exchanged work counts h |v1|
-            // too. Here with max norms (a lower bound, no square roots); exact below.
-            exchanged_low += maxNorm(force) * (maxNorm(dx) + dt * maxNorm(v1));
         }
         // A finite overflow in the sum (|x| ~ 1e308) is caught by the finite() fallback.
         ok = std::isfinite(finite_sum) || (finite(state_.x) && finite(state_.v));
@@ -123,12 +119,13 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
             // the spring energy after the step is bounded without a pass over the springs,
             // |l1 - L| <= |l0 - L| + |dx_i| + |dx_j| giving
             //   E1 <= 2 E0 + 2 sum_i K_i |dx_i|^2   (K_i: stiffness sum at vertex i),
-            // and the exchanged work from below by max norms. Accepting on the bounds
-            // accepts only steps the exact test accepts: same decisions, cheaper.
+            // and the exchanged work (below) from below by 0. Accepting on the bounds accepts
+            // only steps the exact test accepts: same decisions, cheaper.
             const Real tiny = std::numeric_limits<Real>::min();
             const Real e1_vertex = 0.5 * kinetic + forces_->dragEnergy(state_.x);
             const Real bound = e1_vertex + 2 * spring0 + 2 * moved;
-            if (!(std::isfinite(bound) && bound - work <= 10 * (e0 + exchanged_low) + tiny)) {
+            if (!(std::isfinite(bound) && bound - work <= 10 * e0 + tiny)) {
+                // Forward Euler gains speed before it moves: count the work over h |v1| too.
                 Real exchanged = 0;
                 for (Index i = 0; i < vertexCount(); ++i) {
                     const Vec3 force = m[i] * gravity + ext[i] + wind_force;

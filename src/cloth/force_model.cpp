@@ -57,11 +57,24 @@ void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Ar
     // the same order as the generic springTotal path: bitwise equal. (A chunked variant
     // with packet sqrt/division measured slower here: the gathers and scatters dominate.)
     const Real d = material_.damping;
-    Real energy = 0;
-    for (const PackedSpring& s : packed_) {
+    Real energy[4] = {0, 0, 0, 0};  // four partial sums: no add-latency chain across springs
+    const std::size_t ns = packed_.size();
+    // Consecutive springs share their first end (grid and mesh orders): keep that vertex's
+    // force in registers over the run instead of a load-add-store chain through memory.
+    // The same additions in the same order, so still bitwise equal to the gather path
+    // (no spring of the run has the vertex as its other end).
+    Index run = -1;
+    Vec3 run_force = Vec3::Zero();
+    for (std::size_t q = 0; q < ns; ++q) {
+        const PackedSpring& s = packed_[q];
+        if (s.i != run) {
+            if (run >= 0) f[run] = run_force;
+            run = s.i;
+            run_force = f[run];
+        }
         const Vec3 r = x[s.j] - x[s.i];
         const Real l = r.norm();
-        energy += s.stiffness * (l - s.rest) * (l - s.rest);
+        energy[q & 3] += s.stiffness * (l - s.rest) * (l - s.rest);
         Real c;
         if (l != 0) [[likely]] {
             const Real inv_l = 1 / l;
@@ -71,10 +84,13 @@ void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Ar
             c = s.rest == 0 ? s.stiffness : 0;  // f = k r (= 0) for a zero-length spring
         }
         const Vec3 fs = c * r;
-        f[s.i] += fs;
+        run_force += fs;
         f[s.j] -= fs;
     }
-    if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
+    if (run >= 0) f[run] = run_force;
+    if (record_armed_)
+        record_armed_ = false, recorded_x_ = x.data(),
+        recorded_energy_ = 0.5 * ((energy[0] + energy[1]) + (energy[2] + energy[3]));
 }
 
 void ForceModel::setDragForce(Index vertex, const Vec3& target, Real stiffness) {
