@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "io/obj_writer.h"
+#include "io/ply_writer.h"
 #include "io/report_writer.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
@@ -30,6 +31,10 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame)
         for (const auto& c : world.cloths())
             io::writeObj((dir / frameName("cloth_" + c.name + "_", frame, ".obj")).string(), c.cloth.positions(),
                          c.cloth.triangles(), true, c.name);
+    if (scene.output.ply)
+        for (const auto& f : world.fluids())
+            io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(), f.fluid->positions(),
+                              f.fluid->velocities(), f.fluid->densities(), f.fluid->pressures());
 }
 
 void fillReport(RunReport& report, const World& world, double wall) {

@@ -22,7 +22,16 @@ nlohmann::json toJson(const RunReport& r) {
     j["stages"] = nlohmann::json::array();
     for (const auto& s : r.stages) j["stages"].push_back({{"name", s.name}, {"seconds", number(s.seconds)}});
     j["frames"] = nlohmann::json::array();
-    for (const auto& f : r.frames)
+    for (const auto& f : r.frames) {
+        nlohmann::json fluids = nlohmann::json::array();
+        for (const auto& fl : f.fluids)
+            fluids.push_back({{"name", fl.name},
+                              {"particles", fl.particles},
+                              {"steps", fl.steps},
+                              {"dt_min", number(fl.dt_min)},
+                              {"dt_max", number(fl.dt_max)},
+                              {"max_density_error", number(fl.max_density_error)},
+                              {"mean_density_error", number(fl.mean_density_error)}});
         j["frames"].push_back({{"index", f.index},
                                {"time", number(f.time)},
                                {"kinetic_energy", number(f.kinetic_energy)},
@@ -30,7 +39,9 @@ nlohmann::json toJson(const RunReport& r) {
                                {"error_estimate", number(f.error_estimate)},
                                {"max_strain", number(f.max_strain)},
                                {"leaks", f.leaks},
-                               {"wall_seconds", number(f.wall_seconds)}});
+                               {"wall_seconds", number(f.wall_seconds)},
+                               {"fluids", fluids}});
+    }
     j["events"] = r.events;
     return j;
 }

@@ -8,6 +8,16 @@
 
 namespace tomato {
 
+// One fluid's account of a frame: particles, sub-steps and the density error the
+// solver left (max and mean of max(rho - rho0, 0) / rho0).
+struct FluidFrameRecord {
+    std::string name;
+    int particles = 0;
+    int steps = 0;
+    Real dt_min = 0, dt_max = 0;
+    Real max_density_error = 0, mean_density_error = 0;
+};
+
 struct FrameRecord {
     int index = 0;      // 1-based
     Real time = 0;      // simulated seconds at the end of the frame
@@ -17,6 +27,7 @@ struct FrameRecord {
     Real max_strain = 0;      // max |l - L| / L over every spring of every cloth
     int leaks = 0;            // particles that crossed a membrane (contact issue)
     Real wall_seconds = 0;    // wall time spent on this frame
+    std::vector<FluidFrameRecord> fluids;
 };
 
 struct StageRecord {

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "scene/cloth_builder.h"
+#include "scene/fluid_builder.h"
 
 namespace tomato {
 
@@ -27,13 +28,16 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
     cloths_.reserve(scene.cloths.size());
     for (const ClothDesc& d : scene.cloths)
         cloths_.push_back({d.name, buildCloth(scene, d), d.integrator.on_instability, d.integrator.dt});
+    for (const FluidDesc& d : scene.fluids) fluids_.push_back({d.name, buildFluid(scene, d)});
     // Only stages this scene has are created, so report.json lists only those.
     if (!cloths_.empty()) cloth_stage_ = stages_.slot("cloth");
+    if (!fluids_.empty()) fluid_stage_ = stages_.slot("fluid");
 }
 
 long long World::steps() const {
     long long n = 0;
     for (const auto& c : cloths_) n = std::max(n, c.steps);
+    for (const auto& f : fluids_) n = std::max(n, f.steps);
     return n;
 }
 
@@ -95,6 +99,25 @@ FrameRecord World::advanceFrame() {
             bool first = true;
             advanceCloth(c, t_end, record, first);
         }
+    }
+    if (!fluids_.empty()) {
+        ScopedStage stage(stages_, fluid_stage_);
+        for (FluidObject& f : fluids_) {
+            fluid::FrameStats st;
+            try {
+                st = f.fluid->advance(frame_dt_, g, t_end - frame_dt_);
+            } catch (const InstabilityError& e) {
+                throw InstabilityError("fluid \"" + f.name + "\" went unstable in frame " +
+                                       std::to_string(record.index) + ": " + e.what());
+            }
+            f.steps += st.steps;
+            record.fluids.push_back({f.name, int(st.particles), st.steps, st.dt_min, st.dt_max,
+                                     st.max_density_error, st.mean_density_error});
+        }
+    }
+    for (const FluidObject& f : fluids_) {
+        record.kinetic_energy += f.fluid->kineticEnergy();
+        record.potential_energy += f.fluid->potentialEnergy(g);
     }
     for (const ClothObject& c : cloths_) {
         record.kinetic_energy += c.cloth.kineticEnergy();

@@ -6,11 +6,13 @@
 //
 // A caller may read every object's state between frames and may touch only the cloths'
 // external-force buffers and drag forces (the studio's vertex picking).
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cloth/cloth.h"
 #include "core/timer.h"
+#include "fluid/fluid.h"
 #include "scene/run_report.h"
 #include "scene/scene_desc.h"
 
@@ -24,6 +26,12 @@ public:
         cloth::OnInstability on_instability;
         Real dt;               // current step, s (halved by on_instability halve_dt)
         Real time = 0;         // simulated time of this object, s
+        long long steps = 0;
+    };
+
+    struct FluidObject {
+        std::string name;
+        std::unique_ptr<fluid::Fluid> fluid;
         long long steps = 0;
     };
 
@@ -42,6 +50,7 @@ public:
     long long steps() const;                         // steps of the finest object
     const std::vector<ClothObject>& cloths() const { return cloths_; }
     std::vector<ClothObject>& cloths() { return cloths_; }
+    const std::vector<FluidObject>& fluids() const { return fluids_; }
     const StageTimes& stages() const { return stages_; }
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
@@ -55,7 +64,8 @@ private:
     int frame_ = 0;
     std::vector<ClothObject> cloths_;
     StageTimes stages_;
-    std::size_t cloth_stage_ = 0;
+    std::vector<FluidObject> fluids_;
+    std::size_t cloth_stage_ = 0, fluid_stage_ = 0;
     std::vector<std::string> events_;
 };
 
