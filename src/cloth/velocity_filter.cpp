@@ -39,14 +39,21 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(
         norm[springs[s].i] += beta[s];
         norm[springs[s].j] += beta[s];
     }
-    wi_.resize(springs.size()), wj_.resize(springs.size());
     const auto& m = forces.masses();
     for (std::size_t s = 0; s < springs.size(); ++s) {
         const Index i = springs[s].i, j = springs[s].j;
-        Real c = beta[s] * std::min(m[i] / norm[i], m[j] / norm[j]);
-        if (forces.isPinned(i) || forces.isPinned(j)) c = 0;
-        wi_[s] = c / m[i];
-        wj_[s] = c / m[j];
+        if (forces.isPinned(i) || forces.isPinned(j)) continue;
+        const Real c = beta[s] * std::min(m[i] / norm[i], m[j] / norm[j]);
+        if (c > 0) exchanges_.push_back({i, j, c});
+    }
+    incident_offsets_.assign(n + 1, 0);
+    for (const Exchange& e : exchanges_) ++incident_offsets_[e.i + 1], ++incident_offsets_[e.j + 1];
+    for (Index i = 0; i < n; ++i) incident_offsets_[i + 1] += incident_offsets_[i];
+    incident_.resize(incident_offsets_[n]);
+    std::vector<Index> fill(incident_offsets_.begin(), incident_offsets_.end() - 1);
+    for (Index e = 0; e < Index(exchanges_.size()); ++e) {
+        incident_[fill[exchanges_[e].i]++] = 2 * e;
+        incident_[fill[exchanges_[e].j]++] = 2 * e + 1;
     }
     scratch_.resize(n);
     // Largest eigenvalue of G = I - F (self-adjoint in the mass inner product) by power
@@ -77,34 +84,42 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(
     }
     if (rho > kMaxRemoval) {
         cap_scale_ = kMaxRemoval / rho;
-        for (std::size_t s = 0; s < springs.size(); ++s) wi_[s] *= cap_scale_, wj_[s] *= cap_scale_;
+        for (Exchange& e : exchanges_) e.c *= cap_scale_;
     }
 }
 
 void VelocityFilter::applyTo(const Vec3Array& v, Vec3Array& out) const {
-    const auto& springs = forces_.springs();
     const Index n = forces_.vertexCount();
-    const Index ns = static_cast<Index>(springs.size());
+    const auto& inv_m = forces_.inverseMasses();
     // Same terms in the same order on both paths: bitwise equal for any thread count.
     if (omp_get_max_threads() == 1 || n < kParallelMinimum) {
         std::copy(v.begin(), v.end(), out.begin());
-        for (Index s = 0; s < ns; ++s) {
-            const Index i = springs[s].i, j = springs[s].j;
-            const Vec3 d = v[j] - v[i];
-            out[i] += wi_[s] * d;
-            out[j] -= wj_[s] * d;
+        // Consecutive exchanges share their first end: keep it in registers over the run
+        // (the same additions in the same order as the gather below).
+        Index run = -1;
+        Vec3 acc = Vec3::Zero();
+        for (const Exchange& e : exchanges_) {
+            if (e.i != run) {
+                if (run >= 0) out[run] = acc;
+                run = e.i, acc = out[run];
+            }
+            const Vec3 p = e.c * (v[e.j] - v[e.i]);  // momentum exchanged
+            acc += inv_m[e.i] * p;
+            out[e.j] -= inv_m[e.j] * p;
         }
+        if (run >= 0) out[run] = acc;
     } else {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Vec3 vi = v[i];
-            for (Index e = forces_.incidentBegin(i); e < forces_.incidentBegin(i + 1); ++e) {
-                const Index code = forces_.incidentEntry(e), s = code >> 1;
-                const Vec3 d = v[springs[s].j] - v[springs[s].i];
+            for (Index k = incident_offsets_[i]; k < incident_offsets_[i + 1]; ++k) {
+                const Index code = incident_[k];
+                const Exchange& e = exchanges_[code >> 1];
+                const Vec3 p = e.c * (v[e.j] - v[e.i]);
                 if (code & 1)
-                    vi -= wj_[s] * d;
+                    vi -= inv_m[e.j] * p;
                 else
-                    vi += wi_[s] * d;
+                    vi += inv_m[e.i] * p;
             }
             out[i] = vi;
         }

@@ -58,7 +58,14 @@ private:
     const ForceModel& forces_;
     Real lambda_;
     Real spacing_ = 1, cap_scale_ = 1;
-    std::vector<Real> wi_, wj_;  // per spring: c_ij / m_i and c_ij / m_j
+    // Per spring with a non-zero exchange, in spring order: the ends and c_ij (16 bytes:
+    // the pass streams this array, so it is kept small); dv_i = c_ij m_i^-1 (v_j - v_i).
+    struct Exchange {
+        Index i, j;
+        Real c;
+    };
+    std::vector<Exchange> exchanges_;
+    std::vector<Index> incident_offsets_, incident_;  // vertex -> exchange entries (2e + is_j)
     mutable Vec3Array scratch_;
 };
 
