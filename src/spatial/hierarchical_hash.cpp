@@ -166,6 +166,16 @@ void HierarchicalHash::insertTriangles() {
         const AABB& box = triangles_.boxes()[t];
         const Voxel lo = voxelOf(box.min, table.inverseCell), hi = voxelOf(box.max, table.inverseCell);
         const int up = c > 0 ? levels(c - 1, c) : 0;
+        // The parents of the box's voxels: usually 1 to 8, their keys computed once here.
+        const Voxel plo = parentVoxel(lo, up), phi = parentVoxel(hi, up);
+        const VoxelIndex nx = phi.x - plo.x + 1, nxy = nx * (phi.y - plo.y + 1);
+        const bool fewParents = c > 0 && nxy * (phi.z - plo.z + 1) <= 8;
+        std::uint64_t parentKey[8];
+        if (fewParents)
+            for (VoxelIndex z = plo.z; z <= phi.z; ++z)
+                for (VoxelIndex y = plo.y; y <= phi.y; ++y)
+                    for (VoxelIndex x = plo.x; x <= phi.x; ++x)
+                        parentKey[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1);
         for (VoxelIndex z = lo.z; z <= hi.z; ++z)
             for (VoxelIndex y = lo.y; y <= hi.y; ++y)
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
@@ -173,7 +183,11 @@ void HierarchicalHash::insertTriangles() {
                     // Eq. 5.3: the parent's key (which marks every ancestor's child flag)
                     // shifts this voxel's own eq. 5.2 hash.
                     std::uint64_t key = hashVoxel(v, modulus_);
-                    if (c > 0) key = modulus_.add(ancestorKey(parentVoxel(v, up), c - 1), key);
+                    if (fewParents)
+                        key = modulus_.add(
+                            parentKey[((x >> up) - plo.x) + nx * ((y >> up) - plo.y) + nxy * ((z >> up) - plo.z)], key);
+                    else if (c > 0)
+                        key = modulus_.add(ancestorKey(parentVoxel(v, up), c - 1), key);
                     Cell& cell = table.cells[key];
                     if (cell.triangleStamp != stamp_) {
                         cell.triangleStamp = stamp_;

@@ -29,6 +29,7 @@ void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
 std::size_t ParticleCellGrid::memoryBytes() const {
     std::size_t bytes = bytesOf(keys_) + bytesOf(cellStart_) + bytesOf(sx_) + bytesOf(sy_) + bytesOf(sz_) +
                         bytesOf(sortedId_);
+    bytes += bytesOf(sortedStart_) + bytesOf(scratch_);
     for (const std::vector<Index>& b : buffers_) bytes += bytesOf(b);
     return bytes;
 }
@@ -185,6 +186,48 @@ static inline bool rowOutOfReach(bool prune, Real ylo, Real yhi, Real zlo, Real 
     return dy * dy + dz * dz > rs2;
 }
 
+void ParticleCellGrid::buildOnePass(Real r2, NeighbourLists& out) {
+    // Small sets (everything in cache): one thread, one distance pass writing the lists
+    // in cell order into scratch_, then one copy into the caller's order. Same lists as
+    // the two-pass build: same kernel, same rows, same pruning.
+    const Real rs2 = cell_ * cell_;
+    const RadiusKernel kernel = bestRadiusKernel();
+    const Real* X = sx_.data();
+    const Real* Y = sy_.data();
+    const Real* Z = sz_.data();
+    const Index* ids = sortedId_.data();
+    resizeWithHeadroom(sortedStart_, std::size_t(n_) + 1);
+    std::size_t written = 0;
+    forEachCell([&](Index a, Index b, const Row* rows, int nRows) {
+        std::size_t candidates = 4;
+        for (int i = 0; i < nRows; ++i) candidates += std::size_t(rows[i].end - rows[i].begin);
+        const std::size_t needed = written + std::size_t(b - a) * candidates;
+        if (scratch_.size() < needed) scratch_.resize(needed + needed / 2);  // keeps what is written
+        Index* const base = scratch_.data();
+        Index* dst = base + written;
+        for (Index p = a; p < b; ++p) {
+            sortedStart_[p] = Index(dst - base);
+            const Real px = X[p], py = Y[p], pz = Z[p];
+            for (int i = 0; i < nRows; ++i) {
+                const Row& r = rows[i];
+                if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
+                dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.begin, r.end, dst);
+            }
+        }
+        written = std::size_t(dst - base);
+    });
+    sortedStart_[n_] = Index(written);
+    resizeWithHeadroom(out.offsets, std::size_t(n_) + 1);
+    out.offsets[0] = 0;
+    for (Index p = 0; p < n_; ++p) out.offsets[ids[p] + 1] = sortedStart_[p + 1] - sortedStart_[p];
+    for (Index i = 0; i < n_; ++i) out.offsets[i + 1] += out.offsets[i];
+    if (written > out.indices.capacity()) out.indices.reserve(written + written / 16);
+    out.indices.resize(written);
+    for (Index p = 0; p < n_; ++p)
+        std::copy(scratch_.begin() + sortedStart_[p], scratch_.begin() + sortedStart_[p + 1],
+                  out.indices.begin() + out.offsets[ids[p]]);
+}
+
 void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
     sort(points, radius);
     const Real r2 = radius * radius;
@@ -197,6 +240,10 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
     const Index* ids = sortedId_.data();
     resizeWithHeadroom(out.offsets, std::size_t(n_) + 1);
     Index* offsets = out.offsets.data();
+    if (n_ < kOnePassBelow) {
+        buildOnePass(r2, out);
+        return;
+    }
     const int threads = omp_get_max_threads();
     if (int(buffers_.size()) < threads) buffers_.resize(std::size_t(threads));
 

@@ -15,7 +15,9 @@
 // Lists are built in two passes over the cells, both parallel (OpenMP): a count pass
 // gives every list's length, hence the offsets; a fill pass writes each list straight
 // into its final place. No intermediate copy of the lists: memory is the lists plus ~40
-// bytes per particle, and the result is the same for any number of threads.
+// bytes per particle, and the result is the same for any number of threads. Below 8192
+// particles (all in cache, a parallel region would cost more than it saves) one pass on
+// one thread writes the lists in cell order and copies them: the same lists.
 //
 // Reuse: every buffer is kept between calls; after a warm-up step of the same size no
 // allocation happens. Not thread-safe for concurrent build(); queries are const.
@@ -68,6 +70,9 @@ private:
     // inside: call it from within a parallel region (or alone, for one thread).
     template <class PerCell>
     void forEachCell(PerCell&& perCell) const;
+    void buildOnePass(Real r2, NeighbourLists& out);
+    // Below this many particles the lists are built in one pass on one thread.
+    static constexpr Index kOnePassBelow = 8192;
 
     Real cell_ = 0, inverseCell_ = 0;
     Vec3 origin_ = Vec3::Zero();
@@ -81,6 +86,7 @@ private:
     std::vector<Real> sx_, sy_, sz_;      // positions in cell order
     std::vector<Index> sortedId_;         // caller index of each sorted particle
     std::vector<std::vector<Index>> buffers_;  // per thread: one list being written
+    std::vector<Index> sortedStart_, scratch_;  // one-pass build: lists in cell order
 };
 
 }  // namespace tomato::spatial
