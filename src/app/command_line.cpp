@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/bench_hash.h"
+#include "app/bench_sph.h"
 #include "app/commands.h"
 #include "app/stability_report.h"
 #include "app/study.h"
@@ -51,10 +52,14 @@ int runCommandLine(int argc, char** argv) {
     bool bench_json = false, bench_quick = false;
     std::vector<long> bench_sizes;
     auto* bench = app.add_subcommand("bench", "Thesis reproductions and scale benchmarks (JSON on stdout)");
-    bench->add_option("WHAT", bench_what, "hash")->required()->check(CLI::IsMember({"hash"}));
+    bench->add_option("WHAT", bench_what, "hash | sph")->required()->check(CLI::IsMember({"hash", "sph"}));
     bench->add_flag("--json", bench_json, "print the JSON report (the only format; accepted for scripts)");
     bench->add_flag("--quick", bench_quick, "tiny sizes (a smoke test, seconds)");
-    bench->add_option("--sizes", bench_sizes, "particle counts of the scale runs (default 1e4 1e5 1e6)");
+    bench->add_option("--sizes", bench_sizes, "particle counts (hash default 1e4 1e5 1e6; sph 1e4 1e5)");
+    std::vector<std::string> bench_solvers;
+    std::vector<int> bench_threads;
+    bench->add_option("--solvers", bench_solvers, "sph: solvers to time (default sph dfsph clavet)");
+    bench->add_option("--threads", bench_threads, "sph: thread counts (default 1 2)");
 
     try {
         app.parse(argc, argv);
@@ -73,6 +78,15 @@ int runCommandLine(int argc, char** argv) {
         return runScene(run_opt, std::cout, std::cerr);
     }
     if (*bench) {
+        if (bench_what == "sph") {
+            BenchSphOptions o;
+            o.quick = bench_quick;
+            o.sizes = bench_sizes;
+            o.solvers = bench_solvers;
+            o.threads = bench_threads;
+            std::cout << benchSph(o).dump(2) << '\n';
+            return kOk;
+        }
         BenchHashOptions o;
         o.quick = bench_quick;
         o.scaleSizes = bench_sizes;
