@@ -30,7 +30,7 @@ SceneDesc roundTrip(const SceneDesc& s, const std::string& file = "<string>") {
 
 std::vector<std::string> sampleScenes() {
     std::vector<std::string> files;
-    for (const std::string dir : {kRoot + "/scenes", kRoot + "/tests/data/scenes"}) {
+    for (const std::string& dir : {kRoot + "/scenes", kRoot + "/tests/data/scenes"}) {
         if (!fs::is_directory(dir)) continue;
         for (const auto& e : fs::directory_iterator(dir))
             if (e.path().extension() == ".tomato") files.push_back(e.path().string());
