@@ -2,7 +2,7 @@
 // N x N vertices, two corners pinned, 0.2 kg, under gravity. Bullet 3.24 (Debian
 // libbullet-dev, single precision) with its default soft-body settings (position-based
 // links; structural + diagonal links from CreatePatch, bending links of distance 2) and
-// ours: symplectic Euler at its stable dt, backward Euler with CG and with CHOLMOD at
+// ours: symplectic Euler at 1e-5 s, backward Euler with CG and with CHOLMOD at
 // 0.01 s. Each case reports ms per step, ms per simulated second and whether the sheet
 // stayed bounded (every vertex finite and within 3 m of the pins after 1 s simulated).
 #include <benchmark/benchmark.h>
@@ -81,7 +81,9 @@ void BM_TomatoCloth(benchmark::State& state) {
     }
     const auto c = gridCorners(n, n);
     Cloth cloth(makeGrid(n, n, 1, 1, Vec3(0, 1, 0)), Material{}, {c[0], c[1]}, s);
-    const Real dt = which > 0 ? 0.01 : 0.9 * cloth.predictedMaxDt();
+    // Explicit: 1e-5 s. At 128^2 the default projected damping (0.05 N s/m on 12 mg
+    // vertices) limits symplectic Euler below eq. 4.18's 2/sqrt(k0) (Boxerman, eq. 4.6).
+    const Real dt = which > 0 ? 0.01 : 1e-5;
     const Vec3 g(0, -9.81, 0);
     cloth.step(dt, g);
     bool bounded = true;
