@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include <omp.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "core/error.h"
 #include "spatial/prime.h"
@@ -17,11 +20,30 @@ template <class T>
 std::size_t bytesOf(const std::vector<T>& v) {
     return v.capacity() * sizeof(T);
 }
+// Asks for transparent huge pages on a large, not yet touched buffer: its first touch
+// then costs one page fault per 2 MB instead of one per 4 KB. Page faults dominate the
+// first build of a million particles (hundreds of MB of fresh lists), on virtual
+// machines most of all. Only advice: where the kernel declines, nothing changes.
+void adviseHugePages(void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+    if (bytes < 4 * kHuge) return;
+    const std::uintptr_t begin = (std::uintptr_t(data) + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t end = (std::uintptr_t(data) + bytes) & ~(kHuge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+    (void)data;
+    (void)bytes;
+#endif
+}
 // Grow with headroom so that lists that vary a little from step to step stop
 // reallocating after the warm-up.
 template <class T>
 void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
-    if (n > v.capacity()) v.reserve(n + n / 4 + 16);
+    if (n > v.capacity()) {
+        v.reserve(n + n / 4 + 16);
+        adviseHugePages(v.data(), v.capacity() * sizeof(T));
+    }
     v.resize(n);
 }
 }  // namespace
@@ -29,8 +51,8 @@ void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
 std::size_t ParticleCellGrid::memoryBytes() const {
     std::size_t bytes = bytesOf(keys_) + bytesOf(cellStart_) + bytesOf(sx_) + bytesOf(sy_) + bytesOf(sz_) +
                         bytesOf(sortedId_);
-    bytes += bytesOf(sortedStart_) + bytesOf(scratch_);
-    for (const std::vector<Index>& b : buffers_) bytes += bytesOf(b);
+    bytes += bytesOf(listStart_) + bytesOf(firstUnit_);
+    for (const ListBuffer& b : buffers_) bytes += b.capacity * sizeof(Index);
     return bytes;
 }
 
@@ -142,15 +164,21 @@ int ParticleCellGrid::gatherDense(VoxelIndex x, VoxelIndex y, VoxelIndex z, Row*
     return nRows;
 }
 
+Index ParticleCellGrid::unitCount() const {
+    return dense_ ? Index(dims_[1] * dims_[2]) : Index(buckets_);
+}
+
+Index ParticleCellGrid::unitStart(Index u) const {
+    return cellStart_[dense_ ? std::uint64_t(u) * std::uint64_t(dims_[0]) : std::uint64_t(u)];
+}
+
 template <class PerCell>
-void ParticleCellGrid::forEachCell(PerCell&& perCell) const {
-    // Work items are independent (each particle's list depends only on the positions),
-    // so any schedule gives the same lists; dynamic balances clustered inputs.
+void ParticleCellGrid::forEachCell(Index unitBegin, Index unitEnd, PerCell&& perCell) const {
+    // A unit is a row of cells along x (dense grid) or one bucket (hashed cells): either
+    // way a contiguous run of sorted particles.
     Row rows[27];
     if (dense_) {
-        const VoxelIndex nzy = dims_[1] * dims_[2];
-#pragma omp for schedule(dynamic, 4)
-        for (VoxelIndex zy = 0; zy < nzy; ++zy) {
+        for (Index zy = unitBegin; zy < unitEnd; ++zy) {
             const VoxelIndex y = zy % dims_[1], z = zy / dims_[1];
             for (VoxelIndex x = 0; x < dims_[0]; ++x) {
                 const std::uint64_t k = std::uint64_t(x + dims_[0] * zy);
@@ -160,9 +188,7 @@ void ParticleCellGrid::forEachCell(PerCell&& perCell) const {
             }
         }
     } else {
-        const std::int64_t nb = std::int64_t(buckets_);
-#pragma omp for schedule(dynamic, 64)
-        for (std::int64_t k = 0; k < nb; ++k) {
+        for (Index k = unitBegin; k < unitEnd; ++k) {
             Index a = cellStart_[k];
             const Index bucketEnd = cellStart_[k + 1];
             while (a < bucketEnd) {
@@ -177,8 +203,18 @@ void ParticleCellGrid::forEachCell(PerCell&& perCell) const {
     }
 }
 
-// A corner row of the dense grid out of reach of (py, pz): skipped by both passes alike.
-// Bound: the cell size, wider than r by more than rounding (see cell_).
+void ParticleCellGrid::ListBuffer::reserve(std::size_t needed) {
+    if (needed <= capacity) return;
+    // Grows keeping what is written; new Index[] leaves the memory uninitialised (no
+    // zero-filling pass over hundreds of MB on the first build).
+    const std::size_t grown = std::max(needed, capacity + capacity / 2);
+    std::unique_ptr<Index[]> bigger(new Index[grown]);
+    adviseHugePages(bigger.get(), grown * sizeof(Index));
+    std::copy(data.get(), data.get() + size, bigger.get());
+    data = std::move(bigger);
+    capacity = grown;
+}
+
 static inline bool rowOutOfReach(bool prune, Real ylo, Real yhi, Real zlo, Real zhi, Real py, Real pz, Real rs2) {
     if (!prune) return false;
     const Real dy = std::max({ylo - py, py - yhi, Real(0)});
@@ -186,109 +222,91 @@ static inline bool rowOutOfReach(bool prune, Real ylo, Real yhi, Real zlo, Real 
     return dy * dy + dz * dz > rs2;
 }
 
-void ParticleCellGrid::buildOnePass(Real r2, NeighbourLists& out) {
-    // Small sets (everything in cache): one thread, one distance pass writing the lists
-    // in cell order into scratch_, then one copy into the caller's order. Same lists as
-    // the two-pass build: same kernel, same rows, same pruning.
-    const Real rs2 = cell_ * cell_;
-    const RadiusKernel kernel = bestRadiusKernel();
-    const Real* X = sx_.data();
-    const Real* Y = sy_.data();
-    const Real* Z = sz_.data();
-    const Index* ids = sortedId_.data();
-    resizeWithHeadroom(sortedStart_, std::size_t(n_) + 1);
-    std::size_t written = 0;
-    forEachCell([&](Index a, Index b, const Row* rows, int nRows) {
-        std::size_t candidates = 4;
-        for (int i = 0; i < nRows; ++i) candidates += std::size_t(rows[i].end - rows[i].begin);
-        const std::size_t needed = written + std::size_t(b - a) * candidates;
-        if (scratch_.size() < needed) scratch_.resize(needed + needed / 2);  // keeps what is written
-        Index* const base = scratch_.data();
-        Index* dst = base + written;
-        for (Index p = a; p < b; ++p) {
-            sortedStart_[p] = Index(dst - base);
-            const Real px = X[p], py = Y[p], pz = Z[p];
-            for (int i = 0; i < nRows; ++i) {
-                const Row& r = rows[i];
-                if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
-                dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.begin, r.end, dst);
-            }
-        }
-        written = std::size_t(dst - base);
-    });
-    sortedStart_[n_] = Index(written);
-    resizeWithHeadroom(out.offsets, std::size_t(n_) + 1);
-    out.offsets[0] = 0;
-    for (Index p = 0; p < n_; ++p) out.offsets[ids[p] + 1] = sortedStart_[p + 1] - sortedStart_[p];
-    for (Index i = 0; i < n_; ++i) out.offsets[i + 1] += out.offsets[i];
-    if (written > out.indices.capacity()) out.indices.reserve(written + written / 16);
-    out.indices.resize(written);
-    for (Index p = 0; p < n_; ++p)
-        std::copy(scratch_.begin() + sortedStart_[p], scratch_.begin() + sortedStart_[p + 1],
-                  out.indices.begin() + out.offsets[ids[p]]);
-}
-
 void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
     sort(points, radius);
     const Real r2 = radius * radius;
     const Real rs2 = cell_ * cell_;
     const RadiusKernel kernel = bestRadiusKernel();
-    const RadiusCounter counter = bestRadiusCounter();
     const Real* X = sx_.data();
     const Real* Y = sy_.data();
     const Real* Z = sz_.data();
     const Index* ids = sortedId_.data();
+    // Small sets are all in cache: a parallel region would cost more than it saves.
+    const int threads = n_ < kParallelFrom ? 1 : omp_get_max_threads();
+    if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
+    resizeWithHeadroom(listStart_, std::size_t(n_) + 1);
     resizeWithHeadroom(out.offsets, std::size_t(n_) + 1);
     Index* offsets = out.offsets.data();
-    if (n_ < kOnePassBelow) {
-        buildOnePass(r2, out);
-        return;
-    }
-    const int threads = omp_get_max_threads();
-    if (int(buffers_.size()) < threads) buffers_.resize(std::size_t(threads));
+    // Expected list length: the last build's, or a typical SPH support (~50) at first.
+    const double perParticle = lastPerParticle_ > 0 ? lastPerParticle_ * 1.05 + 2 : 50;
 
-    // Count pass (in parallel): the length of every list, stored at its caller index.
-    offsets[0] = 0;
-#pragma omp parallel
-    forEachCell([&](Index a, Index b, const Row* rows, int nRows) {
-        for (Index p = a; p < b; ++p) {
-            const Real px = X[p], py = Y[p], pz = Z[p];
-            Index count = 0;
-            for (int i = 0; i < nRows; ++i) {
-                const Row& r = rows[i];
-                if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
-                count += counter(px, py, pz, r2, X, Y, Z, r.begin, r.end);
-            }
-            offsets[ids[p] + 1] = count;
+    // Pass 1, in parallel: thread t takes a contiguous share of the units (about n/T
+    // particles) and writes the lists of its particles, in cell order, to its buffer.
+    // A list's content depends only on the positions, so the result does not depend on
+    // the number of threads; only where the lists wait before pass 2 does.
+    std::vector<Index>& firstUnit = firstUnit_;
+    firstUnit.assign(std::size_t(threads) + 1, unitCount());
+    firstUnit[0] = 0;
+    for (int t = 1; t < threads; ++t) {
+        // The first unit starting at or after particle n t / T (unit starts are sorted).
+        const Index target = Index(std::int64_t(n_) * t / threads);
+        Index lo = firstUnit[t - 1], hi = unitCount();
+        while (lo < hi) {
+            const Index mid = lo + (hi - lo) / 2;
+            if (unitStart(mid) < target) lo = mid + 1; else hi = mid;
         }
-    });
+        firstUnit[t] = lo;
+    }
+    auto particleOfUnit = [&](Index u) { return u >= unitCount() ? n_ : unitStart(u); };
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+        // A loop, in case the team is smaller than asked: every share is done once.
+        for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
+            ListBuffer& buf = buffers_[std::size_t(t)];
+            buf.size = 0;
+            const Index pBegin = particleOfUnit(firstUnit[t]), pEnd = particleOfUnit(firstUnit[t + 1]);
+            buf.reserve(std::size_t(double(pEnd - pBegin) * perParticle) + 64);
+            forEachCell(firstUnit[t], firstUnit[t + 1], [&](Index a, Index b, const Row* rows, int nRows) {
+                std::size_t candidates = 4;
+                for (int i = 0; i < nRows; ++i) candidates += std::size_t(rows[i].end - rows[i].begin);
+                for (Index p = a; p < b; ++p) {
+                    buf.reserve(buf.size + candidates);  // the kernel may write 4 ids past the hits
+                    Index* const start = buf.data.get() + buf.size;
+                    Index* dst = start;
+                    const Real px = X[p], py = Y[p], pz = Z[p];
+                    for (int i = 0; i < nRows; ++i) {
+                        const Row& r = rows[i];
+                        if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
+                        dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.begin, r.end, dst);
+                    }
+                    listStart_[p] = Index(buf.size);
+                    buf.size += std::size_t(dst - start);
+                    offsets[ids[p] + 1] = Index(dst - start);
+                }
+            });
+        }
+    }
+    // Offsets in the caller's order, then pass 2 (in parallel): each list copied to its place.
+    offsets[0] = 0;
     for (Index i = 0; i < n_; ++i) offsets[i + 1] += offsets[i];
     const std::size_t total = std::size_t(offsets[n_]);
-    if (total > out.indices.capacity()) out.indices.reserve(total + total / 16);
+    lastPerParticle_ = n_ > 0 ? double(total) / double(n_) : 0;
+    if (total > out.indices.capacity()) {
+        out.indices.reserve(total + total / 16);
+        adviseHugePages(out.indices.data(), out.indices.capacity() * sizeof(Index));
+    }
     out.indices.resize(total);
     Index* indices = out.indices.data();
-
-    // Fill pass (in parallel): each list written to a per-thread buffer (the kernel may
-    // write a few ids past the hits), then copied to its final place.
-#pragma omp parallel
+#pragma omp parallel num_threads(threads) if (threads > 1)
     {
-        std::vector<Index>& buffer = buffers_[std::size_t(omp_get_thread_num())];
-        forEachCell([&](Index a, Index b, const Row* rows, int nRows) {
-            std::size_t candidates = 4;
-            for (int i = 0; i < nRows; ++i) candidates += std::size_t(rows[i].end - rows[i].begin);
-            if (buffer.size() < candidates) buffer.resize(candidates + candidates / 2);
-            for (Index p = a; p < b; ++p) {
-                const Real px = X[p], py = Y[p], pz = Z[p];
-                Index* dst = buffer.data();
-                for (int i = 0; i < nRows; ++i) {
-                    const Row& r = rows[i];
-                    if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
-                    dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.begin, r.end, dst);
-                }
-                const Index begin = offsets[ids[p]];
-                std::copy(buffer.data(), dst, indices + begin);
+        for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
+            const Index* src = buffers_[std::size_t(t)].data.get();
+            const Index pBegin = particleOfUnit(firstUnit[t]), pEnd = particleOfUnit(firstUnit[t + 1]);
+            for (Index p = pBegin; p < pEnd; ++p) {
+                const Index length = offsets[ids[p] + 1] - offsets[ids[p]];
+                std::copy(src + listStart_[p], src + listStart_[p] + length, indices + offsets[ids[p]]);
             }
-        });
+        }
     }
 }
 

@@ -12,16 +12,16 @@
 // clusters at +-1e6) cells are hashed with eq. 5.2 into a prime-sized table and the few
 // conflicting cells in a bucket are told apart by their coordinates.
 //
-// Lists are built in two passes over the cells, both parallel (OpenMP): a count pass
-// gives every list's length, hence the offsets; a fill pass writes each list straight
-// into its final place. No intermediate copy of the lists: memory is the lists plus ~40
-// bytes per particle, and the result is the same for any number of threads. Below 8192
-// particles (all in cache, a parallel region would cost more than it saves) one pass on
-// one thread writes the lists in cell order and copies them: the same lists.
+// Lists are built in parallel (OpenMP): each thread takes a contiguous share of the
+// cells and writes its particles' lists, in cell order, to its own buffer; a second
+// parallel pass copies every list to its place in the caller's order. One distance test
+// per candidate, no zero-filled scratch (buffers are sized from the last build's mean
+// list length), and lists that do not depend on the number of threads.
 //
 // Reuse: every buffer is kept between calls; after a warm-up step of the same size no
 // allocation happens. Not thread-safe for concurrent build(); queries are const.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/aabb.h"
@@ -66,13 +66,20 @@ private:
     std::uint64_t bucketOf(const Voxel& v) const;
     int gatherHashed(const Voxel& c, Row* rows) const;
     int gatherDense(VoxelIndex x, VoxelIndex y, VoxelIndex z, Row* rows) const;
-    // Calls perCell(begin, end, rows, nRows) for every non-empty cell; an "omp for"
-    // inside: call it from within a parallel region (or alone, for one thread).
+    // Calls perCell(begin, end, rows, nRows) for every non-empty cell of units
+    // [unitBegin, unitEnd) (a unit: one x-row of the dense grid, or one bucket).
     template <class PerCell>
-    void forEachCell(PerCell&& perCell) const;
-    void buildOnePass(Real r2, NeighbourLists& out);
-    // Below this many particles the lists are built in one pass on one thread.
-    static constexpr Index kOnePassBelow = 8192;
+    void forEachCell(Index unitBegin, Index unitEnd, PerCell&& perCell) const;
+    Index unitCount() const;
+    Index unitStart(Index u) const;  // first sorted particle of unit u
+    // Below this many particles the lists are built on one thread.
+    static constexpr Index kParallelFrom = 8192;
+    // One thread's lists in cell order, before they are copied to the caller's order.
+    struct ListBuffer {
+        std::unique_ptr<Index[]> data;
+        std::size_t capacity = 0, size = 0;
+        void reserve(std::size_t needed);
+    };
 
     Real cell_ = 0, inverseCell_ = 0;
     Vec3 origin_ = Vec3::Zero();
@@ -85,8 +92,10 @@ private:
     std::vector<Index> cellStart_;        // buckets_ + 1: the sorted range of each bucket
     std::vector<Real> sx_, sy_, sz_;      // positions in cell order
     std::vector<Index> sortedId_;         // caller index of each sorted particle
-    std::vector<std::vector<Index>> buffers_;  // per thread: one list being written
-    std::vector<Index> sortedStart_, scratch_;  // one-pass build: lists in cell order
+    std::vector<ListBuffer> buffers_;  // per thread
+    std::vector<Index> listStart_;     // per sorted particle: where its list starts in its thread's buffer
+    std::vector<Index> firstUnit_;     // per thread + 1: its share of the units
+    double lastPerParticle_ = 0;       // mean list length of the last build (sizes the buffers)
 };
 
 }  // namespace tomato::spatial

@@ -34,24 +34,6 @@ Index* appendWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, co
     return dst;
 }
 
-Index countWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs, Index begin,
-                        Index end) {
-    Index j = begin, count = 0;
-#if defined(__SSE2__)
-    const __m128d vx = _mm_set1_pd(px), vy = _mm_set1_pd(py), vz = _mm_set1_pd(pz), vr = _mm_set1_pd(r2);
-    for (; j + 2 <= end; j += 2) {
-        const __m128d dx = _mm_sub_pd(vx, _mm_loadu_pd(xs + j));
-        const __m128d dy = _mm_sub_pd(vy, _mm_loadu_pd(ys + j));
-        const __m128d dz = _mm_sub_pd(vz, _mm_loadu_pd(zs + j));
-        const __m128d d2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
-        const int mask = _mm_movemask_pd(_mm_cmple_pd(d2, vr));
-        count += (mask & 1) + (mask >> 1);
-    }
-#endif
-    for (; j < end; ++j) count += squaredDistance(px, py, pz, xs[j], ys[j], zs[j]) <= r2;
-    return count;
-}
-
 #if defined(TOMATO_X86)
 namespace {
 // For each 4-bit hit mask, the byte shuffle that packs the hit ids to the front.
@@ -98,33 +80,8 @@ __attribute__((target("avx2"))) Index* appendWithinRadiusAvx2(Real px, Real py, 
     }
     return dst;
 }
-
-__attribute__((target("avx2,popcnt"))) Index countWithinRadiusAvx2(Real px, Real py, Real pz, Real r2, const Real* xs,
-                                                                   const Real* ys, const Real* zs, Index begin,
-                                                                   Index end) {
-    Index j = begin, count = 0;
-    const __m256d vx = _mm256_set1_pd(px), vy = _mm256_set1_pd(py), vz = _mm256_set1_pd(pz),
-                  vr = _mm256_set1_pd(r2);
-    for (; j + 4 <= end; j += 4) {
-        const __m256d dx = _mm256_sub_pd(vx, _mm256_loadu_pd(xs + j));
-        const __m256d dy = _mm256_sub_pd(vy, _mm256_loadu_pd(ys + j));
-        const __m256d dz = _mm256_sub_pd(vz, _mm256_loadu_pd(zs + j));
-        const __m256d d2 =
-            _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-        count += __builtin_popcount(unsigned(_mm256_movemask_pd(_mm256_cmp_pd(d2, vr, _CMP_LE_OQ))));
-    }
-    for (; j < end; ++j) count += squaredDistance(px, py, pz, xs[j], ys[j], zs[j]) <= r2;
-    return count;
-}
 }  // namespace
 #endif
-
-RadiusCounter bestRadiusCounter() {
-#if defined(TOMATO_X86)
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt")) return &countWithinRadiusAvx2;
-#endif
-    return &countWithinRadius;
-}
 
 RadiusKernel bestRadiusKernel() {
 #if defined(TOMATO_X86)

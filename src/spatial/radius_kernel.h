@@ -5,29 +5,18 @@
 // once at run time: SSE2 (two candidates per instruction, every x86-64) and AVX2 (four,
 // with a shuffle table to pack the hits). Both compute exactly squaredDistance() of
 // distance.h (no fused multiply-add), so results equal brute force.
-// The caller leaves room for (end - begin) + 4 ids at dst. The counting versions make
-// exactly the same comparisons (same arithmetic, same order), so a count pass followed by
-// a fill pass agree particle by particle: that is what lets the neighbour lists be
-// written in parallel straight into their final place.
+// The caller leaves room for (end - begin) + 4 ids at dst.
 #include "core/types.h"
 
 namespace tomato::spatial {
 
 using RadiusKernel = Index* (*)(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
                                 const Index* ids, Index begin, Index end, Index* dst);
-Index countWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs, Index begin,
-                        Index end);
 
-using RadiusCounter = Index (*)(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
-                                Index begin, Index end);
-
-// The fastest kernels this processor runs.
+// The fastest kernel this processor runs.
 RadiusKernel bestRadiusKernel();
-RadiusCounter bestRadiusCounter();
 // The portable one (SSE2 on x86-64, plain C++ elsewhere).
 Index* appendWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
                           const Index* ids, Index begin, Index end, Index* dst);
-Index countWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs, Index begin,
-                        Index end);
 
 }  // namespace tomato::spatial
