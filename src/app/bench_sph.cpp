@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -26,9 +27,13 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
     if (sizes.empty()) sizes = o.quick ? std::vector<long>{1500} : std::vector<long>{10000, 100000};
     std::vector<std::string> solvers = o.solvers;
     if (solvers.empty()) solvers = {"sph", "dfsph", "clavet"};
+    for (const std::string& name : solvers) kindOf(name);  // reject unknown names first
     std::vector<int> threads = o.threads;
     if (threads.empty()) threads = {1, 2};
-    const int steps = o.steps > 0 ? o.steps : (o.quick ? 2 : 10);
+    const int steps = o.steps > 0 ? o.steps : (o.quick ? 2 : 0);
+    if (steps == 0 && !(o.duration > 0)) throw InputError("bench sph: duration must be > 0");
+    if (!(o.sound_speed_factor > 0) || !(o.cfl > 0 && o.cfl <= 1))
+        throw InputError("bench sph: sound speed factor must be > 0 and cfl in (0, 1]");
     const int saved_threads = omp_get_max_threads();
 
     nlohmann::json runs = nlohmann::json::array();
@@ -44,11 +49,17 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 fs.radius = 2 * s;
                 fs.viscosity = 0.01;
                 fs.reorder_interval = 16;
-                // Weakly compressible: sound speed ~10x the largest flow speed sqrt(2 g 2a).
-                const Real vmax = std::sqrt(4 * g * a);
-                fs.stiffness = fs.solver == fluid::SolverKind::Clavet ? 0.5 * 100 * vmax * vmax : 100 * vmax * vmax;
-                const Real c = std::sqrt(fs.stiffness) * (fs.solver == fluid::SolverKind::Clavet ? std::sqrt(2.0) : 1.0);
-                fs.dt = fs.solver == fluid::SolverKind::DFSPH ? 0.4 * fs.radius / vmax : 0.4 * fs.radius / (c + vmax);
+                const bool clavet = fs.solver == fluid::SolverKind::Clavet;
+                const Real vmax = std::sqrt(4 * g * a);  // front speed scale
+                const Real c = o.sound_speed_factor * vmax;
+                // Sound speed sqrt(k) for sph, about sqrt(2 k) for clavet.
+                fs.stiffness = clavet ? 0.5 * c * c : c * c;
+                if (fs.solver == fluid::SolverKind::DFSPH) {
+                    fs.cfl = o.cfl;
+                    fs.dt = fs.radius / vmax;
+                } else {
+                    fs.dt = 0.4 * fs.radius / (c + vmax);
+                }
                 fs.xsph = fs.solver == fluid::SolverKind::SPH ? 0.1 : 0;
                 fluid::EmitterSettings e;
                 e.min = Vec3(0, 0, 0), e.max = Vec3(a, 2 * a, a), e.spacing = s;
@@ -58,22 +69,45 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 omp_set_num_threads(t);
                 fluid::Fluid f(fs, {e}, {tank});
                 const Vec3 grav(0, -g, 0);
-                f.advance(2 * fs.dt, grav, 0);  // warm-up: buffers allocated
+                Real time = 0;
+                // Warm-up (buffers allocated), then the untimed lead-in.
+                f.advance(2 * fs.dt, grav, time), time += 2 * fs.dt;
+                if (o.start > time) f.advance(o.start - time, grav, time), time = o.start;
+                // Timed: frames of 1/60 s (or single steps when a step count is asked).
+                const Real frame = steps > 0 ? fs.dt : 1.0 / 60;
+                const Real end = steps > 0 ? time + steps * fs.dt : time + o.duration;
+                int count = 0;
+                Real err_sum = 0, err_max = 0, iter_sum = 0, dt_min = 1e30, dt_max = 0;
                 Stopwatch w;
-                const fluid::FrameStats st = f.advance(steps * fs.dt, grav, 2 * fs.dt);
+                while (time < end - 1e-12) {
+                    const Real dt = std::min(frame, end - time);
+                    const fluid::FrameStats st = f.advance(dt, grav, time);
+                    time += dt;
+                    count += st.steps;
+                    err_sum += st.mean_density_error * st.steps;
+                    iter_sum += st.mean_iterations * st.steps;
+                    err_max = std::max(err_max, st.max_density_error);
+                    dt_min = std::min(dt_min, st.dt_min), dt_max = std::max(dt_max, st.dt_max);
+                }
                 const double wall = w.seconds();
+                const double sim = steps > 0 ? steps * fs.dt : o.duration;
                 const double np = f.particleCount();
                 runs.push_back({{"solver", name},
                                 {"particles", f.particleCount()},
                                 {"threads", t},
-                                {"steps", st.steps},
-                                {"dt", fs.dt},
-                                {"us_per_particle_step", 1e6 * wall / (np * st.steps)},
-                                {"sim_seconds_per_wall_second", steps * fs.dt / wall},
+                                {"steps", count},
+                                {"dt", sim / count},
+                                {"dt_min", dt_min},
+                                {"dt_max", dt_max},
+                                {"start", time - sim},
+                                {"sim_seconds", sim},
+                                {"us_per_particle_step", 1e6 * wall / (np * count)},
+                                {"sim_seconds_per_wall_second", sim / wall},
                                 {"wall_seconds", wall},
-                                {"mean_density_error", st.mean_density_error},
-                                {"max_density_error", st.max_density_error},
-                                {"mean_iterations", st.mean_iterations},
+                                {"mean_density_error", err_sum / count},
+                                {"max_density_error", err_max},
+                                {"mean_iterations", iter_sum / count},
+                                {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
                                 {"neighbour_search", f.neighbourSearchName()}});
             }
         }

@@ -4,10 +4,15 @@
 // particle count and thread count. Results: docs/benchmarks.md "## SPH".
 //
 // JSON (names are a contract):
-//   {"runs": [{"solver", "particles", "threads", "steps", "dt", "us_per_particle_step",
+//   {"runs": [{"solver", "particles", "threads", "steps", "dt", "dt_min", "dt_max",
+//              "start", "sim_seconds", "us_per_particle_step",
 //              "sim_seconds_per_wall_second", "wall_seconds", "mean_density_error",
-//              "max_density_error", "mean_iterations", "neighbour_search"}]}
-// Timing covers `steps` fixed steps after two warm-up steps, neighbour search included.
+//              "max_density_error", "mean_iterations", "sound_speed", "neighbour_search"}]}
+// The timed interval is `duration` simulated seconds from `start` (the collapse, not
+// only its quiet first steps), neighbour search included; "dt" is the mean step.
+// sph and clavet run at a fixed dt = 0.4 h / (c + vmax), c = sound_speed_factor x vmax
+// (vmax = sqrt(4 g a), the front speed); dfsph runs CFL-adaptive (factor cfl, at most
+// h / vmax) since it has no sound speed to resolve.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,7 +24,11 @@ struct BenchSphOptions {
     std::vector<long> sizes;           // empty: 1e4 and 1e5
     std::vector<std::string> solvers;  // empty: sph, dfsph, clavet
     std::vector<int> threads;          // empty: 1 and 2
-    int steps = 0;                     // 0: 10 (quick: 2)
+    int steps = 0;                     // > 0: time this many steps instead of `duration` (quick: 2)
+    double duration = 0.5;             // simulated seconds timed
+    double start = 0;                  // simulated seconds run untimed first
+    double sound_speed_factor = 10;    // sph / clavet: c = factor x vmax (~1 % compression)
+    double cfl = 0.4;                  // dfsph
 };
 
 nlohmann::json benchSph(const BenchSphOptions& options);

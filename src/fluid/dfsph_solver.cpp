@@ -27,7 +27,7 @@ void DfsphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists&
 
 void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
-    alpha_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n);
+    alpha_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n), kr_.resize(n);
     kappa_.resize(n), kappa_v_.resize(n), kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
     for (std::size_t i = old; i < std::size_t(n); ++i) kappa_sum_[i] = kappa_v_sum_[i] = 0;
 }
@@ -52,25 +52,23 @@ Real DfsphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) 
 void DfsphSolver::applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt) {
     FluidParticles& p = c.p;
     const Index n = p.size();
-    const auto& nl = c.nl;
+    const auto& off = c.nl.offsets;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) kr_[i] = kappa[i] / p.density[i];
+    // Reads kappa / rho only, so velocities are updated in place.
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i];
-        const Real ki = kappa[i] / p.density[i];
-        Vec3 dv = Vec3::Zero();
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j >= n || j == i) continue;
-            const Vec3 r = xi - p.x[j];
-            dv += p.mass[j] * (ki + kappa[j] / p.density[j]) * W_.grad(r, r.norm());
+        const Real ki = kr_[i];
+        Real dx = 0, dy = 0, dz = 0;
+        for (Index e = off[i]; e < off[i + 1]; ++e) {
+            const Real k = ki + kr_[pair_j_[e]];
+            const Grad& g = pair_g_[e];
+            dx += k * g.x, dy += k * g.y, dz += k * g.z;
         }
         // Boundary term as in Bender & Koschier 2015 with Akinci samples (kappa_i only;
         // mirroring it, 2 kappa_i, was measured to pump energy into tank edges).
-        dv += ki * boundary_grad_[i];
-        acc_[i] = dv;
+        p.v[i] -= dt * (Vec3(dx, dy, dz) + ki * boundary_grad_[i]);
     }
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) p.v[i] -= dt * acc_[i];
 }
 
 template <bool Density>
@@ -78,34 +76,33 @@ Real DfsphSolver::iterate(const StepContext& c) {
     FluidParticles& p = c.p;
     const Index n = p.size();
     const auto& nl = c.nl;
+    const auto& off = nl.offsets;
     const auto& bs = c.boundary;
     const Real dt = c.dt, rho0 = s_.rest_density;
     std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
     std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i], vi = p.v[i];
+        const Vec3 vi = p.v[i];
         // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
-        Real drho = 0;
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j == i) continue;
-            if (j < n) {
-                const Vec3 r = xi - p.x[j];
-                drho += p.mass[j] * (vi - p.v[j]).dot(W_.grad(r, r.norm()));
-            }
+        Real dx = 0, dy = 0, dz = 0;
+        for (Index e = off[i]; e < off[i + 1]; ++e) {
+            const Vec3& vj = p.v[pair_j_[e]];
+            const Grad& g = pair_g_[e];
+            dx += (vi.x() - vj.x()) * g.x, dy += (vi.y() - vj.y()) * g.y, dz += (vi.z() - vj.z()) * g.z;
         }
         // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
         // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
-        drho += vi.dot(boundary_grad_[i]);
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j < n) continue;
-            const Index b = j - n;
-            if (bs.v[b].squaredNorm() == 0) continue;
-            const Vec3 r = xi - bs.x[b];
-            drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
-        }
+        Real drho = dx + dy + dz + vi.dot(boundary_grad_[i]);
+        if (moving_samples_)
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j < n) continue;
+                const Index b = j - n;
+                if (bs.v[b].squaredNorm() == 0) continue;
+                const Vec3 r = p.x[i] - bs.x[b];
+                drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
+            }
         Real source;
         if constexpr (Density) {
             // Predicted density after this step; only compression is corrected.
@@ -135,6 +132,10 @@ StepResult DfsphSolver::step(const StepContext& c) {
 
     // Density and the DFSPH factor alpha_i = rho_i / (|sum m grad W|^2 + sum |m grad W|^2)
     // (Bender & Koschier 2015, eq. 8); boundary gradients join the first sum.
+    pair_j_.resize(nl.indices.size());
+    pair_g_.resize(nl.indices.size());
+    moving_samples_ = false;
+    for (const Vec3& v : bs.v) moving_samples_ = moving_samples_ || v.squaredNorm() > 0;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Vec3 xi = p.x[i];
@@ -142,14 +143,22 @@ StepResult DfsphSolver::step(const StepContext& c) {
         Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
         for (Index e = nl.begin(i); e < nl.end(i); ++e) {
             const Index j = nl.indices[e];
+            pair_j_[e] = i;
+            pair_g_[e] = Grad{0, 0, 0};
             if (j < n) {
                 const Vec3 r = xi - p.x[j];
                 const Real rl = r.norm();
                 rho += p.mass[j] * W_.W(rl);
                 if (j == i) continue;
                 const Vec3 gj = p.mass[j] * W_.grad(r, rl);
-                g += gj;
-                sq += gj.squaredNorm();
+                // Float pair gradient; the sums below use it so that the solver's
+                // linearisation and its updates see the same numbers. g_ji = -g_ij
+                // exactly (r and its norm are negated exactly), so momentum is kept.
+                pair_j_[e] = j;
+                pair_g_[e] = Grad{float(gj.x()), float(gj.y()), float(gj.z())};
+                const Vec3 gf(pair_g_[e].x, pair_g_[e].y, pair_g_[e].z);
+                g += gf;
+                sq += gf.squaredNorm();
             } else {
                 const Index b = j - n;
                 const Vec3 r = xi - bs.x[b];
@@ -195,12 +204,12 @@ StepResult DfsphSolver::step(const StepContext& c) {
         Vec3 a = c.gravity;
         if (nu > 0)
             for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = nl.indices[e];
-                if (j >= n || j == i) continue;
+                const Index j = pair_j_[e];
+                if (j == i) continue;
                 const Vec3 r = xi - p.x[j];
-                const Real rl = r.norm();
-                a += 10 * nu * (p.mass[j] / p.density[j]) * (vi - p.v[j]).dot(r) /
-                     (rl * rl + 0.01 * h2) * W_.grad(r, rl);
+                const Grad& g = pair_g_[e];
+                a += (10 * nu / p.density[j]) * (vi - p.v[j]).dot(r) / (r.squaredNorm() + 0.01 * h2) *
+                     Vec3(g.x, g.y, g.z);
             }
         acc_[i] = a;
     }

@@ -7,6 +7,11 @@
 // per-particle sum of psi grad W (Akinci 2012), from samples and walls alike.
 // Reported pressure p_i = rho_i * sum of the stiffness terms kappa_i over the step's
 // iterations (the DFSPH pressure).
+// Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in
+// arrays aligned with the neighbour lists (boundary entries point at the particle
+// itself with a zero gradient, so the Jacobi sweeps run without branches), and each
+// sweep is two gathers: the density change from velocities, then the velocity update
+// from kappa / rho, written in place.
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
 
@@ -28,13 +33,21 @@ private:
     // update. Returns the mean of the (clamped) source over particles.
     template <bool Density>
     Real iterate(const StepContext& c);
+    // v_i -= dt sum_j (kappa_i / rho_i + kappa_j / rho_j) m_j grad W_ij (+ boundary).
     void applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt);
+
+    struct Grad {
+        float x, y, z;
+    };
 
     FluidSettings s_;
     CubicSplineKernel W_;
     WallField walls_;
-    std::vector<Real> alpha_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_;
+    std::vector<Real> alpha_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
     Vec3Array boundary_grad_, acc_;
+    std::vector<Index> pair_j_;  // nl.indices with boundary entries replaced by i
+    std::vector<Grad> pair_g_;   // m_j grad W_ij, zero for self and boundary entries
+    bool moving_samples_ = false;
 };
 
 }  // namespace tomato::fluid

@@ -3,11 +3,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace tomato::fluid {
 
 SphSolver::SphSolver(const FluidSettings& s)
-    : s_(s), poly6_(s.radius), spiky_(s.radius), visc_(s.radius) {}
+    : s_(s), poly6_(s.radius), spiky_(s.radius), visc_(s.radius),
+      cohesion_k_(32 / (std::numbers::pi * std::pow(s.radius, 9))) {}
+
+Real SphSolver::cohesion(Real r) const {
+    // Akinci et al. 2013, eq. 2: attraction at long range, repulsion below h/2.
+    const Real h = s_.radius;
+    if (r >= h) return 0;
+    const Real f = (h - r) * (h - r) * (h - r) * r * r * r;
+    if (2 * r > h) return cohesion_k_ * f;
+    return cohesion_k_ * (2 * f - std::pow(h, 6) / 64);
+}
 
 Real SphSolver::particleMass(Real spacing) const {
     return s_.rest_density / latticeKernelSum(s_.radius, spacing, [&](Real r) { return poly6_.W(r * r); });
@@ -28,7 +39,7 @@ void SphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists& n
 }
 
 void SphSolver::resize(Index n) {
-    acc_.resize(n), boundary_grad_.resize(n), smoothed_.resize(n), error_.resize(n);
+    acc_.resize(n), boundary_grad_.resize(n), smoothed_.resize(n), normal_.resize(n), error_.resize(n);
 }
 
 Real SphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const {
@@ -74,14 +85,29 @@ StepResult SphSolver::step(const StepContext& c) {
         error_[i] = std::max<Real>(rho - rho0, 0) / rho0;
     }
 
-    // Pass 2: accelerations.
+    // Pass 1b (surface tension only): Akinci 2013 surface normals
+    // n_i = h sum m_j / rho_j grad W_ij, large at the surface, ~0 inside.
     const Real mu = s_.viscosity, sigma = s_.surface_tension;
+    if (sigma > 0) {
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Vec3 nrm = Vec3::Zero();
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j >= n || j == i) continue;
+                const Vec3 r = p.x[i] - p.x[j];
+                nrm += (p.mass[j] / p.density[j]) * poly6_.grad(r, r.squaredNorm());
+            }
+            normal_[i] = s_.radius * nrm;
+        }
+    }
+
+    // Pass 2: accelerations.
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Vec3 xi = p.x[i], vi = p.v[i];
         const Real rhoi = p.density[i], pi_r2 = p.pressure[i] / (rhoi * rhoi);
-        Vec3 a_p = Vec3::Zero(), a_v = Vec3::Zero(), normal = Vec3::Zero();
-        Real lap_c = 0;
+        Vec3 a_p = Vec3::Zero(), a_v = Vec3::Zero(), a_s = Vec3::Zero();
         for (Index e = nl.begin(i); e < nl.end(i); ++e) {
             const Index j = nl.indices[e];
             if (j >= n || j == i) continue;
@@ -94,19 +120,17 @@ StepResult SphSolver::step(const StepContext& c) {
             a_p -= mj * (pi_r2 + p.pressure[j] / (rhoj * rhoj)) * spiky_.grad(r, rl);
             a_v += (mj / rhoj) * visc_.laplacian(rl) * (p.v[j] - vi);
             if (sigma > 0) {
-                normal += (mj / rhoj) * poly6_.grad(r, r2);
-                lap_c += (mj / rhoj) * poly6_.laplacian(r2);
+                // Akinci et al. 2013: cohesion m_j C(r) r/|r| plus curvature n_i - n_j,
+                // weighted by K_ij = 2 rho0 / (rho_i + rho_j) (antisymmetric pair terms).
+                const Real Kij = 2 * rho0 / (rhoi + rhoj);
+                const Vec3 coh = rl > kCoincidentFraction * s_.radius ? Vec3((mj * cohesion(rl) / rl) * r) : Vec3::Zero();
+                a_s -= Kij * (coh + normal_[i] - normal_[j]);
             }
         }
         // Akinci 2012: the boundary term is the derivative of the wall density, so the
         // force stays conservative (a mirrored 2 p_i injects energy at tank edges).
         a_p -= pi_r2 * boundary_grad_[i];
-        Vec3 a = c.gravity + a_p + (mu / rhoi) * a_v;
-        if (sigma > 0) {
-            // Colour field: force density -sigma lap(c) n/|n| where the surface is.
-            const Real nn = normal.norm();
-            if (nn > 1e-3 / s_.radius) a -= (sigma / rhoi) * lap_c * normal / nn;
-        }
+        const Vec3 a = c.gravity + a_p + (mu / rhoi) * a_v + sigma * a_s;
         acc_[i] = a;
     }
 

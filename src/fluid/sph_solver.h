@@ -3,8 +3,11 @@
 // by the poly6 kernel (eq. 9.6), pressure from the state equation p = k (rho - rho0)
 // (clamped at 0 against tensile clumping), pressure force with the spiky gradient in
 // the symmetric form of eq. 9.5 (so pairs exchange equal and opposite momentum),
-// viscosity with the viscosity kernel's Laplacian, surface tension from the colour
-// field, optional XSPH, symplectic Euler.
+// viscosity with the viscosity kernel's Laplacian, surface tension, optional XSPH,
+// symplectic Euler. Surface tension is Akinci et al. 2013's cohesion + curvature pair
+// force (equal and opposite, so momentum is kept); the colour-field force of Müller
+// 2003 was tried first and ejects particles that drift beyond 0.65 h of the surface
+// (its poly6 Laplacian changes sign there), so a free drop evaporated.
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
 
@@ -27,7 +30,9 @@ private:
     ViscosityKernel visc_;
     WallField walls_;
     Real mass_ = 0;
-    Vec3Array acc_, boundary_grad_, smoothed_;
+    Real cohesion_k_;
+    Real cohesion(Real r) const;
+    Vec3Array acc_, boundary_grad_, smoothed_, normal_;
     std::vector<Real> error_;
 };
 
