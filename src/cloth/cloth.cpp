@@ -68,6 +68,7 @@ void Cloth::setSettings(const IntegratorSettings& settings) {
     integrator_ = makeIntegrator(settings_, *forces_);
     estimator_.reset();
     state_.has_history = false;
+    resetEnergyReference();
 }
 
 Real Cloth::freeEnergy() const {
@@ -91,6 +92,9 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
     if (!forces_->recordedSpringEnergy(x0, spring0)) spring0 = forces_->springEnergy(backup_.x);
     const Real e0 = e0_vertex + spring0;
     bool ok = integrator_->lastSolveSucceeded();
+    // Over the step: gravity + external work, sum m |v1|^2 and sum |F|^2 / m of the
+    // applied forces (for the power bound of the cumulative check below).
+    Real work = 0, kinetic = 0, force_sq_per_mass = 0;
     if (ok) {
         // Energy balance over the step: free energy (kinetic + springs + drag) after,
         // minus the work of gravity, of the external buffer and of the wind's push on
@@ -101,7 +105,7 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
         const auto& m = forces_->masses();
         const Vec3Array& ext = forces_->externalForces();
         const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
-        Real work = 0, kinetic = 0, finite_sum = 0, moved = 0;
+        Real finite_sum = 0, moved = 0;
         for (Index i = 0; i < vertexCount(); ++i) {
             const Vec3& x1 = state_.x[i];
             const Vec3& v1 = state_.v[i];
@@ -110,6 +114,7 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
             const Vec3 force = m[i] * gravity + ext[i] + wind_force;
             work += force.dot(dx);
             kinetic += m[i] * v1.squaredNorm();
+            force_sq_per_mass += force.squaredNorm() / m[i];
             moved += forces_->incidentStiffness(i) * dx.squaredNorm();
         }
         // A finite overflow in the sum (|x| ~ 1e308) is caught by the finite() fallback.
@@ -137,11 +142,31 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
             }
         }
     }
+    if (ok) {
+        // Cumulative balance: an exponential instability (forward Euler's energy grows by
+        // 1 + dt^2 k0 per step) never jumps 10x within one step, so the kinetic energy is
+        // also held against the free energy of the reference state plus all the work put
+        // in since (issue 3: energy growth by more than 10x without external work). Only
+        // terms the step computed anyway: O(1) extra.
+        if (!(energy_ref_ >= 0)) energy_ref_ = e0;
+        // Exchanged work also counts dt * sum |F_i| |v1_i| (forward Euler gains speed before
+        // it moves), bounded by Cauchy-Schwarz: sum |F||v| <= sqrt(sum |F|^2/m * sum m |v|^2).
+        const Real cum_work = work_since_ref_ + work;
+        const Real cum_abs = abs_work_since_ref_ + std::abs(work) + dt * std::sqrt(force_sq_per_mass * kinetic);
+        ok = 0.5 * kinetic - cum_work <= 10 * (energy_ref_ + cum_abs) + std::numeric_limits<Real>::min();
+        if (ok) work_since_ref_ = cum_work, abs_work_since_ref_ = cum_abs;
+    }
     if (!ok) {
         std::swap(state_, backup_);
         return false;
     }
     return true;
+}
+
+void Cloth::resetEnergyReference() {
+    energy_ref_ = -1;
+    work_since_ref_ = 0;
+    abs_work_since_ref_ = 0;
 }
 
 Real Cloth::kineticEnergy() const { return forces_->kineticEnergy(state_.v); }
@@ -212,6 +237,7 @@ void Cloth::restoreState(const State& s) {
     state_.x = s.x, state_.v = s.v;
     state_.x_prev = s.x_prev, state_.v_prev = s.v_prev;
     state_.has_history = s.has_history && s.x_prev.size() == s.x.size();
+    resetEnergyReference();
 }
 
 }  // namespace tomato::cloth

@@ -81,6 +81,11 @@ private:
     mutable std::unique_ptr<Integrator> estimator_;  // separate workspace for errorEstimate
     mutable ClothState estimate_one_, estimate_two_;
     mutable Real k0_ = -1, k0_filtered_ = -1, k0_filter_lambda_ = -1, filter_factor_ = 1;
+    // Cumulative energy balance of Cloth::step: free energy of the reference state (< 0:
+    // the next step's start), work and absolute work put in since. Reset by
+    // restoreState and setSettings.
+    Real energy_ref_ = -1, work_since_ref_ = 0, abs_work_since_ref_ = 0;
+    void resetEnergyReference();
 };
 
 }  // namespace tomato::cloth
