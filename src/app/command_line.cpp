@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/bench_cloth.h"
 #include "app/bench_hash.h"
 #include "app/bench_sph.h"
 #include "app/commands.h"
@@ -52,10 +53,13 @@ int runCommandLine(int argc, char** argv) {
     bool bench_json = false, bench_quick = false;
     std::vector<long> bench_sizes;
     auto* bench = app.add_subcommand("bench", "Thesis reproductions and scale benchmarks (JSON on stdout)");
-    bench->add_option("WHAT", bench_what, "hash | sph")->required()->check(CLI::IsMember({"hash", "sph"}));
+    bench->add_option("WHAT", bench_what, "hash | sph | cloth")
+        ->required()
+        ->check(CLI::IsMember({"hash", "sph", "cloth"}));
     bench->add_flag("--json", bench_json, "print the JSON report (the only format; accepted for scripts)");
     bench->add_flag("--quick", bench_quick, "tiny sizes (a smoke test, seconds)");
-    bench->add_option("--sizes", bench_sizes, "particle counts (hash default 1e4 1e5 1e6; sph 1e4 1e5)");
+    bench->add_option("--sizes", bench_sizes,
+                      "particle counts (hash: 1e4 1e5 1e6; sph: 1e4 1e5) or grid sizes N (cloth: 16 .. 256)");
     std::vector<std::string> bench_solvers;
     std::vector<int> bench_threads;
     bench->add_option("--solvers", bench_solvers, "sph: solvers to time (default sph dfsph clavet)");
@@ -78,6 +82,13 @@ int runCommandLine(int argc, char** argv) {
         return runScene(run_opt, std::cout, std::cerr);
     }
     if (*bench) {
+        if (bench_what == "cloth") {
+            BenchClothOptions o;
+            o.quick = bench_quick;
+            for (long n : bench_sizes) o.sizes.push_back(int(n));
+            std::cout << benchCloth(o).dump(2) << '\n';
+            return kOk;
+        }
         if (bench_what == "sph") {
             BenchSphOptions o;
             o.quick = bench_quick;
