@@ -216,3 +216,48 @@ TEST_F(Cli, ThreadsGiveEqualResults) {
     sb << fb.rdbuf();
     EXPECT_EQ(sa.str(), sb.str());
 }
+
+TEST_F(Cli, RunFluidSceneWritesPlyAndFluidStage) {
+    // A small block of water in a tank with a sphere obstacle: fluid stage, PLY per frame,
+    // per-frame fluid records; no cloth stage.
+    const std::string scene = writeScene("water.tomato",
+        "scene \"water\" {\n  duration 0.1 fps 20\n  fluid \"w\" {\n"
+        "    block min 0.02 0.02 0.02 max 0.1 0.1 0.1 spacing 0.01\n"
+        "    solver sph rest_density 1000 stiffness 1000 viscosity 0.01 radius 0.02 dt 0.001\n  }\n"
+        "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.12 inside }\n"
+        "  obstacle \"ball\" { sphere center 0.2 0.05 0.06 radius 0.03 }\n"
+        "  output { ply }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(out / "fluid_w_0001.ply"));
+    EXPECT_TRUE(fs::exists(out / "fluid_w_0002.ply"));
+    EXPECT_FALSE(fs::exists(out / "fluid_w_0003.ply"));
+    const auto j = readJson(out / "report.json");
+    bool fluid = false;
+    for (const auto& s : j["stages"]) {
+        if (s["name"] == "fluid") fluid = true;
+        EXPECT_NE(s["name"], "cloth");
+    }
+    EXPECT_TRUE(fluid);
+    ASSERT_EQ(j["frames"].size(), 2u);
+    const auto& f = j["frames"][1]["fluids"];
+    ASSERT_EQ(f.size(), 1u);
+    EXPECT_EQ(f[0]["name"], "w");
+    EXPECT_EQ(f[0]["particles"], 8 * 8 * 8);  // one particle per 1 cm cell of the 8 cm block
+    EXPECT_GT(f[0]["steps"].get<int>(), 0);
+    EXPECT_LE(f[0]["dt_max"].get<double>(), 0.001 + 1e-12);
+    // The block falls: potential energy goes down frame over frame.
+    EXPECT_LT(j["frames"][1]["potential_energy"].get<double>(), j["frames"][0]["potential_energy"].get<double>());
+}
+
+TEST_F(Cli, FluidStartingOutsideItsTankIsBadInput) {
+    const std::string scene = writeScene("outside.tomato",
+        "scene \"outside\" {\n  fluid \"w\" {\n    block min 0.5 0.5 0.5 max 0.6 0.6 0.6 spacing 0.02\n"
+        "    radius 0.04\n  }\n  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.3 inside }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("outside.tomato:2:"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+}
