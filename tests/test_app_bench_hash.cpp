@@ -8,6 +8,7 @@ TEST(AppBenchHash, QuickModeHasTheContractedFields) {
     tomato::app::BenchHashOptions o;
     o.quick = true;
     const nlohmann::json j = tomato::app::benchHash(o);
+    EXPECT_EQ(j.at("threads").get<int>(), 1);  // the default: one thread, as the thesis
     ASSERT_EQ(j.at("scenes").size(), 2u);
     for (const auto& s : j.at("scenes")) {
         EXPECT_TRUE(s.contains("name"));

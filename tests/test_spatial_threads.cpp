@@ -1,6 +1,6 @@
 // OpenMP in the spatial structures (DESIGN.md: results with one thread and two threads
 // equal): neighbour lists equal as sequences, candidate pairs equal in order, for the
-// dense and the hashed particle grids; the two-pass (parallel) neighbour build equals
+// dense and the hashed particle grids; the parallel neighbour build (over 8192 points) equals
 // brute force; the division-free modulus of eqs. 5.2-5.3 equals the % operator.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -31,7 +31,7 @@ Vec3Array randomBox(Rng& rng, int n, const Vec3& lo, const Vec3& hi) {
     return p;
 }
 
-// Over 8192 points (the two-pass, parallel build); `far` adds a second cluster 2e6 away,
+// Over 8192 points (the parallel build); `far` adds a second cluster 2e6 away,
 // so the cells are hashed instead of dense.
 Vec3Array bigInput(bool far) {
     Rng rng(77);
@@ -70,7 +70,7 @@ TEST(SpatialThreads, PrimeModulusEqualsTheRemainder) {
     }
 }
 
-TEST(SpatialThreads, TwoPassNeighbourListsEqualBruteForce) {
+TEST(SpatialThreads, ParallelNeighbourListsEqualBruteForce) {
     for (bool far : {false, true}) {
         const Vec3Array p = bigInput(far);
         const Real r = 0.06;
@@ -103,14 +103,14 @@ TEST(SpatialThreads, NeighbourListsAreTheSameSequenceWithOneAndTwoThreads) {
 
 TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
     ThreadCount restore;
-    // A waving sheet of 2x40x40 triangles and 5000 particles falling through it, some
-    // fast; enough points for the parallel path (>= 256).
-    const int n = 40;
+    // A waving sheet of 2x70x70 triangles (5041 vertices) and 5000 particles falling through it, some
+    // fast; enough points for the parallel path (>= 4096).
+    const int n = 70;
     Vec3Array x0, x1;
     std::vector<TriangleIndices> tris;
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) {
-            x0.push_back(Vec3(i * 0.05, 0.02 * std::sin(i * 0.3), j * 0.05));
+            x0.push_back(Vec3(i * 0.03, 0.02 * std::sin(i * 0.3), j * 0.03));
             x1.push_back(x0.back() + Vec3(0, 0.01 * std::cos(j * 0.2), 0));
         }
     for (int j = 0; j < n; ++j)

@@ -6,6 +6,8 @@
 #include <limits>
 #include <memory>
 
+#include <omp.h>
+
 #include "core/rng.h"
 #include "core/timer.h"
 #include "spatial/hierarchical_hash.h"
@@ -204,7 +206,14 @@ bool wanted(const BenchHashOptions& o, const std::string& s) {
 nlohmann::json benchHash(const BenchHashOptions& options) {
     const int steps = options.steps > 0 ? options.steps : (options.quick ? 2 : 20);
     const int repeats = options.repeats > 0 ? options.repeats : (options.quick ? 1 : 3);
+    // Every structure of one run uses the same thread count; the caller's is restored.
+    struct ThreadCount {
+        int saved = omp_get_max_threads();
+        ~ThreadCount() { omp_set_num_threads(saved); }
+    } restore;
+    omp_set_num_threads(std::max(options.threads, 1));
     nlohmann::json out;
+    out["threads"] = std::max(options.threads, 1);
     out["scenes"] = nlohmann::json::array();
     if (options.scenes) {
         Rng rng(55);

@@ -5,7 +5,8 @@
 // sorted cell list, nanoflann kd-tree). Results: docs/benchmarks.md "## Spatial hash".
 //
 // JSON (names are a contract):
-//   {"scenes": [{"name", "triangles", "vertices", "particles", "steps",
+//   {"threads",
+//    "scenes": [{"name", "triangles", "vertices", "particles", "steps",
 //                "uniform": [{"cell", "seconds", "sph_seconds"}],
 //                "hierarchical": {"seconds", "sph_seconds", "classes"}}],
 //    "scale": [{"n", "structure", "seconds", "first_seconds", "cpu_seconds", "bytes",
@@ -29,6 +30,7 @@ struct BenchHashOptions {
     std::vector<std::string> structures;  // scale structures; empty: all four
     int steps = 0;                        // scene steps; 0: 20 (quick: 2)
     int repeats = 0;                      // best of; 0: 3 (quick: 1)
+    int threads = 1;                      // OpenMP threads (the thesis comparison is one thread)
 };
 
 nlohmann::json benchHash(const BenchHashOptions& options);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <omp.h>
@@ -18,14 +19,22 @@ std::size_t bytesOf(const std::vector<T>& v) {
     return v.capacity() * sizeof(T);
 }
 
-// Eq. 5.1, dim(t) = ceil(ln(max(t)) / ln 2), computed exactly with frexp (no ln()).
+// Eq. 5.1, dim(t) = ceil(ln(max(t)) / ln 2), computed exactly from the bits of the
+// double (no ln(), no library call: it runs for every triangle of every step). For a
+// normal x = 1.f * 2^k: dim = k when f = 0 (x a power of two), k + 1 otherwise.
 int dimOf(Real largestEdge) {
     if (!(largestEdge > 0) || !std::isfinite(largestEdge))
         throw InputError("hierarchical hash: an element box has size " + std::to_string(largestEdge) +
                          " (must be finite and > 0; is epsilon > 0?)");
-    int e = 0;
-    const Real f = std::frexp(largestEdge, &e);  // largestEdge = f * 2^e, f in [0.5, 1)
-    return f == Real(0.5) ? e - 1 : e;
+    if (largestEdge < std::numeric_limits<Real>::min()) {  // subnormal: the slow exact way
+        int e = 0;
+        const Real f = std::frexp(largestEdge, &e);  // largestEdge = f * 2^e, f in [0.5, 1)
+        return f == Real(0.5) ? e - 1 : e;
+    }
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &largestEdge, sizeof bits);
+    const int k = int((bits >> 52) & 0x7ff) - 1023;
+    return (bits & ((std::uint64_t(1) << 52) - 1)) == 0 ? k : k + 1;
 }
 }  // namespace
 
@@ -257,8 +266,9 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     if (classes_.empty()) return;
     const Index n = Index(xStart.size());
     if (insert && endKey_.size() < std::size_t(n)) endKey_.resize(std::size_t(n) + std::size_t(n) / 8);
-    // Below a few hundred points a parallel region costs more than it saves.
-    const int threads = n >= 256 ? omp_get_max_threads() : 1;
+    // Below a few thousand points a parallel region costs more than it saves (and far
+    // more on a loaded machine, where a descheduled thread stalls the whole region).
+    const int threads = n >= kParallelFrom ? omp_get_max_threads() : 1;
     if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
     for (int t = 0; t < threads; ++t) {
         QueryScratch& q = scratch_[std::size_t(t)];

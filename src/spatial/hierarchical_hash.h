@@ -150,6 +150,7 @@ private:
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
     std::uint64_t memoKey(const Voxel& v, int classIndex, KeyMemo* memo) const;
     std::uint64_t ancestorKey(const Voxel& a, int classIndex);
+    static constexpr Index kParallelFrom = 4096;  // fewer points: path queries on one thread
     int levels(int from, int to) const { return classes_[from].exponent - classes_[to].exponent; }
 
     Settings settings_;
