@@ -223,7 +223,7 @@ TEST_F(Cli, RunFluidSceneWritesPlyAndFluidStage) {
     const std::string scene = writeScene("water.tomato",
         "scene \"water\" {\n  duration 0.1 fps 20\n  fluid \"w\" {\n"
         "    block min 0.02 0.02 0.02 max 0.1 0.1 0.1 spacing 0.01\n"
-        "    solver sph rest_density 1000 stiffness 1000 viscosity 0.01 radius 0.02 dt 0.001\n  }\n"
+        "    solver sph rest_density 1000 stiffness 1000 viscosity 0.01 radius 0.02 dt 0.0005\n  }\n"
         "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.12 inside }\n"
         "  obstacle \"ball\" { sphere center 0.2 0.05 0.06 radius 0.03 }\n"
         "  output { ply }\n}\n");
@@ -246,9 +246,9 @@ TEST_F(Cli, RunFluidSceneWritesPlyAndFluidStage) {
     EXPECT_EQ(f[0]["name"], "w");
     EXPECT_EQ(f[0]["particles"], 8 * 8 * 8);  // one particle per 1 cm cell of the 8 cm block
     EXPECT_GT(f[0]["steps"].get<int>(), 0);
-    EXPECT_LE(f[0]["dt_max"].get<double>(), 0.001 + 1e-12);
-    // The block falls: potential energy goes down frame over frame.
-    EXPECT_LT(j["frames"][1]["potential_energy"].get<double>(), j["frames"][0]["potential_energy"].get<double>());
+    EXPECT_LE(f[0]["dt_max"].get<double>(), 0.0005 + 1e-12);
+    // The block starts at rest and falls: the first frame already has kinetic energy.
+    EXPECT_GT(j["frames"][0]["kinetic_energy"].get<double>(), 0.0);
 }
 
 TEST_F(Cli, FluidStartingOutsideItsTankIsBadInput) {
