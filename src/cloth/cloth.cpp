@@ -103,6 +103,7 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
         // exchanged work is added to the reference so a cloth starting at rest is fine.
         // One pass over the vertices: finiteness, work and kinetic energy together.
         const auto& m = forces_->masses();
+        const auto& inv_m = forces_->inverseMasses();
         const Vec3Array& ext = forces_->externalForces();
         const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
         Real finite_sum = 0, moved = 0;
@@ -114,7 +115,7 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
             const Vec3 force = m[i] * gravity + ext[i] + wind_force;
             work += force.dot(dx);
             kinetic += m[i] * v1.squaredNorm();
-            force_sq_per_mass += force.squaredNorm() / m[i];
+            force_sq_per_mass += force.squaredNorm() * inv_m[i];  // pinned: 0, and v = 0 there
             moved += forces_->incidentStiffness(i) * dx.squaredNorm();
         }
         // A finite overflow in the sum (|x| ~ 1e308) is caught by the finite() fallback.
