@@ -63,7 +63,7 @@ int runCommandLine(int argc, char** argv) {
     std::vector<std::string> bench_solvers;
     std::vector<int> bench_threads;
     bench->add_option("--solvers", bench_solvers, "sph: solvers to time (default sph dfsph clavet)");
-    bench->add_option("--threads", bench_threads, "sph: thread counts (default 1 2)");
+    bench->add_option("--threads", bench_threads, "sph: thread counts (default 1 2); hash, cloth: the thread count");
 
     try {
         app.parse(argc, argv);
@@ -86,6 +86,7 @@ int runCommandLine(int argc, char** argv) {
             BenchClothOptions o;
             o.quick = bench_quick;
             for (long n : bench_sizes) o.sizes.push_back(int(n));
+            if (!bench_threads.empty()) o.threads = bench_threads.front();
             std::cout << benchCloth(o).dump(2) << '\n';
             return kOk;
         }
@@ -101,6 +102,7 @@ int runCommandLine(int argc, char** argv) {
         BenchHashOptions o;
         o.quick = bench_quick;
         o.scaleSizes = bench_sizes;
+        if (!bench_threads.empty()) o.threads = bench_threads.front();
         std::cout << benchHash(o).dump(2) << '\n';
         return kOk;
     }
