@@ -297,9 +297,13 @@ TEST(SceneParser, IncludesCanBeTurnedOff) {
 TEST(SceneParser, IncludeDepthIsLimited) {
     const fs::path dir = fs::temp_directory_path() / "tomato_grammar_depth";
     fs::create_directories(dir);
-    for (int i = 0; i < 20; ++i)
-        std::ofstream(dir / ("f" + std::to_string(i) + ".tomato"))
-            << "include \"f" << i + 1 << ".tomato\"\n";
+    for (int i = 0; i < 20; ++i) {
+        // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "f" + std::to_string(i).
+        std::string name = "f";
+        name += std::to_string(i);
+        name += ".tomato";
+        std::ofstream(dir / name) << "include \"f" << i + 1 << ".tomato\"\n";
+    }
     std::ofstream(dir / "f20.tomato") << "scene \"deep\" { }\n";
     const auto ds = [&] {
         try {
