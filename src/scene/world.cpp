@@ -41,8 +41,9 @@ long long World::steps() const {
     return n;
 }
 
-void World::advanceCloth(ClothObject& c, Real t_end, FrameRecord& record, bool& first) {
+void World::advanceCloth(ClothObject& c, Real t_end, FrameRecord& record) {
     const Vec3& g = scene_.gravity;
+    bool first = true;  // the frame's error estimate is taken on its first step
     while (t_end - c.time > 1e-12 * std::max<Real>(1, t_end)) {
         // A whole number of equal steps to the frame end, none longer than dt.
         const Real remaining = t_end - c.time;
@@ -95,10 +96,7 @@ FrameRecord World::advanceFrame() {
     const Vec3& g = scene_.gravity;
     if (!cloths_.empty()) {
         ScopedStage stage(stages_, cloth_stage_);
-        for (ClothObject& c : cloths_) {
-            bool first = true;
-            advanceCloth(c, t_end, record, first);
-        }
+        for (ClothObject& c : cloths_) advanceCloth(c, t_end, record);
     }
     if (!fluids_.empty()) {
         ScopedStage stage(stages_, fluid_stage_);

@@ -57,7 +57,7 @@ public:
     const SceneDesc& scene() const { return scene_; }
 
 private:
-    void advanceCloth(ClothObject& c, Real t_end, FrameRecord& record, bool& first);
+    void advanceCloth(ClothObject& c, Real t_end, FrameRecord& record);
 
     SceneDesc scene_;
     Real frame_dt_;
