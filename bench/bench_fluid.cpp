@@ -3,7 +3,7 @@
 // from src/app/bench_sph.cpp, since bench programs link only their module's library)
 // and prints its JSON.
 //   bench_fluid [--sizes 10000,100000] [--solvers sph,dfsph,clavet] [--threads 1,2]
-//               [--duration 0.5] [--start 0] [--steps N] [--sound-speed 10] [--cfl 0.4]
+//               [--duration 0.5] [--start 0] [--steps N] [--sound-speed 10] [--cfl 0.4] [--fixed-dt 0]
 //               [--quick]
 #include <cstdlib>
 #include <iostream>
@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
         else if (a == "--steps") o.steps = std::stoi(next());
         else if (a == "--sound-speed") o.sound_speed_factor = std::stod(next());
         else if (a == "--cfl") o.cfl = std::stod(next());
+        else if (a == "--fixed-dt") o.fixed_dt = std::stod(next());
         else if (a == "--quick") o.quick = true;
         else if (a == "--json") continue;
         else {

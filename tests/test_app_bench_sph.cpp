@@ -27,7 +27,9 @@ TEST(BenchSph, QuickRunReportsEveryCase) {
         EXPECT_GT(r["sim_seconds_per_wall_second"].get<double>(), 0);
         EXPECT_LT(r["max_density_error"].get<double>(), 0.5);
     }
-    EXPECT_THROW(app::benchSph({.quick = true, .solvers = {"nonsense"}}), InputError);
+    app::BenchSphOptions bad;
+    bad.quick = true, bad.solvers = {"nonsense"};
+    EXPECT_THROW(app::benchSph(bad), InputError);
 }
 
 TEST(FluidPly, WritesBinaryLittleEndianWithTheDocumentedHeader) {

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "fluid/fluid.h"
+#include "spatial/hierarchical_hash.h"
 
 using namespace tomato;
 using namespace tomato::fluid;
@@ -25,8 +26,12 @@ FluidSettings settingsFor(SolverKind kind) {
     s.viscosity = 0.05;
     s.wall_friction = 20;
     if (kind == SolverKind::SPH) s.stiffness = 1000, s.dt = 0.0005, s.xsph = 0.1;
+    // XSPH damps the particle-scale noise at rest (measured at 0.4 s in the tank below,
+    // mean / max speed: dfsph 0.055 / 0.16 m/s without, 0.023 / 0.072 with 0.1).
+    // Clavet: XSPH 0.3 lowers its speeds (0.16 / 0.33) but not its kinetic energy's
+    // decay from the first frames, so it runs without.
     if (kind == SolverKind::Clavet) s.stiffness = 100, s.dt = 0.001;
-    if (kind == SolverKind::DFSPH) s.dt = 0.004;
+    if (kind == SolverKind::DFSPH) s.dt = 0.004, s.xsph = 0.1;
     return s;
 }
 
@@ -72,17 +77,27 @@ TEST_P(FluidAtRest, StaysAtRestInATank) {
         if (frame == 2) ke_early = f.kineticEnergy();
     }
     const Real ke = f.kineticEnergy();
+    Real vmax = 0;
+    for (const Vec3& v : f.velocities()) vmax = std::max(vmax, v.norm());
     EXPECT_TRUE(allInside(f, lo, hi));
     EXPECT_EQ(f.mass(), m0);
     EXPECT_EQ(f.particleCount(), n0);
     EXPECT_LT(ke, 0.5 * ke_early);
-    // Mean speed well below the free-fall speed scale sqrt(g H) ~ 1.25 m/s. Clavet's
-    // relaxation settles more slowly (measured ~0.2 m/s after 0.4 s): KE decay only.
+    // Mean and largest speed well below the free-fall speed scale sqrt(g H) ~ 1.25 m/s
+    // (measured mean / max: sph 0.021 / 0.062, dfsph 0.023 / 0.072, clavet 0.21 / 0.59;
+    // clavet's relaxation keeps ringing: its compression waves are undamped).
+    const Real mean = std::sqrt(2 * ke / m0);
     if (kind == SolverKind::SPH) {
-        EXPECT_LT(std::sqrt(2 * ke / m0), 0.05);
+        EXPECT_LT(mean, 0.035);
+        EXPECT_LT(vmax, 0.12);
     }
     if (kind == SolverKind::DFSPH) {
-        EXPECT_LT(std::sqrt(2 * ke / m0), 0.1);
+        EXPECT_LT(mean, 0.04);
+        EXPECT_LT(vmax, 0.12);
+    }
+    if (kind == SolverKind::Clavet) {
+        EXPECT_LT(mean, 0.3);
+        EXPECT_LT(vmax, 0.8);
     }
     if (kind == SolverKind::DFSPH) {
         Real sum = 0, ref = 0;
@@ -137,7 +152,8 @@ INSTANTIATE_TEST_SUITE_P(Solvers, FluidFree,
                          ::testing::Values(SolverKind::SPH, SolverKind::DFSPH, SolverKind::Clavet),
                          [](const auto& info) { return std::string(solverName(info.param)); });
 
-// A small dam break: same result bit for bit with 1 and 2 threads.
+// A small dam break: same result bit for bit with 1 and 2 threads (default search,
+// spatial::HierarchicalHash).
 TEST(Fluid, OneAndTwoThreadsAgree) {
     for (SolverKind kind : {SolverKind::SPH, SolverKind::DFSPH}) {
         auto run = [&](int threads) {
@@ -152,6 +168,34 @@ TEST(Fluid, OneAndTwoThreadsAgree) {
         ASSERT_EQ(one.size(), two.size());
         for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << solverName(kind) << " particle " << i;
     }
+}
+
+// The same for WCSPH with any other search plugged in (no reordering then): the
+// default hierarchical hash and a brute-force list give the same motion up to rounding.
+TEST(Fluid, AnotherNeighbourSearchGivesTheSameMotion) {
+    class BruteForce final : public spatial::NeighbourSearch {
+    public:
+        void build(const Vec3Array& x, Real r, spatial::NeighbourLists& out) override {
+            out.offsets.assign(1, 0), out.indices.clear();
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                for (std::size_t j = 0; j < x.size(); ++j)
+                    if ((x[i] - x[j]).squaredNorm() <= r * r) out.indices.push_back(Index(j));
+                out.offsets.push_back(Index(out.indices.size()));
+            }
+        }
+        const char* name() const override { return "brute force"; }
+    };
+    auto run = [&](bool brute) {
+        FluidSettings s = settingsFor(SolverKind::SPH);
+        s.reorder_interval = 0;  // keep indices comparable
+        Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))}, {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
+        if (brute) f.setNeighbourSearch(std::make_unique<BruteForce>());
+        for (int frame = 0; frame < 2; ++frame) f.advance(0.01, kGravity, frame * 0.01);
+        return f.positions();
+    };
+    const Vec3Array hash = run(false), brute = run(true);
+    ASSERT_EQ(hash.size(), brute.size());
+    for (std::size_t i = 0; i < hash.size(); ++i) ASSERT_LT((hash[i] - brute[i]).norm(), 1e-9) << "particle " << i;
 }
 
 // DFSPH keeps the density error under 1 % in a dam break at a step 8x the weakly

@@ -8,7 +8,7 @@
 
 #include "core/rng.h"
 #include "fluid/kernels.h"
-#include "fluid/sorted_grid_search.h"
+#include "spatial/hierarchical_hash.h"
 
 using namespace tomato;
 using namespace tomato::fluid;
@@ -112,13 +112,14 @@ TEST(FluidKernels, CoincidentPointsHaveZeroGradient) {
     EXPECT_TRUE(c.grad(Vec3::Zero(), 0).isZero());
 }
 
-TEST(FluidNeighbourSearch, SortedGridMatchesBruteForce) {
+// The fluid's neighbour search (spatial::HierarchicalHash) on a fluid-like cloud.
+TEST(FluidNeighbourSearch, HierarchicalHashMatchesBruteForce) {
     Rng rng(11);
     Vec3Array pts;
     for (int i = 0; i < 3000; ++i) pts.push_back(rng.uniformVec(Vec3(-0.3, -0.2, 0), Vec3(0.3, 0.4, 0.25)));
     pts.push_back(pts[5]);  // a coincident pair
     const Real r = 0.04;
-    SortedGridSearch grid;
+    spatial::HierarchicalHash grid;
     spatial::NeighbourLists nl;
     grid.build(pts, r, nl);
     ASSERT_EQ(nl.count(), Index(pts.size()));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "core/error.h"
 #include "core/timer.h"
@@ -32,6 +33,7 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
     if (threads.empty()) threads = {1, 2};
     const int steps = o.steps > 0 ? o.steps : (o.quick ? 2 : 0);
     if (steps == 0 && !(o.duration > 0)) throw InputError("bench sph: duration must be > 0");
+    if (o.fixed_dt < 0) throw InputError("bench sph: fixed dt must be >= 0");
     if (!(o.sound_speed_factor > 0) || !(o.cfl > 0 && o.cfl <= 1))
         throw InputError("bench sph: sound speed factor must be > 0 and cfl in (0, 1]");
     const int saved_threads = omp_get_max_threads();
@@ -54,7 +56,9 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 const Real c = o.sound_speed_factor * vmax;
                 // Sound speed sqrt(k) for sph, about sqrt(2 k) for clavet.
                 fs.stiffness = clavet ? 0.5 * c * c : c * c;
-                if (fs.solver == fluid::SolverKind::DFSPH) {
+                if (o.fixed_dt > 0) {
+                    fs.dt = o.fixed_dt;
+                } else if (fs.solver == fluid::SolverKind::DFSPH) {
                     fs.cfl = o.cfl;
                     fs.dt = fs.radius / vmax;
                 } else {
@@ -79,6 +83,7 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 int count = 0;
                 Real err_sum = 0, err_max = 0, iter_sum = 0, dt_min = 1e30, dt_max = 0;
                 Stopwatch w;
+                const std::clock_t cpu0 = std::clock();
                 while (time < end - 1e-12) {
                     const Real dt = std::min(frame, end - time);
                     const fluid::FrameStats st = f.advance(dt, grav, time);
@@ -90,6 +95,7 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                     dt_min = std::min(dt_min, st.dt_min), dt_max = std::max(dt_max, st.dt_max);
                 }
                 const double wall = w.seconds();
+                const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
                 const double sim = steps > 0 ? steps * fs.dt : o.duration;
                 const double np = f.particleCount();
                 runs.push_back({{"solver", name},
@@ -104,6 +110,8 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                                 {"us_per_particle_step", 1e6 * wall / (np * count)},
                                 {"sim_seconds_per_wall_second", sim / wall},
                                 {"wall_seconds", wall},
+                                {"cpu_seconds", cpu},
+                                {"cpu_us_per_particle_step", 1e6 * cpu / (np * count)},
                                 {"mean_density_error", err_sum / count},
                                 {"max_density_error", err_max},
                                 {"mean_iterations", iter_sum / count},

@@ -6,13 +6,16 @@
 // JSON (names are a contract):
 //   {"runs": [{"solver", "particles", "threads", "steps", "dt", "dt_min", "dt_max",
 //              "start", "sim_seconds", "us_per_particle_step",
-//              "sim_seconds_per_wall_second", "wall_seconds", "mean_density_error",
+//              "sim_seconds_per_wall_second", "wall_seconds", "cpu_seconds",
+//              "cpu_us_per_particle_step", "mean_density_error",
 //              "max_density_error", "mean_iterations", "sound_speed", "neighbour_search"}]}
 // The timed interval is `duration` simulated seconds from `start` (the collapse, not
 // only its quiet first steps), neighbour search included; "dt" is the mean step.
+// cpu_* is the process CPU time (all threads): on a loaded machine the 1-thread
+// cpu figure is the one comparable across runs.
 // sph and clavet run at a fixed dt = 0.4 h / (c + vmax), c = sound_speed_factor x vmax
 // (vmax = sqrt(4 g a), the front speed); dfsph runs CFL-adaptive (factor cfl, at most
-// h / vmax) since it has no sound speed to resolve.
+// h / vmax) since it has no sound speed to resolve; fixed_dt > 0 overrides both.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -29,6 +32,7 @@ struct BenchSphOptions {
     double start = 0;                  // simulated seconds run untimed first
     double sound_speed_factor = 10;    // sph / clavet: c = factor x vmax (~1 % compression)
     double cfl = 0.4;                  // dfsph
+    double fixed_dt = 0;               // > 0: every solver at this fixed dt (SPlisHSPlasH's 1 ms)
 };
 
 nlohmann::json benchSph(const BenchSphOptions& options);

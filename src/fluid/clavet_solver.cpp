@@ -133,6 +133,25 @@ StepResult ClavetSolver::step(const StepContext& c) {
         sum += e;
     }
     res.mean_density_error = n ? sum / n : 0;
+    if (s_.xsph > 0) {
+        // XSPH (Monaghan 1989) in Clavet's kernel: v_i += eps sum_j w_ij (v_j - v_i)
+        // with w_ij = (1 - r/h)^2 / (lattice sum + 1), symmetric in i and j, so momentum
+        // is kept; it is what lets the relaxation settle (its own viscosity impulses
+        // only act on approaching pairs).
+        const Real norm = s_.xsph / (rest_ + 1);
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Vec3 dv = Vec3::Zero();
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j >= n || j == i) continue;
+                const Real q = 1 - (p.x[j] - p.x[i]).norm() * inv_h;
+                if (q > 0) dv += q * q * (p.v[j] - p.v[i]);
+            }
+            dx_[i] = norm * dv;
+        }
+        for (Index i = 0; i < n; ++i) p.v[i] += dx_[i];
+    }
     return res;
 }
 

@@ -52,9 +52,15 @@ Real DfsphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) 
 void DfsphSolver::applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt) {
     FluidParticles& p = c.p;
     const Index n = p.size();
-    const auto& off = c.nl.offsets;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) kr_[i] = kappa[i] / p.density[i];
+    applyKr(c, dt);
+}
+
+void DfsphSolver::applyKr(const StepContext& c, Real dt) {
+    FluidParticles& p = c.p;
+    const Index n = p.size();
+    const auto& off = c.nl.offsets;
     // Reads kappa / rho only, so velocities are updated in place.
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
@@ -114,9 +120,10 @@ Real DfsphSolver::iterate(const StepContext& c) {
             source *= dt;  // density change over the step, comparable to the other solver
         }
         ksum[i] += kappa[i];
+        kr_[i] = kappa[i] / p.density[i];
         error_[i] = source / rho0;
     }
-    applyKappa(c, kappa, dt);
+    applyKr(c, dt);
     Real sum = 0;
     for (Index i = 0; i < n; ++i) sum += error_[i];
     return n ? sum / n : 0;
@@ -226,6 +233,23 @@ StepResult DfsphSolver::step(const StepContext& c) {
     }
     result.iterations = iters;
 
+    if (s_.xsph > 0) {
+        // XSPH (Monaghan 1989), symmetric weights 2 m_j / (rho_i + rho_j) W_ij: damps
+        // the particle-scale noise the Jacobi solves leave (drift along tank edges).
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Vec3 dv = Vec3::Zero();
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = pair_j_[e];
+                if (j == i) continue;
+                dv += (2 * p.mass[j] / (p.density[i] + p.density[j])) * W_.W((p.x[i] - p.x[j]).norm()) *
+                      (p.v[j] - p.v[i]);
+            }
+            acc_[i] = s_.xsph * dv;
+        }
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) p.v[i] += acc_[i];
+    }
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);

@@ -35,6 +35,7 @@ private:
     Real iterate(const StepContext& c);
     // v_i -= dt sum_j (kappa_i / rho_i + kappa_j / rho_j) m_j grad W_ij (+ boundary).
     void applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt);
+    void applyKr(const StepContext& c, Real dt);  // same, kr_ = kappa / rho already set
 
     struct Grad {
         float x, y, z;

@@ -45,8 +45,8 @@ public:
     const BoundarySamples& boundarySamples() const { return meshes_.samples(); }
 
     // Swap the neighbour search (benchmarks, comparisons). Default:
-    // fluid::SortedGridSearch; spatial::HierarchicalHash is supported the same way (its
-    // cell order also drives the particle reordering).
+    // spatial::HierarchicalHash, whose cell order also drives the particle reordering;
+    // any other spatial::NeighbourSearch works without reordering.
     void setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search);
     const char* neighbourSearchName() const { return search_->name(); }
 
