@@ -166,7 +166,8 @@ void Fluid::enforceBoundaries(Real dt) {
 
 void Fluid::checkFinite(Real t, Real dt) const {
     for (Index i = 0; i < p_.size(); ++i)
-        if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.density[i]))
+        if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.density[i]) ||
+            !std::isfinite(p_.pressure[i]))
             throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
                                    "): particle " + std::to_string(i) + " became non-finite at t = " + num(t) +
                                    " s with dt = " + num(dt) + " s; lower dt or cfl, or raise viscosity");
@@ -185,7 +186,15 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         emitUntil(t);
         Real dt;
         if (s.cfl > 0) {
-            dt = std::clamp(solver_->cflDt(p_, s.cfl, gravity), s.min_dt, s.dt);
+            const Real cfl_dt = solver_->cflDt(p_, s.cfl, gravity);
+            // A CFL step below min_dt means some particle has run away: report it as an
+            // instability (exit 3) instead of crawling on at min_dt for hours.
+            if (!(cfl_dt >= s.min_dt))
+                throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
+                                       "): the CFL time step fell to " + num(cfl_dt) + " s, below min_dt " +
+                                       num(s.min_dt) + " s, at t = " + num(t) +
+                                       " s (a particle ran away); lower cfl or dt, or raise viscosity");
+            dt = std::min(cfl_dt, s.dt);
             const Real left = end - t;
             if (dt >= left) dt = left;
             else if (dt > 0.5 * left) dt = 0.5 * left;  // no sliver at the frame end
