@@ -1,6 +1,5 @@
 #include <omp.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <ostream>
