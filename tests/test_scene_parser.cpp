@@ -517,9 +517,12 @@ TEST(SceneLanguageDocs, EveryKeywordIsDocumented) {
     ss << in.rdbuf();
     const std::string doc = ss.str();
     for (const auto& block : sceneKeywordBlocks())
-        for (auto kw : block.keywords)
-            EXPECT_NE(doc.find("`" + std::string(kw)), std::string::npos)
+        for (auto kw : block.keywords) {
+            std::string quoted = "`";  // appended, not "`" + ...: a GCC 12 -Wrestrict false positive
+            quoted += kw;
+            EXPECT_NE(doc.find(quoted), std::string::npos)
                 << "keyword '" << kw << "' of " << block.block << " is not in the reference";
+        }
 }
 
 TEST(SceneKeywords, NearestKeyword) {
