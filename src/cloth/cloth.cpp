@@ -78,89 +78,105 @@ Real Cloth::freeEnergy() const {
 bool Cloth::step(Real dt, const Vec3& gravity) {
     if (!(dt > 0) || !std::isfinite(dt)) throw InputError("cloth time step must be > 0, got " + std::to_string(dt));
     forces_->setGravity(gravity);
-    backup_.x = state_.x, backup_.v = state_.v;  // copies into warm buffers: no allocation
-    backup_.x_prev = state_.x_prev, backup_.v_prev = state_.v_prev;
-    backup_.has_history = state_.has_history;
     // e0 = kinetic + springs + drag at the step's start. The spring part (one length per
     // spring, the costly term) comes from the step's first force pass when that pass
     // records it (ForceModel::armSpringEnergyRecord), else from a separate pass.
-    const Real e0_vertex = forces_->kineticEnergy(state_.v) + forces_->dragEnergy(state_.x);
     const Vec3* x0 = state_.x.data();
     forces_->armSpringEnergyRecord();
+    StepSums sums;
+    // Double-buffered path (explicit integrators that have one): the new x, v go to
+    // backup_'s arrays, state_ is untouched, and a rejected step leaves it as it was with
+    // no copy at all; the check sums come from the integrator's last vertex loop.
+    if (integrator_->stepInto(state_, backup_, *forces_, dt, sums)) {
+        Real spring0 = 0;
+        if (!forces_->recordedSpringEnergy(x0, spring0)) spring0 = forces_->springEnergy(state_.x);
+        const Real e0 = 0.5 * sums.kinetic0 + forces_->dragEnergy(state_.x) + spring0;
+        if (!acceptStep(state_.x, backup_.x, backup_.v, dt, e0, spring0, sums)) return false;
+        state_.x.swap(backup_.x), state_.v.swap(backup_.v);  // O(1); the history stays in state_
+        return true;
+    }
+    backup_.x = state_.x, backup_.v = state_.v;  // copies into warm buffers: no allocation
+    backup_.x_prev = state_.x_prev, backup_.v_prev = state_.v_prev;
+    backup_.has_history = state_.has_history;
+    const Real e0_vertex = forces_->kineticEnergy(state_.v) + forces_->dragEnergy(state_.x);
     integrator_->step(state_, *forces_, dt);
     Real spring0 = 0;
     if (!forces_->recordedSpringEnergy(x0, spring0)) spring0 = forces_->springEnergy(backup_.x);
     const Real e0 = e0_vertex + spring0;
     bool ok = integrator_->lastSolveSucceeded();
-    // Over the step: gravity + external work, sum m |v1|^2 and sum |F|^2 / m of the
-    // applied forces (for the power bound of the cumulative check below).
-    Real work = 0, kinetic = 0, force_sq_per_mass = 0;
     if (ok) {
-        // Energy balance over the step: free energy (kinetic + springs + drag) after,
-        // minus the work of gravity, of the external buffer and of the wind's push on
-        // the displacement. Air friction and damping only take energy out, so on a stable
-        // step this stays near e0; an explosion multiplies it by orders of magnitude. The
-        // exchanged work is added to the reference so a cloth starting at rest is fine.
-        // One pass over the vertices: finiteness, work and kinetic energy together.
+        // One pass over the vertices: finiteness, work and kinetic energy together (the
+        // double-buffered path gets the same sums from the integrator's loop).
         const auto& m = forces_->masses();
         const auto& inv_m = forces_->inverseMasses();
         const Vec3Array& ext = forces_->externalForces();
         const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
-        Real finite_sum = 0, moved = 0;
         for (Index i = 0; i < vertexCount(); ++i) {
             const Vec3& x1 = state_.x[i];
             const Vec3& v1 = state_.v[i];
-            finite_sum += x1.sum() + v1.sum();  // NaN/inf anywhere makes the sum non-finite
+            sums.finite += x1.sum() + v1.sum();  // NaN/inf anywhere makes the sum non-finite
             const Vec3 dx = x1 - backup_.x[i];
             const Vec3 force = m[i] * gravity + ext[i] + wind_force;
-            work += force.dot(dx);
-            kinetic += m[i] * v1.squaredNorm();
-            force_sq_per_mass += force.squaredNorm() * inv_m[i];  // pinned: 0, and v = 0 there
-            moved += forces_->incidentStiffness(i) * dx.squaredNorm();
+            sums.work += force.dot(dx);
+            sums.kinetic1 += m[i] * v1.squaredNorm();
+            sums.force_sq_per_mass += force.squaredNorm() * inv_m[i];  // pinned: 0, and v = 0 there
+            sums.moved += forces_->incidentStiffness(i) * dx.squaredNorm();
         }
-        // A finite overflow in the sum (|x| ~ 1e308) is caught by the finite() fallback.
-        ok = std::isfinite(finite_sum) || (finite(state_.x) && finite(state_.v));
-        if (ok) {
-            // Accept on cheap bounds when they settle it, else decide on the exact terms:
-            // the spring energy after the step is bounded without a pass over the springs,
-            // |l1 - L| <= |l0 - L| + |dx_i| + |dx_j| giving
-            //   E1 <= 2 E0 + 2 sum_i K_i |dx_i|^2   (K_i: stiffness sum at vertex i),
-            // and the exchanged work (below) from below by 0. Accepting on the bounds accepts
-            // only steps the exact test accepts: same decisions, cheaper.
-            const Real tiny = std::numeric_limits<Real>::min();
-            const Real e1_vertex = 0.5 * kinetic + forces_->dragEnergy(state_.x);
-            const Real bound = e1_vertex + 2 * spring0 + 2 * moved;
-            if (!(std::isfinite(bound) && bound - work <= 10 * e0 + tiny)) {
-                // Forward Euler gains speed before it moves: count the work over h |v1| too.
-                Real exchanged = 0;
-                for (Index i = 0; i < vertexCount(); ++i) {
-                    const Vec3 force = m[i] * gravity + ext[i] + wind_force;
-                    const Real fn = force.squaredNorm();
-                    if (fn != 0) exchanged += std::sqrt(fn) * ((state_.x[i] - backup_.x[i]).norm() + dt * state_.v[i].norm());
-                }
-                const Real e1 = e1_vertex + forces_->springEnergy(state_.x);
-                ok = std::isfinite(e1) && (e1 - work) <= 10 * (e0 + exchanged) + tiny;
-            }
-        }
-    }
-    if (ok) {
-        // Cumulative balance: an exponential instability (forward Euler's energy grows by
-        // 1 + dt^2 k0 per step) never jumps 10x within one step, so the kinetic energy is
-        // also held against the free energy of the reference state plus all the work put
-        // in since (issue 3: energy growth by more than 10x without external work). Only
-        // terms the step computed anyway: O(1) extra.
-        if (!(energy_ref_ >= 0)) energy_ref_ = e0;
-        // Exchanged work also counts dt * sum |F_i| |v1_i| (forward Euler gains speed before
-        // it moves), bounded by Cauchy-Schwarz: sum |F||v| <= sqrt(sum |F|^2/m * sum m |v|^2).
-        const Real cum_work = work_since_ref_ + work;
-        const Real cum_abs = abs_work_since_ref_ + std::abs(work) + dt * std::sqrt(force_sq_per_mass * kinetic);
-        ok = 0.5 * kinetic - cum_work <= 10 * (energy_ref_ + cum_abs) + std::numeric_limits<Real>::min();
-        if (ok) work_since_ref_ = cum_work, abs_work_since_ref_ = cum_abs;
+        ok = acceptStep(backup_.x, state_.x, state_.v, dt, e0, spring0, sums);
     }
     if (!ok) {
         std::swap(state_, backup_);
         return false;
     }
+    return true;
+}
+
+bool Cloth::acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array& v1, Real dt, Real e0,
+                       Real spring0, const StepSums& sums) {
+    // Energy balance over the step: free energy (kinetic + springs + drag) after, minus the
+    // work of gravity, of the external buffer and of the wind's push on the displacement.
+    // Air friction and damping only take energy out, so on a stable step this stays near
+    // e0; an explosion multiplies it by orders of magnitude. The exchanged work is added
+    // to the reference so a cloth starting at rest is fine.
+    // A finite overflow in the sum (|x| ~ 1e308) is caught by the finite() fallback.
+    if (!(std::isfinite(sums.finite) || (finite(x1) && finite(v1)))) return false;
+    const Real work = sums.work, kinetic = sums.kinetic1;
+    // Accept on cheap bounds when they settle it, else decide on the exact terms: the
+    // spring energy after the step is bounded without a pass over the springs,
+    // |l1 - L| <= |l0 - L| + |dx_i| + |dx_j| giving
+    //   E1 <= 2 E0 + 2 sum_i K_i |dx_i|^2   (K_i: stiffness sum at vertex i),
+    // and the exchanged work (below) from below by 0. Accepting on the bounds accepts
+    // only steps the exact test accepts: same decisions, cheaper.
+    const Real tiny = std::numeric_limits<Real>::min();
+    const Real e1_vertex = 0.5 * kinetic + forces_->dragEnergy(x1);
+    const Real bound = e1_vertex + 2 * spring0 + 2 * sums.moved;
+    if (!(std::isfinite(bound) && bound - work <= 10 * e0 + tiny)) {
+        // Forward Euler gains speed before it moves: count the work over h |v1| too.
+        const auto& m = forces_->masses();
+        const Vec3Array& ext = forces_->externalForces();
+        const Vec3 wind_force = forces_->material().air_friction * forces_->material().wind;
+        const Vec3 gravity = forces_->gravity();
+        Real exchanged = 0;
+        for (Index i = 0; i < vertexCount(); ++i) {
+            const Vec3 force = m[i] * gravity + ext[i] + wind_force;
+            const Real fn = force.squaredNorm();
+            if (fn != 0) exchanged += std::sqrt(fn) * ((x1[i] - x0[i]).norm() + dt * v1[i].norm());
+        }
+        const Real e1 = e1_vertex + forces_->springEnergy(x1);
+        if (!(std::isfinite(e1) && (e1 - work) <= 10 * (e0 + exchanged) + tiny)) return false;
+    }
+    // Cumulative balance: an exponential instability (forward Euler's energy grows by
+    // 1 + dt^2 k0 per step) never jumps 10x within one step, so the kinetic energy is
+    // also held against the free energy of the reference state plus all the work put
+    // in since (issue 3: energy growth by more than 10x without external work). Only
+    // terms the step computed anyway: O(1) extra.
+    if (!(energy_ref_ >= 0)) energy_ref_ = e0;
+    // Exchanged work also counts dt * sum |F_i| |v1_i| (forward Euler gains speed before
+    // it moves), bounded by Cauchy-Schwarz: sum |F||v| <= sqrt(sum |F|^2/m * sum m |v|^2).
+    const Real cum_work = work_since_ref_ + work;
+    const Real cum_abs = abs_work_since_ref_ + std::abs(work) + dt * std::sqrt(sums.force_sq_per_mass * kinetic);
+    if (!(0.5 * kinetic - cum_work <= 10 * (energy_ref_ + cum_abs) + tiny)) return false;
+    work_since_ref_ = cum_work, abs_work_since_ref_ = cum_abs;
     return true;
 }
 

@@ -71,13 +71,17 @@ public:
 
 private:
     Real freeEnergy() const;  // kinetic + springs + drag (no gravity)
+    // The instability check of step() on the step x0 -> (x1, v1): true to accept; on
+    // acceptance it advances the cumulative energy balance.
+    bool acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array& v1, Real dt, Real e0, Real spring0,
+                    const StepSums& sums);
 
     ClothMesh mesh_;
     std::vector<Index> pinned_;
     IntegratorSettings settings_;
     std::unique_ptr<ForceModel> forces_;  // stable address: integrators keep a reference
     std::unique_ptr<Integrator> integrator_;
-    ClothState state_, backup_;
+    ClothState state_, backup_;  // backup_: the new state of a double-buffered step
     mutable std::unique_ptr<Integrator> estimator_;  // separate workspace for errorEstimate
     mutable ClothState estimate_one_, estimate_two_;
     mutable Real k0_ = -1, k0_filtered_ = -1, k0_filter_lambda_ = -1, filter_factor_ = 1;

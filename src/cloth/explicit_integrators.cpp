@@ -1,6 +1,8 @@
 #include "cloth/explicit_integrators.h"
 #include "cloth/parallel.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace tomato::cloth {
@@ -14,9 +16,77 @@ public:
         if (lambda > 0) filter_ = std::make_unique<VelocityFilter>(forces, lambda);
         const std::size_t n = forces.vertexCount();
         for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_}) b->assign(n, Vec3::Zero());
+        partial_.resize(std::size_t((Index(n) + kSumBlock - 1) / kSumBlock));
     }
 
 protected:
+    // The last vertex loop of a double-buffered step with the check sums of Cloth::step
+    // folded in: update(i, x0, v0, x1, v1) computes the new state of vertex i. Partial
+    // sums per fixed block of vertices, added in block order: the same sums for any
+    // thread count.
+    static constexpr Index kSumBlock = 2048;
+    template <class Update>
+    void updateWithSums(const ClothState& in, ClothState& out, const ForceModel& f, StepSums& sums,
+                        const Update& update) {
+        const Index n = f.vertexCount();
+        const auto& m = f.masses();
+        const auto& inv_m = f.inverseMasses();
+        const Vec3 g = f.gravity();
+        const Vec3 wind_force = f.material().air_friction * f.material().wind;
+        const bool ext_used = f.externalForcesUsed();
+        const Vec3* ext = f.externalForces().data();
+        const Index blocks = Index(partial_.size());
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+        for (Index b = 0; b < blocks; ++b) {
+            StepSums p;
+            const Index begin = b * kSumBlock, end = std::min(n, (b + 1) * kSumBlock);
+            if (ext_used) {
+                for (Index i = begin; i < end; ++i) {
+                    const Vec3 x0 = in.x[i], v0 = in.v[i];
+                    Vec3 x1, v1;
+                    update(i, x0, v0, x1, v1);
+                    out.x[i] = x1, out.v[i] = v1;
+                    const Vec3 dx = x1 - x0;
+                    const Vec3 force = m[i] * g + wind_force + ext[i];
+                    p.work += force.dot(dx);
+                    p.kinetic0 += m[i] * v0.squaredNorm();
+                    p.kinetic1 += m[i] * v1.squaredNorm();
+                    p.force_sq_per_mass += force.squaredNorm() * inv_m[i];  // pinned: 0
+                    p.moved += f.incidentStiffness(i) * dx.squaredNorm();
+                }
+            } else {
+                // No external buffer: F_i = m_i g + w, so sum F.dx = g.(sum m dx) + w.(sum dx),
+                // and sum |F|^2 / m is a constant of the cloth (StepSums::force_sq_per_mass
+                // is filled in below from the pin-free sums of m, 1 and 1/m).
+                Vec3 mdx = Vec3::Zero(), sdx = Vec3::Zero();
+                for (Index i = begin; i < end; ++i) {
+                    const Vec3 x0 = in.x[i], v0 = in.v[i];
+                    Vec3 x1, v1;
+                    update(i, x0, v0, x1, v1);
+                    out.x[i] = x1, out.v[i] = v1;
+                    const Vec3 dx = x1 - x0;
+                    mdx += m[i] * dx, sdx += dx;
+                    p.kinetic0 += m[i] * v0.squaredNorm();
+                    p.kinetic1 += m[i] * v1.squaredNorm();
+                    p.moved += f.incidentStiffness(i) * dx.squaredNorm();
+                }
+                p.work = g.dot(mdx) + wind_force.dot(sdx);
+            }
+            partial_[b] = p;
+        }
+        sums = StepSums{};
+        for (const StepSums& p : partial_) {
+            sums.work += p.work;
+            sums.kinetic0 += p.kinetic0, sums.kinetic1 += p.kinetic1;
+            sums.force_sq_per_mass += p.force_sq_per_mass, sums.moved += p.moved;
+        }
+        if (!ext_used) sums.force_sq_per_mass = f.appliedForceSquaredPerMass(wind_force);
+        // Non-finite x1 or v1 make kinetic1 or moved non-finite (both are sums of
+        // non-negative terms: nothing cancels; K_i = 0 gives 0 * inf = NaN).
+        sums.finite = sums.kinetic1 + sums.moved;
+    }
+    std::vector<StepSums> partial_;
+
     void filter(Vec3Array& v) const {
         if (filter_) filter_->apply(v);
     }
@@ -67,6 +137,30 @@ public:
         filter(s.v);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.x[i] += h * s.v[i];
+    }
+    // The same arithmetic as step(), with the new state written to `out` and the check
+    // sums gathered by the last loop (Cloth::step: no backup copies, no check pass).
+    bool stepInto(const ClothState& in, ClothState& out, const ForceModel& f, Real h, StepSums& sums) override {
+        const Index n = count(in.x);
+        out.x.resize(n), out.v.resize(n);  // no-ops once warm
+        if (!filter_) {
+            f.computeForces(in.x, in.v, a_);
+            const auto& inv_m = f.inverseMasses();
+            updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3& v0, Vec3& x1, Vec3& v1) {
+                v1 = v0 + h * (a_[i] * inv_m[i]);
+                x1 = x0 + h * v1;
+            });
+            return true;
+        }
+        f.computeAccelerations(in.x, in.v, a_);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+        for (Index i = 0; i < n; ++i) out.v[i] = in.v[i] + h * a_[i];
+        filter(out.v);
+        updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
+            v1 = out.v[i];
+            x1 = x0 + h * v1;
+        });
+        return true;
     }
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "cloth/air_friction.h"
@@ -26,6 +27,7 @@ ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses, st
             throw InputError("cloth vertex " + std::to_string(i) + " has mass " + std::to_string(masses_[i]) +
                              ", must be > 0");
         inv_masses_[i] = pinned_[i] ? 0 : 1 / masses_[i];
+        if (!pinned_[i]) free_mass_ += masses_[i], free_count_ += 1, free_inv_mass_ += inv_masses_[i];
     }
     external_.assign(n, Vec3::Zero());
     // Vertex -> incident springs (counting sort keeps spring order inside each vertex).
@@ -51,46 +53,57 @@ ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses, st
     }
 }
 
-void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
-    // Eq. 9.7 + eq. 9.10 fused: one length and one division per spring for
-    // both terms, and the spring energy on the way (one multiply-add). Same operations in
-    // the same order as the generic springTotal path: bitwise equal. (A chunked variant
-    // with packet sqrt/division measured slower here: the gathers and scatters dominate.)
+bool ForceModel::scatterProjectedFast(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
+    // Eq. 9.7 + eq. 9.10 fused, as the plain textbook loop: one length and one division per
+    // spring for both terms, and the spring energy on the way (one multiply-add). No
+    // branch for degenerate springs: the smallest l - 1e-12 L is tracked instead (a minsd),
+    // and when a spring has collapsed (or l is NaN) the caller redoes the pass with
+    // scatterProjected. For non-degenerate springs both compute the same operations in
+    // the same order, and so does the generic springTotal path: bitwise equal.
+    // (Measured on this machine: the degenerate-spring branches, the registers trick for
+    // the run's first vertex and four energy partial sums cost ~20 % of the loop; a
+    // chunked packet-sqrt variant was slower still, the gathers dominate.)
     const Real d = material_.damping;
-    Real energy[4] = {0, 0, 0, 0};  // four partial sums: no add-latency chain across springs
-    const std::size_t ns = packed_.size();
-    // Consecutive springs share their first end (grid and mesh orders): keep that vertex's
-    // force in registers over the run instead of a load-add-store chain through memory.
-    // The same additions in the same order, so still bitwise equal to the gather path
-    // (no spring of the run has the vertex as its other end).
-    Index run = -1;
-    Vec3 run_force = Vec3::Zero();
-    for (std::size_t q = 0; q < ns; ++q) {
-        const PackedSpring& s = packed_[q];
-        if (s.i != run) {
-            if (run >= 0) f[run] = run_force;
-            run = s.i;
-            run_force = f[run];
-        }
+    Real energy = 0, margin = std::numeric_limits<Real>::max();
+    for (const PackedSpring& s : packed_) {
         const Vec3 r = x[s.j] - x[s.i];
         const Real l = r.norm();
-        energy[q & 3] += s.stiffness * (l - s.rest) * (l - s.rest);
+        const Real stretch = l - s.rest;
+        margin = std::min(margin, l - 1e-12 * s.rest);  // > 0: the spring has a direction
+        const Real inv_l = 1 / l;
+        const Real c = (s.stiffness * stretch + d * (v[s.j] - v[s.i]).dot(r) * inv_l) * inv_l;
+        energy += s.stiffness * stretch * stretch;
+        const Vec3 fs = c * r;
+        f[s.i] += fs;
+        f[s.j] -= fs;
+    }
+    if (!(margin > 0)) return false;
+    if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
+    return true;
+}
+
+void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
+    // The careful version of scatterProjectedFast, for passes with a collapsed spring.
+    const Real d = material_.damping;
+    Real energy = 0;
+    for (const PackedSpring& s : packed_) {
+        const Vec3 r = x[s.j] - x[s.i];
+        const Real l = r.norm();
+        const Real stretch = l - s.rest;
+        energy += s.stiffness * stretch * stretch;
         Real c;
         if (l != 0) [[likely]] {
             const Real inv_l = 1 / l;
-            const Real spring = springHasDirection(l, s.rest) ? s.stiffness * (l - s.rest) : 0;
+            const Real spring = springHasDirection(l, s.rest) ? s.stiffness * stretch : 0;
             c = (spring + d * (v[s.j] - v[s.i]).dot(r) * inv_l) * inv_l;
         } else {
             c = s.rest == 0 ? s.stiffness : 0;  // f = k r (= 0) for a zero-length spring
         }
         const Vec3 fs = c * r;
-        run_force += fs;
+        f[s.i] += fs;
         f[s.j] -= fs;
     }
-    if (run >= 0) f[run] = run_force;
-    if (record_armed_)
-        record_armed_ = false, recorded_x_ = x.data(),
-        recorded_energy_ = 0.5 * ((energy[0] + energy[1]) + (energy[2] + energy[3]));
+    if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
 }
 
 void ForceModel::setDragForce(Index vertex, const Vec3& target, Real stiffness) {
@@ -114,9 +127,10 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
     const Real point_d = (vertex_terms && dm == DampingModel::Point) ? d : 0;
     const Real air = vertex_terms ? material_.air_friction : 0;
     const Vec3 g = vertex_terms ? gravity_ : Vec3::Zero();
+    const bool use_external = vertex_terms && external_used_;  // else all zero: skip the read
     const auto vertexForce = [&](Index i) {
         Vec3 fi = masses_[i] * g;
-        if (vertex_terms) fi += external_[i];
+        if (use_external) fi += external_[i];
         if (point_d != 0) fi -= point_d * v[i];
         if (air != 0) fi += airFriction(air, v[i], material_.wind);
         return fi;
@@ -141,7 +155,11 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
     if (omp_get_max_threads() == 1) {
         for (Index i = 0; i < n; ++i) f[i] = vertexForce(i);
         if (dm == DampingModel::Projected) {
-            scatterProjected(x, v, f);  // records the spring energy when armed
+            // Both record the spring energy when armed.
+            if (!scatterProjectedFast(x, v, f)) {
+                for (Index i = 0; i < n; ++i) f[i] = vertexForce(i);
+                scatterProjected(x, v, f);
+            }
         } else {
             for (Index s = 0; s < ns; ++s) {
             const Spring& sp = springs_[s];

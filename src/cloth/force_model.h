@@ -40,8 +40,11 @@ public:
 
     void setGravity(const Vec3& g) { gravity_ = g; }
     const Vec3& gravity() const { return gravity_; }
-    Vec3Array& externalForces() { return external_; }
+    // The mutable accessor marks the buffer as in use (sticky): until then it is known to
+    // be all zero and the force passes and Cloth::step's check skip reading it.
+    Vec3Array& externalForces() { return external_used_ = true, external_; }
     const Vec3Array& externalForces() const { return external_; }
+    bool externalForcesUsed() const { return external_used_; }
     void setDragForce(Index vertex, const Vec3& target, Real stiffness);
     void clearDrag() { drags_.clear(); }
     const std::vector<DragForce>& drags() const { return drags_; }
@@ -67,6 +70,11 @@ public:
         energy = recorded_energy_;
         return recorded_x_ != nullptr && recorded_x_ == x;
     }
+    // sum over free vertices of |m_i g + w|^2 / m_i (g: the current gravity), from sums
+    // of m, 1 and 1/m kept since construction: O(1).
+    Real appliedForceSquaredPerMass(const Vec3& w) const {
+        return gravity_.squaredNorm() * free_mass_ + 2 * gravity_.dot(w) * free_count_ + w.squaredNorm() * free_inv_mass_;
+    }
     // Sum of the stiffnesses of the springs at vertex i (bounds the energy change).
     Real incidentStiffness(Index i) const { return incident_stiffness_[i]; }
 
@@ -78,6 +86,8 @@ public:
 private:
     void accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f, bool vertex_terms) const;
     // One-thread spring pass for the projected model (the hot loop of every explicit step).
+    // scatterProjectedFast returns false when a spring had collapsed (f is then garbage).
+    bool scatterProjectedFast(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const;
     void scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const;
 
     // Springs as the hot loops read them: 24 bytes, no kind.
@@ -92,10 +102,12 @@ private:
     Material material_;
     Vec3 gravity_ = Vec3::Zero();
     Vec3Array external_;
+    bool external_used_ = false;
     std::vector<DragForce> drags_;
     std::vector<Index> incident_offsets_, incident_;
     std::vector<PackedSpring> packed_;
     std::vector<Real> incident_stiffness_;
+    Real free_mass_ = 0, free_count_ = 0, free_inv_mass_ = 0;  // over vertices not pinned
     mutable bool record_armed_ = false;
     mutable const Vec3* recorded_x_ = nullptr;
     mutable Real recorded_energy_ = 0;
