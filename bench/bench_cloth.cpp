@@ -7,6 +7,7 @@
 
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
+#include "cloth/multigrid.h"
 #include "cloth/springs.h"
 #include "cloth/stability.h"
 
@@ -87,7 +88,8 @@ BENCHMARK(BM_SymplecticEulerFilteredStep)->Args({128, 1})->Args({128, 2})->Unit(
 // Stiff 128^2 backward Euler: k = 1000 / L0 (L0 = 1/127 m), dt = 0.01, CG tol 1e-6.
 void BM_BackwardEulerStiff(benchmark::State& state) {
     const int n = int(state.range(0));
-    // 0 CG, 1 CHOLMOD METIS, 2 CHOLMOD AMD, 3 CHOLMOD METIS factor reused as PCG preconditioner
+    // 0 CG, 1 CHOLMOD METIS, 2 CHOLMOD AMD, 3 CHOLMOD METIS factor reused as PCG preconditioner,
+    // 4 CG + aggregation multigrid V-cycle (tol 1e-6, cap 1000)
     const int solver = int(state.range(1));
     omp_set_num_threads(int(state.range(2)));
     const bool unit_mass = state.range(3) != 0;  // 1 kg per vertex: the peer's conditioning
@@ -105,7 +107,8 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
     reuse.refactor_iterations = 8;
     reuse.tolerance = 1e-6;
     f.setGravity(kGravity);
-    std::unique_ptr<LinearSolver> linear = solver == 0   ? makeCgSolver(1e-6, 1000)
+    std::unique_ptr<LinearSolver> linear = solver == 4   ? makeMultigridCgSolver(f, 1e-6, 1000)
+                                        : solver == 0   ? makeCgSolver(1e-6, 1000)
                                         : solver == 1 ? makeCholmodSolver(CholmodOrdering::Metis)
                                         : solver == 2 ? makeCholmodSolver(CholmodOrdering::Amd)
                                                       : makeCholmodSolver(reuse);
@@ -128,7 +131,8 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
         for (const Vec3& q : st.v) vmax = std::max(vmax, q.norm());
         return vmax;
     }();
-    state.SetLabel(std::string(solver == 0   ? "cg+jacobi"
+    state.SetLabel(std::string(solver == 4   ? "cg+multigrid"
+                               : solver == 0   ? "cg+jacobi"
                                : solver == 1 ? "cholmod metis"
                                : solver == 2 ? "cholmod amd"
                                              : "cholmod metis reused as pcg preconditioner") +
@@ -136,11 +140,42 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
 }
 // Iterations(20) for the reused factor: the factorisation is amortised over the steps.
 BENCHMARK(BM_BackwardEulerStiff)
-    ->Args({128, 0, 1, 0})->Args({128, 1, 1, 0})->Args({128, 2, 1, 0})->Args({128, 0, 1, 1})
+    ->Args({128, 0, 1, 0})->Args({128, 4, 1, 0})->Args({128, 1, 1, 0})->Args({128, 2, 1, 0})
+    ->Args({128, 0, 1, 1})->Args({128, 4, 1, 1})
     ->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_BackwardEulerStiff)
     ->Args({128, 3, 1, 0})->Args({128, 3, 1, 1})->Args({128, 3, 2, 0})
     ->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// Parts of one multigrid-PCG iteration on the stiff 0.2 kg sheet's matrix (flat sheet,
+// dt 0.01): 0 numeric setup (update), 1 V-cycle (apply), 2 product A x (block form),
+// 3 Eigen's product A x (what Jacobi-CG does per iteration), for the per-iteration budget.
+void BM_MultigridParts(benchmark::State& state) {
+    const int n = 128, part = int(state.range(0));
+    omp_set_num_threads(1);
+    Material mat;
+    mat.stretch = mat.shear = mat.bend = 1000 * (n - 1);
+    const auto c = gridCorners(n, n);
+    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3(0, 1, 0));
+    std::vector<char> pins(n * n, 0);
+    pins[c[0]] = pins[c[1]] = 1;
+    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+    JacobianAssembly J(f);
+    Vec3Array v(n * n, Vec3::Zero());
+    J.fill(mesh.rest, v, 1, -0.01, -1e-4, JacobianMode::Definite, true);
+    AggregationMultigrid mg(f);
+    mg.update(J.matrix());
+    VectorX r = VectorX::Random(3 * n * n), z(3 * n * n);
+    for (auto _ : state) {
+        if (part == 0) mg.update(J.matrix());
+        else if (part == 1) mg.apply(r, z);
+        else if (part == 2) mg.multiply(r, z);
+        else z.noalias() = J.matrix() * r;
+        benchmark::DoNotOptimize(z.data());
+    }
+    state.SetLabel(part == 0 ? "update" : part == 1 ? "v-cycle" : part == 2 ? "block A x" : "eigen A x");
+}
+BENCHMARK(BM_MultigridParts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 // Fig. 4.12: step time against vertex count at k0 = 1e6 (stiffness scaled to it).
 void BM_StepAtK0(benchmark::State& state) {

@@ -25,7 +25,12 @@ std::string_view toString(IntegratorKind k) {
 }
 
 std::string_view toString(LinearSolverKind s) {
-    return s == LinearSolverKind::CG ? "cg" : "cholmod";
+    switch (s) {
+        case LinearSolverKind::CG: return "cg";
+        case LinearSolverKind::Cholmod: return "cholmod";
+        case LinearSolverKind::Multigrid: return "multigrid";
+    }
+    return "?";
 }
 
 std::string_view toString(OnInstability o) {

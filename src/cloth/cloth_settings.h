@@ -27,7 +27,9 @@ enum class IntegratorKind {
     BDF2,             // Choi-Ko second-order backward differences
 };
 
-enum class LinearSolverKind { CG, Cholmod };
+// CG: Jacobi-preconditioned conjugate gradient; Cholmod: sparse Cholesky (factor reused as
+// CG preconditioner); Multigrid: CG preconditioned by an aggregation multigrid V-cycle.
+enum class LinearSolverKind { CG, Cholmod, Multigrid };
 
 enum class OnInstability { Stop, HalveDt, Implicit };
 

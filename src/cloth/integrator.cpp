@@ -7,7 +7,7 @@ namespace tomato::cloth {
 
 std::unique_ptr<Integrator> makeIntegrator(const IntegratorSettings& settings, const ForceModel& forces) {
     if (isImplicit(settings.kind))
-        return makeImplicitIntegrator(settings.kind, forces, makeLinearSolver(settings));
+        return makeImplicitIntegrator(settings.kind, forces, makeLinearSolver(settings, forces));
     return makeExplicitIntegrator(settings.kind, forces, settings.filter);
 }
 

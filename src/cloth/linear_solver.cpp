@@ -4,6 +4,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 
+#include "cloth/multigrid.h"
 #include "core/error.h"
 
 namespace tomato::cloth {
@@ -133,6 +134,61 @@ private:
     int failures_ = 0, skip_ = 0;  // consecutive failed reuses; direct solves left before retrying
 };
 
+// Conjugate gradient preconditioned by the aggregation multigrid V-cycle (multigrid.h),
+// with the products by A in the same block form as the preconditioner. Stops as CgSolver
+// does: |b - A x| <= tol max(|b|, |A x0|), x0 the caller's guess (warm start).
+class MultigridCgSolver final : public LinearSolver {
+public:
+    MultigridCgSolver(const ForceModel& forces, Real tolerance, int max_iterations)
+        : mg_(forces), tolerance_(tolerance), max_iterations_(max_iterations) {}
+    bool solve(const SparseMatrix& A, const VectorX& b, VectorX& x) override {
+        iterations_ = 0, residual_ = 0;
+        const Real bnorm = b.norm();
+        if (bnorm == 0) {
+            x.setZero();
+            return true;
+        }
+        if (x.size() != b.size()) x.setZero(b.size());
+        if (!mg_.update(A)) return false;
+        mg_.multiply(x, q_);
+        r_ = b - q_;
+        const Real target = tolerance_ * std::max(bnorm, Real(q_.norm()));
+        Real rnorm = r_.norm();
+        if (rnorm <= target) return x.allFinite();
+        mg_.apply(r_, z_);
+        p_ = z_;
+        Real rz = r_.dot(z_);
+        for (int k = 1; k <= max_iterations_; ++k) {
+            mg_.multiply(p_, q_);
+            const Real pq = p_.dot(q_);
+            if (!(pq > 0)) break;
+            const Real alpha = rz / pq;
+            x += alpha * p_;
+            r_ -= alpha * q_;
+            iterations_ = k;
+            rnorm = r_.norm();
+            if (rnorm <= target) break;
+            mg_.apply(r_, z_);
+            const Real rz_next = r_.dot(z_);
+            p_ = z_ + (rz_next / rz) * p_;
+            rz = rz_next;
+        }
+        residual_ = rnorm / bnorm;
+        // As CgSolver: a solve stopped by the cap is an inexact step the caller checks.
+        return x.allFinite();
+    }
+    int iterations() const override { return iterations_; }
+    Real residual() const override { return residual_; }
+
+private:
+    AggregationMultigrid mg_;
+    Real tolerance_;
+    int max_iterations_;
+    VectorX r_, z_, p_, q_;
+    int iterations_ = 0;
+    Real residual_ = 0;
+};
+
 }  // namespace
 
 std::unique_ptr<LinearSolver> makeCgSolver(Real tolerance, int max_iterations) {
@@ -153,7 +209,19 @@ std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options) {
     return std::make_unique<CholmodSolver>(options);
 }
 
+std::unique_ptr<LinearSolver> makeMultigridCgSolver(const ForceModel& forces, Real tolerance, int max_iterations) {
+    if (!(tolerance > 0)) throw InputError("cg tolerance must be > 0");
+    if (max_iterations < 1) throw InputError("cg max iterations must be >= 1");
+    return std::make_unique<MultigridCgSolver>(forces, tolerance, max_iterations);
+}
+
+std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& s, const ForceModel& forces) {
+    if (s.solver == LinearSolverKind::Multigrid) return makeMultigridCgSolver(forces, s.cg_tolerance, s.cg_max_iterations);
+    return makeLinearSolver(s);
+}
+
 std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& s) {
+    if (s.solver == LinearSolverKind::Multigrid) throw InputError("the multigrid solver needs the cloth's topology");
     if (s.solver == LinearSolverKind::Cholmod) {
         CholmodOptions o;
         o.refactor_iterations = 8;

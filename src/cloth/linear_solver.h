@@ -45,5 +45,11 @@ std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options);
 // Scene `solver cholmod`: METIS, factor reused as CG preconditioner (refactor past 8
 // iterations), tolerance min(settings.cg_tolerance, 1e-8) so it stays a near-direct solve.
 std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& settings);
+// Conjugate gradient preconditioned by an aggregation multigrid V-cycle built from the
+// cloth's topology (cloth/multigrid.h): for stiff, light cloths where Jacobi-CG needs
+// thousands of iterations. Same stopping rule as makeCgSolver.
+std::unique_ptr<LinearSolver> makeMultigridCgSolver(const ForceModel& forces, Real tolerance, int max_iterations);
+// As above, plus `solver multigrid` (LinearSolverKind::Multigrid), which needs the topology.
+std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& settings, const ForceModel& forces);
 
 }  // namespace tomato::cloth
