@@ -68,7 +68,8 @@ TEST(Multigrid, PreconditionerIsSymmetricPositiveDefinite) {
     VectorX z1, z2;
     mg.apply(r1, z1);
     mg.apply(r2, z2);
-    EXPECT_NEAR(z1.dot(r2), r1.dot(z2), 1e-10 * std::abs(z1.dot(r2)));
+    // Symmetric up to the single-precision blocks of the V-cycle products.
+    EXPECT_NEAR(z1.dot(r2), r1.dot(z2), 1e-5 * std::sqrt(z1.dot(r1) * z2.dot(r2)));
     EXPECT_GT(z1.dot(r1), 0);
     EXPECT_GT(z2.dot(r2), 0);
     VectorX y, ye = J.matrix() * r1;

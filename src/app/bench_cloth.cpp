@@ -10,6 +10,7 @@
 
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
+#include "cloth/linear_solver.h"
 #include "cloth/springs.h"
 #include "cloth/stability.h"
 #include "cloth/velocity_filter.h"
@@ -88,6 +89,47 @@ json stepRow(const std::string& label, const IntegratorSettings& s, int n, Real 
             {"stable", t.stable}};
 }
 
+// Same-run baseline for the symplectic Euler target (PEERS.md: a plain driver): the
+// textbook loop on the same sheet, forces (eq. 9.7 + projected damping 9.10) and gravity
+// only, no check, no pins beyond a zero inverse mass, no external buffer. CPU ms per step.
+Real plainSymplecticMs(int n, int reps) {
+    const ClothMesh mesh = sheet(n);
+    const Material mat;
+    struct S {
+        int i, j;
+        double k, rest;
+    };
+    std::vector<S> sp;
+    for (const Spring& s : buildSprings(mesh, mat)) sp.push_back({s.i, s.j, s.stiffness, s.rest});
+    const auto masses = lumpedMasses(mesh, mat.mass);
+    std::vector<double> inv_m(masses.size());
+    for (std::size_t i = 0; i < masses.size(); ++i) inv_m[i] = 1 / masses[i];
+    for (Index p : twoCorners(n)) inv_m[p] = 0;
+    Vec3Array x = mesh.rest, v(x.size(), Vec3::Zero()), f(x.size());
+    const double h = 1e-5, d = mat.damping;
+    const auto step = [&] {
+        for (std::size_t i = 0; i < x.size(); ++i) f[i] = masses[i] * kGravity;
+        for (const S& s : sp) {
+            const Vec3 r = x[s.j] - x[s.i];
+            const double l = r.norm();
+            const Vec3 fs = ((s.k * (l - s.rest) + d * (v[s.j] - v[s.i]).dot(r) / l) / l) * r;
+            f[s.i] += fs;
+            f[s.j] -= fs;
+        }
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            v[i] += h * inv_m[i] * f[i];
+            x[i] += h * v[i];
+        }
+    };
+    for (int k = 0; k < 10; ++k) step();
+    const double cpu0 = processCpuSeconds();
+    for (int k = 0; k < reps; ++k) step();
+    const Real ms = 1e3 * (processCpuSeconds() - cpu0) / reps;
+    volatile double sink = x[x.size() / 2].y();
+    (void)sink;
+    return ms;
+}
+
 // The explicit dt of figs. 4.12/4.13: 0.9 x the predicted limit, at most 0.01 s.
 Real explicitDt(const Cloth& cloth) { return std::min<Real>(0.01, 0.9 * cloth.predictedMaxDt()); }
 
@@ -104,7 +146,7 @@ void figure412(json& rows, const std::vector<int>& sizes, int steps) {
         IntegratorSettings ffb;
         ffb.filter = 1.0;
         all.push_back(ffb);
-        for (LinearSolverKind solver : {LinearSolverKind::CG, LinearSolverKind::Cholmod}) {
+        for (LinearSolverKind solver : {LinearSolverKind::CG, LinearSolverKind::Multigrid, LinearSolverKind::Cholmod}) {
             IntegratorSettings s;
             s.kind = IntegratorKind::BackwardEuler;
             s.solver = solver;
@@ -142,6 +184,7 @@ void stiffRows(json& rows, int n, bool unit_mass, int steps) {
     reuse.tolerance = 1e-6;
     std::vector<Choice> choices;
     choices.push_back({"cg_jacobi", makeCgSolver(1e-6, 2000)});
+    choices.push_back({"cg_multigrid", makeMultigridCgSolver(forces, 1e-6, 2000)});
     choices.push_back({"cholmod_metis", makeCholmodSolver(CholmodOrdering::Metis)});
     choices.push_back({"cholmod_metis_reused_pcg", makeCholmodSolver(reuse)});
     for (Choice& c : choices) {
@@ -166,7 +209,10 @@ void stiffRows(json& rows, int n, bool unit_mass, int steps) {
         for (const Vec3& p : st.x) t.stable = t.stable && p.allFinite() && p.norm() < 10;
         IntegratorSettings s;
         s.kind = IntegratorKind::BackwardEuler;
-        s.solver = std::string(c.name).rfind("cg", 0) == 0 ? LinearSolverKind::CG : LinearSolverKind::Cholmod;
+        const std::string name = c.name;
+        s.solver = name == "cg_multigrid"       ? LinearSolverKind::Multigrid
+                   : name.rfind("cg", 0) == 0 ? LinearSolverKind::CG
+                                              : LinearSolverKind::Cholmod;
         json row = stepRow(unit_mass ? "stiff_unit_mass" : "stiff", s, n, 0.01, t, solver->factorizations() - f0);
         row["solver"] = c.name;
         rows.push_back(row);
@@ -209,6 +255,20 @@ json benchCloth(const BenchClothOptions& o) {
         const int nc = quick ? 32 : 128;
         Cloth cloth(sheet(nc), mat, twoCorners(nc), plain);
         const int reps = quick ? 5 : 200;
+        // Interleaved rounds, best round of each: the same load for the three.
+        Cloth filtered_cloth(sheet(nc), mat, twoCorners(nc), filtered);
+        Real plain_ms = 1e300, step_ms = 1e300, filtered_ms = 1e300;
+        for (int round = 0; round < 5; ++round) {
+            plain_ms = std::min(plain_ms, plainSymplecticMs(nc, std::max(1, reps / 5)));
+            step_ms = std::min(step_ms, timeSteps(cloth, 1e-5, std::max(1, reps / 5)).cpu_ms);
+            filtered_ms = std::min(filtered_ms, timeSteps(filtered_cloth, 1e-5, std::max(1, reps / 5)).cpu_ms);
+        }
+        out["symplectic"] = {{"n", nc},
+                             {"springs", cloth.springs().size()},
+                             {"plain_baseline_cpu_ms", plain_ms},
+                             {"cloth_step_cpu_ms", step_ms},
+                             {"cloth_step_over_plain", step_ms / plain_ms},
+                             {"filtered_step_cpu_ms", filtered_ms}};
         const Timing step = timeSteps(cloth, 1e-5, reps);
         VelocityFilter filter(cloth.forceModel(), 1.0);
         Vec3Array v = cloth.velocities();
@@ -223,6 +283,7 @@ json benchCloth(const BenchClothOptions& o) {
                          {"gain", with_filter / unfiltered},
                          {"predicted_filtered", probe.predictedMaxDt()},
                          {"cost_fraction", filter_ms / step.cpu_ms},
+                         {"step_cost_fraction", (filtered_ms - step_ms) / step_ms},
                          {"filter_ms", filter_ms},
                          {"step_ms", step.cpu_ms},
                          {"cost_n", nc}};

@@ -13,14 +13,20 @@
 //    "step_time": [{"case", "integrator", "solver", "n", "vertices", "dt", "ms_per_step",
 //                   "cpu_ms_per_step", "iterations", "factorizations", "stable"}],
 //    "filter": {"lambda", "n", "dt_max_unfiltered", "dt_max_filtered", "gain",
-//               "predicted_filtered", "cost_fraction", "filter_ms", "step_ms"},
+//               "predicted_filtered", "cost_fraction", "step_cost_fraction", "filter_ms", "step_ms"},
+//    "symplectic": {"n", "springs", "plain_baseline_cpu_ms", "cloth_step_cpu_ms",
+//                   "cloth_step_over_plain", "filtered_step_cpu_ms"},
 //    "dt_max_vs_lambda": [{"lambda", "predicted", "empirical"}],
 //    "time_vs_k0": [{"k0", "integrator", "dt", "seconds_per_simulated_second", "stable"}]}
 // step_time "case": "k0=1e6" (fig. 4.12), "stiff" (k = 1000/L0, our 0.2 kg sheet) or
 // "stiff_unit_mass" (the same with 1 kg per vertex: the conditioning of the peer figure).
 // "iterations" is the mean linear-solver iteration count per step (0 for explicit),
 // "factorizations" the CHOLMOD numeric factorisations over the timed steps.
-// cost_fraction = the filter's own time / the unfiltered symplectic Euler step, 128^2.
+// cost_fraction = the filter's own time / the unfiltered symplectic Euler step, 128^2;
+// step_cost_fraction = (filtered Cloth::step - plain Cloth::step) / plain, same run.
+// "symplectic": Cloth::step at 128^2 against a plain textbook loop (the peer's driver),
+// CPU ms, best of five interleaved rounds. Stiff rows' "solver": cg_jacobi, cg_multigrid,
+// cholmod_metis, cholmod_metis_reused_pcg.
 #include <nlohmann/json.hpp>
 #include <vector>
 

@@ -134,6 +134,7 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
                 L.diag[R] = Index(std::find(L.col.begin() + L.row_begin[R], L.col.begin() + L.row_begin[R + 1], R) -
                                   L.col.begin());
             L.val.assign(9 * L.col.size(), 0);
+            L.valf.assign(9 * L.col.size(), 0);
             L.diag_inv.assign(9 * L.n, 0);
             L.x.setZero(3 * L.n), L.b.setZero(3 * L.n), L.r.setZero(3 * L.n);
         }
@@ -183,6 +184,10 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
             BlockMap(L.diag_inv.data() + 9 * std::size_t(R)) = D.inverse();
         }
     }
+    for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+        Level& L = levels_[l];
+        for (std::size_t q = 0; q < L.val.size(); ++q) L.valf[q] = float(L.val[q]);
+    }
     if (!damping_set_) {
         for (std::size_t l = 0; l + 1 < levels_.size(); ++l) estimateDamping(levels_[l]);
         damping_set_ = true;
@@ -219,6 +224,28 @@ void AggregationMultigrid::multiply(const Level& L, const Real* x, Real* y) cons
     }
 }
 
+void AggregationMultigrid::multiplyF(const Level& L, const Real* x, Real* y) const {
+    // The V-cycle's products: the same sums with the single-precision copy of the blocks
+    // (the fine matrix is ~30 MB in double: the product is bound by memory traffic).
+    using BlockF = Eigen::Matrix<float, 3, 3, Eigen::RowMajor>;
+    const float* val = L.valf.data();
+    for (Index R = 0; R < L.n; ++R) {
+        Vec3 s0 = Vec3::Zero(), s1 = Vec3::Zero();
+        Index k = L.row_begin[R];
+        const Index end = L.row_begin[R + 1];
+        for (; k + 1 < end; k += 2) {
+            s0.noalias() += Eigen::Map<const BlockF>(val + 9 * std::size_t(k)).cast<Real>() *
+                            Eigen::Map<const Vec3>(x + 3 * L.col[k]);
+            s1.noalias() += Eigen::Map<const BlockF>(val + 9 * std::size_t(k + 1)).cast<Real>() *
+                            Eigen::Map<const Vec3>(x + 3 * L.col[k + 1]);
+        }
+        if (k < end)
+            s0.noalias() += Eigen::Map<const BlockF>(val + 9 * std::size_t(k)).cast<Real>() *
+                            Eigen::Map<const Vec3>(x + 3 * L.col[k]);
+        Eigen::Map<Vec3>(y + 3 * R) = s0 + s1;
+    }
+}
+
 void AggregationMultigrid::multiply(const VectorX& x, VectorX& y) const {
     y.resize(x.size());
     multiply(levels_[0], x.data(), y.data());
@@ -235,7 +262,7 @@ void AggregationMultigrid::smooth(Level& L, bool from_zero) {
             L.x.segment<3>(3 * R) = L.omega * (ConstBlockMap(dinv + 9 * std::size_t(R)) * L.b.segment<3>(3 * R));
         return;
     }
-    multiply(L, L.x.data(), L.r.data());
+    multiplyF(L, L.x.data(), L.r.data());
     for (Index R = 0; R < L.n; ++R)
         L.x.segment<3>(3 * R) +=
             L.omega * (ConstBlockMap(dinv + 9 * std::size_t(R)) * (L.b.segment<3>(3 * R) - L.r.segment<3>(3 * R)));
@@ -249,7 +276,7 @@ void AggregationMultigrid::cycle(int l) {
         return;
     }
     smooth(L, true);
-    multiply(L, L.x.data(), L.r.data());
+    multiplyF(L, L.x.data(), L.r.data());
     L.r = L.b - L.r;
     Level& N = levels_[l + 1];
     N.b.setZero();

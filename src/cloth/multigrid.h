@@ -53,6 +53,7 @@ private:
         std::vector<Index> row_begin, col;  // block rows: blocks row_begin[i] .. row_begin[i+1]
         std::vector<Index> diag;            // index of the diagonal block of each row
         std::vector<Real> val;              // 9 values per block, row-major
+        std::vector<float> valf;            // the same in single precision (V-cycle products)
         std::vector<Real> diag_inv;         // 9 per vertex: inverse of the diagonal block
         std::vector<Index> aggregate;       // vertex -> coarse vertex (all but the coarsest)
         std::vector<Index> coarse_block;    // block -> block of the next level it adds into
@@ -60,6 +61,7 @@ private:
         Real omega = 0;                     // Jacobi damping (estimateDamping)
     };
     void multiply(const Level& L, const Real* x, Real* y) const;
+    void multiplyF(const Level& L, const Real* x, Real* y) const;
     void smooth(Level& L, bool from_zero);
     void cycle(int l);
     void estimateDamping(Level& L);
