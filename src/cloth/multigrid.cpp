@@ -94,17 +94,6 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
             for (int p = outer[3 * R]; p < outer[3 * R + 1]; p += 3) fine.col.push_back(inner[p] / 3);
             fine.row_begin[R + 1] = Index(fine.col.size());
         }
-        // Block (R, C) of the symmetric pattern: column 3C + c holds rows 3R .. 3R + 2.
-        fine_offset_.resize(3 * fine.col.size());
-        for (Index R = 0; R < fine.n; ++R)
-            for (Index k = fine.row_begin[R]; k < fine.row_begin[R + 1]; ++k) {
-                const Index C = fine.col[k];
-                for (int c = 0; c < 3; ++c) {
-                    const int* b = inner + outer[3 * C + c];
-                    const int* e = inner + outer[3 * C + c + 1];
-                    fine_offset_[3 * k + c] = int(std::lower_bound(b, e, 3 * R) - inner);
-                }
-            }
         for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
             Level& L = levels_[l];
             Level& N = levels_[l + 1];
@@ -160,13 +149,17 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
                 }
         co.x.setZero(3 * C.n);
     }
-    // Numeric: fine blocks from A, then Galerkin sums level by level.
-    for (std::size_t k = 0; k < fine.col.size(); ++k)
-        for (int c = 0; c < 3; ++c) {
-            const Real* src = values + fine_offset_[3 * k + c];
-            Real* dst = fine.val.data() + 9 * k + c;
-            dst[0] = src[0], dst[3] = src[1], dst[6] = src[2];
+    // Numeric: fine blocks from A, then Galerkin sums level by level. A is symmetric (as
+    // JacobianAssembly builds it, bitwise), so block row R is read from A's own columns
+    // 3R .. 3R + 2, which hold the blocks of row R in order: one sequential stream.
+    for (Index R = 0; R < fine.n; ++R) {
+        const Index first = fine.row_begin[R], count = fine.row_begin[R + 1] - first;
+        for (int r = 0; r < 3; ++r) {
+            const Real* src = values + outer[3 * R + r];
+            Real* dst = fine.val.data() + 9 * std::size_t(first) + 3 * r;
+            for (Index p = 0; p < count; ++p, src += 3, dst += 9) dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
         }
+    }
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
         const Level& L = levels_[l];
         Level& N = levels_[l + 1];

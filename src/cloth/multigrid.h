@@ -14,8 +14,8 @@
 // numeric product is one block addition per fine block through a map fixed at setup
 // (no sparse matrix product per step).
 //
-// Per solve (every step: the matrix changes as the cloth moves): A is copied into a 3 x 3
-// block-row (BSR) form through a fixed offset map, the coarse operators are summed, the
+// Per solve (every step: the matrix changes as the cloth moves): A (symmetric, as
+// JacobianAssembly builds it) is copied into a 3 x 3 block-row (BSR) form, the coarse operators are summed, the
 // diagonal blocks inverted, and the coarsest level factored by a sparse Cholesky whose
 // symbolic analysis is kept. V-cycle: one forward block Gauss-Seidel sweep before, one backward sweep after the coarse correction: a symmetric positive definite
 // preconditioner, as CG requires. Deterministic (sequential sweeps), so the result does
@@ -67,7 +67,6 @@ private:
     void estimateDamping(Level& L);
 
     std::vector<Level> levels_;
-    std::vector<int> fine_offset_;  // per fine block: 3 offsets (one per column) into A's values
     struct Coarse;
     std::unique_ptr<Coarse> coarse_;  // the coarsest level's sparse Cholesky
     bool damping_set_ = false;
