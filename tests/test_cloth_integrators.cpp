@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "cloth/cloth.h"
 #include "cloth/explicit_integrators.h"
@@ -230,10 +231,11 @@ TEST(Energy, UndampedUnforcedClothConservesEnergyOverThousandSteps) {
 }
 
 TEST(Threads, OneAndTwoThreadsGiveEqualResults) {
-    const auto run = [](int threads, IntegratorKind kind, Real lambda) {
+    const auto run = [](int threads, IntegratorKind kind, Real lambda, LinearSolverKind solver) {
         omp_set_num_threads(threads);
         IntegratorSettings s;
         s.kind = kind;
+        s.solver = solver;
         s.filter = lambda;
         s.dt = isImplicit(kind) ? 0.005 : 1e-4;
         Material mat;
@@ -245,9 +247,12 @@ TEST(Threads, OneAndTwoThreadsGiveEqualResults) {
         return cloth.positions();
     };
     const int saved = omp_get_max_threads();
-    for (auto [kind, lambda] : {std::pair{IntegratorKind::SymplecticEuler, 1.0}, std::pair{IntegratorKind::RK4, 0.0},
-                                std::pair{IntegratorKind::BackwardEuler, 0.0}}) {
-        const Vec3Array one = run(1, kind, lambda), two = run(2, kind, lambda);
+    using L = LinearSolverKind;
+    for (auto [kind, lambda, solver] :
+         {std::tuple{IntegratorKind::SymplecticEuler, 1.0, L::CG}, std::tuple{IntegratorKind::SymplecticEuler, 0.0, L::CG},
+          std::tuple{IntegratorKind::RK4, 0.0, L::CG}, std::tuple{IntegratorKind::BackwardEuler, 0.0, L::CG},
+          std::tuple{IntegratorKind::BackwardEuler, 0.0, L::Multigrid}}) {
+        const Vec3Array one = run(1, kind, lambda, solver), two = run(2, kind, lambda, solver);
         for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << toString(kind) << " vertex " << i;
     }
     omp_set_num_threads(saved);
