@@ -5,9 +5,13 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <cmath>
+#include <random>
+
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
 #include "cloth/multigrid.h"
+#include "cloth/velocity_filter.h"
 #include "cloth/springs.h"
 #include "cloth/stability.h"
 
@@ -176,6 +180,63 @@ void BM_MultigridParts(benchmark::State& state) {
     state.SetLabel(part == 0 ? "update" : part == 1 ? "v-cycle" : part == 2 ? "block A x" : "eigen A x");
 }
 BENCHMARK(BM_MultigridParts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// Why the filter is not fused into the force pass (docs/cloth.md): empirical dt_max by
+// bisection on the 24^2 sheet (default damped material, or undamped with arg 1) of plain
+// symplectic Euler, Algorithm 1 (filter the kicked velocity) and the fused variant (the
+// exchange on the step's input velocity, as the force loop would see it:
+// v' = F v + h a(x, v)). Same perturbed start and 10x energy criterion for the three.
+void BM_FilterFusionDtMax(benchmark::State& state) {
+    omp_set_num_threads(1);
+    const int n = 24;
+    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
+    Material mat;
+    if (state.range(0) != 0) mat.damping_model = DampingModel::None;
+    const auto c = gridCorners(n, n);
+    std::vector<char> pins(n * n, 0);
+    pins[c[0]] = pins[c[1]] = 1;
+    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+    VelocityFilter filter(f, 1.0);
+    const auto stable = [&](int mode, Real h) {
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<Real> u(-1, 1);
+        Vec3Array x = mesh.rest, v(n * n, Vec3::Zero()), a, w;
+        for (int i = 0; i < n * n; ++i)
+            if (!pins[i]) x[i] += 1e-3 / (n - 1) * Vec3(u(rng), u(rng), u(rng));
+        const Real e0 = f.kineticEnergy(v) + f.springEnergy(x);
+        for (int k = 0; k < 400; ++k) {
+            if (mode == 2) {
+                w = v;
+                filter.apply(w);
+                f.computeAccelerations(x, v, a);
+                for (int i = 0; i < n * n; ++i) v[i] = w[i] + h * a[i];
+            } else {
+                f.computeAccelerations(x, v, a);
+                for (int i = 0; i < n * n; ++i) v[i] += h * a[i];
+                if (mode == 1) filter.apply(v);
+            }
+            for (int i = 0; i < n * n; ++i) x[i] += h * v[i];
+            const Real e = f.kineticEnergy(v) + f.springEnergy(x);
+            if (!std::isfinite(e) || e > 10 * e0) return false;
+        }
+        return true;
+    };
+    Real dt[3] = {0, 0, 0};
+    for (auto _ : state)
+        for (int mode = 0; mode < 3; ++mode) {
+            Real lo = 1e-5, hi = 1e-2;
+            for (int it = 0; it < 30; ++it) {
+                const Real mid = std::sqrt(lo * hi);
+                (stable(mode, mid) ? lo : hi) = mid;
+            }
+            dt[mode] = lo;
+        }
+    state.counters["plain_ms"] = 1e3 * dt[0];
+    state.counters["algorithm1_ms"] = 1e3 * dt[1];
+    state.counters["fused_ms"] = 1e3 * dt[2];
+    state.SetLabel(state.range(0) ? "undamped" : "damped");
+}
+BENCHMARK(BM_FilterFusionDtMax)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // Fig. 4.12: step time against vertex count at k0 = 1e6 (stiffness scaled to it).
 void BM_StepAtK0(benchmark::State& state) {
