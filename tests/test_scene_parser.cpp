@@ -393,7 +393,7 @@ TEST(SceneParserErrors, MessagesForEachClass) {
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 damping sticky 1 } }", 1, 42,
               "unknown damping model 'sticky', expected none, spring, point or projected");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 solver lu } }", 1, 41,
-              "unknown linear solver 'lu', expected cg or cholmod");
+              "unknown linear solver 'lu', expected cg, cholmod or multigrid");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 on_instability panic } }", 1, 49,
               "unknown on_instability reaction 'panic', expected stop, halve_dt or implicit");
     expectOne("scene \"x\" { fluid \"w\" { solver flip sphere center 0 0 0 radius 1 } }", 1, 32,

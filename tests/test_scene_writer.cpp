@@ -147,3 +147,16 @@ TEST(SceneWriter, AnEmptyOutputBlockStaysEmpty) {
     EXPECT_TRUE(roundTrip(s) == s);
     EXPECT_FALSE(roundTrip(s).output.obj);
 }
+
+// Every linear-solver keyword the writer can print must parse back to the same solver
+// (the multigrid value was once written but rejected by the parser).
+TEST(SceneWriter, RoundTripsEveryLinearSolver) {
+    for (const auto kind : {cloth::LinearSolverKind::CG, cloth::LinearSolverKind::Cholmod,
+                            cloth::LinearSolverKind::Multigrid}) {
+        SceneDesc s = parseSceneString("scene \"k\" { cloth \"c\" { grid 4 4 integrator backward_euler } }");
+        s.cloths[0].integrator.solver = kind;
+        const SceneDesc back = roundTrip(s);
+        ASSERT_EQ(back.cloths.size(), 1u);
+        EXPECT_EQ(back.cloths[0].integrator.solver, kind);
+    }
+}

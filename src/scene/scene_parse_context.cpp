@@ -339,7 +339,8 @@ void SceneParseContext::setIntegrator(const std::string& word, const Span& s) {
 void SceneParseContext::setClothSolver(const std::string& word, const Span& s) {
     using cloth::LinearSolverKind;
     static const std::pair<const char*, LinearSolverKind> c[] = {{"cg", LinearSolverKind::CG},
-                                                                 {"cholmod", LinearSolverKind::Cholmod}};
+                                                                 {"cholmod", LinearSolverKind::Cholmod},
+                                                                 {"multigrid", LinearSolverKind::Multigrid}};
     choose(*this, "linear solver", word, s, c, cloth().integrator.solver);
 }
 
