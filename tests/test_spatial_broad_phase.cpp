@@ -209,3 +209,133 @@ TEST(SpatialBroadPhase, ParticlesAreInsertedVerticesAreNot) {
     for (const Vec3& p : s.p1) h.forEachParticleInCell(p, [&](Index) { ++stale; });
     EXPECT_EQ(stale, 0);
 }
+
+namespace {
+
+// A crumpled, moving sheet: a grid of shared vertices (each in up to 6 triangles), every
+// vertex moving on its own, some fast, over a few cells of the smallest class.
+MovingScene crumpledSheet(Rng& rng, int n, Real size) {
+    MovingScene s;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const Vec3 p(size * i / n, 0.3 * size * std::sin(0.7 * i) * std::cos(0.5 * j), size * j / n);
+            s.x0.push_back(p + rng.uniformVec(Vec3::Constant(-0.02), Vec3::Constant(0.02)) * size);
+            const Real speed = (i + j) % 9 == 0 ? 0.3 : 0.02;
+            s.x1.push_back(s.x0.back() + speed * size * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const Index a = j * (n + 1) + i;
+            s.triangles.push_back({a, a + 1, a + n + 1});
+            s.triangles.push_back({a + 1, a + n + 2, a + n + 1});
+        }
+    return s;
+}
+
+bool ownsVertex(const TriangleIndices& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
+
+// Vertex queries with the mesh: no pair with an own triangle, every pair whose path
+// meets another triangle's box present, and every pair emitted has overlapping boxes.
+template <class Hash>
+void expectVertexPairsWithOwnFilter(Hash& hash, const MovingScene& other, const MovingScene& sheet, const char* what) {
+    hash.beginStep();
+    const Index firstOther = hash.triangles().add(other.x0, other.x1, other.triangles, hash.epsilon());
+    const Index firstSheet = hash.triangles().add(sheet.x0, sheet.x1, sheet.triangles, hash.epsilon());
+    hash.insertTriangles();
+    std::vector<CandidatePair> pairs;
+    hash.collectVertexCandidates(sheet.x0, sheet.x1, sheet.triangles, firstSheet, pairs);
+    std::set<std::pair<Index, Index>> got;
+    const auto& boxes = hash.triangles().boxes();
+    for (const CandidatePair& c : pairs) {
+        ASSERT_TRUE(got.insert({c.point, c.triangle}).second) << what << ": duplicate pair";
+        const Index k = c.triangle - firstSheet;
+        if (k >= 0 && k < Index(sheet.triangles.size())) {
+            ASSERT_FALSE(ownsVertex(sheet.triangles[k], c.point)) << what << ": vertex paired with its own triangle";
+        }
+        const Vec3 lo = sheet.x0[c.point].cwiseMin(sheet.x1[c.point]), hi = sheet.x0[c.point].cwiseMax(sheet.x1[c.point]);
+        ASSERT_TRUE(pathMeetsBox(lo, hi, boxes[c.triangle])) << what << ": pair whose boxes do not overlap";
+    }
+    int sheetContacts = 0, otherContacts = 0, ownSkipped = 0;
+    for (Index v = 0; v < Index(sheet.x0.size()); ++v)
+        for (Index t = 0; t < Index(boxes.size()); ++t) {
+            if (!segmentMeetsBox(sheet.x0[v], sheet.x1[v], boxes[t])) continue;
+            const Index k = t - firstSheet;
+            const bool inSheet = k >= 0 && k < Index(sheet.triangles.size());
+            if (inSheet && ownsVertex(sheet.triangles[k], v)) {
+                ++ownSkipped;
+                continue;
+            }
+            (inSheet ? sheetContacts : otherContacts) += 1;
+            ASSERT_TRUE(got.count({v, t})) << what << ": missed vertex " << v << " triangle " << t
+                                           << (inSheet ? " (same mesh, not its own)" : " (other mesh)");
+        }
+    EXPECT_EQ(firstOther, 0);
+    // The sheet's vertices meet other triangles of the sheet and the other mesh, and
+    // each meets its own triangles' boxes (those are the pairs filtered out).
+    EXPECT_GT(sheetContacts, 50) << what;
+    EXPECT_GT(otherContacts, 10) << what;
+    EXPECT_GT(ownSkipped, int(sheet.x0.size())) << what;
+}
+
+}  // namespace
+
+TEST(SpatialBroadPhase, OwnTrianglesAreFilteredAndNoOtherContactIsDropped) {
+    Rng rng(16);
+    for (int trial = 0; trial < 2; ++trial) {
+        MovingScene other = randomScene(rng, 200, 0);
+        const MovingScene sheet = crumpledSheet(rng, 14, 2.0);
+        HierarchicalHash h({.particleRadius = 0.02, .epsilon = 1e-6});
+        expectVertexPairsWithOwnFilter(h, other, sheet, "hierarchical");
+        for (int e = -3; e <= 1; e += 2) {
+            UniformHash u(std::ldexp(1.0, e));
+            expectVertexPairsWithOwnFilter(u, other, sheet, "uniform");
+        }
+    }
+}
+
+// Both structures emit exactly the pairs between the segment-meets-box set and the
+// box-overlap set, for every class layout: the hierarchical hash, which skips classes by
+// child flags and walks each larger cell once per path, loses nothing against brute force
+// and against the uniform hash.
+TEST(SpatialBroadPhase, ClassSkippingGivesThePairsOfBruteForce) {
+    Rng rng(17);
+    const MovingScene s = randomScene(rng, 300, 500);
+    auto pairsOf = [&](auto& hash) {
+        hash.beginStep();
+        hash.triangles().add(s.x0, s.x1, s.triangles, hash.epsilon());
+        hash.insertTriangles();
+        std::vector<CandidatePair> pairs;
+        hash.collectParticleCandidates(s.p0, s.p1, pairs);
+        std::set<std::pair<Index, Index>> got;
+        for (const CandidatePair& c : pairs) got.insert({c.point, c.triangle});
+        EXPECT_EQ(got.size(), pairs.size());
+        return got;
+    };
+    for (const Real r : {0.01, 0.06, 0.3}) {
+        HierarchicalHash h({.particleRadius = r, .epsilon = 1e-6});
+        const auto got = pairsOf(h);
+        const auto& boxes = h.triangles().boxes();
+        int meets = 0;
+        for (Index i = 0; i < Index(s.p0.size()); ++i)
+            for (Index t = 0; t < Index(boxes.size()); ++t) {
+                const Vec3 lo = s.p0[i].cwiseMin(s.p1[i]), hi = s.p0[i].cwiseMax(s.p1[i]);
+                const bool overlap = pathMeetsBox(lo, hi, boxes[t]);
+                if (segmentMeetsBox(s.p0[i], s.p1[i], boxes[t])) {
+                    ++meets;
+                    ASSERT_TRUE(got.count({i, t})) << "r " << r << ": missed " << i << " " << t;
+                }
+                if (!overlap) {
+                    ASSERT_FALSE(got.count({i, t})) << "r " << r << ": box-disjoint pair " << i << " " << t;
+                }
+            }
+        EXPECT_GT(meets, 50);
+        EXPECT_GE(h.classExponents().size(), 3u);
+        // The uniform hash finds the same true contacts (all of them, in every layout).
+        UniformHash u(0.25);
+        const auto fromUniform = pairsOf(u);
+        for (const auto& pr : fromUniform)
+            if (segmentMeetsBox(s.p0[pr.first], s.p1[pr.first], boxes[pr.second])) {
+                EXPECT_TRUE(got.count(pr));
+            }
+    }
+}

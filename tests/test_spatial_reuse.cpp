@@ -3,6 +3,7 @@
 // operator new in this test program.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -101,7 +102,9 @@ TEST(SpatialReuse, UniformHashStepsWithoutAllocationAfterWarmUp) {
         u.build(s.p1, 0.06, lists);
     };
     for (int k = 0; k < 3; ++k) step(k);
-    pairs.reserve(2 * pairs.capacity());
+    // The caller's pair vector: the paths of the first steps meet no triangle box (the
+    // pairs are filtered by path box), so give it room rather than 2x an empty capacity.
+    pairs.reserve(std::max<std::size_t>(2 * pairs.capacity(), 4096));
     lists.indices.reserve(2 * lists.indices.capacity());
     const long before = gAllocations.load();
     for (int k = 3; k < 10; ++k) step(k);

@@ -91,12 +91,18 @@ HashScene makeClothScene(Rng& rng) {
     return s;
 }
 
-HashScene makePlatesScene(Rng& rng) {
-    // Fig. 5.1: plates of the same triangle count, each twice the size of the one
-    // above, so the triangles spread evenly over the classes; ~2k triangles.
+constexpr Real kSmallestPlate = 2.0;  // m
+
+HashScene makePlatesScene(Rng& rng, Real smallestPlate) {
+    // Fig. 5.1: plates of the same triangle count (512), each twice the size of the one
+    // above, "so the triangles spread evenly over the classes"; ~2k triangles, ~1k
+    // vertices. A plate of side L has triangles of box edge L/16 (+ 2 epsilon), i.e.
+    // class dim = log2(L/16) + 1 (eq. 5.1). With the smallest plate of 2 m its triangles
+    // (1/8 m) are in C^p = dim(r = 0.25) = 2^-2 and the others in 2^-1, 2^0, 2^1: one
+    // plate per class. (Round 2 used plates of 1..8 m: C^p then held the two smallest.)
     HashScene s;
     s.name = "plates";
-    for (int k = 0; k < 4; ++k) addGrid(s.mesh, 16, std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
+    for (int k = 0; k < 4; ++k) addGrid(s.mesh, 16, smallestPlate * std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
     s.reset(rng, Vec3(-0.6, 3.5, -0.6), 0.125, 10);
     return s;
 }
@@ -110,11 +116,14 @@ void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& 
         scene.advance(k);
         Stopwatch w;
         hash.beginStep();
-        hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, hash.epsilon());
+        const Index first = hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, hash.epsilon());
         hash.insertTriangles();
         pairs.clear();
         hash.collectParticleCandidates(scene.p0, scene.p1, pairs);
-        hash.collectVertexCandidates(scene.mesh.x0, scene.mesh.x1, pairs);
+        // Cloth vertices are checked (sec. 5.3.3.2, the thesis' vertex-triangle contacts);
+        // the plates are static obstacles: an unmoving vertex of an unmoving mesh has no
+        // contact to find, so no simulator would query it.
+        if (scene.waving) hash.collectVertexCandidates(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, first, pairs);
         seconds += w.seconds();
         Stopwatch ws;
         hash.build(scene.p1, scene.radius, lists);
@@ -218,7 +227,7 @@ nlohmann::json benchHash(const BenchHashOptions& options) {
     if (options.scenes) {
         Rng rng(55);
         out["scenes"].push_back(runScene(makeClothScene(rng), steps, repeats));
-        out["scenes"].push_back(runScene(makePlatesScene(rng), steps, repeats));
+        out["scenes"].push_back(runScene(makePlatesScene(rng, kSmallestPlate), steps, repeats));
     }
     std::vector<long> sizes = options.scaleSizes;
     if (sizes.empty()) sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000, 1000000};

@@ -212,11 +212,12 @@ void HierarchicalHash::insertTriangles() {
     inserted_ = true;
 }
 
-void HierarchicalHash::visitVoxel(const Voxel& v, Index point, QueryScratch& q,
+void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
                                   std::vector<CandidatePair>& out) const {
     // Classes from the largest to C^p (fig. 5.4); a cell whose child flag is off has no
     // triangle below it, so the smaller classes are skipped.
     const int p = int(classes_.size()) - 1;
+    const std::vector<AABB>& boxes = triangles_.boxes();
     std::uint64_t key = 0;
     for (int c = 0; c <= p; ++c) {
         const Voxel a = parentVoxel(v, levels(c, p));
@@ -230,12 +231,16 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, QueryScratch& q,
             m.key[w] = key;
         }
         const Cell& cell = classes_[c].cells[key];
-        if (cell.triangleStamp == stamp_)
+        // A path crosses several C^p voxels of one larger cell in a row (a monotone
+        // segment never re-enters a box it left): that cell's list is walked once per path.
+        const bool walked = q.walked[std::size_t(c)] == a;
+        q.walked[std::size_t(c)] = a;
+        if (!walked && cell.triangleStamp == stamp_)
             for (Index k = cell.triangleHead; k >= 0; k = triangleNodes_[k].next) {
                 const Index tri = triangleNodes_[k].item;
                 if (q.seenBy[tri] != q.stamp) {
-                    q.seenBy[tri] = q.stamp;
-                    out.push_back({point, tri});
+                    q.seenBy[tri] = q.stamp;  // rejected or not, it is decided for this path
+                    if (pathMeetsBox(q.lo, q.hi, boxes[tri]) && !filter.isOwn(point, tri)) out.push_back({point, tri});
                 }
             }
         if (c < p && cell.childStamp != stamp_) break;
@@ -243,7 +248,7 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, QueryScratch& q,
 }
 
 void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
-                                  QueryScratch& q, std::vector<CandidatePair>& out) {
+                                  const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out) {
     const int p = int(classes_.size()) - 1;  // C^p, the smallest class
     const Real cell = std::ldexp(Real(1), classes_[p].exponent);
     for (Index i = begin; i < end; ++i) {
@@ -251,14 +256,17 @@ void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd
             std::fill(q.seenBy.begin(), q.seenBy.end(), 0);
             q.stamp = 1;
         }
-        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) { visitVoxel(v, i, q, out); });
+        std::fill(q.walked.begin(), q.walked.end(), Voxel{kNoVoxel, kNoVoxel, kNoVoxel});
+        q.lo = xStart[i].cwiseMin(xEnd[i]);
+        q.hi = xStart[i].cwiseMax(xEnd[i]);
+        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) { visitVoxel(v, i, filter, q, out); });
         // The last voxel visited is the end voxel: its ancestors' keys are memoised.
         if (insert) endKey_[i] = std::uint32_t(memoKey(voxelOf(xEnd[i], classes_[p].inverseCell), p, q.memo.data()));
     }
 }
 
 void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert,
-                               std::vector<CandidatePair>& out) {
+                               const PathFilter& filter, std::vector<CandidatePair>& out) {
     if (xStart.size() != xEnd.size())
         throw InputError("hierarchical hash: start and end positions differ in size (" +
                          std::to_string(xStart.size()) + " vs " + std::to_string(xEnd.size()) + ")");
@@ -273,10 +281,11 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     for (int t = 0; t < threads; ++t) {
         QueryScratch& q = scratch_[std::size_t(t)];
         q.memo.assign(classes_.size(), KeyMemo{});  // classes may have changed
+        q.walked.resize(classes_.size());
         if (q.seenBy.size() < std::size_t(triangles_.count())) q.seenBy.resize(std::size_t(triangles_.count()), 0);
     }
     if (threads == 1) {
-        queryRange(xStart, xEnd, 0, n, insert, scratch_[0], out);
+        queryRange(xStart, xEnd, 0, n, insert, filter, scratch_[0], out);
     } else {
         int used = 1;
 #pragma omp parallel num_threads(threads)
@@ -288,7 +297,7 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
             // Contiguous ranges, concatenated in order below: the same sequence of pairs
             // as one thread would give.
             queryRange(xStart, xEnd, Index(std::int64_t(n) * t / nt), Index(std::int64_t(n) * (t + 1) / nt), insert,
-                       q, q.pairs);
+                       filter, q, q.pairs);
         }
         for (int t = 0; t < used; ++t) out.insert(out.end(), scratch_[t].pairs.begin(), scratch_[t].pairs.end());
     }
@@ -310,12 +319,18 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
 
 void HierarchicalHash::collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
                                                  std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, true, out);
+    collect(xStart, xEnd, true, PathFilter{}, out);
 }
 
 void HierarchicalHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
                                                std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, false, out);
+    collect(xStart, xEnd, false, PathFilter{}, out);
+}
+
+void HierarchicalHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                               const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+                                               std::vector<CandidatePair>& out) {
+    collect(xStart, xEnd, false, PathFilter{&mesh, firstTriangle}, out);
 }
 
 std::vector<int> HierarchicalHash::classExponents() const {
@@ -327,7 +342,7 @@ std::vector<int> HierarchicalHash::classExponents() const {
 std::size_t HierarchicalHash::memoryBytes() const {
     std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(triangleNodes_) +
                         bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
-    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
+    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.walked) + bytesOf(q.seenBy) + bytesOf(q.pairs);
     for (const ClassTable& t : classes_) bytes += bytesOf(t.cells);
     return bytes;
 }

@@ -87,7 +87,13 @@ public:
     // Particles: path xStart[i] -> xEnd[i] checked against all triangles, and particle
     // i inserted in its C^p cell at xEnd. Appends (i, triangle) pairs, each pair once.
     void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
-    // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2).
+    // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2). `mesh` is the
+    // vertices' triangles as passed to triangles().add(), which returned `firstTriangle`:
+    // a vertex is never paired with a triangle it belongs to.
+    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                 const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+                                 std::vector<CandidatePair>& out);
+    // The same without a mesh: every triangle the path meets, its own included.
     void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
     // Particles inserted this step in the C^p cell containing p (conflicting cells of the
     // same table cell included: the caller tests distances).
@@ -134,8 +140,10 @@ private:
     // What one thread needs to answer path queries.
     struct QueryScratch {
         std::vector<KeyMemo> memo;            // per class
+        std::vector<Voxel> walked;            // per class: the cell whose list this path walked last
         std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
+        Vec3 lo, hi;                          // the current point's path box
         std::vector<CandidatePair> pairs;     // this thread's share of the output
     };
     int classOfBox(const AABB& box) const;
@@ -143,10 +151,12 @@ private:
     void addClass(int exponent);
     void resizeTables(std::uint64_t m);
     int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
-    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
+    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
+                 std::vector<CandidatePair>& out);
     void queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
-                    QueryScratch& q, std::vector<CandidatePair>& out);
-    void visitVoxel(const Voxel& v, Index point, QueryScratch& q, std::vector<CandidatePair>& out) const;
+                    const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out);
+    void visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
+                    std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
     std::uint64_t memoKey(const Voxel& v, int classIndex, KeyMemo* memo) const;
     std::uint64_t ancestorKey(const Voxel& a, int classIndex);

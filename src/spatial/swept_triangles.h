@@ -23,6 +23,31 @@ struct CandidatePair {
     bool operator==(const CandidatePair&) const = default;
 };
 
+// What both hashes apply to a triangle met in a cell that a point's path crosses, before
+// emitting the pair (the same rule in both, so that bench hash compares like with like):
+//  - the box of the path (start to end) must overlap the triangle's swept box: a
+//    segment that meets the box lies partly inside it, so no true contact is dropped;
+//  - a cloth vertex is never a candidate for a triangle it belongs to (its own
+//    triangles move with it; self-contact of a triangle with its corner is meaningless).
+struct PathFilter {
+    const std::vector<TriangleIndices>* own = nullptr;  // the vertices' mesh, or none
+    Index firstOwn = 0;                                 // global id of own->front()
+
+    bool isOwn(Index point, Index triangle) const {
+        if (own == nullptr) return false;
+        const Index k = triangle - firstOwn;
+        if (k < 0 || k >= Index(own->size())) return false;
+        const TriangleIndices& t = (*own)[std::size_t(k)];
+        return t[0] == point || t[1] == point || t[2] == point;
+    }
+};
+
+// Closed overlap of the path box [lo, hi] with a triangle's box, as three intervals.
+inline bool pathMeetsBox(const Vec3& lo, const Vec3& hi, const AABB& box) {
+    return lo.x() <= box.max.x() && box.min.x() <= hi.x() && lo.y() <= box.max.y() && box.min.y() <= hi.y() &&
+           lo.z() <= box.max.z() && box.min.z() <= hi.z();
+}
+
 class SweptTriangles {
 public:
     void clear() { boxes_.clear(); }

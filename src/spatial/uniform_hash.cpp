@@ -113,17 +113,19 @@ void UniformHash::insertTriangles() {
     inserted_ = true;
 }
 
-void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert,
+void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
                           std::vector<CandidatePair>& out) {
     if (xStart.size() != xEnd.size()) throw InputError("uniform hash: start and end positions differ in size");
     if (!inserted_) insertTriangles();
     const Index n = Index(xStart.size());
     const Real inv = 1 / cell_;
+    const std::vector<AABB>& boxes = triangles_.boxes();
     for (Index i = 0; i < n; ++i) {
         if (++queryStamp_ == 0) {
             std::fill(seenBy_.begin(), seenBy_.end(), 0);
             queryStamp_ = 1;
         }
+        const Vec3 lo = xStart[i].cwiseMin(xEnd[i]), hi = xStart[i].cwiseMax(xEnd[i]);
         traverseVoxels(xStart[i], xEnd[i], cell_, [&](const Voxel& v) {
             const Cell& cell = cells_[hashVoxel(v, modulus_)];
             if (cell.triangleStamp != stamp_) return;
@@ -131,7 +133,7 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
                 const Index tri = triangleNodes_[e].item;
                 if (seenBy_[tri] != queryStamp_) {
                     seenBy_[tri] = queryStamp_;
-                    out.push_back({i, tri});
+                    if (pathMeetsBox(lo, hi, boxes[tri]) && !filter.isOwn(i, tri)) out.push_back({i, tri});
                 }
             }
         });
@@ -150,12 +152,18 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
 
 void UniformHash::collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
                                             std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, true, out);
+    collect(xStart, xEnd, true, PathFilter{}, out);
 }
 
 void UniformHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
                                           std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, false, out);
+    collect(xStart, xEnd, false, PathFilter{}, out);
+}
+
+void UniformHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                          const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+                                          std::vector<CandidatePair>& out) {
+    collect(xStart, xEnd, false, PathFilter{&mesh, firstTriangle}, out);
 }
 
 std::size_t UniformHash::memoryBytes() const {

@@ -31,6 +31,10 @@ public:
     void insertTriangles();
     void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
     void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    // As HierarchicalHash's: a vertex is never paired with a triangle of `mesh` it belongs to.
+    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                 const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+                                 std::vector<CandidatePair>& out);
 
     Real cellSize() const { return cell_; }
     std::size_t memoryBytes() const;
@@ -45,7 +49,8 @@ private:
         std::uint32_t triangleStamp = 0, particleStamp = 0;
         Index triangleHead = -1, particleHead = -1;
     };
-    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
+    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
+                 std::vector<CandidatePair>& out);
 
     Real cell_, epsilon_;
     // neighbour lists
