@@ -169,8 +169,16 @@ void HierarchicalHash::insertTriangles() {
         triangleNodes_.reserve(2 * triangleNodes_.size());
     triangleNodes_.clear();
     insertMemo_.assign(classes_.size(), KeyMemo{});
+    // Class index of each exponent, so that a triangle finds its table without a search.
+    const int smallest = classes_.back().exponent, largest = classes_.front().exponent;
+    classOfExponent_.assign(std::size_t(largest - smallest + 1), -1);
+    for (int e = smallest; e <= largest; ++e) classOfExponent_[std::size_t(e - smallest)] = findClass(e);
+    // The parents' keys of the last box inserted in each class: the two triangles of a
+    // quad, and neighbouring triangles, mostly have the same parents (eq. 5.3's chain is
+    // then not walked again).
+    parentBoxes_.assign(classes_.size(), ParentBox{});
     for (Index t = 0; t < nTriangles; ++t) {
-        const int c = findClass(triangleClass_[t]);
+        const int c = classOfExponent_[std::size_t(triangleClass_[t] - smallest)];
         ClassTable& table = classes_[c];
         const AABB& box = triangles_.boxes()[t];
         const Voxel lo = voxelOf(box.min, table.inverseCell), hi = voxelOf(box.max, table.inverseCell);
@@ -179,32 +187,35 @@ void HierarchicalHash::insertTriangles() {
         const Voxel plo = parentVoxel(lo, up), phi = parentVoxel(hi, up);
         const VoxelIndex nx = phi.x - plo.x + 1, nxy = nx * (phi.y - plo.y + 1);
         const bool fewParents = c > 0 && nxy * (phi.z - plo.z + 1) <= 8;
-        std::uint64_t parentKey[8];
-        if (fewParents)
+        ParentBox& pb = parentBoxes_[std::size_t(c)];
+        if (fewParents && !(pb.lo == plo && pb.hi == phi)) {
             for (VoxelIndex z = plo.z; z <= phi.z; ++z)
                 for (VoxelIndex y = plo.y; y <= phi.y; ++y)
                     for (VoxelIndex x = plo.x; x <= phi.x; ++x)
-                        parentKey[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1);
+                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1);
+            pb.lo = plo;
+            pb.hi = phi;
+        }
         for (VoxelIndex z = lo.z; z <= hi.z; ++z)
-            for (VoxelIndex y = lo.y; y <= hi.y; ++y)
+            for (VoxelIndex y = lo.y; y <= hi.y; ++y) {
+                const VoxelIndex row = nx * ((y >> up) - plo.y) + nxy * ((z >> up) - plo.z) - plo.x;
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
-                    const Voxel v{x, y, z};
-                    // Eq. 5.3: the parent's key (which marks every ancestor's child flag)
+                    // Eq. 5.3: the parent's key (which marked every ancestor's child flag)
                     // shifts this voxel's own eq. 5.2 hash.
-                    std::uint64_t key = hashVoxel(v, modulus_);
+                    std::uint64_t key = hashVoxel({x, y, z}, modulus_);
                     if (fewParents)
-                        key = modulus_.add(
-                            parentKey[((x >> up) - plo.x) + nx * ((y >> up) - plo.y) + nxy * ((z >> up) - plo.z)], key);
+                        key = modulus_.add(pb.key[row + (x >> up)], key);
                     else if (c > 0)
-                        key = modulus_.add(ancestorKey(parentVoxel(v, up), c - 1), key);
+                        key = modulus_.add(ancestorKey(parentVoxel({x, y, z}, up), c - 1), key);
                     Cell& cell = table.cells[key];
                     if (cell.triangleStamp != stamp_) {
                         cell.triangleStamp = stamp_;
                         cell.triangleHead = -1;
                     }
                     triangleNodes_.push_back({t, cell.triangleHead});
-                    cell.triangleHead = Index(triangleNodes_.size() - 1);
+                    cell.triangleHead = Index(triangleNodes_.size()) - 1;
                 }
+            }
     }
     if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
         particleNodes_.reserve(2 * std::size_t(particleCountHint_));
@@ -231,16 +242,14 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
             m.key[w] = key;
         }
         const Cell& cell = classes_[c].cells[key];
-        // A path crosses several C^p voxels of one larger cell in a row (a monotone
-        // segment never re-enters a box it left): that cell's list is walked once per path.
-        const bool walked = q.walked[std::size_t(c)] == a;
-        q.walked[std::size_t(c)] = a;
-        if (!walked && cell.triangleStamp == stamp_)
+        if (cell.triangleStamp == stamp_)
             for (Index k = cell.triangleHead; k >= 0; k = triangleNodes_[k].next) {
                 const Index tri = triangleNodes_[k].item;
-                if (q.seenBy[tri] != q.stamp) {
-                    q.seenBy[tri] = q.stamp;  // rejected or not, it is decided for this path
-                    if (pathMeetsBox(q.lo, q.hi, boxes[tri]) && !filter.isOwn(point, tri)) out.push_back({point, tri});
+                // Box test first: most triangles of a larger cell are far from a short
+                // path, and a rejected one needs no "already paired" mark.
+                if (pathMeetsBox(q.lo, q.hi, boxes[tri]) && q.seenBy[tri] != q.stamp) {
+                    q.seenBy[tri] = q.stamp;
+                    if (!filter.isOwn(point, tri)) out.push_back({point, tri});
                 }
             }
         if (c < p && cell.childStamp != stamp_) break;
@@ -256,7 +265,6 @@ void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd
             std::fill(q.seenBy.begin(), q.seenBy.end(), 0);
             q.stamp = 1;
         }
-        std::fill(q.walked.begin(), q.walked.end(), Voxel{kNoVoxel, kNoVoxel, kNoVoxel});
         q.lo = xStart[i].cwiseMin(xEnd[i]);
         q.hi = xStart[i].cwiseMax(xEnd[i]);
         traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) { visitVoxel(v, i, filter, q, out); });
@@ -281,7 +289,6 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     for (int t = 0; t < threads; ++t) {
         QueryScratch& q = scratch_[std::size_t(t)];
         q.memo.assign(classes_.size(), KeyMemo{});  // classes may have changed
-        q.walked.resize(classes_.size());
         if (q.seenBy.size() < std::size_t(triangles_.count())) q.seenBy.resize(std::size_t(triangles_.count()), 0);
     }
     if (threads == 1) {
@@ -340,9 +347,9 @@ std::vector<int> HierarchicalHash::classExponents() const {
 }
 
 std::size_t HierarchicalHash::memoryBytes() const {
-    std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(triangleNodes_) +
+    std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(classOfExponent_) + bytesOf(parentBoxes_) + bytesOf(triangleNodes_) +
                         bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
-    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.walked) + bytesOf(q.seenBy) + bytesOf(q.pairs);
+    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
     for (const ClassTable& t : classes_) bytes += bytesOf(t.cells);
     return bytes;
 }

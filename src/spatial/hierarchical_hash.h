@@ -137,10 +137,14 @@ private:
         static int way(const Voxel& v) { return int((v.x & 1) | ((v.y & 1) << 1) | ((v.z & 1) << 2)); }
     };
     static constexpr VoxelIndex kNoVoxel = std::numeric_limits<VoxelIndex>::min();
+    // The parent voxels of the last triangle box inserted in a class and their keys.
+    struct ParentBox {
+        Voxel lo{kNoVoxel, kNoVoxel, kNoVoxel}, hi{kNoVoxel, kNoVoxel, kNoVoxel};
+        std::uint64_t key[8] = {};
+    };
     // What one thread needs to answer path queries.
     struct QueryScratch {
         std::vector<KeyMemo> memo;            // per class
-        std::vector<Voxel> walked;            // per class: the cell whose list this path walked last
         std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
         Vec3 lo, hi;                          // the current point's path box
@@ -174,6 +178,8 @@ private:
     bool inserted_ = false;
     Index particleCountHint_ = 0;
     std::vector<int> triangleClass_;
+    std::vector<int> classOfExponent_;      // exponent - smallest -> class index
+    std::vector<ParentBox> parentBoxes_;    // per class
     std::vector<Node> triangleNodes_, particleNodes_;
     std::vector<KeyMemo> insertMemo_;       // ancestors of the triangle voxels being inserted
     std::vector<QueryScratch> scratch_;     // per thread

@@ -131,9 +131,10 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
             if (cell.triangleStamp != stamp_) return;
             for (Index e = cell.triangleHead; e >= 0; e = triangleNodes_[e].next) {
                 const Index tri = triangleNodes_[e].item;
-                if (seenBy_[tri] != queryStamp_) {
+                // The same order as the hierarchical hash: box test, then "already paired".
+                if (pathMeetsBox(lo, hi, boxes[tri]) && seenBy_[tri] != queryStamp_) {
                     seenBy_[tri] = queryStamp_;
-                    if (pathMeetsBox(lo, hi, boxes[tri]) && !filter.isOwn(i, tri)) out.push_back({i, tri});
+                    if (!filter.isOwn(i, tri)) out.push_back({i, tri});
                 }
             }
         });
