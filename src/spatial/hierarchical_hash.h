@@ -26,7 +26,7 @@
 //   triangles().add(xStart, xEnd, tris, epsilon()); per mesh: swept prism boxes
 //   insertTriangles();                              classify (eq. 5.1) and insert
 //   collectParticleCandidates(p0, p1, pairs);       paths traversed, particles inserted
-//   collectVertexCandidates(v0, v1, pairs);         paths traversed, vertices not inserted
+//   collectVertexCandidates(v0, v1, mesh, first, pairs);  vertices checked, not inserted
 //   build(p1, r, lists);                            SPH neighbour lists (any time)
 // Particle and vertex paths are walked voxel by voxel in class C^p (Amanatides-Woo,
 // voxel_traversal.h); at each voxel the classes are visited from the largest to C^p.
@@ -37,8 +37,10 @@
 //
 // Cost (sec. 5.3.2 in practice): "mod m" is a multiply by a precomputed reciprocal
 // (prime.h), not a division; the keys of a voxel's ancestors are memoised per class
-// (neighbouring voxels share them); and a query stops at the first class whose cell has
-// no child flag. Path queries run in parallel (OpenMP) over contiguous ranges of points,
+// (neighbouring voxels share them), and the parent keys of the last triangle box of each
+// class are kept for the next triangle; a query stops at the first class whose cell has
+// no child flag; a triangle met in a cell becomes a pair only if the path's box overlaps
+// its swept box, and a vertex is never paired with its own triangles (PathFilter). Path queries run in parallel (OpenMP) over contiguous ranges of points,
 // each range's pairs appended in order: the pairs come out in the same sequence for any
 // number of threads. Neighbour lists are built in parallel too (particle_cell_grid.h).
 //
