@@ -69,11 +69,11 @@ void BM_HierarchicalBroadPhase(benchmark::State& state) {
     std::vector<CandidatePair> pairs;
     for (auto _ : state) {
         h.beginStep();
-        h.triangles().add(x0, x1, tris, h.epsilon());
+        const Index first = h.triangles().add(x0, x1, tris, h.epsilon());
         h.insertTriangles();
         pairs.clear();
         h.collectParticleCandidates(p0, p1, pairs);
-        h.collectVertexCandidates(x0, x1, pairs);
+        h.collectVertexCandidates(x0, x1, tris, first, pairs);  // own triangles filtered
         benchmark::DoNotOptimize(pairs.data());
     }
 }
