@@ -125,18 +125,21 @@ TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
         p0.push_back(rng.uniformVec(Vec3(0, -0.1, 0), Vec3(2, 0.1, 2)));
         p1.push_back(p0.back() + (k % 7 == 0 ? 0.3 : 0.02) * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
     }
+    std::vector<CandidatePair> filtered1, filtered2, *filtered = &filtered1;
     auto run = [&](int threads, std::vector<CandidatePair>& particles, std::vector<CandidatePair>& vertices,
                    std::vector<Index>& inCell) {
         omp_set_num_threads(threads);
         HierarchicalHash h({.particleRadius = 0.02});
         for (int step = 0; step < 2; ++step) {  // the second step reuses the structure
             h.beginStep();
-            h.triangles().add(x0, x1, tris, h.epsilon());
+            const Index first = h.triangles().add(x0, x1, tris, h.epsilon());
             h.insertTriangles();
             particles.clear();
             vertices.clear();
+            filtered->clear();
             h.collectParticleCandidates(p0, p1, particles);
             h.collectVertexCandidates(x0, x1, vertices);
+            h.collectVertexCandidates(x0, x1, tris, first, *filtered);  // own triangles filtered
         }
         inCell.clear();
         for (int k = 0; k < 50; ++k) h.forEachParticleInCell(p1[k], [&](Index i) { inCell.push_back(i); });
@@ -144,7 +147,11 @@ TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
     std::vector<CandidatePair> p1t, v1t, p2t, v2t;
     std::vector<Index> c1, c2;
     run(1, p1t, v1t, c1);
+    filtered = &filtered2;
     run(2, p2t, v2t, c2);
+    EXPECT_GT(filtered1.size(), 100u);
+    EXPECT_LT(filtered1.size(), v1t.size());  // the own triangles are gone
+    EXPECT_EQ(filtered1, filtered2);
     EXPECT_GT(p1t.size(), 1000u);
     EXPECT_GT(v1t.size(), 1000u);
     EXPECT_EQ(p1t, p2t);
