@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <limits>
 #include <memory>
@@ -53,6 +54,9 @@ struct HashScene {
     std::string name;
     Mesh mesh;
     bool waving = false;
+    // An unmoving mesh given to the structures as a static obstacle (addStaticTriangles:
+    // both keep its cells between steps) rather than re-inserted every step.
+    bool staticMesh = false;
     Vec3Array p0, p1, v;
     Real radius = 0.25, dt = 0.01;
 
@@ -116,7 +120,11 @@ void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& 
         scene.advance(k);
         Stopwatch w;
         hash.beginStep();
-        const Index first = hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, hash.epsilon());
+        Index first = 0;
+        if (!scene.staticMesh)
+            first = hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, hash.epsilon());
+        else if (k == 0)
+            first = hash.addStaticTriangles(scene.mesh.x1, scene.mesh.triangles);
         hash.insertTriangles();
         pairs.clear();
         hash.collectParticleCandidates(scene.p0, scene.p1, pairs);
@@ -227,7 +235,12 @@ nlohmann::json benchHash(const BenchHashOptions& options) {
     if (options.scenes) {
         Rng rng(55);
         out["scenes"].push_back(runScene(makeClothScene(rng), steps, repeats));
-        out["scenes"].push_back(runScene(makePlatesScene(rng, kSmallestPlate), steps, repeats));
+        HashScene plates = makePlatesScene(rng, kSmallestPlate);
+        // The plates are static obstacles; TOMATO_BENCH_HASH_REINSERT=1 re-inserts them
+        // every step as the thesis does (same JSON, for the with/without comparison).
+        const char* reinsert = std::getenv("TOMATO_BENCH_HASH_REINSERT");
+        plates.staticMesh = !(reinsert != nullptr && std::string(reinsert) == "1");
+        out["scenes"].push_back(runScene(plates, steps, repeats));
     }
     std::vector<long> sizes = options.scaleSizes;
     if (sizes.empty()) sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000, 1000000};

@@ -49,6 +49,7 @@ void HierarchicalHash::beginStep() {
         // Timestamp wrapped (after 4e9 steps): clear once so no stale cell reads as live.
         for (ClassTable& t : classes_) std::fill(t.cells.begin(), t.cells.end(), Cell{});
         stamp_ = 1;
+        staticValid_ = false;
     }
 }
 
@@ -67,6 +68,7 @@ void HierarchicalHash::addClass(int exponent) {
     t.exponent = exponent;
     t.inverseCell = std::ldexp(Real(1), -exponent);
     t.cells.assign(tableSize_, Cell{});
+    staticValid_ = false;  // every key below the new class changes (eq. 5.3)
     auto at = std::find_if(classes_.begin(), classes_.end(), [&](const ClassTable& c) { return c.exponent < exponent; });
     classes_.insert(at, std::move(t));
 }
@@ -75,11 +77,13 @@ void HierarchicalHash::resizeTables(std::uint64_t m) {
     tableSize_ = m;
     modulus_ = PrimeModulus(m);
     for (ClassTable& t : classes_) t.cells.assign(m, Cell{});
+    staticValid_ = false;
 }
 
 void HierarchicalHash::setUpClasses() {
     // Pre-processing of sec. 5.3.1: the distinct dims of the elements, C^p, a sentinel.
     classes_.clear();
+    staticValid_ = false;
     std::vector<int> exponents;
     if (settings_.particleRadius > 0) exponents.push_back(particleExponent_);
     for (const AABB& b : triangles_.boxes()) exponents.push_back(classOfBox(b));
@@ -114,16 +118,20 @@ std::uint64_t HierarchicalHash::memoKey(const Voxel& v, int c, KeyMemo* memo) co
     return key;
 }
 
-std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c) {
+std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool isStatic) {
     // The key of voxel a of class c as the ancestor of an inserted triangle voxel: its
-    // cell learns it has a child. Memoised, so each ancestor is marked once per run of
-    // voxels sharing it (the memo is reset with every insertTriangles()).
+    // cell learns it has a child (a static child flag for a static triangle). Memoised,
+    // so each ancestor is marked once per run of voxels sharing it (the memo is reset
+    // with every insertRange()).
     KeyMemo& m = insertMemo_[std::size_t(c)];
     const int w = KeyMemo::way(a);
     if (m.voxel[w] == a) return m.key[w];
     std::uint64_t key = hashVoxel(a, modulus_);
-    if (c > 0) key = modulus_.add(ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1), key);
-    classes_[c].cells[key].childStamp = stamp_;
+    if (c > 0) key = modulus_.add(ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, isStatic), key);
+    if (isStatic)
+        classes_[c].cells[key].staticChildStamp = staticEpoch_;
+    else
+        classes_[c].cells[key].childStamp = stamp_;
     m.voxel[w] = a;
     m.key[w] = key;
     return key;
@@ -152,9 +160,12 @@ void HierarchicalHash::insertTriangles() {
         return;
     }
 
-    // Classify every triangle first: a class added now changes every key (eq. 5.3).
+    // Classify every triangle first: a class added now changes every key (eq. 5.3). The
+    // static triangles' classes are known unless they are re-inserted.
+    if (triangles_.version() != staticVersion_) staticValid_ = false;
+    const Index nStatic = triangles_.staticCount();
     triangleClass_.resize(std::size_t(nTriangles));
-    for (Index t = 0; t < nTriangles; ++t) {
+    for (Index t = staticValid_ ? nStatic : 0; t < nTriangles; ++t) {
         const int d = classOfBox(triangles_.boxes()[t]);
         triangleClass_[t] = d;
         if (d > classes_.front().exponent) {
@@ -164,20 +175,43 @@ void HierarchicalHash::insertTriangles() {
             addedAtRunTime_ += 1;
         }
     }
-    // Headroom so that a count varying from step to step stops reallocating after warm-up.
-    if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
-        triangleNodes_.reserve(2 * triangleNodes_.size());
-    triangleNodes_.clear();
-    insertMemo_.assign(classes_.size(), KeyMemo{});
     // Class index of each exponent, so that a triangle finds its table without a search.
     const int smallest = classes_.back().exponent, largest = classes_.front().exponent;
     classOfExponent_.assign(std::size_t(largest - smallest + 1), -1);
     for (int e = smallest; e <= largest; ++e) classOfExponent_[std::size_t(e - smallest)] = findClass(e);
+    if (!staticValid_) {
+        // A new epoch makes every old static list and flag stale at once.
+        if (++staticEpoch_ == 0) {
+            for (ClassTable& t : classes_)
+                for (Cell& cell : t.cells) cell.staticStamp = cell.staticChildStamp = 0;
+            staticEpoch_ = 1;
+        }
+        staticNodes_.clear();
+        insertRange(0, nStatic, true);
+        staticValid_ = true;
+        staticVersion_ = triangles_.version();
+    }
+    // Headroom so that a count varying from step to step stops reallocating after warm-up.
+    if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
+        triangleNodes_.reserve(2 * triangleNodes_.size());
+    triangleNodes_.clear();
+    insertRange(nStatic, nTriangles, false);
+    if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
+        particleNodes_.reserve(2 * std::size_t(particleCountHint_));
+    particleNodes_.clear();
+    inserted_ = true;
+}
+
+void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic) {
+    // Triangles [begin, end) into their class tables (eq. 5.3 keys), in the per-step lists
+    // or, for static triangles, in the lists kept across steps.
+    insertMemo_.assign(classes_.size(), KeyMemo{});
+    const int smallest = classes_.back().exponent;
     // The parents' keys of the last box inserted in each class: the two triangles of a
     // quad, and neighbouring triangles, mostly have the same parents (eq. 5.3's chain is
     // then not walked again).
     parentBoxes_.assign(classes_.size(), ParentBox{});
-    for (Index t = 0; t < nTriangles; ++t) {
+    for (Index t = begin; t < end; ++t) {
         const int c = classOfExponent_[std::size_t(triangleClass_[t] - smallest)];
         ClassTable& table = classes_[c];
         const AABB& box = triangles_.boxes()[t];
@@ -192,7 +226,7 @@ void HierarchicalHash::insertTriangles() {
             for (VoxelIndex z = plo.z; z <= phi.z; ++z)
                 for (VoxelIndex y = plo.y; y <= phi.y; ++y)
                     for (VoxelIndex x = plo.x; x <= phi.x; ++x)
-                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1);
+                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1, isStatic);
             pb.lo = plo;
             pb.hi = phi;
         }
@@ -206,8 +240,17 @@ void HierarchicalHash::insertTriangles() {
                     if (fewParents)
                         key = modulus_.add(pb.key[row + (x >> up)], key);
                     else if (c > 0)
-                        key = modulus_.add(ancestorKey(parentVoxel({x, y, z}, up), c - 1), key);
+                        key = modulus_.add(ancestorKey(parentVoxel({x, y, z}, up), c - 1, isStatic), key);
                     Cell& cell = table.cells[key];
+                    if (isStatic) {
+                        if (cell.staticStamp != staticEpoch_) {
+                            cell.staticStamp = staticEpoch_;
+                            cell.staticHead = -1;
+                        }
+                        staticNodes_.push_back({t, cell.staticHead});
+                        cell.staticHead = Index(staticNodes_.size()) - 1;
+                        continue;
+                    }
                     if (cell.triangleStamp != stamp_) {
                         cell.triangleStamp = stamp_;
                         cell.triangleHead = -1;
@@ -217,10 +260,6 @@ void HierarchicalHash::insertTriangles() {
                 }
             }
     }
-    if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
-        particleNodes_.reserve(2 * std::size_t(particleCountHint_));
-    particleNodes_.clear();
-    inserted_ = true;
 }
 
 void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
@@ -252,7 +291,15 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
                     if (!filter.isOwn(point, tri)) out.push_back({point, tri});
                 }
             }
-        if (c < p && cell.childStamp != stamp_) break;
+        if (cell.staticStamp == staticEpoch_)
+            for (Index k = cell.staticHead; k >= 0; k = staticNodes_[k].next) {
+                const Index tri = staticNodes_[k].item;
+                if (pathMeetsBox(q.lo, q.hi, boxes[tri]) && q.seenBy[tri] != q.stamp) {
+                    q.seenBy[tri] = q.stamp;
+                    if (!filter.isOwn(point, tri)) out.push_back({point, tri});
+                }
+            }
+        if (c < p && cell.childStamp != stamp_ && cell.staticChildStamp != staticEpoch_) break;
     }
 }
 
@@ -348,7 +395,7 @@ std::vector<int> HierarchicalHash::classExponents() const {
 
 std::size_t HierarchicalHash::memoryBytes() const {
     std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(classOfExponent_) + bytesOf(parentBoxes_) + bytesOf(triangleNodes_) +
-                        bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
+                        bytesOf(staticNodes_) + bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
     for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
     for (const ClassTable& t : classes_) bytes += bytesOf(t.cells);
     return bytes;

@@ -23,6 +23,7 @@
 //
 // A step, in this order:
 //   beginStep();                                    new timestamp, no triangle
+//   [addStaticTriangles(x, tris);]                  once per unmoving obstacle
 //   triangles().add(xStart, xEnd, tris, epsilon()); per mesh: swept prism boxes
 //   insertTriangles();                              classify (eq. 5.1) and insert
 //   collectParticleCandidates(p0, p1, pairs);       paths traversed, particles inserted
@@ -84,6 +85,13 @@ public:
     Real epsilon() const { return settings_.epsilon; }
     void beginStep();
     SweptTriangles& triangles() { return triangles_; }
+    // An unmoving obstacle (x: its vertex positions), added once, before the step's moving
+    // triangles: it keeps its ids and its cells from step to step (not re-inserted while
+    // the static set, the tables and the classes are unchanged). Returns its first id.
+    Index addStaticTriangles(const Vec3Array& x, const std::vector<TriangleIndices>& tris) {
+        return triangles_.addStatic(x, tris, settings_.epsilon);
+    }
+    void clearStaticTriangles() { triangles_.clearStatic(); }
     // Classifies (eq. 5.1) and inserts every triangle added since beginStep().
     void insertTriangles();
     // Particles: path xStart[i] -> xEnd[i] checked against all triangles, and particle
@@ -111,11 +119,14 @@ public:
 
 private:
     // One cell of a class table: its triangle list, its particle list and its child flag,
-    // each valid only when its stamp is the current step's. Kept together (20 bytes) so
-    // that a query touches one cache line per class, not five arrays.
+    // each valid only when its stamp is the current step's. Kept together so that a
+    // query touches one cache line per class, not several arrays.
+    // The static triangles' list and child flag carry the static epoch instead: they stay
+    // valid across steps until the static set or the tables change (32 bytes).
     struct Cell {
         std::uint32_t triangleStamp = 0, childStamp = 0, particleStamp = 0;
-        Index triangleHead = -1, particleHead = -1;
+        std::uint32_t staticStamp = 0, staticChildStamp = 0;
+        Index triangleHead = -1, particleHead = -1, staticHead = -1;
     };
     struct ClassTable {
         int exponent = 0;
@@ -165,7 +176,8 @@ private:
                     std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
     std::uint64_t memoKey(const Voxel& v, int classIndex, KeyMemo* memo) const;
-    std::uint64_t ancestorKey(const Voxel& a, int classIndex);
+    std::uint64_t ancestorKey(const Voxel& a, int classIndex, bool isStatic);
+    void insertRange(Index begin, Index end, bool isStatic);
     static constexpr Index kParallelFrom = 4096;  // fewer points: path queries on one thread
     int levels(int from, int to) const { return classes_[from].exponent - classes_[to].exponent; }
 
@@ -183,6 +195,10 @@ private:
     std::vector<int> classOfExponent_;      // exponent - smallest -> class index
     std::vector<ParentBox> parentBoxes_;    // per class
     std::vector<Node> triangleNodes_, particleNodes_;
+    std::vector<Node> staticNodes_;         // lists of the static triangles (kept across steps)
+    std::uint32_t staticEpoch_ = 0;         // stamp of the static lists and flags
+    std::uint64_t staticVersion_ = ~std::uint64_t(0);  // triangles_.version() they were built from
+    bool staticValid_ = false;              // false: re-insert the static triangles
     std::vector<KeyMemo> insertMemo_;       // ancestors of the triangle voxels being inserted
     std::vector<QueryScratch> scratch_;     // per thread
     std::vector<std::uint32_t> endKey_;     // per particle: its C^p cell at the end of the step

@@ -26,6 +26,15 @@ Index SweptTriangles::add(const Vec3Array& xStart, const Vec3Array& xEnd,
     return first;
 }
 
+Index SweptTriangles::addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles, Real epsilon) {
+    if (count() != staticCount_)
+        throw InputError("swept triangles: static triangles must be added before the step's moving ones");
+    const Index first = add(x, x, triangles, epsilon);
+    staticCount_ = count();
+    ++version_;
+    return first;
+}
+
 Index SweptTriangles::addBox(const AABB& box) {
     boxes_.push_back(box);
     return count() - 1;

@@ -5,6 +5,7 @@
 // epsilon so that a particle on a voxel border rounded to the other side still meets it.
 // And the output: candidate (particle or vertex, triangle) pairs for the narrow phase.
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/aabb.h"
@@ -48,9 +49,26 @@ inline bool pathMeetsBox(const Vec3& lo, const Vec3& hi, const AABB& box) {
            lo.z() <= box.max.z() && box.min.z() <= hi.z();
 }
 
+// Static obstacles (a real feature for unmoving boundaries; not in the thesis, which
+// re-inserts everything every step): triangles added with addStatic() keep the first
+// ids, their boxes survive clear() (the per-step reset), and the hashes keep their cells
+// from step to step until the static set changes (version()) or their tables change.
 class SweptTriangles {
 public:
-    void clear() { boxes_.clear(); }
+    // The per-step reset: drops the moving triangles, keeps the static ones.
+    void clear() { boxes_.resize(std::size_t(staticCount_)); }
+    // Appends one unmoving mesh (positions x) as static triangles, before any moving
+    // triangle of the step (throws otherwise); returns the global id of its first triangle.
+    Index addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles, Real epsilon);
+    // Removes every triangle, static ones included.
+    void clearStatic() {
+        boxes_.clear();
+        staticCount_ = 0;
+        ++version_;
+    }
+    Index staticCount() const { return staticCount_; }
+    // Changes whenever the static set changes.
+    std::uint64_t version() const { return version_; }
     // Appends one mesh's triangles; returns the global id of its first triangle (ids of
     // several meshes follow one another). xStart/xEnd: vertex positions at t and t + dt.
     Index add(const Vec3Array& xStart, const Vec3Array& xEnd, const std::vector<TriangleIndices>& triangles,
@@ -63,6 +81,8 @@ public:
 
 private:
     std::vector<AABB> boxes_;
+    Index staticCount_ = 0;
+    std::uint64_t version_ = 0;
 };
 
 }  // namespace tomato::spatial

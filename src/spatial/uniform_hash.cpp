@@ -74,6 +74,7 @@ void UniformHash::beginStep() {
     if (++stamp_ == 0) {
         std::fill(cells_.begin(), cells_.end(), Cell{});
         stamp_ = 1;
+        staticValid_ = false;
     }
 }
 
@@ -85,8 +86,8 @@ void UniformHash::insertTriangles() {
         tableSize_ = nextPrime(std::max<std::uint64_t>(elements, 61));
         modulus_ = PrimeModulus(tableSize_);
         cells_.assign(tableSize_, Cell{});
+        staticValid_ = false;
     }
-    const Real inv = 1 / cell_;
     // Headroom so that a count varying from step to step stops reallocating after warm-up.
     if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
         triangleNodes_.reserve(2 * triangleNodes_.size());
@@ -94,13 +95,43 @@ void UniformHash::insertTriangles() {
         particleNodes_.reserve(2 * std::size_t(particleCountHint_));
     triangleNodes_.clear();
     particleNodes_.clear();
-    for (Index t = 0; t < nTriangles; ++t) {
+    const Index nStatic = triangles_.staticCount();
+    if (triangles_.version() != staticVersion_) staticValid_ = false;
+    if (!staticValid_) {
+        if (++staticEpoch_ == 0) {
+            for (Cell& cell : cells_) cell.staticStamp = 0;
+            staticEpoch_ = 1;
+        }
+        staticNodes_.clear();
+        insertRange(0, nStatic, true);
+        staticValid_ = true;
+        staticVersion_ = triangles_.version();
+    }
+    insertRange(nStatic, nTriangles, false);
+    if (seenBy_.size() < std::size_t(nTriangles)) seenBy_.resize(std::size_t(nTriangles), 0);
+    inserted_ = true;
+}
+
+void UniformHash::insertRange(Index begin, Index end, bool isStatic) {
+    // Triangles [begin, end) into every cell of their box: the per-step lists, or the
+    // static lists kept across steps.
+    const Real inv = 1 / cell_;
+    for (Index t = begin; t < end; ++t) {
         const AABB& box = triangles_.boxes()[t];
         const Voxel lo = voxelOf(box.min, inv), hi = voxelOf(box.max, inv);
         for (VoxelIndex z = lo.z; z <= hi.z; ++z)
             for (VoxelIndex y = lo.y; y <= hi.y; ++y)
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
                     Cell& cell = cells_[hashVoxel({x, y, z}, modulus_)];
+                    if (isStatic) {
+                        if (cell.staticStamp != staticEpoch_) {
+                            cell.staticStamp = staticEpoch_;
+                            cell.staticHead = -1;
+                        }
+                        staticNodes_.push_back({t, cell.staticHead});
+                        cell.staticHead = Index(staticNodes_.size() - 1);
+                        continue;
+                    }
                     if (cell.triangleStamp != stamp_) {
                         cell.triangleStamp = stamp_;
                         cell.triangleHead = -1;
@@ -109,8 +140,6 @@ void UniformHash::insertTriangles() {
                     cell.triangleHead = Index(triangleNodes_.size() - 1);
                 }
     }
-    if (seenBy_.size() < std::size_t(nTriangles)) seenBy_.resize(std::size_t(nTriangles), 0);
-    inserted_ = true;
 }
 
 void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
@@ -128,15 +157,23 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
         const Vec3 lo = xStart[i].cwiseMin(xEnd[i]), hi = xStart[i].cwiseMax(xEnd[i]);
         traverseVoxels(xStart[i], xEnd[i], cell_, [&](const Voxel& v) {
             const Cell& cell = cells_[hashVoxel(v, modulus_)];
-            if (cell.triangleStamp != stamp_) return;
-            for (Index e = cell.triangleHead; e >= 0; e = triangleNodes_[e].next) {
-                const Index tri = triangleNodes_[e].item;
-                // The same order as the hierarchical hash: box test, then "already paired".
-                if (pathMeetsBox(lo, hi, boxes[tri]) && seenBy_[tri] != queryStamp_) {
-                    seenBy_[tri] = queryStamp_;
-                    if (!filter.isOwn(i, tri)) out.push_back({i, tri});
+            if (cell.triangleStamp == stamp_)
+                for (Index e = cell.triangleHead; e >= 0; e = triangleNodes_[e].next) {
+                    const Index tri = triangleNodes_[e].item;
+                    // The same order as the hierarchical hash: box test, then "already paired".
+                    if (pathMeetsBox(lo, hi, boxes[tri]) && seenBy_[tri] != queryStamp_) {
+                        seenBy_[tri] = queryStamp_;
+                        if (!filter.isOwn(i, tri)) out.push_back({i, tri});
+                    }
                 }
-            }
+            if (cell.staticStamp == staticEpoch_)
+                for (Index e = cell.staticHead; e >= 0; e = staticNodes_[e].next) {
+                    const Index tri = staticNodes_[e].item;
+                    if (pathMeetsBox(lo, hi, boxes[tri]) && seenBy_[tri] != queryStamp_) {
+                        seenBy_[tri] = queryStamp_;
+                        if (!filter.isOwn(i, tri)) out.push_back({i, tri});
+                    }
+                }
         });
         if (insert) {
             Cell& cell = cells_[hashVoxel(voxelOf(xEnd[i], inv), modulus_)];
@@ -170,7 +207,7 @@ void UniformHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Arr
 std::size_t UniformHash::memoryBytes() const {
     return bytesOf(keys_) + bytesOf(visitStamp_) + bytesOf(bucketStart_) + bytesOf(bucketItems_) +
            triangles_.memoryBytes() + bytesOf(cells_) + bytesOf(seenBy_) + bytesOf(triangleNodes_) +
-           bytesOf(particleNodes_);
+           bytesOf(staticNodes_) + bytesOf(particleNodes_);
 }
 
 }  // namespace tomato::spatial

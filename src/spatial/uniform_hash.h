@@ -28,6 +28,11 @@ public:
     void beginStep();
     Real epsilon() const { return epsilon_; }
     SweptTriangles& triangles() { return triangles_; }
+    // As HierarchicalHash's: an unmoving obstacle keeps its cells from step to step.
+    Index addStaticTriangles(const Vec3Array& x, const std::vector<TriangleIndices>& tris) {
+        return triangles_.addStatic(x, tris, epsilon_);
+    }
+    void clearStaticTriangles() { triangles_.clearStatic(); }
     void insertTriangles();
     void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
     void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
@@ -45,10 +50,12 @@ private:
     };
     // Same cell layout and the same division-free "mod m" as the hierarchical hash, so
     // that bench hash compares the algorithms, not their implementations.
+    // The static triangles' list carries the static epoch (kept across steps), as there.
     struct Cell {
-        std::uint32_t triangleStamp = 0, particleStamp = 0;
-        Index triangleHead = -1, particleHead = -1;
+        std::uint32_t triangleStamp = 0, particleStamp = 0, staticStamp = 0;
+        Index triangleHead = -1, particleHead = -1, staticHead = -1;
     };
+    void insertRange(Index begin, Index end, bool isStatic);
     void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
                  std::vector<CandidatePair>& out);
 
@@ -66,7 +73,10 @@ private:
     PrimeModulus modulus_;
     std::vector<Cell> cells_;
     std::vector<std::uint32_t> seenBy_;
-    std::vector<Node> triangleNodes_, particleNodes_;
+    std::vector<Node> triangleNodes_, particleNodes_, staticNodes_;
+    std::uint32_t staticEpoch_ = 0;
+    std::uint64_t staticVersion_ = ~std::uint64_t(0);
+    bool staticValid_ = false;
     std::uint32_t queryStamp_ = 0;
 };
 
