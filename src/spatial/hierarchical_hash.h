@@ -23,10 +23,11 @@
 //
 // A step, in this order:
 //   beginStep();                                    new timestamp, no triangle
+//   [addStaticTriangles(x, tris);]                  once per unmoving obstacle
 //   triangles().add(xStart, xEnd, tris, epsilon()); per mesh: swept prism boxes
 //   insertTriangles();                              classify (eq. 5.1) and insert
 //   collectParticleCandidates(p0, p1, pairs);       paths traversed, particles inserted
-//   collectVertexCandidates(v0, v1, pairs);         paths traversed, vertices not inserted
+//   collectVertexCandidates(v0, v1, mesh, first, pairs);  vertices checked, not inserted
 //   build(p1, r, lists);                            SPH neighbour lists (any time)
 // Particle and vertex paths are walked voxel by voxel in class C^p (Amanatides-Woo,
 // voxel_traversal.h); at each voxel the classes are visited from the largest to C^p.
@@ -37,8 +38,10 @@
 //
 // Cost (sec. 5.3.2 in practice): "mod m" is a multiply by a precomputed reciprocal
 // (prime.h), not a division; the keys of a voxel's ancestors are memoised per class
-// (neighbouring voxels share them); and a query stops at the first class whose cell has
-// no child flag. Path queries run in parallel (OpenMP) over contiguous ranges of points,
+// (neighbouring voxels share them), and the parent keys of the last triangle box of each
+// class are kept for the next triangle; a query stops at the first class whose cell has
+// no child flag; a triangle met in a cell becomes a pair only if the path's box overlaps
+// its swept box, and a vertex is never paired with its own triangles (PathFilter). Path queries run in parallel (OpenMP) over contiguous ranges of points,
 // each range's pairs appended in order: the pairs come out in the same sequence for any
 // number of threads. Neighbour lists are built in parallel too (particle_cell_grid.h).
 //
@@ -82,12 +85,25 @@ public:
     Real epsilon() const { return settings_.epsilon; }
     void beginStep();
     SweptTriangles& triangles() { return triangles_; }
+    // An unmoving obstacle (x: its vertex positions), added once, before the step's moving
+    // triangles: it keeps its ids and its cells from step to step (not re-inserted while
+    // the static set, the tables and the classes are unchanged). Returns its first id.
+    Index addStaticTriangles(const Vec3Array& x, const std::vector<TriangleIndices>& tris) {
+        return triangles_.addStatic(x, tris, settings_.epsilon);
+    }
+    void clearStaticTriangles() { triangles_.clearStatic(); }
     // Classifies (eq. 5.1) and inserts every triangle added since beginStep().
     void insertTriangles();
     // Particles: path xStart[i] -> xEnd[i] checked against all triangles, and particle
     // i inserted in its C^p cell at xEnd. Appends (i, triangle) pairs, each pair once.
     void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
-    // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2).
+    // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2). `mesh` is the
+    // vertices' triangles as passed to triangles().add(), which returned `firstTriangle`:
+    // a vertex is never paired with a triangle it belongs to.
+    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+                                 const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+                                 std::vector<CandidatePair>& out);
+    // The same without a mesh: every triangle the path meets, its own included.
     void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
     // Particles inserted this step in the C^p cell containing p (conflicting cells of the
     // same table cell included: the caller tests distances).
@@ -103,11 +119,14 @@ public:
 
 private:
     // One cell of a class table: its triangle list, its particle list and its child flag,
-    // each valid only when its stamp is the current step's. Kept together (20 bytes) so
-    // that a query touches one cache line per class, not five arrays.
+    // each valid only when its stamp is the current step's. Kept together so that a
+    // query touches one cache line per class, not several arrays.
+    // The static triangles' list and child flag carry the static epoch instead: they stay
+    // valid across steps until the static set or the tables change (32 bytes).
     struct Cell {
         std::uint32_t triangleStamp = 0, childStamp = 0, particleStamp = 0;
-        Index triangleHead = -1, particleHead = -1;
+        std::uint32_t staticStamp = 0, staticChildStamp = 0;
+        Index triangleHead = -1, particleHead = -1, staticHead = -1;
     };
     struct ClassTable {
         int exponent = 0;
@@ -131,11 +150,17 @@ private:
         static int way(const Voxel& v) { return int((v.x & 1) | ((v.y & 1) << 1) | ((v.z & 1) << 2)); }
     };
     static constexpr VoxelIndex kNoVoxel = std::numeric_limits<VoxelIndex>::min();
+    // The parent voxels of the last triangle box inserted in a class and their keys.
+    struct ParentBox {
+        Voxel lo{kNoVoxel, kNoVoxel, kNoVoxel}, hi{kNoVoxel, kNoVoxel, kNoVoxel};
+        std::uint64_t key[8] = {};
+    };
     // What one thread needs to answer path queries.
     struct QueryScratch {
         std::vector<KeyMemo> memo;            // per class
         std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
+        Vec3 lo, hi;                          // the current point's path box
         std::vector<CandidatePair> pairs;     // this thread's share of the output
     };
     int classOfBox(const AABB& box) const;
@@ -143,13 +168,16 @@ private:
     void addClass(int exponent);
     void resizeTables(std::uint64_t m);
     int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
-    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, std::vector<CandidatePair>& out);
+    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
+                 std::vector<CandidatePair>& out);
     void queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
-                    QueryScratch& q, std::vector<CandidatePair>& out);
-    void visitVoxel(const Voxel& v, Index point, QueryScratch& q, std::vector<CandidatePair>& out) const;
+                    const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out);
+    void visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
+                    std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
     std::uint64_t memoKey(const Voxel& v, int classIndex, KeyMemo* memo) const;
-    std::uint64_t ancestorKey(const Voxel& a, int classIndex);
+    std::uint64_t ancestorKey(const Voxel& a, int classIndex, bool isStatic);
+    void insertRange(Index begin, Index end, bool isStatic);
     static constexpr Index kParallelFrom = 4096;  // fewer points: path queries on one thread
     int levels(int from, int to) const { return classes_[from].exponent - classes_[to].exponent; }
 
@@ -164,7 +192,13 @@ private:
     bool inserted_ = false;
     Index particleCountHint_ = 0;
     std::vector<int> triangleClass_;
+    std::vector<int> classOfExponent_;      // exponent - smallest -> class index
+    std::vector<ParentBox> parentBoxes_;    // per class
     std::vector<Node> triangleNodes_, particleNodes_;
+    std::vector<Node> staticNodes_;         // lists of the static triangles (kept across steps)
+    std::uint32_t staticEpoch_ = 0;         // stamp of the static lists and flags
+    std::uint64_t staticVersion_ = ~std::uint64_t(0);  // triangles_.version() they were built from
+    bool staticValid_ = false;              // false: re-insert the static triangles
     std::vector<KeyMemo> insertMemo_;       // ancestors of the triangle voxels being inserted
     std::vector<QueryScratch> scratch_;     // per thread
     std::vector<std::uint32_t> endKey_;     // per particle: its C^p cell at the end of the step
