@@ -215,6 +215,39 @@ TEST(Fluid, DfsphKeepsDensityErrorUnderOnePercent) {
     EXPECT_LT(worst, 0.01);
 }
 
+// DFSPH runs a CFL-adaptive dam break through the impact on the far wall and the
+// splash against the tank's ceiling (the scene of scenes/dam_break.tomato at spacing
+// 2 cm, 2000 particles). Before 2026-12-13 (round 3) splash particles were kicked to
+// 10-200 m/s by the divergence solver and its warm start there, the CFL step fell
+// below min_dt and the run stopped at t = 0.6 s (InstabilityError).
+TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
+    FluidSettings s = settingsFor(SolverKind::DFSPH);
+    s.viscosity = 0.01, s.wall_friction = 0, s.xsph = 0.05;
+    s.cfl = 0.4, s.dt = 0.005;
+    const Vec3 lo(0, 0, 0), hi(0.8, 0.6, 0.2);
+    // One thread: a behaviour test, and two spinning OpenMP threads on a loaded 2-core
+    // machine made it 25x slower (18 s instead of 0.7 s).
+    const int saved_threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    Fluid f(s, {block(lo, Vec3(0.2, 0.4, 0.2))}, {tank(lo, hi)});
+    Real err_sum = 0, worst = 0;
+    int steps = 0;
+    for (int frame = 0; frame < 42; ++frame) {  // 0.7 s: the front reaches x = 0.8 m at ~0.3 s
+        FrameStats st;
+        ASSERT_NO_THROW(st = f.advance(1.0 / 60, kGravity, frame / 60.0)) << "frame " << frame;
+        err_sum += st.mean_density_error * st.steps, steps += st.steps;
+        worst = std::max(worst, st.max_density_error);
+        ASSERT_TRUE(allInside(f, lo, hi)) << "frame " << frame;
+        // Free fall from 0.4 m gives 2.8 m/s, the splash up the far wall ~5 m/s.
+        for (const Vec3& v : f.velocities()) ASSERT_LT(v.norm(), 8.0) << "frame " << frame;
+        ASSERT_LT(st.dt_min, 0.004);  // CFL-limited while the front runs...
+        ASSERT_GT(st.dt_min, 2e-4);   // ...but never crawling (old: ~1e-6 before the stop)
+    }
+    EXPECT_LT(err_sum / steps, 0.01);
+    EXPECT_LT(worst, 0.25);  // measured 19 %; WCSPH at stiffness 800: 15 %
+    omp_set_num_threads(saved_threads);
+}
+
 // CFL stepping lands exactly on the frame end and reports its steps.
 TEST(Fluid, CflSubStepsLandOnTheFrame) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);

@@ -5,6 +5,10 @@
 #include <cmath>
 
 namespace tomato::fluid {
+namespace {
+// Relative density below which a particle counts as deficient (see step()).
+constexpr Real kDeficientDensity = 0.9;
+}  // namespace
 
 DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
 
@@ -27,9 +31,10 @@ void DfsphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists&
 
 void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
-    alpha_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n), kr_.resize(n);
+    alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n), kr_.resize(n);
     kappa_.resize(n), kappa_v_.resize(n), kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
-    for (std::size_t i = old; i < std::size_t(n); ++i) kappa_sum_[i] = kappa_v_sum_[i] = 0;
+    warm_.resize(n, 0), warm_v_.resize(n, 0);
+    for (std::size_t i = old; i < std::size_t(n); ++i) warm_[i] = warm_v_[i] = 0;
 }
 
 void DfsphSolver::permute(const std::vector<Index>& order) {
@@ -39,22 +44,14 @@ void DfsphSolver::permute(const std::vector<Index>& order) {
         for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
         std::swap(a, tmp);
     };
-    apply(kappa_sum_);
-    apply(kappa_v_sum_);
+    apply(warm_);
+    apply(warm_v_);
 }
 
 Real DfsphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const {
     // No sound speed: the solver removes compression instead of propagating it.
     const Real vmax = std::max(maxSpeed(p), std::sqrt(gravity.norm() * s_.radius) * 0.5);
     return cfl * s_.radius / (vmax + 1e-12);
-}
-
-void DfsphSolver::applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt) {
-    FluidParticles& p = c.p;
-    const Index n = p.size();
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) kr_[i] = kappa[i] / p.density[i];
-    applyKr(c, dt);
 }
 
 void DfsphSolver::applyKr(const StepContext& c, Real dt) {
@@ -77,38 +74,45 @@ void DfsphSolver::applyKr(const StepContext& c, Real dt) {
     }
 }
 
-template <bool Density>
-Real DfsphSolver::iterate(const StepContext& c) {
-    FluidParticles& p = c.p;
+Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
+    const FluidParticles& p = c.p;
     const Index n = p.size();
     const auto& nl = c.nl;
     const auto& off = nl.offsets;
     const auto& bs = c.boundary;
+    const Vec3 vi = p.v[i];
+    // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
+    Real dx = 0, dy = 0, dz = 0;
+    for (Index e = off[i]; e < off[i + 1]; ++e) {
+        const Vec3& vj = p.v[pair_j_[e]];
+        const Grad& g = pair_g_[e];
+        dx += (vi.x() - vj.x()) * g.x, dy += (vi.y() - vj.y()) * g.y, dz += (vi.z() - vj.z()) * g.z;
+    }
+    // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
+    // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
+    Real drho = dx + dy + dz + vi.dot(boundary_grad_[i]);
+    if (moving_samples_)
+        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+            const Index j = nl.indices[e];
+            if (j < n) continue;
+            const Index b = j - n;
+            if (bs.v[b].squaredNorm() == 0) continue;
+            const Vec3 r = p.x[i] - bs.x[b];
+            drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
+        }
+    return drho;
+}
+
+template <bool Density>
+Real DfsphSolver::iterate(const StepContext& c) {
+    FluidParticles& p = c.p;
+    const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
     std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
     std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Vec3 vi = p.v[i];
-        // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
-        Real dx = 0, dy = 0, dz = 0;
-        for (Index e = off[i]; e < off[i + 1]; ++e) {
-            const Vec3& vj = p.v[pair_j_[e]];
-            const Grad& g = pair_g_[e];
-            dx += (vi.x() - vj.x()) * g.x, dy += (vi.y() - vj.y()) * g.y, dz += (vi.z() - vj.z()) * g.z;
-        }
-        // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
-        // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
-        Real drho = dx + dy + dz + vi.dot(boundary_grad_[i]);
-        if (moving_samples_)
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = nl.indices[e];
-                if (j < n) continue;
-                const Index b = j - n;
-                if (bs.v[b].squaredNorm() == 0) continue;
-                const Vec3 r = p.x[i] - bs.x[b];
-                drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
-            }
+        const Real drho = densityRate(c, i);
         Real source;
         if constexpr (Density) {
             // Predicted density after this step; only compression is corrected.
@@ -116,7 +120,7 @@ Real DfsphSolver::iterate(const StepContext& c) {
             kappa[i] = source * alpha_[i] / (dt * dt);
         } else {
             source = std::max<Real>(drho, 0);
-            kappa[i] = source * alpha_[i] / dt;
+            kappa[i] = source * alpha_div_[i] / dt;
             source *= dt;  // density change over the step, comparable to the other solver
         }
         ksum[i] += kappa[i];
@@ -127,6 +131,37 @@ Real DfsphSolver::iterate(const StepContext& c) {
     Real sum = 0;
     for (Index i = 0; i < n; ++i) sum += error_[i];
     return n ? sum / n : 0;
+}
+
+template <bool Density>
+void DfsphSolver::warmStart(const StepContext& c) {
+    // Bender & Koschier 2017 / SPlisHSPlasH: half of last step's total stiffness, but
+    // (1) rescaled to this step's dt, since kappa ~ 1/dt^2 (density) or 1/dt
+    // (divergence) while the stored values are dt-free, and (2) only for particles
+    // that are compressed (or compressing) now. Applied to every particle, the warm
+    // start pushed a particle that had just bounced off a wall a second time (a
+    // geometric series doubling the impulse), which is what made splashes against the
+    // tank's ceiling and corners run away at the dam break's impact.
+    FluidParticles& p = c.p;
+    const Index n = p.size();
+    const Real dt = c.dt, rho0 = s_.rest_density;
+    std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
+    std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
+    std::vector<Real>& stored = Density ? warm_ : warm_v_;
+    const Real scale = Density ? 0.5 / (dt * dt) : 0.5 / dt;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+        Real k = 0;
+        if (stored[i] > 0) {
+            const Real drho = densityRate(c, i);
+            const bool compressing = Density ? p.density[i] + dt * drho > rho0 : drho > 0 && alpha_div_[i] > 0;
+            if (compressing) k = scale * stored[i];
+        }
+        kappa[i] = k;
+        ksum[i] = k;
+        kr_[i] = k / p.density[i];
+    }
+    applyKr(c, dt);
 }
 
 StepResult DfsphSolver::step(const StepContext& c) {
@@ -180,6 +215,15 @@ StepResult DfsphSolver::step(const StepContext& c) {
         const Real denom = (g + gb).squaredNorm() + sq;
         // A particle with (almost) no neighbours cannot be compressed: no correction.
         alpha_[i] = denom > 1e-6 * rho0 * rho0 / std::pow(s_.radius, 2) ? rho / denom : 0;
+        // Particle deficiency (as SPlisHSPlasH's DFSPH: no divergence solve for a
+        // particle with under 20 of a full lattice's 26 neighbours). Walls here are
+        // analytic, so the count is read from the density the particle sees, fluid and
+        // walls: a lattice particle at a flat free surface (17 neighbours) has 0.85
+        // rho0, one missing six of its twelve edge neighbours 0.90 rho0. Sparse
+        // splash particles have a kappa field that is not smooth; solving their
+        // divergence (and warm-starting it) kicked them to 10-200 m/s, the runaway
+        // that stopped the dam break.
+        alpha_div_[i] = rho >= kDeficientDensity * rho0 ? alpha_[i] : 0;
     }
     StepResult result;
     {
@@ -192,10 +236,8 @@ StepResult DfsphSolver::step(const StepContext& c) {
         result.mean_density_error = n ? sum / n : 0;
     }
 
-    // Divergence-free solver, warm-started with half of last step's kappa sum.
-    for (Index i = 0; i < n; ++i) kappa_v_[i] = 0.5 * kappa_v_sum_[i], kappa_v_sum_[i] = 0;
-    applyKappa(c, kappa_v_, dt);
-    for (Index i = 0; i < n; ++i) kappa_v_sum_[i] = kappa_v_[i];
+    // Divergence-free solver, warm-started (warmStart).
+    warmStart<false>(c);
     int iters = 0;
     for (int it = 0; it < s_.max_iterations; ++it) {
         ++iters;
@@ -223,19 +265,12 @@ StepResult DfsphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) p.v[i] += dt * acc_[i];
 
-    // Constant-density solver, warm-started likewise.
-    for (Index i = 0; i < n; ++i) kappa_[i] = 0.5 * kappa_sum_[i], kappa_sum_[i] = 0;
-    applyKappa(c, kappa_, dt);
-    for (Index i = 0; i < n; ++i) kappa_sum_[i] = kappa_[i];
-    for (int it = 0; it < s_.max_iterations; ++it) {
-        ++iters;
-        if (iterate<true>(c) <= s_.density_tolerance && it >= 1) break;
-    }
-    result.iterations = iters;
-
     if (s_.xsph > 0) {
         // XSPH (Monaghan 1989), symmetric weights 2 m_j / (rho_i + rho_j) W_ij: damps
         // the particle-scale noise the Jacobi solves leave (drift along tank edges).
+        // Applied to v* before the constant-density solve, as a non-pressure term:
+        // applied after it (until 2026-12-13) it moved the particles off the solved
+        // positions, so the measured compression was 3-4x the solver's tolerance.
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Vec3 dv = Vec3::Zero();
@@ -250,9 +285,19 @@ StepResult DfsphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) p.v[i] += acc_[i];
     }
+
+    // Constant-density solver, warm-started likewise.
+    warmStart<true>(c);
+    for (int it = 0; it < s_.max_iterations; ++it) {
+        ++iters;
+        if (iterate<true>(c) <= s_.density_tolerance && it >= 1) break;
+    }
+    result.iterations = iters;
+
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);
+        warm_[i] = kappa_sum_[i] * dt * dt, warm_v_[i] = kappa_v_sum_[i] * dt;  // dt-free
         p.x[i] += dt * p.v[i];
     }
     return result;

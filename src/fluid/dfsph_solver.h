@@ -33,9 +33,14 @@ private:
     // update. Returns the mean of the (clamped) source over particles.
     template <bool Density>
     Real iterate(const StepContext& c);
-    // v_i -= dt sum_j (kappa_i / rho_i + kappa_j / rho_j) m_j grad W_ij (+ boundary).
-    void applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt);
-    void applyKr(const StepContext& c, Real dt);  // same, kr_ = kappa / rho already set
+    // Warm start of either solver from last step's stiffness (see the .cpp for why
+    // it is masked and rescaled).
+    template <bool Density>
+    void warmStart(const StepContext& c);
+    // D rho_i / Dt from the current velocities (fluid pairs, walls, moving samples).
+    Real densityRate(const StepContext& c, Index i) const;
+    // v_i -= dt sum_j (kr_i + kr_j) m_j grad W_ij (+ boundary), kr_ = kappa / rho.
+    void applyKr(const StepContext& c, Real dt);
 
     struct Grad {
         float x, y, z;
@@ -44,7 +49,9 @@ private:
     FluidSettings s_;
     CubicSplineKernel W_;
     WallField walls_;
-    std::vector<Real> alpha_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
+    std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
+    // Last step's summed stiffness times dt^2 (density) or dt (divergence): dt-free.
+    std::vector<Real> warm_, warm_v_;
     Vec3Array boundary_grad_, acc_;
     std::vector<Index> pair_j_;  // nl.indices with boundary entries replaced by i
     std::vector<Grad> pair_g_;   // m_j grad W_ij, zero for self and boundary entries
