@@ -169,6 +169,7 @@ StepResult DfsphSolver::step(const StepContext& c) {
     const Index n = p.size();
     resize(n);
     const auto& nl = c.nl;
+    const auto& off = nl.offsets;
     const auto& bs = c.boundary;
     const Real rho0 = s_.rest_density, dt = c.dt;
 
@@ -186,18 +187,20 @@ StepResult DfsphSolver::step(const StepContext& c) {
         for (Index e = nl.begin(i); e < nl.end(i); ++e) {
             const Index j = nl.indices[e];
             pair_j_[e] = i;
-            pair_g_[e] = Grad{0, 0, 0};
+            pair_g_[e] = Grad{0, 0, 0, 0};
             if (j < n) {
                 const Vec3 r = xi - p.x[j];
                 const Real rl = r.norm();
-                rho += p.mass[j] * W_.W(rl);
+                Real w, dw;
+                W_.WdW(rl, w, dw);
+                rho += p.mass[j] * w;
                 if (j == i) continue;
-                const Vec3 gj = p.mass[j] * W_.grad(r, rl);
+                const Vec3 gj = (rl > kCoincidentFraction * s_.radius ? p.mass[j] * dw / rl : 0) * r;
                 // Float pair gradient; the sums below use it so that the solver's
                 // linearisation and its updates see the same numbers. g_ji = -g_ij
                 // exactly (r and its norm are negated exactly), so momentum is kept.
                 pair_j_[e] = j;
-                pair_g_[e] = Grad{float(gj.x()), float(gj.y()), float(gj.z())};
+                pair_g_[e] = Grad{float(gj.x()), float(gj.y()), float(gj.z()), float(p.mass[j] * w)};
                 const Vec3 gf(pair_g_[e].x, pair_g_[e].y, pair_g_[e].z);
                 g += gf;
                 sq += gf.squaredNorm();
@@ -244,46 +247,35 @@ StepResult DfsphSolver::step(const StepContext& c) {
         if (iterate<false>(c) <= s_.divergence_tolerance && it >= 0) break;
     }
 
-    // Non-pressure accelerations: gravity and the viscosity of SPlisHSPlasH's
-    // "standard" model (momentum conserving), then v* = v + dt a.
-    const Real nu = s_.viscosity / rho0, h2 = s_.radius * s_.radius;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i], vi = p.v[i];
-        Vec3 a = c.gravity;
-        if (nu > 0)
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = pair_j_[e];
-                if (j == i) continue;
-                const Vec3 r = xi - p.x[j];
-                const Grad& g = pair_g_[e];
-                a += (10 * nu / p.density[j]) * (vi - p.v[j]).dot(r) / (r.squaredNorm() + 0.01 * h2) *
-                     Vec3(g.x, g.y, g.z);
-            }
-        acc_[i] = a;
-    }
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) p.v[i] += dt * acc_[i];
-
-    if (s_.xsph > 0) {
-        // XSPH (Monaghan 1989), symmetric weights 2 m_j / (rho_i + rho_j) W_ij: damps
-        // the particle-scale noise the Jacobi solves leave (drift along tank edges).
-        // Applied to v* before the constant-density solve, as a non-pressure term:
-        // applied after it (until 2026-12-13) it moved the particles off the solved
-        // positions, so the measured compression was 3-4x the solver's tolerance.
+    // Non-pressure terms, from one state and in one pass over the cached pair data:
+    // gravity, the viscosity of SPlisHSPlasH's "standard" model (momentum conserving)
+    // and XSPH (Monaghan 1989; symmetric weights 2 m_j W_ij / (rho_i + rho_j), so
+    // momentum is kept too), then v* = v + dt a + xsph dv. XSPH damps the
+    // particle-scale noise the Jacobi solves leave (drift along tank edges); it acts
+    // on v* before the constant-density solve: applied after it (until 2026-12-13) it
+    // moved the particles off the solved positions.
+    const Real nu = s_.viscosity / rho0, h2 = s_.radius * s_.radius, xsph = s_.xsph;
+    if (nu > 0 || xsph > 0) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            Vec3 dv = Vec3::Zero();
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = pair_j_[e];
-                if (j == i) continue;
-                dv += (2 * p.mass[j] / (p.density[i] + p.density[j])) * W_.W((p.x[i] - p.x[j]).norm()) *
-                      (p.v[j] - p.v[i]);
+            const Vec3 xi = p.x[i], vi = p.v[i];
+            const Real rhoi = p.density[i];
+            Vec3 a = Vec3::Zero(), dv = Vec3::Zero();
+            for (Index e = off[i]; e < off[i + 1]; ++e) {
+                const Index j = pair_j_[e];  // i itself (zero terms) for self and boundary
+                const Grad& g = pair_g_[e];
+                const Vec3 r = xi - p.x[j], vij = vi - p.v[j];
+                const Real rhoj = p.density[j];
+                a += (10 * nu / rhoj) * vij.dot(r) / (r.squaredNorm() + 0.01 * h2) * Vec3(g.x, g.y, g.z);
+                dv -= (2 * g.w / (rhoi + rhoj)) * vij;
             }
-            acc_[i] = s_.xsph * dv;
+            acc_[i] = dt * (a + c.gravity) + xsph * dv;
         }
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) p.v[i] += acc_[i];
+    } else {
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) p.v[i] += dt * c.gravity;
     }
 
     // Constant-density solver, warm-started likewise.

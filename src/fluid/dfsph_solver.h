@@ -43,7 +43,8 @@ private:
     void applyKr(const StepContext& c, Real dt);
 
     struct Grad {
-        float x, y, z;
+        float x, y, z;  // m_j grad W_ij
+        float w;        // m_j W_ij (XSPH weights)
     };
 
     FluidSettings s_;
@@ -54,7 +55,7 @@ private:
     std::vector<Real> warm_, warm_v_;
     Vec3Array boundary_grad_, acc_;
     std::vector<Index> pair_j_;  // nl.indices with boundary entries replaced by i
-    std::vector<Grad> pair_g_;   // m_j grad W_ij, zero for self and boundary entries
+    std::vector<Grad> pair_g_;   // zero for self and boundary entries
     bool moving_samples_ = false;
 };
 

@@ -87,6 +87,18 @@ struct CubicSplineKernel {
         if (r >= h || r <= kCoincidentFraction * h) return Vec3::Zero();
         return (dW(r) / r) * rv;
     }
+    // W and dW/dr together (one q, one branch): the DFSPH density pass.
+    void WdW(Real r, Real& w, Real& dw) const {
+        const Real q = r * inv_h;
+        if (q >= 1) {
+            w = dw = 0;
+        } else if (q <= 0.5) {
+            w = k * (6 * q * q * (q - 1) + 1), dw = l * q * (3 * q - 2) * inv_h;
+        } else {
+            const Real f = 1 - q;
+            w = k * 2 * f * f * f, dw = -l * f * f * inv_h;
+        }
+    }
 };
 
 }  // namespace tomato::fluid
