@@ -100,12 +100,27 @@ TEST_P(FluidAtRest, StaysAtRestInATank) {
         EXPECT_LT(vmax, 0.8);
     }
     if (kind == SolverKind::DFSPH) {
+        // Depth from the free surface where it is now: the column settles by about a
+        // quarter spacing (5 mm, i.e. 5 % of the probed depths) as the bottom layer
+        // rests at the wall clamp, so the fill height H is not the surface any more.
+        // The surface is half a spacing above the top layer of the central column.
+        auto central = [](const Vec3& x) { return x.x() > 0.04 && x.x() < 0.12 && x.z() > 0.04 && x.z() < 0.12; };
+        Real top = 0;
+        for (const Vec3& x : f.positions())
+            if (central(x)) top = std::max(top, x.y());
+        Real layer = 0;
+        int count = 0;
+        for (const Vec3& x : f.positions())
+            if (central(x) && x.y() > top - 0.5 * kSpacing) layer += x.y(), ++count;
+        const Real surface = layer / count + 0.5 * kSpacing;
+        EXPECT_LT(surface, H + 0.25 * kSpacing);
+        EXPECT_GT(surface, H - 0.5 * kSpacing);
         Real sum = 0, ref = 0;
         for (Index i = 0; i < f.particleCount(); ++i) {
             const Vec3& x = f.positions()[i];
-            if (x.y() < 0.03 || x.y() > 0.09 || x.x() < 0.04 || x.x() > 0.12 || x.z() < 0.04 || x.z() > 0.12) continue;
+            if (x.y() < 0.03 || x.y() > 0.09 || !central(x)) continue;
             sum += f.pressures()[i];
-            ref += 1000 * 9.81 * (H - x.y());
+            ref += 1000 * 9.81 * (surface - x.y());
         }
         EXPECT_NEAR(sum / ref, 1.0, 0.05);
     }

@@ -123,7 +123,7 @@ void Fluid::reorder() {
         std::swap(a, scratch_r_);
     };
     permute3(p_.x), permute3(p_.v);
-    permute1(p_.mass), permute1(p_.density), permute1(p_.pressure);
+    permute1(p_.mass), permute1(p_.density), permute1(p_.pressure), permute1(pressure_sum_);
     solver_->permute(fluid_order);
 }
 
@@ -207,6 +207,11 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         x_old_.assign(p_.x.begin(), p_.x.end());
         StepContext ctx{p_, lists_, meshes_.samples(), dt, gravity};
         const StepResult r = solver_->step(ctx);
+        // The frame's pressure is the mean over its sub-steps: DFSPH's per-step value
+        // (rho times the step's kappa sum) swings by +-10 % from step to step at rest
+        // as the Jacobi solves leave and then remove compression; its mean is rho g h.
+        pressure_sum_.resize(p_.size(), 0);
+        for (Index i = 0; i < p_.size(); ++i) pressure_sum_[i] += p_.pressure[i];
         enforceBoundaries(dt);
         checkFinite(t + dt, dt);
         t += dt;
@@ -216,6 +221,9 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         st.max_density_error = std::max(st.max_density_error, r.max_density_error);
         err_sum += r.mean_density_error;
         iter_sum += r.iterations;
+    }
+    if (st.steps) {
+        for (Index i = 0; i < p_.size(); ++i) p_.pressure[i] = pressure_sum_[i] / st.steps, pressure_sum_[i] = 0;
     }
     emitUntil(end);
     if (st.steps) {

@@ -73,6 +73,7 @@ private:
     std::vector<Index> order_;
     Vec3Array scratch_v3_;
     std::vector<Real> scratch_r_;
+    std::vector<Real> pressure_sum_;  // per particle, over the frame's sub-steps
 };
 
 }  // namespace tomato::fluid
