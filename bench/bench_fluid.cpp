@@ -3,7 +3,8 @@
 // from src/app/bench_sph.cpp, since bench programs link only their module's library)
 // and prints its JSON.
 //   bench_fluid [--sizes 10000,100000] [--solvers sph,dfsph,clavet] [--threads 1,2]
-//               [--duration 0.5] [--start 0] [--steps N] [--sound-speed 10] [--cfl 0.4] [--fixed-dt 0]
+//               [--duration 0.5] [--large-duration 0.1] [--start 0] [--steps N] [--sound-speed 10]
+//               [--cfl 0.2] [--tolerance 0.0005] [--fixed-dt 0]
 //               [--quick]
 #include <cstdlib>
 #include <iostream>
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
         else if (a == "--solvers") o.solvers = listOf<std::string>(next());
         else if (a == "--threads") o.threads = listOf<int>(next());
         else if (a == "--duration") o.duration = std::stod(next());
+        else if (a == "--large-duration") o.large_duration = std::stod(next());
+        else if (a == "--tolerance") o.density_tolerance = std::stod(next());
         else if (a == "--start") o.start = std::stod(next());
         else if (a == "--steps") o.steps = std::stoi(next());
         else if (a == "--sound-speed") o.sound_speed_factor = std::stod(next());

@@ -32,7 +32,9 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
     std::vector<int> threads = o.threads;
     if (threads.empty()) threads = {1, 2};
     const int steps = o.steps > 0 ? o.steps : (o.quick ? 2 : 0);
-    if (steps == 0 && !(o.duration > 0)) throw InputError("bench sph: duration must be > 0");
+    if (steps == 0 && !(o.duration > 0 && o.large_duration > 0))
+        throw InputError("bench sph: duration must be > 0");
+    if (!(o.density_tolerance > 0)) throw InputError("bench sph: density tolerance must be > 0");
     if (o.fixed_dt < 0) throw InputError("bench sph: fixed dt must be >= 0");
     if (!(o.sound_speed_factor > 0) || !(o.cfl > 0 && o.cfl <= 1))
         throw InputError("bench sph: sound speed factor must be > 0 and cfl in (0, 1]");
@@ -51,6 +53,7 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 fs.radius = 2 * s;
                 fs.viscosity = 0.01;
                 fs.reorder_interval = 16;
+                fs.density_tolerance = o.density_tolerance;
                 const bool clavet = fs.solver == fluid::SolverKind::Clavet;
                 const Real vmax = std::sqrt(4 * g * a);  // front speed scale
                 const Real c = o.sound_speed_factor * vmax;
@@ -58,6 +61,8 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 fs.stiffness = clavet ? 0.5 * c * c : c * c;
                 if (o.fixed_dt > 0) {
                     fs.dt = o.fixed_dt;
+                } else if (fs.solver == fluid::SolverKind::DFSPH && steps > 0) {
+                    fs.dt = o.cfl * fs.radius / vmax;  // counted steps: its CFL step at the front speed
                 } else if (fs.solver == fluid::SolverKind::DFSPH) {
                     fs.cfl = o.cfl;
                     fs.dt = fs.radius / vmax;
@@ -79,9 +84,11 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 if (o.start > time) f.advance(o.start - time, grav, time), time = o.start;
                 // Timed: frames of 1/60 s (or single steps when a step count is asked).
                 const Real frame = steps > 0 ? fs.dt : 1.0 / 60;
-                const Real end = steps > 0 ? time + steps * fs.dt : time + o.duration;
+                const double duration = n > 50000 ? o.large_duration : o.duration;
+                const Real end = steps > 0 ? time + steps * fs.dt : time + duration;
                 int count = 0;
                 Real err_sum = 0, err_max = 0, iter_sum = 0, dt_min = 1e30, dt_max = 0;
+                long capped = 0;
                 Stopwatch w;
                 const std::clock_t cpu0 = std::clock();
                 while (time < end - 1e-12) {
@@ -93,10 +100,11 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                     iter_sum += st.mean_iterations * st.steps;
                     err_max = std::max(err_max, st.max_density_error);
                     dt_min = std::min(dt_min, st.dt_min), dt_max = std::max(dt_max, st.dt_max);
+                    capped += st.capped_solves;
                 }
                 const double wall = w.seconds();
                 const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-                const double sim = steps > 0 ? steps * fs.dt : o.duration;
+                const double sim = steps > 0 ? steps * fs.dt : duration;
                 const double np = f.particleCount();
                 runs.push_back({{"solver", name},
                                 {"particles", f.particleCount()},
@@ -115,7 +123,9 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                                 {"mean_density_error", err_sum / count},
                                 {"max_density_error", err_max},
                                 {"mean_iterations", iter_sum / count},
+                                {"capped_solves", capped},
                                 {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
+                                {"density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.density_tolerance : 0.0},
                                 {"neighbour_search", f.neighbourSearchName()}});
             }
         }

@@ -8,14 +8,20 @@
 //              "start", "sim_seconds", "us_per_particle_step",
 //              "sim_seconds_per_wall_second", "wall_seconds", "cpu_seconds",
 //              "cpu_us_per_particle_step", "mean_density_error",
-//              "max_density_error", "mean_iterations", "sound_speed", "neighbour_search"}]}
+//              "max_density_error", "mean_iterations", "capped_solves", "sound_speed",
+//              "density_tolerance", "neighbour_search"}]}
 // The timed interval is `duration` simulated seconds from `start` (the collapse, not
-// only its quiet first steps), neighbour search included; "dt" is the mean step.
+// only its quiet first steps), `large_duration` for runs over 50,000 particles (so the
+// default 1e5 runs finish in minutes), neighbour search included; "dt" is the mean
+// step, "sim_seconds" the interval actually timed.
 // cpu_* is the process CPU time (all threads): on a loaded machine the 1-thread
 // cpu figure is the one comparable across runs.
 // sph and clavet run at a fixed dt = 0.4 h / (c + vmax), c = sound_speed_factor x vmax
 // (vmax = sqrt(4 g a), the front speed); dfsph runs CFL-adaptive (factor cfl, at most
-// h / vmax) since it has no sound speed to resolve; fixed_dt > 0 overrides both.
+// h / vmax) since it has no sound speed to resolve, with density_tolerance as its
+// mean-compression target (with a step count, `steps`, it runs at the fixed step
+// cfl h / vmax instead, so exactly that many steps are timed); fixed_dt > 0 overrides both. "capped_solves" counts the
+// DFSPH pressure solves that stopped at the iteration cap instead of the tolerance.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -29,9 +35,11 @@ struct BenchSphOptions {
     std::vector<int> threads;          // empty: 1 and 2
     int steps = 0;                     // > 0: time this many steps instead of `duration` (quick: 2)
     double duration = 0.5;             // simulated seconds timed
+    double large_duration = 0.1;       // the same, for runs of more than 50,000 particles
     double start = 0;                  // simulated seconds run untimed first
     double sound_speed_factor = 10;    // sph / clavet: c = factor x vmax (~1 % compression)
-    double cfl = 0.4;                  // dfsph
+    double cfl = 0.2;                  // dfsph
+    double density_tolerance = 0.0005; // dfsph: mean compression (fraction of rho0)
     double fixed_dt = 0;               // > 0: every solver at this fixed dt (SPlisHSPlasH's 1 ms)
 };
 

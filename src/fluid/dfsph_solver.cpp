@@ -242,10 +242,12 @@ StepResult DfsphSolver::step(const StepContext& c) {
     // Divergence-free solver, warm-started (warmStart).
     warmStart<false>(c);
     int iters = 0;
-    for (int it = 0; it < s_.max_iterations; ++it) {
+    bool converged = false;
+    for (int it = 0; it < s_.max_iterations && !converged; ++it) {
         ++iters;
-        if (iterate<false>(c) <= s_.divergence_tolerance && it >= 0) break;
+        converged = iterate<false>(c) <= s_.divergence_tolerance;
     }
+    if (!converged) ++result.capped;
 
     // Non-pressure terms, from one state and in one pass over the cached pair data:
     // gravity, the viscosity of SPlisHSPlasH's "standard" model (momentum conserving)
@@ -280,10 +282,12 @@ StepResult DfsphSolver::step(const StepContext& c) {
 
     // Constant-density solver, warm-started likewise.
     warmStart<true>(c);
-    for (int it = 0; it < s_.max_iterations; ++it) {
+    converged = false;
+    for (int it = 0; it < s_.max_iterations && !converged; ++it) {
         ++iters;
-        if (iterate<true>(c) <= s_.density_tolerance && it >= 1) break;
+        converged = iterate<true>(c) <= s_.density_tolerance && it >= 1;
     }
+    if (!converged) ++result.capped;
     result.iterations = iters;
 
 #pragma omp parallel for schedule(static)

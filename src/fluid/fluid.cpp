@@ -221,6 +221,7 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         st.max_density_error = std::max(st.max_density_error, r.max_density_error);
         err_sum += r.mean_density_error;
         iter_sum += r.iterations;
+        st.capped_solves += r.capped;
     }
     if (st.steps) {
         for (Index i = 0; i < p_.size(); ++i) p_.pressure[i] = pressure_sum_[i] / st.steps, pressure_sum_[i] = 0;

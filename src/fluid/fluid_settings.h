@@ -84,6 +84,7 @@ struct FrameStats {
     Real max_density_error = 0;     // max over steps and particles of max(rho-rho0,0)/rho0
     Real mean_density_error = 0;    // mean over steps of the per-step particle mean
     Real mean_iterations = 0;       // pressure-solver iterations per step (DFSPH)
+    int capped_solves = 0;          // DFSPH solves stopped by max_iterations, not the tolerance
     Index particles = 0;
 };
 

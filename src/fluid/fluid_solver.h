@@ -25,6 +25,7 @@ struct StepResult {
     Real max_density_error = 0;   // max_i max(rho_i - rho0, 0) / rho0
     Real mean_density_error = 0;  // mean of the same
     int iterations = 0;           // pressure-solver iterations (0 for explicit solvers)
+    int capped = 0;               // solves (of 2 per DFSPH step) that hit max_iterations
 };
 
 class FluidSolver {
