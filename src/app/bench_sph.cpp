@@ -69,7 +69,9 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
                 } else {
                     fs.dt = 0.4 * fs.radius / (c + vmax);
                 }
-                fs.xsph = fs.solver == fluid::SolverKind::SPH ? 0.1 : 0;
+                // XSPH as in the scenes: sph 0.1, dfsph 0.05 (without it DFSPH's Jacobi
+                // solves need ~30 sweeps per step on this dam break instead of ~5).
+                fs.xsph = fs.solver == fluid::SolverKind::SPH ? 0.1 : fs.solver == fluid::SolverKind::DFSPH ? 0.05 : 0;
                 fluid::EmitterSettings e;
                 e.min = Vec3(0, 0, 0), e.max = Vec3(a, 2 * a, a), e.spacing = s;
                 fluid::Boundary tank;

@@ -22,6 +22,7 @@
 // mean-compression target (with a step count, `steps`, it runs at the fixed step
 // cfl h / vmax instead, so exactly that many steps are timed); fixed_dt > 0 overrides both. "capped_solves" counts the
 // DFSPH pressure solves that stopped at the iteration cap instead of the tolerance.
+// XSPH 0.1 for sph and 0.05 for dfsph (as the sample scenes), none for clavet.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
