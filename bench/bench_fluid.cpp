@@ -4,7 +4,7 @@
 // and prints its JSON.
 //   bench_fluid [--sizes 10000,100000] [--solvers sph,dfsph,clavet] [--threads 1,2]
 //               [--duration 0.5] [--large-duration 0.1] [--start 0] [--steps N] [--sound-speed 10]
-//               [--cfl 0.2] [--tolerance 0.0005] [--fixed-dt 0]
+//               [--cfl 0.15] [--tolerance 0.0005] [--fixed-dt 0]
 //               [--quick]
 #include <cstdlib>
 #include <iostream>

@@ -20,8 +20,9 @@
 // (vmax = sqrt(4 g a), the front speed); dfsph runs CFL-adaptive (factor cfl, at most
 // h / vmax) since it has no sound speed to resolve, with density_tolerance as its
 // mean-compression target (with a step count, `steps`, it runs at the fixed step
-// cfl h / vmax instead, so exactly that many steps are timed); fixed_dt > 0 overrides both. "capped_solves" counts the
-// DFSPH pressure solves that stopped at the iteration cap instead of the tolerance.
+// cfl h / vmax instead, so exactly that many steps are timed); fixed_dt > 0
+// overrides both. "capped_solves" counts the DFSPH pressure solves that stopped at
+// the iteration cap instead of the tolerance.
 // XSPH 0.1 for sph and 0.05 for dfsph (as the sample scenes), none for clavet.
 #include <nlohmann/json.hpp>
 #include <string>
@@ -39,7 +40,7 @@ struct BenchSphOptions {
     double large_duration = 0.1;       // the same, for runs of more than 50,000 particles
     double start = 0;                  // simulated seconds run untimed first
     double sound_speed_factor = 10;    // sph / clavet: c = factor x vmax (~1 % compression)
-    double cfl = 0.2;                  // dfsph
+    double cfl = 0.15;                 // dfsph (fraction of h per step at the fastest particle)
     double density_tolerance = 0.0005; // dfsph: mean compression (fraction of rho0)
     double fixed_dt = 0;               // > 0: every solver at this fixed dt (SPlisHSPlasH's 1 ms)
 };
