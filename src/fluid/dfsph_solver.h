@@ -6,7 +6,10 @@
 // and gradient, so the solver's linearisation is exact. Boundaries enter through the
 // per-particle sum of psi grad W (Akinci 2012), from samples and walls alike.
 // Reported pressure p_i = rho_i * sum of the stiffness terms kappa_i over the step's
-// iterations (the DFSPH pressure).
+// iterations (the DFSPH pressure; Fluid averages it over a frame's sub-steps).
+// Robustness (round 3): both solves are warm-started with half of last step's
+// stiffness rescaled to the new dt, only where the particle is compressed now, and
+// deficient (splash) particles get no divergence solve; see step() and warmStart().
 // Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in
 // arrays aligned with the neighbour lists (boundary entries point at the particle
 // itself with a zero gradient, so the Jacobi sweeps run without branches), and each
