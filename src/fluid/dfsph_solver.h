@@ -6,7 +6,10 @@
 // and gradient, so the solver's linearisation is exact. Boundaries enter through the
 // per-particle sum of psi grad W (Akinci 2012), from samples and walls alike.
 // Reported pressure p_i = rho_i * sum of the stiffness terms kappa_i over the step's
-// iterations (the DFSPH pressure).
+// iterations (the DFSPH pressure; Fluid averages it over a frame's sub-steps).
+// Robustness (round 3): both solves are warm-started with half of last step's
+// stiffness rescaled to the new dt, only where the particle is compressed now, and
+// deficient (splash) particles get no divergence solve; see step() and warmStart().
 // Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in
 // arrays aligned with the neighbour lists (boundary entries point at the particle
 // itself with a zero gradient, so the Jacobi sweeps run without branches), and each
@@ -33,21 +36,29 @@ private:
     // update. Returns the mean of the (clamped) source over particles.
     template <bool Density>
     Real iterate(const StepContext& c);
-    // v_i -= dt sum_j (kappa_i / rho_i + kappa_j / rho_j) m_j grad W_ij (+ boundary).
-    void applyKappa(const StepContext& c, const std::vector<Real>& kappa, Real dt);
-    void applyKr(const StepContext& c, Real dt);  // same, kr_ = kappa / rho already set
+    // Warm start of either solver from last step's stiffness (see the .cpp for why
+    // it is masked and rescaled).
+    template <bool Density>
+    void warmStart(const StepContext& c);
+    // D rho_i / Dt from the current velocities (fluid pairs, walls, moving samples).
+    Real densityRate(const StepContext& c, Index i) const;
+    // v_i -= dt sum_j (kr_i + kr_j) m_j grad W_ij (+ boundary), kr_ = kappa / rho.
+    void applyKr(const StepContext& c, Real dt);
 
     struct Grad {
-        float x, y, z;
+        float x, y, z;  // m_j grad W_ij
+        float w;        // m_j W_ij (XSPH weights)
     };
 
     FluidSettings s_;
     CubicSplineKernel W_;
     WallField walls_;
-    std::vector<Real> alpha_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
+    std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
+    // Last step's summed stiffness times dt^2 (density) or dt (divergence): dt-free.
+    std::vector<Real> warm_, warm_v_;
     Vec3Array boundary_grad_, acc_;
     std::vector<Index> pair_j_;  // nl.indices with boundary entries replaced by i
-    std::vector<Grad> pair_g_;   // m_j grad W_ij, zero for self and boundary entries
+    std::vector<Grad> pair_g_;   // zero for self and boundary entries
     bool moving_samples_ = false;
 };
 
