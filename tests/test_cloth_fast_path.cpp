@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <random>
+
 #include "cloth/cloth.h"
 #include "cloth/explicit_integrators.h"
 #include "cloth/springs.h"
@@ -153,4 +155,53 @@ TEST(ExternalForces, SkippedUntilTouchedThenApplied) {
     s.forces->computeForces(s.state.x, s.state.v, f1);
     for (Index i = 0; i < s.forces->vertexCount(); ++i)
         EXPECT_LT((f1[i] - f0[i] - (i == 10 ? Vec3(1, 2, 3) : Vec3::Zero())).norm(), 1e-12) << i;
+}
+
+TEST(DoubleBufferedStep, FilteredStepEqualsTheBareStepAndKeepsMomentum) {
+    // The filter is fused into the update loop (velocity_filter.h): Cloth::step's
+    // double-buffered path and the bare integrator step give the same bits, and with no
+    // pins and no gravity the filtered step keeps the linear momentum (springs and the
+    // filter's exchanges only move momentum between vertices).
+    for (bool pinned : {true, false}) {
+        const auto c = gridCorners(9, 9);
+        IntegratorSettings s;
+        s.filter = 1.0;
+        std::vector<Index> pins;
+        if (pinned) pins = {c[0], c[1]};
+        const Vec3 gravity = pinned ? kGravity : Vec3::Zero();
+        Cloth cloth(makeGrid(9, 9, 1, 1, Vec3::Zero()), Material{}, pins, s);
+        Sheet ref(9);
+        std::vector<char> p(81, 0);
+        for (Index q : pins) p[q] = 1;
+        ref.forces = std::make_unique<ForceModel>(buildSprings(ref.mesh, Material{}), lumpedMasses(ref.mesh, 0.2), p,
+                                                  Material{});
+        ref.forces->setGravity(gravity);
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<Real> u(-0.1, 0.1);
+        ref.state.v.assign(81, Vec3::Zero());
+        for (Vec3& q : ref.state.v) q = Vec3(u(rng), u(rng), u(rng));
+        for (Index q : pins) ref.state.v[q] = Vec3::Zero();
+        ref.state.x = ref.mesh.rest;
+        for (Vec3& q : ref.state.x) q += Vec3(u(rng), u(rng), u(rng)) * 0.05 / 8;  // springs stretched
+        for (Index q : pins) ref.state.x[q] = ref.mesh.rest[q];
+        Cloth::State start = cloth.saveState();
+        start.x = ref.state.x, start.v = ref.state.v;
+        cloth.restoreState(start);
+        auto integ = makeExplicitIntegrator(IntegratorKind::SymplecticEuler, *ref.forces, 1.0);
+        const auto momentum = [&](const Vec3Array& v) {
+            Vec3 m = Vec3::Zero();
+            for (Index i = 0; i < 81; ++i) m += ref.forces->masses()[i] * v[i];
+            return m;
+        };
+        const Vec3 p0 = momentum(ref.state.v);
+        for (int k = 0; k < 20; ++k) {
+            ASSERT_TRUE(cloth.step(2e-4, gravity));
+            integ->step(ref.state, *ref.forces, 2e-4);
+            ASSERT_EQ(cloth.positions(), ref.state.x);
+            ASSERT_EQ(cloth.velocities(), ref.state.v);
+            if (!pinned) {
+                EXPECT_LT((momentum(ref.state.v) - p0).norm(), 1e-12) << k;
+            }
+        }
+    }
 }

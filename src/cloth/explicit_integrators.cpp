@@ -15,7 +15,7 @@ public:
     ExplicitIntegrator(const ForceModel& forces, Real lambda) {
         if (lambda > 0) filter_ = std::make_unique<VelocityFilter>(forces, lambda);
         const std::size_t n = forces.vertexCount();
-        for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_}) b->assign(n, Vec3::Zero());
+        for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_, &filter_dv_}) b->assign(n, Vec3::Zero());
         partial_.resize(std::size_t((Index(n) + kSumBlock - 1) / kSumBlock));
     }
 
@@ -92,6 +92,7 @@ protected:
     }
     std::unique_ptr<VelocityFilter> filter_;
     Vec3Array a_, a2_, x2_, v2_, dx_, dv_;
+    Vec3Array filter_dv_;  // VelocityFilter::filteredInOrder's workspace: zero between sweeps
 };
 
 Index count(const Vec3Array& v) { return static_cast<Index>(v.size()); }
@@ -131,12 +132,30 @@ public:
             return;
         }
         // Sec. 4.4.2: new velocity, then filter, then positions with the filtered velocity.
-        f.computeAccelerations(s.x, s.v, a_);
+        kick(s.x, s.v, f, h);
+        const Vec3* w = a_.data();
+        if (VelocityFilter::sequential(n)) {
+            for (Index i = 0; i < n; ++i) {
+                s.v[i] = filter_->filteredInOrder(i, w, filter_dv_.data());
+                s.x[i] += h * s.v[i];
+            }
+        } else {
+#pragma omp parallel for schedule(static)
+            for (Index i = 0; i < n; ++i) {
+                s.v[i] = filter_->filteredGather(i, w);
+                s.x[i] += h * s.v[i];
+            }
+        }
+    }
+    // Algorithm 1's unfiltered velocity w = v + h f m^-1, into a_ (forces, then one vertex
+    // pass). The filter's gather needs every neighbour's w, so this pass cannot join the
+    // update loop; the filter itself does (no separate pass over the springs).
+    void kick(const Vec3Array& x, const Vec3Array& v, const ForceModel& f, Real h) {
+        f.computeForces(x, v, a_);
+        const auto& inv_m = f.inverseMasses();
+        const Index n = count(x);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
-        for (Index i = 0; i < n; ++i) s.v[i] += h * a_[i];
-        filter(s.v);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
-        for (Index i = 0; i < n; ++i) s.x[i] += h * s.v[i];
+        for (Index i = 0; i < n; ++i) a_[i] = v[i] + h * (a_[i] * inv_m[i]);
     }
     // The same arithmetic as step(), with the new state written to `out` and the check
     // sums gathered by the last loop (Cloth::step: no backup copies, no check pass).
@@ -152,14 +171,23 @@ public:
             });
             return true;
         }
-        f.computeAccelerations(in.x, in.v, a_);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
-        for (Index i = 0; i < n; ++i) out.v[i] = in.v[i] + h * a_[i];
-        filter(out.v);
-        updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
-            v1 = out.v[i];
-            x1 = x0 + h * v1;
-        });
+        // Algorithm 1's exchange fused into the update loop: one thread sweeps the vertices
+        // in order and evaluates each exchange once (filteredInOrder); with more threads
+        // each vertex gathers its exchanges (the same terms in the same order).
+        kick(in.x, in.v, f, h);
+        const Vec3* w = a_.data();
+        if (VelocityFilter::sequential(n)) {
+            Vec3* dv = filter_dv_.data();
+            updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
+                v1 = filter_->filteredInOrder(i, w, dv);
+                x1 = x0 + h * v1;
+            });
+        } else {
+            updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
+                v1 = filter_->filteredGather(i, w);
+                x1 = x0 + h * v1;
+            });
+        }
         return true;
     }
 };

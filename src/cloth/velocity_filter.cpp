@@ -28,7 +28,8 @@ Real meanRestSpacing(const std::vector<Spring>& springs) {
 
 }  // namespace
 
-VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(forces), lambda_(lambda) {
+VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda)
+    : forces_(forces), lambda_(lambda), inv_m_(forces.inverseMasses()) {
     if (!(lambda > 0)) throw InputError("velocity filter lambda must be > 0, got " + std::to_string(lambda));
     const auto& springs = forces.springs();
     const Index n = forces.vertexCount();
@@ -40,21 +41,42 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(
         norm[springs[s].j] += beta[s];
     }
     const auto& m = forces.masses();
+    struct Exchange {
+        Index i, j;
+        Real c;
+    };
+    std::vector<Exchange> exchanges;
     for (std::size_t s = 0; s < springs.size(); ++s) {
         const Index i = springs[s].i, j = springs[s].j;
         if (forces.isPinned(i) || forces.isPinned(j)) continue;
         const Real c = beta[s] * std::min(m[i] / norm[i], m[j] / norm[j]);
-        if (c > 0) exchanges_.push_back({i, j, c});
+        if (c > 0) exchanges.push_back({i, j, c});
     }
+    // Orient i < j, sort by the first end (stable: spring order within a vertex).
+    for (Exchange& e : exchanges)
+        if (e.i > e.j) std::swap(e.i, e.j);
+    std::stable_sort(exchanges.begin(), exchanges.end(),
+                     [](const Exchange& a, const Exchange& b) { return a.i < b.i; });
+    const Index ne = Index(exchanges.size());
+    first_.resize(ne), second_.resize(ne), weight_.resize(ne);
+    own_offsets_.assign(n + 1, 0);
     incident_offsets_.assign(n + 1, 0);
-    for (const Exchange& e : exchanges_) ++incident_offsets_[e.i + 1], ++incident_offsets_[e.j + 1];
-    for (Index i = 0; i < n; ++i) incident_offsets_[i + 1] += incident_offsets_[i];
+    for (Index e = 0; e < ne; ++e) {
+        first_[e] = exchanges[e].i, second_[e] = exchanges[e].j, weight_[e] = exchanges[e].c;
+        ++own_offsets_[first_[e] + 1];
+        ++incident_offsets_[first_[e] + 1], ++incident_offsets_[second_[e] + 1];
+    }
+    for (Index i = 0; i < n; ++i) {
+        own_offsets_[i + 1] += own_offsets_[i];
+        incident_offsets_[i + 1] += incident_offsets_[i];
+    }
     incident_.resize(incident_offsets_[n]);
     std::vector<Index> fill(incident_offsets_.begin(), incident_offsets_.end() - 1);
-    for (Index e = 0; e < Index(exchanges_.size()); ++e) {
-        incident_[fill[exchanges_[e].i]++] = 2 * e;
-        incident_[fill[exchanges_[e].j]++] = 2 * e + 1;
+    for (Index e = 0; e < ne; ++e) {  // exchange order at every vertex
+        incident_[fill[first_[e]]++] = 2 * e;
+        incident_[fill[second_[e]]++] = 2 * e + 1;
     }
+    dv_.assign(n, Vec3::Zero());
     scratch_.resize(n);
     // Largest eigenvalue of G = I - F (self-adjoint in the mass inner product) by power
     // iteration from a fixed random start; Rayleigh quotient in the M norm.
@@ -84,45 +106,20 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda) : forces_(
     }
     if (rho > kMaxRemoval) {
         cap_scale_ = kMaxRemoval / rho;
-        for (Exchange& e : exchanges_) e.c *= cap_scale_;
+        for (Real& c : weight_) c *= cap_scale_;
     }
 }
 
+bool VelocityFilter::sequential(Index n) { return omp_get_max_threads() == 1 || n < kParallelMinimum; }
+
 void VelocityFilter::applyTo(const Vec3Array& v, Vec3Array& out) const {
     const Index n = forces_.vertexCount();
-    const auto& inv_m = forces_.inverseMasses();
-    // Same terms in the same order on both paths: bitwise equal for any thread count.
-    if (omp_get_max_threads() == 1 || n < kParallelMinimum) {
-        std::copy(v.begin(), v.end(), out.begin());
-        // Consecutive exchanges share their first end: keep it in registers over the run
-        // (the same additions in the same order as the gather below).
-        Index run = -1;
-        Vec3 acc = Vec3::Zero();
-        for (const Exchange& e : exchanges_) {
-            if (e.i != run) {
-                if (run >= 0) out[run] = acc;
-                run = e.i, acc = out[run];
-            }
-            const Vec3 p = e.c * (v[e.j] - v[e.i]);  // momentum exchanged
-            acc += inv_m[e.i] * p;
-            out[e.j] -= inv_m[e.j] * p;
-        }
-        if (run >= 0) out[run] = acc;
+    const Vec3* w = v.data();
+    if (sequential(n)) {
+        for (Index i = 0; i < n; ++i) out[i] = filteredInOrder(i, w, dv_.data());
     } else {
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            Vec3 vi = v[i];
-            for (Index k = incident_offsets_[i]; k < incident_offsets_[i + 1]; ++k) {
-                const Index code = incident_[k];
-                const Exchange& e = exchanges_[code >> 1];
-                const Vec3 p = e.c * (v[e.j] - v[e.i]);
-                if (code & 1)
-                    vi -= inv_m[e.j] * p;
-                else
-                    vi += inv_m[e.i] * p;
-            }
-            out[i] = vi;
-        }
+        for (Index i = 0; i < n; ++i) out[i] = filteredGather(i, w);
     }
 }
 

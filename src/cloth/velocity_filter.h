@@ -51,6 +51,49 @@ public:
     Real capScale() const { return cap_scale_; }    // 1 unless the sign cap engaged
     // Filters v in place (positions do not enter: the kernel uses rest distances).
     void apply(Vec3Array& v) const;
+    // True when filteredInOrder may be used by a loop over the vertices (one thread).
+    static bool sequential(Index n);
+
+    // The pass fused into an integrator's update loop. w: the unfiltered velocities,
+    // complete for every vertex before the loop starts (Algorithm 1 filters v + h a).
+    //
+    // Exchanges are oriented i < j and sorted by i. Vertex i's momentum received is
+    // the sum, in exchange order, of +p_e over its exchanges as first end and -p_e as
+    // second end, p_e = c_e (w_j - w_i): every exchange gives and takes the same p_e, so
+    // sum_i m_i dv_i = 0 up to the rounding of the per-vertex sums.
+    //
+    // filteredInOrder(i, w, dv): one thread visits i = 0, 1, .. n-1 in order. Each
+    // exchange is evaluated once, when its first end is visited; its second end (j > i,
+    // not visited yet) gets -p_e in dv[j]. dv must be zero before the sweep and is zero
+    // again after it (each entry is consumed when its vertex is visited).
+    // filteredGather(i, w): any order, any thread: the same terms in the same order
+    // (the exchanges with i as second end come first in exchange order, then its own),
+    // so both give the same bits.
+    Vec3 filteredInOrder(Index i, const Vec3* w, Vec3* dv) const {
+        const Vec3 wi = w[i];
+        Vec3 acc = dv[i];
+        dv[i] = Vec3::Zero();
+        const Index end = own_offsets_[i + 1];
+        for (Index e = own_offsets_[i]; e < end; ++e) {
+            const Index j = second_[e];
+            const Vec3 p = weight_[e] * (w[j] - wi);
+            acc += p;
+            dv[j] -= p;
+        }
+        return wi + inv_m_[i] * acc;
+    }
+    Vec3 filteredGather(Index i, const Vec3* w) const {
+        Vec3 acc = Vec3::Zero();
+        for (Index k = incident_offsets_[i]; k < incident_offsets_[i + 1]; ++k) {
+            const Index code = incident_[k];
+            const Index e = code >> 1;
+            const Vec3 p = weight_[e] * (w[second_[e]] - w[first_[e]]);
+            if (code & 1) acc -= p;
+            else acc += p;
+        }
+        return w[i] + inv_m_[i] * acc;
+    }
+    Index exchangeCount() const { return Index(weight_.size()); }
 
 private:
     void applyTo(const Vec3Array& v, Vec3Array& out) const;
@@ -58,15 +101,13 @@ private:
     const ForceModel& forces_;
     Real lambda_;
     Real spacing_ = 1, cap_scale_ = 1;
-    // Per spring with a non-zero exchange, in spring order: the ends and c_ij (16 bytes:
-    // the pass streams this array, so it is kept small); dv_i = c_ij m_i^-1 (v_j - v_i).
-    struct Exchange {
-        Index i, j;
-        Real c;
-    };
-    std::vector<Exchange> exchanges_;
-    std::vector<Index> incident_offsets_, incident_;  // vertex -> exchange entries (2e + is_j)
+    // Exchanges (structure of arrays, sorted by first end): ends and c_e. own_offsets_:
+    // vertex -> its exchanges as first end. incident_: vertex -> codes 2e + (is second end).
+    std::vector<Index> first_, second_, own_offsets_, incident_offsets_, incident_;
+    std::vector<Real> weight_;
+    const std::vector<Real>& inv_m_;
     mutable Vec3Array scratch_;
+    mutable Vec3Array dv_;  // filteredInOrder's workspace for apply()
 };
 
 }  // namespace tomato::cloth
