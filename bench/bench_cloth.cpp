@@ -11,6 +11,7 @@
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
 #include "cloth/multigrid.h"
+#include "cloth/explicit_integrators.h"
 #include "cloth/velocity_filter.h"
 #include "cloth/springs.h"
 #include "cloth/stability.h"
@@ -196,7 +197,7 @@ void BM_FilterFusionDtMax(benchmark::State& state) {
     std::vector<char> pins(n * n, 0);
     pins[c[0]] = pins[c[1]] = 1;
     ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
-    VelocityFilter filter(f, 1.0);
+    VelocityFilter filter(f, 1.0), structural(f, 1.0, FilterNeighbours::Structural);
     const auto stable = [&](int mode, Real h) {
         std::mt19937 rng(1);
         std::uniform_real_distribution<Real> u(-1, 1);
@@ -214,6 +215,7 @@ void BM_FilterFusionDtMax(benchmark::State& state) {
                 f.computeAccelerations(x, v, a);
                 for (int i = 0; i < n * n; ++i) v[i] += h * a[i];
                 if (mode == 1) filter.apply(v);
+                if (mode == 3) structural.apply(v);
             }
             for (int i = 0; i < n * n; ++i) x[i] += h * v[i];
             const Real e = f.kineticEnergy(v) + f.springEnergy(x);
@@ -221,9 +223,9 @@ void BM_FilterFusionDtMax(benchmark::State& state) {
         }
         return true;
     };
-    Real dt[3] = {0, 0, 0};
+    Real dt[4] = {0, 0, 0, 0};
     for (auto _ : state)
-        for (int mode = 0; mode < 3; ++mode) {
+        for (int mode = 0; mode < 4; ++mode) {
             Real lo = 1e-5, hi = 1e-2;
             for (int it = 0; it < 30; ++it) {
                 const Real mid = std::sqrt(lo * hi);
@@ -234,6 +236,7 @@ void BM_FilterFusionDtMax(benchmark::State& state) {
     state.counters["plain_ms"] = 1e3 * dt[0];
     state.counters["algorithm1_ms"] = 1e3 * dt[1];
     state.counters["fused_ms"] = 1e3 * dt[2];
+    state.counters["structural_ms"] = 1e3 * dt[3];  // Algorithm 1 over the stretch springs only
     state.SetLabel(state.range(0) ? "undamped" : "damped");
 }
 BENCHMARK(BM_FilterFusionDtMax)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
@@ -262,6 +265,36 @@ BENCHMARK(BM_StepAtK0)
     ->ArgsProduct({{16, 32, 64, 128, 256}, {int(IntegratorKind::SymplecticEuler), int(IntegratorKind::Verlet),
                                            int(IntegratorKind::RK4), int(IntegratorKind::BackwardEuler)}})
     ->Unit(benchmark::kMillisecond);
+
+// Filter cost on the path Cloth::step takes (the double-buffered stepInto, check sums
+// included), bare integrator, 128^2, one thread: arg 0 no filter, 1 Algorithm 1 (lambda = 1,
+// all springs), 2 lambda = 1 over the structural springs only. Cost = (filtered - plain) /
+// plain from the same run.
+void BM_FilterCost(benchmark::State& state) {
+    omp_set_num_threads(1);
+    const int n = 128, mode = int(state.range(0));
+    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3(0, 1, 0));
+    const Material mat;
+    const auto c = gridCorners(n, n);
+    std::vector<char> pins(n * n, 0);
+    pins[c[0]] = pins[c[1]] = 1;
+    ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+    f.setGravity(kGravity);
+    auto integ = makeExplicitIntegrator(IntegratorKind::SymplecticEuler, f, mode == 0 ? 0.0 : 1.0,
+                                        mode == 2 ? FilterNeighbours::Structural : FilterNeighbours::AllSprings);
+    ClothState a, b;
+    a.x = mesh.rest, a.v.assign(n * n, Vec3::Zero());
+    b = a;
+    StepSums sums;
+    for (int k = 0; k < 10; ++k) integ->stepInto(a, b, f, 1e-5, sums), std::swap(a, b);
+    for (auto _ : state) {
+        integ->stepInto(a, b, f, 1e-5, sums);
+        std::swap(a, b);
+        benchmark::DoNotOptimize(sums);
+    }
+    state.SetLabel(mode == 0 ? "no filter" : mode == 1 ? "all springs" : "structural");
+}
+BENCHMARK(BM_FilterCost)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 // Fig. 4.9: dt_max against lambda (symplectic Euler, 16^2 sheet, default material).
 void BM_DtMaxVsLambda(benchmark::State& state) {

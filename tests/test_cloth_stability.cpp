@@ -81,6 +81,28 @@ TEST(VelocityFilter, PreservesLinearMomentumWithUnequalMasses) {
     for (const Vec3& q : w) EXPECT_LT((q - Vec3(1, 2, 3)).norm(), 1e-14);
 }
 
+TEST(VelocityFilter, StructuralOptionExchangesOverStretchSpringsOnlyAndKeepsMomentum) {
+    const ClothMesh mesh = jitteredGrid(9);
+    const Material mat = undamped();
+    const auto springs = buildSprings(mesh, mat);
+    ForceModel f(springs, lumpedMasses(mesh, mat.mass), {}, mat);
+    Index structural = 0;
+    for (const Spring& s : springs) structural += s.kind == SpringKind::Structural;
+    VelocityFilter all(f, 1.0), stretch(f, 1.0, FilterNeighbours::Structural);
+    EXPECT_EQ(all.exchangeCount(), Index(springs.size()));
+    EXPECT_EQ(stretch.exchangeCount(), structural);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    Vec3Array v(f.vertexCount());
+    for (Vec3& q : v) q = Vec3(u(rng), u(rng), u(rng));
+    Vec3Array w = v;
+    stretch.apply(w);
+    EXPECT_LT((momentum(f, w) - momentum(f, v)).norm(), 1e-14);
+    Real moved = 0;
+    for (Index i = 0; i < f.vertexCount(); ++i) moved += (w[i] - v[i]).norm();
+    EXPECT_GT(moved, 0.1 * f.vertexCount() * 0.1);  // it does filter
+}
+
 TEST(VelocityFilter, EqualMassesReproduceTheKernelWeightedAverage) {
     // A chain of three equal masses at distance d: vertex 1 has two neighbours. The rest
     // spacing is d, so the kernel sees d = 1 (distances in rest-spacing units).

@@ -12,8 +12,8 @@ namespace {
 // Shared workspace and the optional filter.
 class ExplicitIntegrator : public Integrator {
 public:
-    ExplicitIntegrator(const ForceModel& forces, Real lambda) {
-        if (lambda > 0) filter_ = std::make_unique<VelocityFilter>(forces, lambda);
+    ExplicitIntegrator(const ForceModel& forces, Real lambda, FilterNeighbours neighbours) {
+        if (lambda > 0) filter_ = std::make_unique<VelocityFilter>(forces, lambda, neighbours);
         const std::size_t n = forces.vertexCount();
         for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_, &filter_dv_}) b->assign(n, Vec3::Zero());
         partial_.resize(std::size_t((Index(n) + kSumBlock - 1) / kSumBlock));
@@ -253,12 +253,13 @@ public:
 
 }  // namespace
 
-std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces, Real lambda) {
+std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces, Real lambda,
+                                                   FilterNeighbours neighbours) {
     switch (kind) {
-        case IntegratorKind::ForwardEuler: return std::make_unique<ForwardEuler>(forces, lambda);
-        case IntegratorKind::SymplecticEuler: return std::make_unique<SymplecticEuler>(forces, lambda);
-        case IntegratorKind::Verlet: return std::make_unique<VelocityVerlet>(forces, lambda);
-        case IntegratorKind::RK4: return std::make_unique<RungeKutta4>(forces, lambda);
+        case IntegratorKind::ForwardEuler: return std::make_unique<ForwardEuler>(forces, lambda, neighbours);
+        case IntegratorKind::SymplecticEuler: return std::make_unique<SymplecticEuler>(forces, lambda, neighbours);
+        case IntegratorKind::Verlet: return std::make_unique<VelocityVerlet>(forces, lambda, neighbours);
+        case IntegratorKind::RK4: return std::make_unique<RungeKutta4>(forces, lambda, neighbours);
         default: throw InputError("not an explicit integrator: " + std::string(toString(kind)));
     }
 }

@@ -8,6 +8,7 @@
 
 namespace tomato::cloth {
 
-std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces, Real filter_lambda);
+std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces, Real filter_lambda,
+                                                   FilterNeighbours neighbours = FilterNeighbours::AllSprings);
 
 }  // namespace tomato::cloth

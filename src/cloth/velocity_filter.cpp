@@ -28,14 +28,18 @@ Real meanRestSpacing(const std::vector<Spring>& springs) {
 
 }  // namespace
 
-VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda)
+VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda, FilterNeighbours neighbours)
     : forces_(forces), lambda_(lambda), inv_m_(forces.inverseMasses()) {
     if (!(lambda > 0)) throw InputError("velocity filter lambda must be > 0, got " + std::to_string(lambda));
     const auto& springs = forces.springs();
     const Index n = forces.vertexCount();
     spacing_ = meanRestSpacing(springs);
     std::vector<Real> beta(springs.size()), norm(n, lambda);  // norm starts at beta(0) = lambda
+    const auto used = [&](std::size_t s) {
+        return neighbours == FilterNeighbours::AllSprings || springs[s].kind == SpringKind::Structural;
+    };
     for (std::size_t s = 0; s < springs.size(); ++s) {
+        if (!used(s)) continue;  // beta = 0: no weight, no exchange
         beta[s] = lambda * std::exp(-lambda * std::abs(springs[s].rest / spacing_));  // eq. 4.17
         norm[springs[s].i] += beta[s];
         norm[springs[s].j] += beta[s];

@@ -41,11 +41,16 @@
 
 namespace tomato::cloth {
 
+// Which springs' ends exchange. The thesis filters over all spring-connected neighbours
+// (Algorithm 1); Structural keeps only the stretch springs (mesh edges): a third of the
+// exchanges on a grid (an option, measured in benchmarks.md; not the thesis's filter).
+enum class FilterNeighbours { AllSprings, Structural };
+
 class VelocityFilter {
 public:
     static constexpr Real kMaxRemoval = 0.98;
 
-    VelocityFilter(const ForceModel& forces, Real lambda);
+    VelocityFilter(const ForceModel& forces, Real lambda, FilterNeighbours neighbours = FilterNeighbours::AllSprings);
     Real lambda() const { return lambda_; }
     Real restSpacing() const { return spacing_; }  // h, m: the unit of d in the kernel
     Real capScale() const { return cap_scale_; }    // 1 unless the sign cap engaged
