@@ -263,6 +263,35 @@ TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
     omp_set_num_threads(saved_threads);
 }
 
+// The worst-particle stopping rule (FluidSettings::max_density_tolerance): on a small
+// collapse hitting the far wall the density solve must keep sweeping where the mean
+// rule alone stops, and the run must stay inside the tank. It does NOT bound the
+// measured worst compression (16.7 % at the impact with and without a 1 % bound,
+// 2026-12-13): that particle's compression comes after the solve (the linear density
+// prediction and the wall clamp), see docs/fluid.md "Known limits".
+TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
+    const int saved_threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    auto sweepsOf = [](Real bound) {
+        FluidSettings s = settingsFor(SolverKind::DFSPH);
+        s.viscosity = 0.01, s.wall_friction = 0, s.xsph = 0.05;
+        s.cfl = 0.3, s.dt = 0.005;
+        s.max_density_tolerance = bound;
+        const Vec3 lo(0, 0, 0), hi(0.4, 0.6, 0.2);
+        Fluid f(s, {block(lo, Vec3(0.2, 0.4, 0.2))}, {tank(lo, hi)});
+        Real sweeps = 0;
+        for (int frame = 0; frame < 24; ++frame) {  // 0.4 s: the front hits x = 0.4 m at ~0.15 s
+            const FrameStats st = f.advance(1.0 / 60, kGravity, frame / 60.0);
+            sweeps += st.mean_iterations * st.steps;
+            EXPECT_TRUE(allInside(f, lo, hi)) << "frame " << frame;
+        }
+        return sweeps;
+    };
+    const Real mean_only = sweepsOf(0), bounded = sweepsOf(0.002);
+    EXPECT_GT(bounded, 1.1 * mean_only);
+    omp_set_num_threads(saved_threads);
+}
+
 // CFL stepping lands exactly on the frame end and reports its steps.
 TEST(Fluid, CflSubStepsLandOnTheFrame) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);

@@ -24,6 +24,18 @@
 // overrides both. "capped_solves" counts the DFSPH pressure solves that stopped at
 // the iteration cap instead of the tolerance.
 // XSPH 0.1 for sph and 0.05 for dfsph (as the sample scenes), none for clavet.
+// max_density_tolerance > 0: DFSPH's density solve also runs until its worst
+// predicted compression is at most this (FluidSettings::max_density_tolerance).
+// match_tolerances non-empty: instead of "runs" (left empty), the matched ladder of
+// issue 5 per size, 1 thread: {"matched": [{"particles_requested", "levels": [{
+//   "density_tolerance", "dfsph_mean_density_error", "sph_mean_density_error",
+//   "sound_speed_factor", "matched", "search_runs", "dfsph_wall_per_sim_second",
+//   "dfsph_cpu_per_sim_second", "sph_wall_per_sim_second", "sph_cpu_per_sim_second",
+//   "wall_ratio", "cpu_ratio", "dfsph": run, "sph": run}]}]}: per tolerance, one
+// DFSPH run and a secant search on WCSPH's sound speed (at most match_max_runs
+// runs, WCSPH runs reused across levels) until WCSPH's mean density error is within
+// match_within (relative) of DFSPH's; ratios are WCSPH / DFSPH seconds per
+// simulated second.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -43,6 +55,10 @@ struct BenchSphOptions {
     double cfl = 0.15;                 // dfsph (fraction of h per step at the fastest particle)
     double density_tolerance = 0.0005; // dfsph: mean compression (fraction of rho0)
     double fixed_dt = 0;               // > 0: every solver at this fixed dt (SPlisHSPlasH's 1 ms)
+    double max_density_tolerance = 0;  // dfsph: worst-particle compression bound, 0 = none
+    std::vector<double> match_tolerances;  // non-empty: the matched DFSPH / WCSPH ladder
+    double match_within = 0.1;         // ladder: relative mismatch of the mean errors accepted
+    int match_max_runs = 5;            // ladder: WCSPH search runs per level at most
 };
 
 nlohmann::json benchSph(const BenchSphOptions& options);

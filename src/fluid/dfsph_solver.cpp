@@ -128,8 +128,9 @@ Real DfsphSolver::iterate(const StepContext& c) {
         error_[i] = source / rho0;
     }
     applyKr(c, dt);
-    Real sum = 0;
-    for (Index i = 0; i < n; ++i) sum += error_[i];
+    Real sum = 0, worst = 0;
+    for (Index i = 0; i < n; ++i) sum += error_[i], worst = std::max(worst, error_[i]);
+    worst_error_ = worst;
     return n ? sum / n : 0;
 }
 
@@ -285,7 +286,9 @@ StepResult DfsphSolver::step(const StepContext& c) {
     converged = false;
     for (int it = 0; it < s_.max_iterations && !converged; ++it) {
         ++iters;
-        converged = iterate<true>(c) <= s_.density_tolerance && it >= 1;
+        // Mean (Bender & Koschier 2017) and, if asked, the worst particle.
+        converged = iterate<true>(c) <= s_.density_tolerance && it >= 1 &&
+                    (s_.max_density_tolerance <= 0 || worst_error_ <= s_.max_density_tolerance);
     }
     if (!converged) ++result.capped;
     result.iterations = iters;

@@ -54,6 +54,7 @@ private:
     CubicSplineKernel W_;
     WallField walls_;
     std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
+    Real worst_error_ = 0;  // worst particle of the last sweep (predicted compression / rho0)
     // Last step's summed stiffness times dt^2 (density) or dt (divergence): dt-free.
     std::vector<Real> warm_, warm_v_;
     Vec3Array boundary_grad_, acc_;

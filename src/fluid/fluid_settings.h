@@ -39,6 +39,10 @@ struct FluidSettings {
     // rho0) and by the divergence-free solver (per step), and the iteration cap.
     Real density_tolerance = 0.0005;
     Real divergence_tolerance = 0.001;
+    // > 0: the density solve also iterates until the worst particle's predicted
+    // compression is at most this (the mean alone lets single particles reach tens of
+    // percent during the 1e5 dam break's collapse); 0 = mean only.
+    Real max_density_tolerance = 0;
     int max_iterations = 100;
     // Reorder particle arrays along the neighbour search's spatial order every this
     // many steps (memory locality); 0 = never. Reordering changes particle indices.
