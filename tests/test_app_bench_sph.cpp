@@ -2,6 +2,7 @@
 // the app library).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,32 @@ TEST(BenchSph, QuickRunReportsEveryCase) {
     }
     app::BenchSphOptions bad;
     bad.quick = true, bad.solvers = {"nonsense"};
+    EXPECT_THROW(app::benchSph(bad), InputError);
+}
+
+// The matched ladder: per DFSPH tolerance a WCSPH run whose mean density error is
+// within match_within of DFSPH's (the secant search converges on the quick case), the
+// ratios being WCSPH / DFSPH seconds per simulated second.
+TEST(BenchSph, MatchedLadderFindsWcsphAtDfsphsError) {
+    app::BenchSphOptions o;
+    o.quick = true;
+    o.match_tolerances = {0.001, 0.0002};
+    o.match_within = 0.1, o.match_max_runs = 6;
+    const nlohmann::json j = app::benchSph(o);
+    ASSERT_EQ(j["matched"].size(), 1u);
+    const auto& levels = j["matched"][0]["levels"];
+    ASSERT_EQ(levels.size(), 2u);
+    for (const auto& l : levels) {
+        const double d = l["dfsph_mean_density_error"].get<double>(), w = l["sph_mean_density_error"].get<double>();
+        EXPECT_TRUE(l["matched"].get<bool>());
+        EXPECT_NEAR(w / d, 1, 0.1);
+        EXPECT_NEAR(l["sph"]["sound_speed"].get<double>() / std::sqrt(4 * 9.81 * 0.25), l["sound_speed_factor"].get<double>(), 1e-9);
+        EXPECT_NEAR(l["wall_ratio"].get<double>(),
+                    l["sph_wall_per_sim_second"].get<double>() / l["dfsph_wall_per_sim_second"].get<double>(), 1e-12);
+        EXPECT_EQ(l["dfsph"]["density_tolerance"].get<double>(), l["density_tolerance"].get<double>());
+    }
+    app::BenchSphOptions bad = o;
+    bad.match_tolerances = {0};
     EXPECT_THROW(app::benchSph(bad), InputError);
 }
 

@@ -35,6 +35,7 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
     fs.reorder_interval = 16;
     fs.density_tolerance = o.density_tolerance;
     fs.max_density_tolerance = o.max_density_tolerance;
+    fs.divergence_tolerance = o.divergence_tolerance;
     const bool clavet = fs.solver == fluid::SolverKind::Clavet;
     const Real vmax = std::sqrt(4 * g * a);  // front speed scale
     const Real c = o.sound_speed_factor * vmax;

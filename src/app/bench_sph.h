@@ -56,6 +56,7 @@ struct BenchSphOptions {
     double density_tolerance = 0.0005; // dfsph: mean compression (fraction of rho0)
     double fixed_dt = 0;               // > 0: every solver at this fixed dt (SPlisHSPlasH's 1 ms)
     double max_density_tolerance = 0;  // dfsph: worst-particle compression bound, 0 = none
+    double divergence_tolerance = 0.001;  // dfsph: divergence solve's per-step density change
     std::vector<double> match_tolerances;  // non-empty: the matched DFSPH / WCSPH ladder
     double match_within = 0.1;         // ladder: relative mismatch of the mean errors accepted
     int match_max_runs = 5;            // ladder: WCSPH search runs per level at most
