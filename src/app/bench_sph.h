@@ -9,7 +9,7 @@
 //              "sim_seconds_per_wall_second", "wall_seconds", "cpu_seconds",
 //              "cpu_us_per_particle_step", "mean_density_error",
 //              "max_density_error", "mean_iterations", "capped_solves", "sound_speed",
-//              "density_tolerance", "neighbour_search"}]}
+//              "density_tolerance", "max_density_tolerance", "neighbour_search"}]}
 // The timed interval is `duration` simulated seconds from `start` (the collapse, not
 // only its quiet first steps), `large_duration` for runs over 50,000 particles (so the
 // default 1e5 runs finish in minutes), neighbour search included; "dt" is the mean
