@@ -100,24 +100,6 @@ std::uint64_t HierarchicalHash::keyOf(const Voxel& v, int c) const {
     return key;
 }
 
-std::uint64_t HierarchicalHash::memoKey(const Voxel& v, int c, KeyMemo* memo) const {
-    // Eq. 5.3 from the largest class down; an ancestor met just before keeps its key.
-    std::uint64_t key = 0;
-    for (int i = 0; i <= c; ++i) {
-        const Voxel a = parentVoxel(v, levels(i, c));
-        KeyMemo& m = memo[i];
-        const int w = KeyMemo::way(a);
-        if (m.voxel[w] == a) {
-            key = m.key[w];
-        } else {
-            key = modulus_.add(key, hashVoxel(a, modulus_));
-            m.voxel[w] = a;
-            m.key[w] = key;
-        }
-    }
-    return key;
-}
-
 std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool isStatic) {
     // The key of voxel a of class c as the ancestor of an inserted triangle voxel: its
     // cell learns it has a child (a static child flag for a static triangle). Memoised,
@@ -262,14 +244,38 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic) {
     }
 }
 
+namespace {
+// The cell-list walk of a path query, shared by the per-step and the static lists. Raw
+// pointers: with vectors the compiler reloads each data pointer per entry (the push_back
+// into `out` might alias them). The box test is pathMeetsBox (swept_triangles.h) with the
+// axes reordered, z before y: a cloth lies across x and z, so its thin y extent rarely
+// rejects and testing it last saves comparisons (the result does not depend on the order).
+inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* boxes, const Vec3& lo, const Vec3& hi,
+                     std::uint32_t* seenBy, std::uint32_t stamp, Index point, const PathFilter& filter,
+                     std::vector<CandidatePair>& out) {
+    const Real lx = lo.x(), ly = lo.y(), lz = lo.z(), hx = hi.x(), hy = hi.y(), hz = hi.z();
+    for (; k >= 0; k = nodes[k].next) {
+        const Index tri = nodes[k].item;
+        const AABB& b = boxes[tri];
+        if (lx <= b.max.x() && b.min.x() <= hx && lz <= b.max.z() && b.min.z() <= hz && ly <= b.max.y() &&
+            b.min.y() <= hy && seenBy[tri] != stamp) {
+            seenBy[tri] = stamp;
+            if (!filter.isOwn(point, tri)) out.push_back({point, tri});
+        }
+    }
+}
+}  // namespace
+
 void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
                                   std::vector<CandidatePair>& out) const {
     // Classes from the largest to C^p (fig. 5.4); a cell whose child flag is off has no
     // triangle below it, so the smaller classes are skipped.
     const int p = int(classes_.size()) - 1;
-    const std::vector<AABB>& boxes = triangles_.boxes();
+    const AABB* boxes = triangles_.boxes().data();
+    std::uint32_t* seenBy = q.seenBy.data();
     std::uint64_t key = 0;
-    for (int c = 0; c <= p; ++c) {
+    int c = 0;
+    for (; c <= p; ++c) {
         const Voxel a = parentVoxel(v, levels(c, p));
         KeyMemo& m = q.memo[std::size_t(c)];
         const int w = KeyMemo::way(a);
@@ -281,26 +287,16 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
             m.key[w] = key;
         }
         const Cell& cell = classes_[c].cells[key];
+        // Box test first (in walkList): most triangles of a larger cell are far from a
+        // short path, and a rejected one needs no "already paired" mark.
         if (cell.triangleStamp == stamp_)
-            for (Index k = cell.triangleHead; k >= 0; k = triangleNodes_[k].next) {
-                const Index tri = triangleNodes_[k].item;
-                // Box test first: most triangles of a larger cell are far from a short
-                // path, and a rejected one needs no "already paired" mark.
-                if (pathMeetsBox(q.lo, q.hi, boxes[tri]) && q.seenBy[tri] != q.stamp) {
-                    q.seenBy[tri] = q.stamp;
-                    if (!filter.isOwn(point, tri)) out.push_back({point, tri});
-                }
-            }
+            walkList(triangleNodes_.data(), cell.triangleHead, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
         if (cell.staticStamp == staticEpoch_)
-            for (Index k = cell.staticHead; k >= 0; k = staticNodes_[k].next) {
-                const Index tri = staticNodes_[k].item;
-                if (pathMeetsBox(q.lo, q.hi, boxes[tri]) && q.seenBy[tri] != q.stamp) {
-                    q.seenBy[tri] = q.stamp;
-                    if (!filter.isOwn(point, tri)) out.push_back({point, tri});
-                }
-            }
+            walkList(staticNodes_.data(), cell.staticHead, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
         if (c < p && cell.childStamp != stamp_ && cell.staticChildStamp != staticEpoch_) break;
     }
+    q.depth = std::min(c, p);
+    q.depthKey = key;
 }
 
 void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
@@ -314,9 +310,19 @@ void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd
         }
         q.lo = xStart[i].cwiseMin(xEnd[i]);
         q.hi = xStart[i].cwiseMax(xEnd[i]);
-        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) { visitVoxel(v, i, filter, q, out); });
-        // The last voxel visited is the end voxel: its ancestors' keys are memoised.
-        if (insert) endKey_[i] = std::uint32_t(memoKey(voxelOf(xEnd[i], classes_[p].inverseCell), p, q.memo.data()));
+        Voxel last;
+        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) {
+            last = v;
+            visitVoxel(v, i, filter, q, out);
+        });
+        if (insert) {
+            // The last voxel visited is the end voxel, voxelOf(xEnd[i]) (voxel_traversal.h),
+            // and its eq. 5.3 key is known down to the class where the visit stopped: only
+            // the smaller classes' terms remain to add.
+            std::uint64_t key = q.depthKey;
+            for (int c = q.depth + 1; c <= p; ++c) key = modulus_.add(key, hashVoxel(parentVoxel(last, levels(c, p)), modulus_));
+            endKey_[i] = std::uint32_t(key);
+        }
     }
 }
 

@@ -61,6 +61,11 @@
 
 namespace tomato::spatial {
 
+// One entry of a cell list: an element id and the next entry (-1 ends the list).
+struct HierarchicalHashNode {
+    Index item, next;
+};
+
 class HierarchicalHash : public NeighbourSearch {
 public:
     struct Settings {
@@ -133,9 +138,7 @@ private:
         Real inverseCell = 1;
         std::vector<Cell> cells;
     };
-    struct Node {
-        Index item, next;
-    };
+    using Node = HierarchicalHashNode;
     // Recently met voxels of one class and their eq. 5.3 keys, direct-mapped by the
     // parities of the voxel's coordinates: the 2x2x2 neighbours of a box or of a path
     // never evict each other, and they share most of their ancestors, whose keys are then
@@ -161,6 +164,10 @@ private:
         std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
         Vec3 lo, hi;                          // the current point's path box
+        // The last visited voxel's deepest class reached (the child flags stopped the
+        // descent there, or C^p) and its eq. 5.3 key.
+        int depth = 0;
+        std::uint64_t depthKey = 0;
         std::vector<CandidatePair> pairs;     // this thread's share of the output
     };
     int classOfBox(const AABB& box) const;
@@ -175,7 +182,6 @@ private:
     void visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
                     std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
-    std::uint64_t memoKey(const Voxel& v, int classIndex, KeyMemo* memo) const;
     std::uint64_t ancestorKey(const Voxel& a, int classIndex, bool isStatic);
     void insertRange(Index begin, Index end, bool isStatic);
     static constexpr Index kParallelFrom = 4096;  // fewer points: path queries on one thread
