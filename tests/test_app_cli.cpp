@@ -93,6 +93,19 @@ TEST_F(Cli, UsageErrorsAreBadInput) {
     EXPECT_EQ(tomato("--help").status, 0);
 }
 
+// A bad benchmark option is bad input (2) with a message naming it, and no JSON on
+// stdout; not an internal error.
+TEST_F(Cli, BadBenchOptionsAreBadInput) {
+    const Result tol = tomato("bench sph --quick --match -0.001");
+    EXPECT_EQ(tol.status, 2) << tol.output;
+    EXPECT_NE(tol.output.find("match tolerances must be > 0"), std::string::npos) << tol.output;
+    EXPECT_EQ(tol.output.find("{"), std::string::npos) << tol.output;
+    const Result solver = tomato("bench sph --quick --solvers flip");
+    EXPECT_EQ(solver.status, 2) << solver.output;
+    EXPECT_NE(solver.output.find("unknown solver 'flip'"), std::string::npos) << solver.output;
+    EXPECT_EQ(tomato("bench sph --quick --duration -1").status, 2);
+}
+
 TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + source("scenes/handkerchief.tomato") + " --out " + out.string() +

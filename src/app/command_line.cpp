@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "app/stability_report.h"
 #include "app/study.h"
+#include "core/error.h"
 
 namespace tomato::app {
 
@@ -64,6 +65,13 @@ int runCommandLine(int argc, char** argv) {
     std::vector<int> bench_threads;
     bench->add_option("--solvers", bench_solvers, "sph: solvers to time (default sph dfsph clavet)");
     bench->add_option("--threads", bench_threads, "sph: thread counts (default 1 2); hash, cloth: the thread count");
+    std::vector<double> bench_match;
+    double bench_duration = 0;
+    bench->add_option("--match", bench_match,
+                      "sph: DFSPH density tolerances of the matched ladder (WCSPH's sound speed searched to "
+                      "DFSPH's measured density error at each), e.g. 0.001 0.0002");
+    bench->add_option("--duration", bench_duration, "sph: simulated seconds timed per run (default 0.5)")
+        ->check(CLI::PositiveNumber);
 
     try {
         app.parse(argc, argv);
@@ -81,7 +89,7 @@ int runCommandLine(int argc, char** argv) {
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
     }
-    if (*bench) {
+    if (*bench) try {
         if (bench_what == "cloth") {
             BenchClothOptions o;
             o.quick = bench_quick;
@@ -96,6 +104,8 @@ int runCommandLine(int argc, char** argv) {
             o.sizes = bench_sizes;
             o.solvers = bench_solvers;
             o.threads = bench_threads;
+            o.match_tolerances = bench_match;
+            if (bench_duration > 0) o.duration = bench_duration;
             std::cout << benchSph(o).dump(2) << '\n';
             return kOk;
         }
@@ -105,6 +115,10 @@ int runCommandLine(int argc, char** argv) {
         if (!bench_threads.empty()) o.threads = bench_threads.front();
         std::cout << benchHash(o).dump(2) << '\n';
         return kOk;
+    } catch (const InputError& e) {
+        // A bad benchmark option (e.g. a negative tolerance): nothing printed on stdout.
+        std::cerr << "error: " << e.what() << '\n';
+        return kBadInput;
     }
     if (*stability) return stabilityCommand(stab_opt, std::cout, std::cerr);
     if (*study) return studyScene(study_opt, std::cout, std::cerr);
