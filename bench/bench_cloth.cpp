@@ -10,6 +10,7 @@
 
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
+#include "app/plain_cloth_baseline.h"
 #include "cloth/multigrid.h"
 #include "cloth/explicit_integrators.h"
 #include "cloth/velocity_filter.h"
@@ -18,6 +19,7 @@
 
 using namespace tomato;
 using namespace tomato::cloth;
+using tomato::app::PlainClothBaseline;
 
 namespace {
 
@@ -40,47 +42,18 @@ void explicitStep(benchmark::State& state, Real lambda) {
     state.counters["springs"] = Real(cloth.springs().size());
 }
 
-// Same-run baseline for the peer figure (PEERS.md: 0.63 ms, a small driver): a plain
-// textbook symplectic Euler on the same sheet, forces (eq. 9.7 + projected damping 9.10)
-// and gravity only, no energy check, no filter, one thread. What Cloth::step adds on top
-// (the instability check, pins, the external buffer) is the difference.
+// Same-run baseline for the peer figure (PEERS.md: 0.63 ms, a small driver): the plain
+// textbook symplectic Euler of app/plain_cloth_baseline.h (the one `tomato bench cloth`
+// times too), one thread. What Cloth::step adds on top (the instability check, pins, the
+// external buffer) is the difference.
 void BM_PlainSymplecticEulerBaseline(benchmark::State& state) {
     const int n = int(state.range(0));
-    const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3(0, 1, 0));
-    const Material mat;
-    const auto springs = buildSprings(mesh, mat);
-    struct S {
-        int i, j;
-        double k, rest;
-    };
-    std::vector<S> sp;
-    for (const Spring& s : springs) sp.push_back({s.i, s.j, s.stiffness, s.rest});
-    const auto masses = lumpedMasses(mesh, mat.mass);
-    std::vector<double> inv_m(masses.size());
-    for (std::size_t i = 0; i < masses.size(); ++i) inv_m[i] = 1 / masses[i];
     const auto c = gridCorners(n, n);
-    inv_m[c[0]] = inv_m[c[1]] = 0;
-    Vec3Array x = mesh.rest, v(x.size(), Vec3::Zero()), f(x.size());
-    const double h = 1e-5, d = mat.damping;
-    const auto step = [&] {
-        for (std::size_t i = 0; i < x.size(); ++i) f[i] = masses[i] * kGravity;
-        for (const S& s : sp) {
-            const Vec3 r = x[s.j] - x[s.i];
-            const double l = r.norm();
-            const double mag = s.k * (l - s.rest) + d * (v[s.j] - v[s.i]).dot(r) / l;
-            const Vec3 fs = (mag / l) * r;
-            f[s.i] += fs;
-            f[s.j] -= fs;
-        }
-        for (std::size_t i = 0; i < x.size(); ++i) {
-            v[i] += h * inv_m[i] * f[i];
-            x[i] += h * v[i];
-        }
-    };
-    for (int k = 0; k < 10; ++k) step();
+    PlainClothBaseline plain(makeGrid(n, n, 1, 1, Vec3(0, 1, 0)), Material{}, {c[0], c[1]}, 1e-5, kGravity);
+    for (int k = 0; k < 10; ++k) plain.step();
     for (auto _ : state) {
-        step();
-        benchmark::DoNotOptimize(x.data());
+        plain.step();
+        benchmark::DoNotOptimize(plain.positions().data());
     }
 }
 BENCHMARK(BM_PlainSymplecticEulerBaseline)->Arg(128)->Unit(benchmark::kMillisecond);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "app/plain_cloth_baseline.h"
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
 #include "cloth/linear_solver.h"
@@ -89,43 +90,15 @@ json stepRow(const std::string& label, const IntegratorSettings& s, int n, Real 
             {"stable", t.stable}};
 }
 
-// Same-run baseline for the symplectic Euler target (PEERS.md: a plain driver): the
-// textbook loop on the same sheet, forces (eq. 9.7 + projected damping 9.10) and gravity
-// only, no check, no pins beyond a zero inverse mass, no external buffer. CPU ms per step.
+// Same-run baseline for the symplectic Euler target: the plain textbook loop
+// (app/plain_cloth_baseline.h) on the same sheet. CPU ms per step.
 Real plainSymplecticMs(int n, int reps) {
-    const ClothMesh mesh = sheet(n);
-    const Material mat;
-    struct S {
-        int i, j;
-        double k, rest;
-    };
-    std::vector<S> sp;
-    for (const Spring& s : buildSprings(mesh, mat)) sp.push_back({s.i, s.j, s.stiffness, s.rest});
-    const auto masses = lumpedMasses(mesh, mat.mass);
-    std::vector<double> inv_m(masses.size());
-    for (std::size_t i = 0; i < masses.size(); ++i) inv_m[i] = 1 / masses[i];
-    for (Index p : twoCorners(n)) inv_m[p] = 0;
-    Vec3Array x = mesh.rest, v(x.size(), Vec3::Zero()), f(x.size());
-    const double h = 1e-5, d = mat.damping;
-    const auto step = [&] {
-        for (std::size_t i = 0; i < x.size(); ++i) f[i] = masses[i] * kGravity;
-        for (const S& s : sp) {
-            const Vec3 r = x[s.j] - x[s.i];
-            const double l = r.norm();
-            const Vec3 fs = ((s.k * (l - s.rest) + d * (v[s.j] - v[s.i]).dot(r) / l) / l) * r;
-            f[s.i] += fs;
-            f[s.j] -= fs;
-        }
-        for (std::size_t i = 0; i < x.size(); ++i) {
-            v[i] += h * inv_m[i] * f[i];
-            x[i] += h * v[i];
-        }
-    };
-    for (int k = 0; k < 10; ++k) step();
+    PlainClothBaseline plain(sheet(n), Material{}, twoCorners(n), 1e-5, kGravity);
+    for (int k = 0; k < 10; ++k) plain.step();
     const double cpu0 = processCpuSeconds();
-    for (int k = 0; k < reps; ++k) step();
+    for (int k = 0; k < reps; ++k) plain.step();
     const Real ms = 1e3 * (processCpuSeconds() - cpu0) / reps;
-    volatile double sink = x[x.size() / 2].y();
+    volatile double sink = plain.positions()[plain.positions().size() / 2].y();
     (void)sink;
     return ms;
 }
