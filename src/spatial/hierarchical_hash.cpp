@@ -36,6 +36,18 @@ int dimOf(Real largestEdge) {
     const int k = int((bits >> 52) & 0x7ff) - 1023;
     return (bits & ((std::uint64_t(1) << 52) - 1)) == 0 ? k : k + 1;
 }
+// Capacity for twice the cells asked for when a table must grow: the first step sizes
+// the tables for the triangles alone (the particles are counted when they are inserted),
+// the second for triangles and particles. Growing within the capacity keeps the pages
+// the first step touched instead of faulting in a second, larger table (unused capacity
+// is address space only: its pages are never touched).
+template <class Cell>
+void reserveTable(std::vector<Cell>& cells, std::uint64_t m) {
+    if (cells.capacity() < m) {
+        cells.clear();
+        cells.reserve(2 * m);
+    }
+}
 }  // namespace
 
 void HierarchicalHash::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
@@ -67,6 +79,7 @@ void HierarchicalHash::addClass(int exponent) {
     ClassTable t;
     t.exponent = exponent;
     t.inverseCell = std::ldexp(Real(1), -exponent);
+    reserveTable(t.cells, tableSize_);
     t.cells.assign(tableSize_, Cell{});
     staticValid_ = false;  // every key below the new class changes (eq. 5.3)
     auto at = std::find_if(classes_.begin(), classes_.end(), [&](const ClassTable& c) { return c.exponent < exponent; });
@@ -76,7 +89,10 @@ void HierarchicalHash::addClass(int exponent) {
 void HierarchicalHash::resizeTables(std::uint64_t m) {
     tableSize_ = m;
     modulus_ = PrimeModulus(m);
-    for (ClassTable& t : classes_) t.cells.assign(m, Cell{});
+    for (ClassTable& t : classes_) {
+        reserveTable(t.cells, m);
+        t.cells.assign(m, Cell{});
+    }
     staticValid_ = false;
 }
 

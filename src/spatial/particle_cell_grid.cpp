@@ -51,7 +51,7 @@ void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
 std::size_t ParticleCellGrid::memoryBytes() const {
     std::size_t bytes = bytesOf(keys_) + bytesOf(cellStart_) + bytesOf(sx_) + bytesOf(sy_) + bytesOf(sz_) +
                         bytesOf(sortedId_);
-    bytes += bytesOf(listStart_) + bytesOf(firstUnit_);
+    bytes += bytesOf(listStart_) + bytesOf(firstUnit_) + bytesOf(rank_);
     for (const ListBuffer& b : buffers_) bytes += b.capacity * sizeof(Index);
     return bytes;
 }
@@ -66,6 +66,14 @@ Voxel ParticleCellGrid::voxelOfPoint(Real x, Real y, Real z) const {
         v.z = std::clamp<VoxelIndex>(v.z, 0, dims_[2] - 1);
     }
     return v;
+}
+
+VoxelIndex ParticleCellGrid::binOf(Real x) const {
+    // Monotone in x (a rounded subtraction and product, then a clamp): a point at or
+    // right of x is never in a bin left of binOf(x). Below the origin: bin 0.
+    // The clamp to [0, rowBins_ - 0.5] is done on the double (also monotone), so the
+    // truncation gives a valid bin without a second clamp.
+    return VoxelIndex(std::min(std::max((x - origin_.x()) * inverseBin_, Real(0)), Real(rowBins_) - Real(0.5)));
 }
 
 Voxel ParticleCellGrid::voxelOfSorted(Index p) const { return voxelOfPoint(sx_[p], sy_[p], sz_[p]); }
@@ -99,16 +107,36 @@ void ParticleCellGrid::sort(const Vec3Array& points, Real radius) {
         dims_[a] = d < kMaxVoxelCoordinate ? VoxelIndex(d) : VoxelIndex(kMaxVoxelCoordinate);
     }
     dense_ = cells <= Real(8) * n_ + 4096;
-    buckets_ = dense_ ? std::uint64_t(cells) : nextPrime(2 * std::uint64_t(n_) + 1);
+    // About one particle per x bin, at most 8 bins per cell (the bins are only worth
+    // their index arithmetic where a cell holds several particles).
+    bins_ = 1;
+    if (dense_)
+        while (bins_ < 8 && Real(2 * bins_) * cells <= Real(n_)) bins_ *= 2;
+    rowBins_ = dims_[0] * bins_;
+    inverseBin_ = inverseCell_ * Real(bins_);  // a power of two: exact
+    buckets_ = dense_ ? std::uint64_t(cells) * std::uint64_t(bins_) : nextPrime(2 * std::uint64_t(n_) + 1);
 
     resizeWithHeadroom(keys_, n_);
     resizeWithHeadroom(cellStart_, buckets_ + 1);
     std::fill(cellStart_.begin(), cellStart_.end(), 0);
-    for (Index i = 0; i < n_; ++i) {
-        const Vec3& p = points[i];
-        const std::uint64_t k = bucketOf(voxelOfPoint(p.x(), p.y(), p.z()));
-        keys_[i] = std::uint32_t(k);
-        ++cellStart_[k + 1];
+    if (dense_) {
+        // Every coordinate is >= the origin (the box minimum), so truncation is floor.
+        const Real oy = origin_.y(), oz = origin_.z();
+        for (Index i = 0; i < n_; ++i) {
+            const Vec3& p = points[i];
+            const VoxelIndex y = std::min(VoxelIndex((p.y() - oy) * inverseCell_), dims_[1] - 1);
+            const VoxelIndex z = std::min(VoxelIndex((p.z() - oz) * inverseCell_), dims_[2] - 1);
+            const std::uint64_t k = std::uint64_t(binOf(p.x()) + rowBins_ * (y + dims_[1] * z));
+            keys_[i] = std::uint32_t(k);
+            ++cellStart_[k + 1];
+        }
+    } else {
+        for (Index i = 0; i < n_; ++i) {
+            const Vec3& p = points[i];
+            const std::uint64_t k = bucketOf(voxelOfPoint(p.x(), p.y(), p.z()));
+            keys_[i] = std::uint32_t(k);
+            ++cellStart_[k + 1];
+        }
     }
     for (std::uint64_t k = 0; k < buckets_; ++k) cellStart_[k + 1] += cellStart_[k];
     resizeWithHeadroom(sx_, n_);
@@ -116,18 +144,21 @@ void ParticleCellGrid::sort(const Vec3Array& points, Real radius) {
     resizeWithHeadroom(sz_, n_);
     resizeWithHeadroom(sortedId_, n_);
     // Counting sort: cellStart_[k] walks to the end of bucket k, then is shifted back.
+    const bool small = n_ < kParallelFrom;
+    if (small) resizeWithHeadroom(rank_, n_);
     for (Index i = 0; i < n_; ++i) {
         const Index p = cellStart_[keys_[i]]++;
         sx_[p] = points[i].x();
         sy_[p] = points[i].y();
         sz_[p] = points[i].z();
         sortedId_[p] = i;
+        if (small) rank_[i] = p;
     }
     for (std::uint64_t k = buckets_; k > 0; --k) cellStart_[k] = cellStart_[k - 1];
     cellStart_[0] = 0;
 }
 
-int ParticleCellGrid::gatherHashed(const Voxel& c, Row* rows) const {
+int ParticleCellGrid::gatherHashed(const Voxel& c, IndexRange* rows) const {
     // Several neighbour cells may share a bucket (a hash conflict): visit it once.
     std::uint64_t seen[27];
     int nSeen = 0, count = 0;
@@ -138,30 +169,53 @@ int ParticleCellGrid::gatherHashed(const Voxel& c, Row* rows) const {
                 if (std::find(seen, seen + nSeen, k) != seen + nSeen) continue;
                 seen[nSeen++] = k;
                 const Index b = cellStart_[k], e = cellStart_[k + 1];
-                if (b < e) rows[count++] = {b, e, false, 0, 0, 0, 0};
+                if (b < e) rows[count++] = {b, e};
             }
     return count;
 }
 
-int ParticleCellGrid::gatherDense(VoxelIndex x, VoxelIndex y, VoxelIndex z, Row* rows) const {
-    // One row = the cells x-1, x, x+1 at one (y, z): contiguous in cell order.
-    int nRows = 0;
+void ParticleCellGrid::denseUnit(Index zy, DenseUnit& u) const {
+    // The <= 9 rows of cells at (y-1..y+1, z-1..z+1); empty rows are left out.
+    const VoxelIndex y = zy % dims_[1], z = zy / dims_[1];
+    u.nRows = 0;
     for (VoxelIndex rz = std::max<VoxelIndex>(z - 1, 0); rz <= std::min(z + 1, dims_[2] - 1); ++rz)
         for (VoxelIndex ry = std::max<VoxelIndex>(y - 1, 0); ry <= std::min(y + 1, dims_[1] - 1); ++ry) {
-            const VoxelIndex row = dims_[0] * (ry + dims_[1] * rz);
-            Row& r = rows[nRows];
-            r.begin = cellStart_[row + std::max<VoxelIndex>(x - 1, 0)];
-            r.end = cellStart_[row + std::min(x + 1, dims_[0] - 1) + 1];
-            if (r.begin == r.end) continue;
-            // A corner row (both y and z differ) may be out of reach of a given particle.
-            r.prune = ry != y && rz != z;
-            r.ylo = origin_.y() + Real(ry) * cell_;
-            r.yhi = r.ylo + cell_;
-            r.zlo = origin_.z() + Real(rz) * cell_;
-            r.zhi = r.zlo + cell_;
-            ++nRows;
+            const std::uint64_t base = std::uint64_t(rowBins_ * (ry + dims_[1] * rz));
+            if (cellStart_[base] == cellStart_[base + std::uint64_t(rowBins_)]) continue;
+            u.rows[u.nRows++] = {base, int(ry - y), int(rz - z)};
         }
-    return nRows;
+    u.ylo = origin_.y() + Real(y) * cell_;
+    u.yhi = u.ylo + cell_;
+    u.zlo = origin_.z() + Real(z) * cell_;
+    u.zhi = u.zlo + cell_;
+}
+
+inline int ParticleCellGrid::denseRuns(const DenseUnit& u, Real px, Real py, Real pz, IndexRange* runs,
+                                       std::size_t& candidates) const {
+    // In each neighbour row, only the x bins that overlap [x - h, x + h]. With w = cell_
+    // >= r and d the particle's distance to the row in (y, z), a point of the row within
+    // r lies within the half chord sqrt(r^2 - d^2) <= r - d^2 / (2 r) <= w - d^2 / (2 w)
+    // = h in x (sqrt(1 - t) <= 1 - t / 2): no square root, and exact, since w exceeds r by
+    // more than the rounding of d, of h and of x -+ h, and binOf is monotone. A row with
+    // d > w is skipped (only corner rows can be).
+    const Real w = cell_, w2 = cell_ * cell_, inv2w = 1 / (2 * cell_);
+    // Squared (y, z) distances to the rows below, at and above the particle's own.
+    const Real by = std::max(py - u.ylo, Real(0)), ay = std::max(u.yhi - py, Real(0));
+    const Real bz = std::max(pz - u.zlo, Real(0)), az = std::max(u.zhi - pz, Real(0));
+    const Real dy2[3] = {by * by, 0, ay * ay}, dz2[3] = {bz * bz, 0, az * az};
+    int nRuns = 0;
+    for (int i = 0; i < u.nRows; ++i) {
+        const DenseRow& r = u.rows[i];
+        const Real d2 = dy2[r.dy + 1] + dz2[r.dz + 1];
+        if (d2 > w2) continue;
+        const Real h = w - d2 * inv2w;
+        const Index b = cellStart_[r.base + std::uint64_t(binOf(px - h))];
+        const Index e = cellStart_[r.base + std::uint64_t(binOf(px + h)) + 1];
+        runs[nRuns] = {b, e};
+        nRuns += b < e;
+        candidates += std::size_t(e - b);
+    }
+    return nRuns;
 }
 
 Index ParticleCellGrid::unitCount() const {
@@ -169,38 +223,7 @@ Index ParticleCellGrid::unitCount() const {
 }
 
 Index ParticleCellGrid::unitStart(Index u) const {
-    return cellStart_[dense_ ? std::uint64_t(u) * std::uint64_t(dims_[0]) : std::uint64_t(u)];
-}
-
-template <class PerCell>
-void ParticleCellGrid::forEachCell(Index unitBegin, Index unitEnd, PerCell&& perCell) const {
-    // A unit is a row of cells along x (dense grid) or one bucket (hashed cells): either
-    // way a contiguous run of sorted particles.
-    Row rows[27];
-    if (dense_) {
-        for (Index zy = unitBegin; zy < unitEnd; ++zy) {
-            const VoxelIndex y = zy % dims_[1], z = zy / dims_[1];
-            for (VoxelIndex x = 0; x < dims_[0]; ++x) {
-                const std::uint64_t k = std::uint64_t(x + dims_[0] * zy);
-                const Index a = cellStart_[k], b = cellStart_[k + 1];
-                if (a == b) continue;
-                perCell(a, b, rows, gatherDense(x, y, z, rows));
-            }
-        }
-    } else {
-        for (Index k = unitBegin; k < unitEnd; ++k) {
-            Index a = cellStart_[k];
-            const Index bucketEnd = cellStart_[k + 1];
-            while (a < bucketEnd) {
-                // A run of particles of the same cell (a bucket may mix cells).
-                const Voxel c = voxelOfSorted(a);
-                Index b = a + 1;
-                while (b < bucketEnd && voxelOfSorted(b) == c) ++b;
-                perCell(a, b, rows, gatherHashed(c, rows));
-                a = b;
-            }
-        }
-    }
+    return cellStart_[dense_ ? std::uint64_t(u) * std::uint64_t(rowBins_) : std::uint64_t(u)];
 }
 
 void ParticleCellGrid::ListBuffer::reserve(std::size_t needed) {
@@ -215,21 +238,118 @@ void ParticleCellGrid::ListBuffer::reserve(std::size_t needed) {
     capacity = grown;
 }
 
-static inline bool rowOutOfReach(bool prune, Real ylo, Real yhi, Real zlo, Real zhi, Real py, Real pz, Real rs2) {
-    if (!prune) return false;
-    const Real dy = std::max({ylo - py, py - yhi, Real(0)});
-    const Real dz = std::max({zlo - pz, pz - zhi, Real(0)});
-    return dy * dy + dz * dz > rs2;
+void ParticleCellGrid::listsOfUnits(Index unitBegin, Index unitEnd, Real radius, RadiusKernel kernel, ListBuffer& buf,
+                                    Index* offsets) {
+    const Real r2 = radius * radius;
+    const Real* X = sx_.data();
+    const Real* Y = sy_.data();
+    const Real* Z = sz_.data();
+    const Index* ids = sortedId_.data();
+    IndexRange runs[27];
+    // One particle: its runs are already in `runs`, `candidates` their total length.
+    auto emit = [&](Index p, int nRuns, std::size_t candidates) {
+        buf.reserve(buf.size + candidates + 4);  // the kernel may write 4 ids past the hits
+        Index* const start = buf.data.get() + buf.size;
+        Index* const dst = kernel(X[p], Y[p], Z[p], r2, X, Y, Z, ids, runs, nRuns, start);
+        listStart_[p] = Index(buf.size);
+        buf.size += std::size_t(dst - start);
+        offsets[ids[p] + 1] = Index(dst - start);
+    };
+    if (dense_) {
+        DenseUnit u;
+        for (Index zy = unitBegin; zy < unitEnd; ++zy) {
+            denseUnit(zy, u);
+            const Index pEnd = cellStart_[std::uint64_t(zy + 1) * std::uint64_t(rowBins_)];
+            for (Index p = cellStart_[std::uint64_t(zy) * std::uint64_t(rowBins_)]; p < pEnd; ++p) {
+                std::size_t candidates = 0;
+                const int nRuns = denseRuns(u, X[p], Y[p], Z[p], runs, candidates);
+                emit(p, nRuns, candidates);
+            }
+        }
+        return;
+    }
+    for (Index k = unitBegin; k < unitEnd; ++k) {
+        Index a = cellStart_[k];
+        const Index bucketEnd = cellStart_[k + 1];
+        while (a < bucketEnd) {
+            // A run of particles of the same cell (a bucket may mix cells).
+            const Voxel c = voxelOfSorted(a);
+            Index b = a + 1;
+            while (b < bucketEnd && voxelOfSorted(b) == c) ++b;
+            const int nRuns = gatherHashed(c, runs);
+            std::size_t candidates = 0;
+            for (int i = 0; i < nRuns; ++i) candidates += std::size_t(runs[i].end - runs[i].begin);
+            for (Index p = a; p < b; ++p) emit(p, nRuns, candidates);
+            a = b;
+        }
+    }
+}
+
+void ParticleCellGrid::listsInCallerOrder(Real radius, RadiusKernel kernel, NeighbourLists& out) {
+    const Real r2 = radius * radius;
+    const Real* X = sx_.data();
+    const Real* Y = sy_.data();
+    const Real* Z = sz_.data();
+    const Index* ids = sortedId_.data();
+    Index* offsets = out.offsets.data();
+    std::vector<Index>& indices = out.indices;
+    // Capacity for the expected lists (the last build's length, or ~50 at first), but
+    // the size grows only a page or so ahead of what is written: resize() zero-fills, and
+    // on a fresh structure each page it touches is a page fault (several microseconds on
+    // a virtual machine). A steady state writes almost no zeros and allocates nothing.
+    const double perParticle = lastPerParticle_ > 0 ? lastPerParticle_ * 1.05 + 2 : 50;
+    const std::size_t expected = std::size_t(double(n_) * perParticle) + 64;
+    if (indices.capacity() < expected) indices.reserve(expected);
+    std::size_t pos = 0;
+    offsets[0] = 0;
+    IndexRange runs[27];
+    int nRuns = 0;
+    std::size_t candidates = 0;
+    DenseUnit u;
+    std::uint64_t unitFirst = 1, unitLast = 0;  // the bucket range of the unit in `u` (none yet)
+    Voxel cell{};
+    bool haveCell = false;
+    for (Index i = 0; i < n_; ++i) {
+        const Index p = rank_[i];
+        if (dense_) {
+            // Consecutive particles often share a row of cells (its rows are kept).
+            const std::uint64_t key = keys_[i];
+            if (key < unitFirst || key >= unitLast) {
+                const std::uint64_t zy = key / std::uint64_t(rowBins_);
+                denseUnit(Index(zy), u);
+                unitFirst = zy * std::uint64_t(rowBins_);
+                unitLast = unitFirst + std::uint64_t(rowBins_);
+            }
+            candidates = 0;
+            nRuns = denseRuns(u, X[p], Y[p], Z[p], runs, candidates);
+        } else {
+            const Voxel c = voxelOfSorted(p);
+            if (!haveCell || !(c == cell)) {
+                cell = c;
+                haveCell = true;
+                nRuns = gatherHashed(c, runs);
+                candidates = 0;
+                for (int k = 0; k < nRuns; ++k) candidates += std::size_t(runs[k].end - runs[k].begin);
+            }
+        }
+        const std::size_t need = pos + candidates + 4;  // the kernel may write 4 ids past the hits
+        if (need > indices.size()) indices.resize(std::max(need, std::min(indices.capacity(), indices.size() + 1024)));
+        Index* const start = indices.data() + pos;
+        pos += std::size_t(kernel(X[p], Y[p], Z[p], r2, X, Y, Z, ids, runs, nRuns, start) - start);
+        offsets[i + 1] = Index(pos);
+    }
+    indices.resize(pos);
+    lastPerParticle_ = n_ > 0 ? double(pos) / double(n_) : 0;
 }
 
 void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
     sort(points, radius);
-    const Real r2 = radius * radius;
-    const Real rs2 = cell_ * cell_;
     const RadiusKernel kernel = bestRadiusKernel();
-    const Real* X = sx_.data();
-    const Real* Y = sy_.data();
-    const Real* Z = sz_.data();
+    if (n_ < kParallelFrom) {
+        resizeWithHeadroom(out.offsets, std::size_t(n_) + 1);
+        listsInCallerOrder(radius, kernel, out);
+        return;
+    }
     const Index* ids = sortedId_.data();
     // Small sets are all in cache: a parallel region would cost more than it saves.
     const int threads = n_ < kParallelFrom ? 1 : omp_get_max_threads();
@@ -258,32 +378,21 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
         firstUnit[t] = lo;
     }
     auto particleOfUnit = [&](Index u) { return u >= unitCount() ? n_ : unitStart(u); };
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
-        // A loop, in case the team is smaller than asked: every share is done once.
-        for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
-            ListBuffer& buf = buffers_[std::size_t(t)];
-            buf.size = 0;
-            const Index pBegin = particleOfUnit(firstUnit[t]), pEnd = particleOfUnit(firstUnit[t + 1]);
-            buf.reserve(std::size_t(double(pEnd - pBegin) * perParticle) + 64);
-            forEachCell(firstUnit[t], firstUnit[t + 1], [&](Index a, Index b, const Row* rows, int nRows) {
-                std::size_t candidates = 4;
-                for (int i = 0; i < nRows; ++i) candidates += std::size_t(rows[i].end - rows[i].begin);
-                for (Index p = a; p < b; ++p) {
-                    buf.reserve(buf.size + candidates);  // the kernel may write 4 ids past the hits
-                    Index* const start = buf.data.get() + buf.size;
-                    Index* dst = start;
-                    const Real px = X[p], py = Y[p], pz = Z[p];
-                    for (int i = 0; i < nRows; ++i) {
-                        const Row& r = rows[i];
-                        if (rowOutOfReach(r.prune, r.ylo, r.yhi, r.zlo, r.zhi, py, pz, rs2)) continue;
-                        dst = kernel(px, py, pz, r2, X, Y, Z, ids, r.begin, r.end, dst);
-                    }
-                    listStart_[p] = Index(buf.size);
-                    buf.size += std::size_t(dst - start);
-                    offsets[ids[p] + 1] = Index(dst - start);
-                }
-            });
+    auto pass1 = [&](int t) {
+        ListBuffer& buf = buffers_[std::size_t(t)];
+        buf.size = 0;
+        const Index pBegin = particleOfUnit(firstUnit[t]), pEnd = particleOfUnit(firstUnit[t + 1]);
+        buf.reserve(std::size_t(double(pEnd - pBegin) * perParticle) + 64);
+        listsOfUnits(firstUnit[t], firstUnit[t + 1], radius, kernel, buf, offsets);
+    };
+    // One thread: no parallel region at all (its start-up is not free even when empty).
+    if (threads == 1) {
+        pass1(0);
+    } else {
+#pragma omp parallel num_threads(threads)
+        {
+            // A loop, in case the team is smaller than asked: every share is done once.
+            for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) pass1(t);
         }
     }
     // Offsets in the caller's order, then pass 2 (in parallel): each list copied to its place.
@@ -297,15 +406,20 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
     }
     out.indices.resize(total);
     Index* indices = out.indices.data();
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
-        for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) {
-            const Index* src = buffers_[std::size_t(t)].data.get();
-            const Index pBegin = particleOfUnit(firstUnit[t]), pEnd = particleOfUnit(firstUnit[t + 1]);
-            for (Index p = pBegin; p < pEnd; ++p) {
-                const Index length = offsets[ids[p] + 1] - offsets[ids[p]];
-                std::copy(src + listStart_[p], src + listStart_[p] + length, indices + offsets[ids[p]]);
-            }
+    auto pass2 = [&](int t) {
+        const Index* src = buffers_[std::size_t(t)].data.get();
+        const Index pBegin = particleOfUnit(firstUnit[t]), pEnd = particleOfUnit(firstUnit[t + 1]);
+        for (Index p = pBegin; p < pEnd; ++p) {
+            const Index length = offsets[ids[p] + 1] - offsets[ids[p]];
+            std::copy(src + listStart_[p], src + listStart_[p] + length, indices + offsets[ids[p]]);
+        }
+    };
+    if (threads == 1) {
+        pass2(0);
+    } else {
+#pragma omp parallel num_threads(threads)
+        {
+            for (int t = omp_get_thread_num(); t < threads; t += omp_get_num_threads()) pass2(t);
         }
     }
 }
@@ -329,10 +443,13 @@ void ParticleCellGrid::particlesNearBox(const AABB& box, Real radius, std::vecto
         if (lo.x() - origin_.x() > cell_ * Real(dims_[0]) || hi.x() < origin_.x()) return;
         if (lo.y() - origin_.y() > cell_ * Real(dims_[1]) || hi.y() < origin_.y()) return;
         if (lo.z() - origin_.z() > cell_ * Real(dims_[2]) || hi.z() < origin_.z()) return;
+        // The x bins of [lo.x, hi.x], one more on each side against rounding in lo, hi.
+        const VoxelIndex bx0 = std::max<VoxelIndex>(binOf(lo.x()) - 1, 0);
+        const VoxelIndex bx1 = std::min<VoxelIndex>(binOf(hi.x()) + 1, rowBins_ - 1);
         for (VoxelIndex z = a.z; z <= b.z; ++z)
             for (VoxelIndex y = a.y; y <= b.y; ++y) {
-                const VoxelIndex row = dims_[0] * (y + dims_[1] * z);
-                for (Index p = cellStart_[row + a.x]; p < cellStart_[row + b.x + 1]; ++p) test(p);
+                const VoxelIndex row = rowBins_ * (y + dims_[1] * z);
+                for (Index p = cellStart_[row + bx0]; p < cellStart_[row + bx1 + 1]; ++p) test(p);
             }
         return;
     }

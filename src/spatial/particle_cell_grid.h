@@ -8,7 +8,12 @@
 // (PEERS.md: the gap between grid-ordered and shuffled input is memory locality).
 //
 // Where the particles' bounding box holds at most ~8 cells per particle the cells form
-// a dense grid (no hash conflicts at all); otherwise (particles far apart, e.g. two
+// a dense grid (no hash conflicts at all). There each cell is cut along x into S bins
+// of size r / S (S = 1..8, about one particle per bin; particles in cell order are then
+// also in x order within a row of cells), and a particle tests, in each of its <= 9
+// neighbour rows, only the bins that overlap [x - r, x + r] instead of three whole
+// cells: about 2.1 r of each row instead of 3 r, a third fewer distance tests.
+// Otherwise (particles far apart, e.g. two
 // clusters at +-1e6) cells are hashed with eq. 5.2 into a prime-sized table and the few
 // conflicting cells in a bucket are told apart by their coordinates.
 //
@@ -28,6 +33,7 @@
 #include "core/types.h"
 #include "spatial/cell_hash.h"
 #include "spatial/neighbour_lists.h"
+#include "spatial/radius_kernel.h"
 
 namespace tomato::spatial {
 
@@ -51,26 +57,34 @@ public:
 
     Real cellSize() const { return cell_; }
     bool dense() const { return dense_; }
+    int xBinsPerCell() const { return int(bins_); }  // dense grid: x bins per cell (1..8)
     std::size_t memoryBytes() const;
 
 private:
-    // A contiguous run [begin, end) of sorted particles to test; in the dense grid the
-    // cells x-1..x+1 of one (y, z) row, with its y/z extent for pruning corner rows.
-    struct Row {
-        Index begin, end;
-        bool prune;
-        Real ylo, yhi, zlo, zhi;
+    // One neighbour row of a dense-grid row of cells: its first bin, and on which side
+    // of the particle's own row it lies in y and in z (-1, 0, +1).
+    struct DenseRow {
+        std::uint64_t base;
+        int dy, dz;
     };
+    // A row of cells of the dense grid (a unit) and its non-empty neighbour rows.
+    struct DenseUnit {
+        DenseRow rows[9];
+        int nRows = 0;
+        Real ylo = 0, yhi = 0, zlo = 0, zhi = 0;  // the row's own (y, z) extent
+    };
+    void denseUnit(Index zy, DenseUnit& u) const;
+    // The runs of sorted particles a particle of unit u tests; returns their count and
+    // adds their total length to `candidates`.
+    int denseRuns(const DenseUnit& u, Real px, Real py, Real pz, IndexRange* runs, std::size_t& candidates) const;
     Voxel voxelOfSorted(Index p) const;
     Voxel voxelOfPoint(Real x, Real y, Real z) const;
     std::uint64_t bucketOf(const Voxel& v) const;
-    int gatherHashed(const Voxel& c, Row* rows) const;
-    int gatherDense(VoxelIndex x, VoxelIndex y, VoxelIndex z, Row* rows) const;
-    // Calls perCell(begin, end, rows, nRows) for every non-empty cell of units
-    // [unitBegin, unitEnd) (a unit: one x-row of the dense grid, or one bucket).
-    template <class PerCell>
-    void forEachCell(Index unitBegin, Index unitEnd, PerCell&& perCell) const;
+    int gatherHashed(const Voxel& c, IndexRange* runs) const;
+    // The x bin of a coordinate in the dense grid, clamped to the grid.
+    VoxelIndex binOf(Real x) const;
     Index unitCount() const;
+    // A unit: one row of cells along x (dense grid) or one bucket (hashed cells).
     Index unitStart(Index u) const;  // first sorted particle of unit u
     // Below this many particles the lists are built on one thread.
     static constexpr Index kParallelFrom = 8192;
@@ -80,10 +94,20 @@ private:
         std::size_t capacity = 0, size = 0;
         void reserve(std::size_t needed);
     };
+    // Pass 1 of build() for the units [unitBegin, unitEnd): each particle's list, in
+    // sorted order, into buf; listStart_ and the list lengths (offsets[id + 1]) filled.
+    void listsOfUnits(Index unitBegin, Index unitEnd, Real radius, RadiusKernel kernel, ListBuffer& buf,
+                      Index* offsets);
+    // Small sets (n < kParallelFrom, one thread): the lists computed in the caller's
+    // order, straight into out (no buffer, no copy pass; all of it is in cache anyway).
+    void listsInCallerOrder(Real radius, RadiusKernel kernel, NeighbourLists& out);
 
     Real cell_ = 0, inverseCell_ = 0;
     Vec3 origin_ = Vec3::Zero();
     VoxelIndex dims_[3] = {0, 0, 0};
+    VoxelIndex bins_ = 1;     // dense grid: x bins per cell (S)
+    VoxelIndex rowBins_ = 0;  // dense grid: x bins per row of cells, dims_[0] * bins_
+    Real inverseBin_ = 0;     // bins_ / cell_
     bool dense_ = true;
     std::uint64_t buckets_ = 0;
     Index n_ = 0;
@@ -92,6 +116,7 @@ private:
     std::vector<Index> cellStart_;        // buckets_ + 1: the sorted range of each bucket
     std::vector<Real> sx_, sy_, sz_;      // positions in cell order
     std::vector<Index> sortedId_;         // caller index of each sorted particle
+    std::vector<Index> rank_;             // n < kParallelFrom: sorted position of each caller index
     std::vector<ListBuffer> buffers_;  // per thread
     std::vector<Index> listStart_;     // per sorted particle: where its list starts in its thread's buffer
     std::vector<Index> firstUnit_;     // per thread + 1: its share of the units
