@@ -182,7 +182,7 @@ void ParticleCellGrid::denseUnit(Index zy, DenseUnit& u) const {
         for (VoxelIndex ry = std::max<VoxelIndex>(y - 1, 0); ry <= std::min(y + 1, dims_[1] - 1); ++ry) {
             const std::uint64_t base = std::uint64_t(rowBins_ * (ry + dims_[1] * rz));
             if (cellStart_[base] == cellStart_[base + std::uint64_t(rowBins_)]) continue;
-            u.rows[u.nRows++] = {base, int(ry - y), int(rz - z)};
+            u.rows[u.nRows++] = {base, int(ry - y + 1) + 3 * int(rz - z + 1)};
         }
     u.ylo = origin_.y() + Real(y) * cell_;
     u.yhi = u.ylo + cell_;
@@ -202,11 +202,13 @@ inline int ParticleCellGrid::denseRuns(const DenseUnit& u, Real px, Real py, Rea
     // Squared (y, z) distances to the rows below, at and above the particle's own.
     const Real by = std::max(py - u.ylo, Real(0)), ay = std::max(u.yhi - py, Real(0));
     const Real bz = std::max(pz - u.zlo, Real(0)), az = std::max(u.zhi - pz, Real(0));
-    const Real dy2[3] = {by * by, 0, ay * ay}, dz2[3] = {bz * bz, 0, az * az};
+    const Real by2 = by * by, ay2 = ay * ay, bz2 = bz * bz, az2 = az * az;
+    // Indexed by DenseRow::side: (dy + 1) + 3 (dz + 1).
+    const Real sideD2[9] = {by2 + bz2, bz2, ay2 + bz2, by2, 0, ay2, by2 + az2, az2, ay2 + az2};
     int nRuns = 0;
     for (int i = 0; i < u.nRows; ++i) {
         const DenseRow& r = u.rows[i];
-        const Real d2 = dy2[r.dy + 1] + dz2[r.dz + 1];
+        const Real d2 = sideD2[r.side];
         if (d2 > w2) continue;
         const Real h = w - d2 * inv2w;
         const Index b = cellStart_[r.base + std::uint64_t(binOf(px - h))];

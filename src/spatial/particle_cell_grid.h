@@ -61,11 +61,11 @@ public:
     std::size_t memoryBytes() const;
 
 private:
-    // One neighbour row of a dense-grid row of cells: its first bin, and on which side
-    // of the particle's own row it lies in y and in z (-1, 0, +1).
+    // One neighbour row of a dense-grid row of cells: its first bin, and where it lies
+    // relative to the particle's own row, (dy + 1) + 3 (dz + 1) with dy, dz in -1..1.
     struct DenseRow {
         std::uint64_t base;
-        int dy, dz;
+        int side;
     };
     // A row of cells of the dense grid (a unit) and its non-empty neighbour rows.
     struct DenseUnit {
