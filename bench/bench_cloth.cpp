@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
@@ -268,6 +270,85 @@ void BM_FilterCost(benchmark::State& state) {
     state.SetLabel(mode == 0 ? "no filter" : mode == 1 ? "all springs" : "structural");
 }
 BENCHMARK(BM_FilterCost)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// A floor for the filter's cost (issue 3: "at most 5 % of a symplectic Euler step"). The
+// cheapest conceivable form of Algorithm 1's exchange on a regular N x N grid: structure
+// of arrays, padded rows (no border tests), each vertex gathering its 12 spring
+// neighbours (structural, shear, bend) as acc_i = sum_d c_d w_(i+o_d) - (sum_d c_d) w_i,
+// one FMA per neighbour and component, fully vectorised, no kick, no position update, no
+// AoS <-> SoA conversion. Arg 0: 0 = one weight per direction (exact only inside a
+// uniform sheet), 1 = a weight per vertex and direction (what borders, pins and masses
+// need); arg 1: instruction set 0 = the build's (x86-64 baseline, SSE2), 1 = AVX2 + FMA,
+// 2 = AVX-512. Whatever Cloth::step does, its filter cannot cost less than this.
+struct FilterFloorGrid {
+    static constexpr int N = 128, P = N + 4;  // 2 halo cells on every side (bend springs)
+    std::vector<double> w[3], out[3], coef, csum;
+    FilterFloorGrid() : coef(12 * std::size_t(N) * N, 0.1), csum(std::size_t(N) * N, 1.2) {
+        for (int a = 0; a < 3; ++a) {
+            w[a].assign(std::size_t(P) * P, 0.0);
+            out[a].assign(std::size_t(N) * N, 0.0);
+            for (int k = 0; k < P * P; ++k) w[a][k] = 1e-3 * (k % 97) - 0.01 * a;
+        }
+    }
+};
+
+template <bool kPerVertex>
+[[gnu::always_inline]] inline void filterFloorSweep(FilterFloorGrid& g) {
+    constexpr int N = FilterFloorGrid::N, P = FilterFloorGrid::P;
+    constexpr int off[12] = {1, -1, P, -P, P + 1, P - 1, -P + 1, -P - 1, 2, -2, 2 * P, -2 * P};
+    for (int r = 0; r < N; ++r) {
+        const std::size_t base = std::size_t(r + 2) * P + 2, row = std::size_t(r) * N;
+        const double* __restrict X = g.w[0].data() + base;
+        const double* __restrict Y = g.w[1].data() + base;
+        const double* __restrict Z = g.w[2].data() + base;
+        double* __restrict ox = g.out[0].data() + row;
+        double* __restrict oy = g.out[1].data() + row;
+        double* __restrict oz = g.out[2].data() + row;
+        const double* __restrict C = g.coef.data() + 12 * row;
+        const double* __restrict S = g.csum.data() + row;
+#pragma GCC ivdep
+        for (int i = 0; i < N; ++i) {
+            const double q = kPerVertex ? S[i] : 1.2;
+            double sx = -q * X[i], sy = -q * Y[i], sz = -q * Z[i];
+            for (int k = 0; k < 12; ++k) {
+                const double ck = kPerVertex ? C[k * N + i] : 0.1;
+                sx += ck * X[i + off[k]], sy += ck * Y[i + off[k]], sz += ck * Z[i + off[k]];
+            }
+            ox[i] = X[i] + sx, oy[i] = Y[i] + sy, oz[i] = Z[i] + sz;
+        }
+    }
+}
+template <bool kPerVertex>
+void filterFloorBase(FilterFloorGrid& g) { filterFloorSweep<kPerVertex>(g); }
+template <bool kPerVertex>
+[[gnu::target("avx2,fma")]] void filterFloorAvx2(FilterFloorGrid& g) { filterFloorSweep<kPerVertex>(g); }
+template <bool kPerVertex>
+[[gnu::target("avx512f,avx512vl,fma,prefer-vector-width=512")]] void filterFloorAvx512(FilterFloorGrid& g) {
+    filterFloorSweep<kPerVertex>(g);
+}
+
+void BM_FilterFloor(benchmark::State& state) {
+    const bool perVertex = state.range(0) != 0;
+    const int isa = int(state.range(1));
+    if ((isa == 1 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) ||
+        (isa == 2 && !__builtin_cpu_supports("avx512f"))) {
+        state.SkipWithError("instruction set not supported by this CPU");
+        return;
+    }
+    using Sweep = void (*)(FilterFloorGrid&);
+    const Sweep table[2][3] = {{filterFloorBase<false>, filterFloorAvx2<false>, filterFloorAvx512<false>},
+                               {filterFloorBase<true>, filterFloorAvx2<true>, filterFloorAvx512<true>}};
+    const Sweep sweep = table[perVertex][isa];
+    FilterFloorGrid g;
+    for (auto _ : state) {
+        sweep(g);
+        benchmark::DoNotOptimize(g.out[0].data());
+        benchmark::ClobberMemory();
+    }
+    state.SetLabel(std::string(perVertex ? "weight per vertex" : "weight per direction") +
+                   (isa == 0 ? ", baseline ISA" : isa == 1 ? ", AVX2" : ", AVX-512"));
+}
+BENCHMARK(BM_FilterFloor)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 
 // Fig. 4.9: dt_max against lambda (symplectic Euler, 16^2 sheet, default material).
 void BM_DtMaxVsLambda(benchmark::State& state) {
