@@ -8,6 +8,8 @@ namespace tomato::fluid {
 namespace {
 // Relative density below which a particle counts as deficient (see step()).
 constexpr Real kDeficientDensity = 0.9;
+// Share of last step's (smoothed) stiffness the density solve starts from (warmStart).
+constexpr Real kDensityWarmFactor = 0.85;
 }  // namespace
 
 DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
@@ -32,6 +34,7 @@ void DfsphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists&
 void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
     alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n), kr_.resize(n);
+    drho_.resize(n), warm_s_.resize(n), warm_vs_.resize(n);
     kappa_.resize(n), kappa_v_.resize(n), kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
     warm_.resize(n, 0), warm_v_.resize(n, 0);
     for (std::size_t i = old; i < std::size_t(n); ++i) warm_[i] = warm_v_[i] = 0;
@@ -64,8 +67,10 @@ void DfsphSolver::applyKr(const StepContext& c, Real dt) {
         const Real ki = kr_[i];
         Real dx = 0, dy = 0, dz = 0;
         for (Index e = off[i]; e < off[i + 1]; ++e) {
-            const Real k = ki + kr_[pair_j_[e]];
-            const Grad& g = pair_g_[e];
+            const Pair& g = pair_[e];
+            // kr_i + kr_j is the same double for the pair (i, j) and (j, i), and
+            // g_ji = -g_ij exactly: momentum is kept with float kr.
+            const Real k = ki + Real(kr_[g.j]);
             dx += k * g.x, dy += k * g.y, dz += k * g.z;
         }
         // Boundary term as in Bender & Koschier 2015 with Akinci samples (kappa_i only;
@@ -74,32 +79,38 @@ void DfsphSolver::applyKr(const StepContext& c, Real dt) {
     }
 }
 
-Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
+Real DfsphSolver::movingSampleRate(const StepContext& c, Index i) const {
     const FluidParticles& p = c.p;
     const Index n = p.size();
     const auto& nl = c.nl;
-    const auto& off = nl.offsets;
     const auto& bs = c.boundary;
+    Real drho = 0;
+    for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+        const Index j = nl.indices[e];
+        if (j < n) continue;
+        const Index b = j - n;
+        if (bs.v[b].squaredNorm() == 0) continue;
+        const Vec3 r = p.x[i] - bs.x[b];
+        drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
+    }
+    return drho;
+}
+
+Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
+    const FluidParticles& p = c.p;
+    const auto& off = c.nl.offsets;
     const Vec3 vi = p.v[i];
     // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
     Real dx = 0, dy = 0, dz = 0;
     for (Index e = off[i]; e < off[i + 1]; ++e) {
-        const Vec3& vj = p.v[pair_j_[e]];
-        const Grad& g = pair_g_[e];
+        const Pair& g = pair_[e];
+        const Vec3& vj = p.v[g.j];
         dx += (vi.x() - vj.x()) * g.x, dy += (vi.y() - vj.y()) * g.y, dz += (vi.z() - vj.z()) * g.z;
     }
     // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
     // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
     Real drho = dx + dy + dz + vi.dot(boundary_grad_[i]);
-    if (moving_samples_)
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j < n) continue;
-            const Index b = j - n;
-            if (bs.v[b].squaredNorm() == 0) continue;
-            const Vec3 r = p.x[i] - bs.x[b];
-            drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
-        }
+    if (moving_samples_) drho += movingSampleRate(c, i);
     return drho;
 }
 
@@ -124,7 +135,7 @@ Real DfsphSolver::iterate(const StepContext& c) {
             source *= dt;  // density change over the step, comparable to the other solver
         }
         ksum[i] += kappa[i];
-        kr_[i] = kappa[i] / p.density[i];
+        kr_[i] = float(kappa[i] / p.density[i]);
         error_[i] = source / rho0;
     }
     applyKr(c, dt);
@@ -143,26 +154,41 @@ void DfsphSolver::warmStart(const StepContext& c) {
     // start pushed a particle that had just bounced off a wall a second time (a
     // geometric series doubling the impulse), which is what made splashes against the
     // tank's ceiling and corners run away at the dam break's impact.
+    // (3) (round 7) The stored values are first smoothed over the neighbours (the
+    // density pass's Shepard average), and the density solve starts from 0.85 of them
+    // instead of 0.5. Why: the Jacobi sweeps stop at the tolerance (mostly after their
+    // minimum of two), so the part of the slowly varying (hydrostatic) pressure the
+    // warm start does not carry must be rebuilt every step from a standing residual
+    // compression: the measured mean density error at tolerance 0.1 % fell from
+    // 0.043 % (0.5) to 0.026 % (0.85, smoothed) on the 1e4 dam break, at the same
+    // sweeps per step. Unsmoothed, a factor >= 0.75 (and smoothed, 1.0) made water at
+    // rest ring (tests/test_fluid.cpp FluidAtRest): the sweeps' particle-scale
+    // (alternating) part of kappa was carried over and amplified; the Shepard average
+    // removes that part and keeps the smooth one. The divergence solve keeps 0.5
+    // (0.75 ran away in the dam break's first 0.03 s).
     FluidParticles& p = c.p;
     const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
     std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
     std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
-    std::vector<Real>& stored = Density ? warm_ : warm_v_;
-    const Real scale = Density ? 0.5 / (dt * dt) : 0.5 / dt;
+    std::vector<Real>& stored = Density ? warm_s_ : warm_vs_;
+    const Real scale = Density ? kDensityWarmFactor / (dt * dt) : 0.5 / dt;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real k = 0;
         if (stored[i] > 0) {
-            const Real drho = densityRate(c, i);
+            const Real drho = drho_[i];
             const bool compressing = Density ? p.density[i] + dt * drho > rho0 : drho > 0 && alpha_div_[i] > 0;
             if (compressing) k = scale * stored[i];
         }
         kappa[i] = k;
         ksum[i] = k;
-        kr_[i] = k / p.density[i];
+        kr_[i] = float(k / p.density[i]);
     }
-    applyKr(c, dt);
+    // Nothing to apply (e.g. the first step, a fluid at rest): skip the pass.
+    bool any = false;
+    for (Index i = 0; i < n && !any; ++i) any = kr_[i] != 0;
+    if (any) applyKr(c, dt);
 }
 
 StepResult DfsphSolver::step(const StepContext& c) {
@@ -176,36 +202,47 @@ StepResult DfsphSolver::step(const StepContext& c) {
 
     // Density and the DFSPH factor alpha_i = rho_i / (|sum m grad W|^2 + sum |m grad W|^2)
     // (Bender & Koschier 2015, eq. 8); boundary gradients join the first sum.
-    pair_j_.resize(nl.indices.size());
-    pair_g_.resize(nl.indices.size());
+    pair_.resize(nl.indices.size());
+    pair_w_.resize(nl.indices.size());
     moving_samples_ = false;
     for (const Vec3& v : bs.v) moving_samples_ = moving_samples_ || v.squaredNorm() > 0;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i];
-        Real rho = 0, sq = 0;
+        const Vec3 xi = p.x[i], vi = p.v[i];
+        Real rho = 0, sq = 0, dx = 0, dy = 0, dz = 0, sw = 0, swv = 0, wsum = 0;
         Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
         for (Index e = nl.begin(i); e < nl.end(i); ++e) {
             const Index j = nl.indices[e];
-            pair_j_[e] = i;
-            pair_g_[e] = Grad{0, 0, 0, 0};
-            if (j < n) {
+            if (j == i) {  // self: W(0), no gradient
+                rho += p.mass[i] * W_.k;
+                wsum += p.mass[i] * W_.k, sw += p.mass[i] * W_.k * warm_[i], swv += p.mass[i] * W_.k * warm_v_[i];
+                pair_[e] = Pair{0, 0, 0, i};
+                pair_w_[e] = 0;
+            } else if (j < n) {
                 const Vec3 r = xi - p.x[j];
-                const Real rl = r.norm();
-                Real w, dw;
-                W_.WdW(rl, w, dw);
+                Real w, dwr;
+                W_.WdWr(r.squaredNorm(), w, dwr);
                 rho += p.mass[j] * w;
-                if (j == i) continue;
-                const Vec3 gj = (rl > kCoincidentFraction * s_.radius ? p.mass[j] * dw / rl : 0) * r;
+                // (dW/dr)/r stays finite as r -> 0, so coincident particles get a
+                // vanishing gradient without a test.
+                const Vec3 gj = (p.mass[j] * dwr) * r;
                 // Float pair gradient; the sums below use it so that the solver's
                 // linearisation and its updates see the same numbers. g_ji = -g_ij
-                // exactly (r and its norm are negated exactly), so momentum is kept.
-                pair_j_[e] = j;
-                pair_g_[e] = Grad{float(gj.x()), float(gj.y()), float(gj.z()), float(p.mass[j] * w)};
-                const Vec3 gf(pair_g_[e].x, pair_g_[e].y, pair_g_[e].z);
+                // exactly (r is negated exactly, r^2 is the same), so momentum is kept.
+                const Pair pr{float(gj.x()), float(gj.y()), float(gj.z()), j};
+                pair_[e] = pr;
+                pair_w_[e] = float(p.mass[j] * w);
+                wsum += p.mass[j] * w, sw += p.mass[j] * w * warm_[j], swv += p.mass[j] * w * warm_v_[j];
+                const Vec3 gf(pr.x, pr.y, pr.z);
                 g += gf;
                 sq += gf.squaredNorm();
+                // D rho_i / Dt of the step's start velocities, for the divergence
+                // solve's warm-start test (as densityRate, read here from the pair).
+                const Vec3& vj = p.v[j];
+                dx += (vi.x() - vj.x()) * pr.x, dy += (vi.y() - vj.y()) * pr.y, dz += (vi.z() - vj.z()) * pr.z;
             } else {
+                pair_[e] = Pair{0, 0, 0, i};
+                pair_w_[e] = 0;
                 const Index b = j - n;
                 const Vec3 r = xi - bs.x[b];
                 const Real rl = r.norm();
@@ -213,9 +250,13 @@ StepResult DfsphSolver::step(const StepContext& c) {
                 gb += bs.psi[b] * W_.grad(r, rl);
             }
         }
+        // Warm-start values smoothed over the neighbours (Shepard, weights m_j W_ij):
+        // see warmStart().
+        warm_s_[i] = sw / wsum, warm_vs_[i] = swv / wsum;
         walls_.add(xi, rho, gb);
         p.density[i] = rho;
         boundary_grad_[i] = gb;
+        drho_[i] = dx + dy + dz + vi.dot(gb) + (moving_samples_ ? movingSampleRate(c, i) : 0);
         const Real denom = (g + gb).squaredNorm() + sq;
         // A particle with (almost) no neighbours cannot be compressed: no correction.
         alpha_[i] = denom > 1e-6 * rho0 * rho0 / std::pow(s_.radius, 2) ? rho / denom : 0;
@@ -264,21 +305,38 @@ StepResult DfsphSolver::step(const StepContext& c) {
             const Vec3 xi = p.x[i], vi = p.v[i];
             const Real rhoi = p.density[i];
             Vec3 a = Vec3::Zero(), dv = Vec3::Zero();
+            Real drho = 0;
             for (Index e = off[i]; e < off[i + 1]; ++e) {
-                const Index j = pair_j_[e];  // i itself (zero terms) for self and boundary
-                const Grad& g = pair_g_[e];
+                const Pair& g = pair_[e];  // j = i itself (zero terms) for self and boundary
+                const Index j = g.j;
                 const Vec3 r = xi - p.x[j], vij = vi - p.v[j];
-                const Real rhoj = p.density[j];
-                a += (10 * nu / rhoj) * vij.dot(r) / (r.squaredNorm() + 0.01 * h2) * Vec3(g.x, g.y, g.z);
-                dv -= (2 * g.w / (rhoi + rhoj)) * vij;
+                const Vec3 gv(g.x, g.y, g.z);
+                // One division for both terms: 1 / (A B) with A = rho_j (r^2 + 0.01 h^2)
+                // (viscosity), B = rho_i + rho_j (XSPH).
+                const Real rhoj = p.density[j], A = rhoj * (r.squaredNorm() + 0.01 * h2), B = rhoi + rhoj;
+                const Real inv = 1 / (A * B);
+                a += (10 * nu * B * inv) * vij.dot(r) * gv;
+                dv -= (2 * pair_w_[e] * A * inv) * vij;
+                drho += vij.dot(gv);
             }
-            acc_[i] = dt * (a + c.gravity) + xsph * dv;
+            const Vec3 vs = vi + dt * (a + c.gravity) + xsph * dv;
+            acc_[i] = vs;  // v*, swapped in below
+            // The density solve's warm-start test: D rho_i / Dt of v*, its fluid part
+            // from the velocities before this pass (gravity, uniform, cancels in it;
+            // viscosity and XSPH, a few percent of the rate, are left out), the
+            // boundary part from v*_i itself.
+            drho_[i] = drho + vs.dot(boundary_grad_[i]) + (moving_samples_ ? movingSampleRate(c, i) : 0);
         }
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) p.v[i] += acc_[i];
+        std::swap(p.v, acc_);  // v = v* (no copy; acc_ keeps the old buffer)
     } else {
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) p.v[i] += dt * c.gravity;
+        for (Index i = 0; i < n; ++i) {
+            p.v[i] += dt * c.gravity;
+            drho_[i] = 0;
+        }
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i)
+            if (warm_s_[i] > 0) drho_[i] = densityRate(c, i);
     }
 
     // Constant-density solver, warm-started likewise.

@@ -10,11 +10,13 @@
 // Robustness (round 3): both solves are warm-started with half of last step's
 // stiffness rescaled to the new dt, only where the particle is compressed now, and
 // deficient (splash) particles get no divergence solve; see step() and warmStart().
-// Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in
-// arrays aligned with the neighbour lists (boundary entries point at the particle
-// itself with a zero gradient, so the Jacobi sweeps run without branches), and each
-// sweep is two gathers: the density change from velocities, then the velocity update
-// from kappa / rho, written in place.
+// Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in one
+// 16-byte record per neighbour-list entry together with the neighbour's index
+// (boundary entries point at the particle itself with a zero gradient, so the Jacobi
+// sweeps run without branches), and each sweep is two gathers: the density change
+// from velocities, then the velocity update from kappa / rho (float), written in
+// place. The density rates the two warm starts test are taken from passes that read
+// the same pairs anyway (the density pass, the non-pressure force pass).
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
 
@@ -37,29 +39,33 @@ private:
     template <bool Density>
     Real iterate(const StepContext& c);
     // Warm start of either solver from last step's stiffness (see the .cpp for why
-    // it is masked and rescaled).
+    // it is masked and rescaled); drho_ holds D rho_i / Dt of the state it starts from.
     template <bool Density>
     void warmStart(const StepContext& c);
     // D rho_i / Dt from the current velocities (fluid pairs, walls, moving samples).
     Real densityRate(const StepContext& c, Index i) const;
+    // The moving boundary samples' part of it: - sum_b psi_b v_b . grad W_ib.
+    Real movingSampleRate(const StepContext& c, Index i) const;
     // v_i -= dt sum_j (kr_i + kr_j) m_j grad W_ij (+ boundary), kr_ = kappa / rho.
     void applyKr(const StepContext& c, Real dt);
 
-    struct Grad {
-        float x, y, z;  // m_j grad W_ij
-        float w;        // m_j W_ij (XSPH weights)
+    // One neighbour-list entry as the sweeps read it: 16 bytes, one stream.
+    struct Pair {
+        float x, y, z;  // m_j grad W_ij (zero for self and boundary entries)
+        Index j;        // the neighbour; i itself for self and boundary entries
     };
 
     FluidSettings s_;
     CubicSplineKernel W_;
     WallField walls_;
-    std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, kr_;
+    std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, drho_;
+    std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)
     Real worst_error_ = 0;  // worst particle of the last sweep (predicted compression / rho0)
     // Last step's summed stiffness times dt^2 (density) or dt (divergence): dt-free.
-    std::vector<Real> warm_, warm_v_;
+    std::vector<Real> warm_, warm_v_, warm_s_, warm_vs_;
     Vec3Array boundary_grad_, acc_;
-    std::vector<Index> pair_j_;  // nl.indices with boundary entries replaced by i
-    std::vector<Grad> pair_g_;   // zero for self and boundary entries
+    std::vector<Pair> pair_;     // aligned with nl.indices
+    std::vector<float> pair_w_;  // m_j W_ij (XSPH weights), aligned likewise
     bool moving_samples_ = false;
 };
 

@@ -87,7 +87,20 @@ struct CubicSplineKernel {
         if (r >= h || r <= kCoincidentFraction * h) return Vec3::Zero();
         return (dW(r) / r) * rv;
     }
-    // W and dW/dr together (one q, one branch): the DFSPH density pass.
+    // W and (dW/dr) / r from r^2, without unpredictable branches (neighbours come in
+    // no order, so an if on q <= 1/2 mispredicts about every other pair) and with no
+    // division on the inner branch: the DFSPH density pass. r^2 is the same for
+    // (i, j) and (j, i), so the gradient factor is too. Beyond the support: 0, 0.
+    void WdWr(Real r2, Real& w, Real& dwr) const {
+        const Real r = std::sqrt(r2), q = r * inv_h, f = 1 - q;
+        const bool inner = q <= 0.5, in = q < 1;
+        const Real w_in = k * (6 * q * q * (q - 1) + 1), w_out = k * 2 * f * f * f;
+        // dW/dr / r: l q (3q - 2) / (h r) = l (3q - 2) / h^2 inside, -l f^2 / (h r) outside.
+        const Real d_in = l * (3 * q - 2) * inv_h * inv_h, d_out = -l * f * f * inv_h / (r + 1e-300);
+        w = in ? (inner ? w_in : w_out) : 0;
+        dwr = in ? (inner ? d_in : d_out) : 0;
+    }
+    // W and dW/dr together (one q, one branch).
     void WdW(Real r, Real& w, Real& dw) const {
         const Real q = r * inv_h;
         if (q >= 1) {
