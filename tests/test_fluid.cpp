@@ -255,8 +255,16 @@ TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
         ASSERT_TRUE(allInside(f, lo, hi)) << "frame " << frame;
         // Free fall from 0.4 m gives 2.8 m/s, the splash up the far wall ~5 m/s.
         for (const Vec3& v : f.velocities()) ASSERT_LT(v.norm(), 8.0) << "frame " << frame;
-        ASSERT_LT(st.dt_min, 0.004);  // CFL-limited while the front runs...
-        ASSERT_GT(st.dt_min, 2e-4);   // ...but never crawling (old: ~1e-6 before the stop)
+        // CFL-limited through the impact on the far wall and the splash (frames 19-27,
+        // 0.32-0.47 s; before and after it the step is s.dt = 5 ms, and a frame's dt_min
+        // there is only the even split of its last two steps, 3.3 ms, which until round
+        // 7 was what a per-frame "dt_min < 4 ms" checked: a late falling droplet made
+        // that fail or pass by chance)...
+        if (frame >= 19 && frame <= 27) {
+            ASSERT_LT(st.dt_max, s.dt) << "frame " << frame;
+            ASSERT_LT(st.dt_min, 0.004) << "frame " << frame;
+        }
+        ASSERT_GT(st.dt_min, 2e-4);  // ...but never crawling (old: ~1e-6 before the stop)
     }
     EXPECT_LT(err_sum / steps, 0.01);
     EXPECT_LT(worst, 0.25);  // measured 19 %; WCSPH at stiffness 800: 15 %

@@ -9,7 +9,7 @@ namespace {
 // Relative density below which a particle counts as deficient (see step()).
 constexpr Real kDeficientDensity = 0.9;
 // Share of last step's (smoothed) stiffness the density solve starts from (warmStart).
-constexpr Real kDensityWarmFactor = 0.85;
+constexpr Real kDensityWarmFactor = 0.7;
 }  // namespace
 
 DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
@@ -155,17 +155,18 @@ void DfsphSolver::warmStart(const StepContext& c) {
     // geometric series doubling the impulse), which is what made splashes against the
     // tank's ceiling and corners run away at the dam break's impact.
     // (3) (round 7) The stored values are first smoothed over the neighbours (the
-    // density pass's Shepard average), and the density solve starts from 0.85 of them
+    // density pass's Shepard average), and the density solve starts from 0.7 of them
     // instead of 0.5. Why: the Jacobi sweeps stop at the tolerance (mostly after their
     // minimum of two), so the part of the slowly varying (hydrostatic) pressure the
     // warm start does not carry must be rebuilt every step from a standing residual
-    // compression: the measured mean density error at tolerance 0.1 % fell from
-    // 0.043 % (0.5) to 0.026 % (0.85, smoothed) on the 1e4 dam break, at the same
-    // sweeps per step. Unsmoothed, a factor >= 0.75 (and smoothed, 1.0) made water at
-    // rest ring (tests/test_fluid.cpp FluidAtRest): the sweeps' particle-scale
-    // (alternating) part of kappa was carried over and amplified; the Shepard average
-    // removes that part and keeps the smooth one. The divergence solve keeps 0.5
-    // (0.75 ran away in the dam break's first 0.03 s).
+    // compression; carrying more of it lowers the measured mean density error at the
+    // same sweeps (docs/fluid.md "Known limits", round 7, for the numbers). Limits:
+    // unsmoothed, a factor >= 0.75 (smoothed, 1.0) made water at rest ring
+    // (tests/test_fluid.cpp FluidAtRest): the sweeps' particle-scale (alternating) part
+    // of kappa is carried over and grows; the Shepard average removes that part. At a
+    // tight tolerance (0.02 %) 0.85 heated the dam break until the solves capped (530
+    // of them, 37 sweeps per step); 0.8 ran hot (19 % more steps); 0.7 is robust
+    // there. The divergence solve keeps 0.5 (0.75 ran away in the first 0.03 s).
     FluidParticles& p = c.p;
     const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
