@@ -9,7 +9,7 @@ namespace {
 // Relative density below which a particle counts as deficient (see step()).
 constexpr Real kDeficientDensity = 0.9;
 // Share of last step's (smoothed) stiffness the density solve starts from (warmStart).
-constexpr Real kDensityWarmFactor = 0.7;
+constexpr Real kDensityWarmFactor = 0.85;
 }  // namespace
 
 DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
@@ -154,26 +154,27 @@ void DfsphSolver::warmStart(const StepContext& c) {
     // start pushed a particle that had just bounced off a wall a second time (a
     // geometric series doubling the impulse), which is what made splashes against the
     // tank's ceiling and corners run away at the dam break's impact.
-    // (3) (round 7) The stored values are first smoothed over the neighbours (the
-    // density pass's Shepard average), and the density solve starts from 0.7 of them
-    // instead of 0.5. Why: the Jacobi sweeps stop at the tolerance (mostly after their
-    // minimum of two), so the part of the slowly varying (hydrostatic) pressure the
-    // warm start does not carry must be rebuilt every step from a standing residual
-    // compression; carrying more of it lowers the measured mean density error at the
-    // same sweeps (docs/fluid.md "Known limits", round 7, for the numbers). Limits:
-    // unsmoothed, a factor >= 0.75 (smoothed, 1.0) made water at rest ring
-    // (tests/test_fluid.cpp FluidAtRest): the sweeps' particle-scale (alternating) part
-    // of kappa is carried over and grows; the Shepard average removes that part. At a
-    // tight tolerance (0.02 %) 0.85 heated the dam break until the solves capped (530
-    // of them, 37 sweeps per step); 0.8 ran hot (19 % more steps); 0.7 is robust
-    // there. The divergence solve keeps 0.5 (0.75 ran away in the first 0.03 s).
+    // (3) (round 7) The density solve starts from all of last step's stiffness, not
+    // rescaled by (dt_old / dt)^2, smoothed over the neighbours (the density pass's
+    // Shepard average). Why: the Jacobi sweeps stop at the tolerance, mostly after
+    // their minimum of two, so the share of the slowly varying (hydrostatic) pressure
+    // the warm start does not carry is rebuilt every step from a standing residual
+    // compression: carrying all of it lowers the measured mean density error at the
+    // same sweeps (docs/fluid.md "Known limits", round 7). kappa ~ p / rho^2 is a
+    // physical field, not a per-step correction: rescaled by (dt_old / dt)^2 it grew
+    // whenever the CFL step shrank, pushed harder, made particles faster and the step
+    // shorter still (factor 0.7 rescaled: the 1e5 collapse took 190 steps instead of
+    // 92, worst particle 70 %). Unsmoothed, a large factor made water at rest ring
+    // (FluidAtRest): the sweeps' particle-scale, alternating part of kappa was carried
+    // over and grew; the Shepard average removes that part. The divergence solve
+    // keeps half its (dt-rescaled) stiffness: 0.75 ran away in the first 0.03 s.
     FluidParticles& p = c.p;
     const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
     std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
     std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
     std::vector<Real>& stored = Density ? warm_s_ : warm_vs_;
-    const Real scale = Density ? kDensityWarmFactor / (dt * dt) : 0.5 / dt;
+    const Real scale = Density ? kDensityWarmFactor : 0.5 / dt;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real k = 0;
@@ -355,7 +356,8 @@ StepResult DfsphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);
-        warm_[i] = kappa_sum_[i] * dt * dt, warm_v_[i] = kappa_v_sum_[i] * dt;  // dt-free
+        // Density: the stiffness itself (see warmStart); divergence: times dt, dt-free.
+        warm_[i] = kappa_sum_[i], warm_v_[i] = kappa_v_sum_[i] * dt;
         p.x[i] += dt * p.v[i];
     }
     return result;

@@ -61,7 +61,7 @@ private:
     std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, drho_;
     std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)
     Real worst_error_ = 0;  // worst particle of the last sweep (predicted compression / rho0)
-    // Last step's summed stiffness times dt^2 (density) or dt (divergence): dt-free.
+    // Last step's summed stiffness (density) and times dt (divergence); _s: smoothed.
     std::vector<Real> warm_, warm_v_, warm_s_, warm_vs_;
     Vec3Array boundary_grad_, acc_;
     std::vector<Pair> pair_;     // aligned with nl.indices
