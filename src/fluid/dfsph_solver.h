@@ -7,9 +7,11 @@
 // per-particle sum of psi grad W (Akinci 2012), from samples and walls alike.
 // Reported pressure p_i = rho_i * sum of the stiffness terms kappa_i over the step's
 // iterations (the DFSPH pressure; Fluid averages it over a frame's sub-steps).
-// Robustness (round 3): both solves are warm-started with half of last step's
-// stiffness rescaled to the new dt, only where the particle is compressed now, and
-// deficient (splash) particles get no divergence solve; see step() and warmStart().
+// Robustness (round 3): both solves are warm-started only where the particle is
+// compressed now, and deficient (splash) particles get no divergence solve. Warm start
+// (round 7): last step's stiffness smoothed over the neighbours; the density solve
+// takes 0.85 of it as it is, the divergence solve half of it rescaled to the new dt;
+// see step() and warmStart().
 // Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in one
 // 16-byte record per neighbour-list entry together with the neighbour's index
 // (boundary entries point at the particle itself with a zero gradient, so the Jacobi
