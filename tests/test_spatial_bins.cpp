@@ -20,20 +20,12 @@
 #include "spatial/hierarchical_hash.h"
 #include "spatial/particle_cell_grid.h"
 #include "spatial/radius_kernel.h"
+#include "neighbour_sets.h"
 
 using namespace tomato;
 using namespace tomato::spatial;
 
 namespace {
-
-std::vector<std::vector<Index>> asSets(const NeighbourLists& l) {
-    std::vector<std::vector<Index>> s(std::size_t(l.count()));
-    for (Index i = 0; i < l.count(); ++i) {
-        s[i].assign(l.indices.begin() + l.begin(i), l.indices.begin() + l.end(i));
-        std::sort(s[i].begin(), s[i].end());
-    }
-    return s;
-}
 
 // Lists of the grid equal brute force; returns the grid's bins per cell.
 int expectGridEqualsBruteForce(const Vec3Array& p, Real radius, const std::string& what) {

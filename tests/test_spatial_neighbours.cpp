@@ -16,20 +16,12 @@
 #include "spatial/particle_cell_grid.h"
 #include "spatial/sorted_cell_list.h"
 #include "spatial/uniform_hash.h"
+#include "neighbour_sets.h"
 
 using namespace tomato;
 using namespace tomato::spatial;
 
 namespace {
-
-std::vector<std::vector<Index>> asSets(const NeighbourLists& l) {
-    std::vector<std::vector<Index>> s(std::size_t(l.count()));
-    for (Index i = 0; i < l.count(); ++i) {
-        s[i].assign(l.indices.begin() + l.begin(i), l.indices.begin() + l.end(i));
-        std::sort(s[i].begin(), s[i].end());
-    }
-    return s;
-}
 
 std::vector<std::unique_ptr<NeighbourSearch>> allSearches() {
     std::vector<std::unique_ptr<NeighbourSearch>> v;
