@@ -10,6 +10,7 @@
 
 #include "core/rng.h"
 #include "spatial/hierarchical_hash.h"
+#include "spatial/prime.h"
 #include "spatial/uniform_hash.h"
 #include "spatial/voxel_traversal.h"
 
@@ -161,7 +162,12 @@ TEST(SpatialBroadPhase, ClassesFollowEquation51WithSentinel) {
     h.insertTriangles();
     EXPECT_EQ(h.classExponents(), (std::vector<int>{3, 2, -1, -3}));  // sentinel 2^3 first, C^p last
     EXPECT_EQ(h.particleClassExponent(), -3);
-    EXPECT_GE(h.tableSize(), 2u);
+    // One prime table per class, each at least the class's elements (>= 61 cells).
+    ASSERT_EQ(h.tableSizes().size(), 4u);
+    for (std::uint64_t m : h.tableSizes()) {
+        EXPECT_GE(m, 61u);
+        EXPECT_EQ(nextPrime(m), m);
+    }
 }
 
 TEST(SpatialBroadPhase, TriangleOutgrowingTheSentinelAddsAClass) {

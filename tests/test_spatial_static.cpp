@@ -102,6 +102,21 @@ TEST(SpatialStatic, HierarchicalStaticObstacleGivesTheReinsertedPairs) {
     EXPECT_EQ(a.classExponents(), b.classExponents());
 }
 
+TEST(SpatialStatic, HierarchicalStaticTrianglesInTheParticleClassSurviveItsGrowth) {
+    // r = 0.3: C^p = 2^-1 holds the floor's small plate and the cloth. At step 0 and when
+    // 3000 particles arrive at step 4, C^p is resized in the middle of the step (its own
+    // modulus), and its static and moving triangles are re-keyed into the new table.
+    HierarchicalHash a({.particleRadius = 0.3}), b({.particleRadius = 0.3});
+    const auto withStatic = run(a, true);
+    const auto reinserted = run(b, false);
+    ASSERT_EQ(withStatic.size(), reinserted.size());
+    for (std::size_t k = 0; k < withStatic.size(); ++k) EXPECT_EQ(withStatic[k], reinserted[k]) << "step " << k;
+    EXPECT_EQ(a.particleClassExponent(), -1);
+    EXPECT_GT(floorPairs(withStatic, 2 * 64), 0u);  // pairs with the small plate, a C^p triangle
+    // The particle table was sized for the 3400 particles and its triangles, at least.
+    EXPECT_GE(a.tableSizes().back(), 3400u);
+}
+
 TEST(SpatialStatic, UniformStaticObstacleGivesTheReinsertedPairs) {
     UniformHash a(0.25), b(0.25);
     const auto withStatic = run(a, true);

@@ -76,24 +76,52 @@ int HierarchicalHash::findClass(int exponent) const {
 }
 
 void HierarchicalHash::addClass(int exponent) {
+    // Sized by sizeTables() before anything is inserted.
     ClassTable t;
     t.exponent = exponent;
     t.inverseCell = std::ldexp(Real(1), -exponent);
-    reserveTable(t.cells, tableSize_);
-    t.cells.assign(tableSize_, Cell{});
     staticValid_ = false;  // every key below the new class changes (eq. 5.3)
     auto at = std::find_if(classes_.begin(), classes_.end(), [&](const ClassTable& c) { return c.exponent < exponent; });
     classes_.insert(at, std::move(t));
 }
 
-void HierarchicalHash::resizeTables(std::uint64_t m) {
-    tableSize_ = m;
-    modulus_ = PrimeModulus(m);
-    for (ClassTable& t : classes_) {
-        reserveTable(t.cells, m);
-        t.cells.assign(m, Cell{});
+bool HierarchicalHash::sizeTable(int c, std::uint64_t elements) {
+    ClassTable& t = classes_[std::size_t(c)];
+    if (!t.cells.empty() && elements <= t.modulus.value()) return false;
+    const std::uint64_t m = nextPrime(std::max<std::uint64_t>(elements, 61));
+    t.modulus = PrimeModulus(m);
+    reserveTable(t.cells, m);
+    t.cells.assign(m, Cell{});
+    t.staticCells.clear();  // re-allocated with the static lists, which are now stale
+    staticValid_ = false;   // the keys of this class and of every smaller one change
+    return true;
+}
+
+void HierarchicalHash::sizeTables() {
+    // Every table >= the element count, as the thesis: all triangles and the particles of
+    // the last step (collect() grows C^p if more come). (Sized per class by the class's
+    // own elements instead, the tables had fewer cells and the linear hash of eq. 5.2
+    // more conflicts: the plates scene walked 20-200 % more list entries, depending on
+    // m; docs/benchmarks.md, round 8.)
+    const std::uint64_t total = std::uint64_t(triangles_.count()) + std::uint64_t(particleCountHint_);
+    for (int c = 0; c < int(classes_.size()); ++c) sizeTable(c, total);
+    // Triangles per class: C^p's count sizes it in collect().
+    const int smallest = classes_.back().exponent;
+    classCount_.assign(classes_.size(), 0);
+    for (Index t = 0; t < triangles_.count(); ++t) ++classCount_[std::size_t(classOfExponent_[std::size_t(triangleClass_[t] - smallest)])];
+}
+
+void HierarchicalHash::rekeyParticleClass() {
+    // C^p was resized in the middle of a step (more particles than it was sized for):
+    // its triangles go into the new table; no class lies below it, so no other key changes.
+    const int p = int(classes_.size()) - 1;
+    const Index nStatic = triangles_.staticCount();
+    if (nStatic > 0) {
+        classes_[std::size_t(p)].staticCells.assign(classes_[std::size_t(p)].cells.size(), StaticCell{});
+        insertRange(0, nStatic, true, p);
     }
-    staticValid_ = false;
+    staticValid_ = true;  // the larger classes' static lists did not change
+    insertRange(nStatic, triangles_.count(), false, p);
 }
 
 void HierarchicalHash::setUpClasses() {
@@ -112,7 +140,7 @@ void HierarchicalHash::setUpClasses() {
 
 std::uint64_t HierarchicalHash::keyOf(const Voxel& v, int c) const {
     std::uint64_t key = 0;
-    for (int i = 0; i <= c; ++i) key = modulus_.add(key, hashVoxel(parentVoxel(v, levels(i, c)), modulus_));
+    for (int i = 0; i <= c; ++i) key = classes_[std::size_t(i)].chain(key, parentVoxel(v, levels(i, c)));
     return key;
 }
 
@@ -124,12 +152,12 @@ std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool isStatic
     KeyMemo& m = insertMemo_[std::size_t(c)];
     const int w = KeyMemo::way(a);
     if (m.voxel[w] == a) return m.key[w];
-    std::uint64_t key = hashVoxel(a, modulus_);
-    if (c > 0) key = modulus_.add(ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, isStatic), key);
+    const std::uint64_t parent = c > 0 ? ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, isStatic) : 0;
+    const std::uint64_t key = classes_[std::size_t(c)].chain(parent, a);
     if (isStatic)
-        classes_[c].cells[key].staticChildStamp = staticEpoch_;
+        classes_[std::size_t(c)].staticCells[key].childStamp = staticEpoch_;
     else
-        classes_[c].cells[key].childStamp = stamp_;
+        classes_[std::size_t(c)].cells[key].childStamp = stamp_;
     m.voxel[w] = a;
     m.key[w] = key;
     return key;
@@ -137,8 +165,6 @@ std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool isStatic
 
 void HierarchicalHash::insertTriangles() {
     const Index nTriangles = triangles_.count();
-    const std::uint64_t elements = std::uint64_t(nTriangles) + std::uint64_t(particleCountHint_);
-    if (elements > tableSize_ || tableSize_ == 0) resizeTables(nextPrime(std::max<std::uint64_t>(elements, 61)));
     if (settings_.particleRadius > 0) {
         const int pe = dimOf(settings_.particleRadius);
         if (classes_.empty() || classes_.back().exponent != pe) {
@@ -177,30 +203,38 @@ void HierarchicalHash::insertTriangles() {
     const int smallest = classes_.back().exponent, largest = classes_.front().exponent;
     classOfExponent_.assign(std::size_t(largest - smallest + 1), -1);
     for (int e = smallest; e <= largest; ++e) classOfExponent_[std::size_t(e - smallest)] = findClass(e);
+    sizeTables();
     if (!staticValid_) {
         // A new epoch makes every old static list and flag stale at once.
         if (++staticEpoch_ == 0) {
-            for (ClassTable& t : classes_)
-                for (Cell& cell : t.cells) cell.staticStamp = cell.staticChildStamp = 0;
+            for (ClassTable& t : classes_) std::fill(t.staticCells.begin(), t.staticCells.end(), StaticCell{});
             staticEpoch_ = 1;
         }
+        for (ClassTable& t : classes_) {
+            if (nStatic == 0)
+                t.staticCells.clear();  // queries then skip the static lists
+            else if (t.staticCells.size() != t.cells.size())
+                t.staticCells.assign(t.cells.size(), StaticCell{});
+        }
         staticNodes_.clear();
+        if (staticNodes_.capacity() < 8 * std::size_t(nStatic)) staticNodes_.reserve(8 * std::size_t(nStatic));
         insertRange(0, nStatic, true);
         staticValid_ = true;
         staticVersion_ = triangles_.version();
     }
-    // Headroom so that a count varying from step to step stops reallocating after warm-up.
+    // A box is at most its class's cell size on every axis (eq. 5.1), so it spans at most
+    // 2 x 2 x 2 voxels: 8 nodes per triangle is a bound, reserved once, and the lists never
+    // reallocate (a growing vector's copies would touch twice the pages, each fresh page
+    // a page fault on the first step; reserved but unused capacity is never touched).
     if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
         triangleNodes_.reserve(2 * triangleNodes_.size());
     triangleNodes_.clear();
     insertRange(nStatic, nTriangles, false);
-    if (particleNodes_.capacity() < std::size_t(particleCountHint_) + std::size_t(particleCountHint_) / 8)
-        particleNodes_.reserve(2 * std::size_t(particleCountHint_));
     particleNodes_.clear();
     inserted_ = true;
 }
 
-void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic) {
+void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic, int onlyClass) {
     // Triangles [begin, end) into their class tables (eq. 5.3 keys), in the per-step lists
     // or, for static triangles, in the lists kept across steps.
     insertMemo_.assign(classes_.size(), KeyMemo{});
@@ -211,6 +245,7 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic) {
     parentBoxes_.assign(classes_.size(), ParentBox{});
     for (Index t = begin; t < end; ++t) {
         const int c = classOfExponent_[std::size_t(triangleClass_[t] - smallest)];
+        if (onlyClass >= 0 && c != onlyClass) continue;
         ClassTable& table = classes_[c];
         const AABB& box = triangles_.boxes()[t];
         const Voxel lo = voxelOf(box.min, table.inverseCell), hi = voxelOf(box.max, table.inverseCell);
@@ -234,24 +269,24 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic) {
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
                     // Eq. 5.3: the parent's key (which marked every ancestor's child flag)
                     // shifts this voxel's own eq. 5.2 hash.
-                    std::uint64_t key = hashVoxel({x, y, z}, modulus_);
-                    if (fewParents)
-                        key = modulus_.add(pb.key[row + (x >> up)], key);
-                    else if (c > 0)
-                        key = modulus_.add(ancestorKey(parentVoxel({x, y, z}, up), c - 1, isStatic), key);
-                    Cell& cell = table.cells[key];
+                    const std::uint64_t parent = fewParents ? pb.key[row + (x >> up)]
+                                                 : c > 0    ? ancestorKey(parentVoxel({x, y, z}, up), c - 1, isStatic)
+                                                            : 0;
+                    const std::uint64_t key = table.chain(parent, {x, y, z});
                     if (isStatic) {
-                        if (cell.staticStamp != staticEpoch_) {
-                            cell.staticStamp = staticEpoch_;
-                            cell.staticHead = -1;
+                        StaticCell& cell = table.staticCells[key];
+                        if (cell.stamp != staticEpoch_) {
+                            cell.stamp = staticEpoch_;
+                            cell.head = -1;
                         }
-                        staticNodes_.push_back({t, cell.staticHead});
-                        cell.staticHead = Index(staticNodes_.size()) - 1;
+                        staticNodes_.push_back({t, cell.head});
+                        cell.head = Index(staticNodes_.size()) - 1;
                         continue;
                     }
-                    if (cell.triangleStamp != stamp_) {
-                        cell.triangleStamp = stamp_;
-                        cell.triangleHead = -1;
+                    Cell& cell = table.cells[key];
+                    if (cell.stamp != stamp_) {
+                        cell.stamp = stamp_;
+                        cell.triangleHead = cell.particleHead = -1;
                     }
                     triangleNodes_.push_back({t, cell.triangleHead});
                     cell.triangleHead = Index(triangleNodes_.size()) - 1;
@@ -295,21 +330,27 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
         const Voxel a = parentVoxel(v, levels(c, p));
         KeyMemo& m = q.memo[std::size_t(c)];
         const int w = KeyMemo::way(a);
+        const ClassTable& table = classes_[std::size_t(c)];
         if (m.voxel[w] == a) {
             key = m.key[w];
         } else {
-            key = modulus_.add(key, hashVoxel(a, modulus_));
+            key = table.chain(key, a);
             m.voxel[w] = a;
             m.key[w] = key;
         }
-        const Cell& cell = classes_[c].cells[key];
+        const Cell& cell = table.cells[key];
         // Box test first (in walkList): most triangles of a larger cell are far from a
         // short path, and a rejected one needs no "already paired" mark.
-        if (cell.triangleStamp == stamp_)
+        if (cell.stamp == stamp_)
             walkList(triangleNodes_.data(), cell.triangleHead, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
-        if (cell.staticStamp == staticEpoch_)
-            walkList(staticNodes_.data(), cell.staticHead, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
-        if (c < p && cell.childStamp != stamp_ && cell.staticChildStamp != staticEpoch_) break;
+        bool child = cell.childStamp == stamp_;
+        if (!table.staticCells.empty()) {
+            const StaticCell& sc = table.staticCells[key];
+            if (sc.stamp == staticEpoch_)
+                walkList(staticNodes_.data(), sc.head, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
+            child = child || sc.childStamp == staticEpoch_;
+        }
+        if (c < p && !child) break;
     }
     q.depth = std::min(c, p);
     q.depthKey = key;
@@ -336,7 +377,7 @@ void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd
             // and its eq. 5.3 key is known down to the class where the visit stopped: only
             // the smaller classes' terms remain to add.
             std::uint64_t key = q.depthKey;
-            for (int c = q.depth + 1; c <= p; ++c) key = modulus_.add(key, hashVoxel(parentVoxel(last, levels(c, p)), modulus_));
+            for (int c = q.depth + 1; c <= p; ++c) key = classes_[std::size_t(c)].chain(key, parentVoxel(last, levels(c, p)));
             endKey_[i] = std::uint32_t(key);
         }
     }
@@ -351,6 +392,11 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     if (classes_.empty()) return;
     const Index n = Index(xStart.size());
     if (insert && endKey_.size() < std::size_t(n)) endKey_.resize(std::size_t(n) + std::size_t(n) / 8);
+    if (insert) {
+        // More particles than C^p was sized for (the first step, or a growing fluid).
+        const int p = int(classes_.size()) - 1;
+        if (sizeTable(p, classCount_[std::size_t(p)] + std::uint64_t(n))) rekeyParticleClass();
+    }
     // Below a few thousand points a parallel region costs more than it saves (and far
     // more on a loaded machine, where a descheduled thread stalls the whole region).
     const int threads = n >= kParallelFrom ? omp_get_max_threads() : 1;
@@ -379,12 +425,14 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     }
     if (insert) {
         // Linked in order, so a cell's list does not depend on the number of threads.
+        // Headroom so that a count varying from step to step stops reallocating.
+        if (particleNodes_.capacity() < std::size_t(n)) particleNodes_.reserve(std::size_t(n) + std::size_t(n) / 8);
         ClassTable& t = classes_.back();
         for (Index i = 0; i < n; ++i) {
             Cell& cell = t.cells[endKey_[i]];
-            if (cell.particleStamp != stamp_) {
-                cell.particleStamp = stamp_;
-                cell.particleHead = -1;
+            if (cell.stamp != stamp_) {
+                cell.stamp = stamp_;
+                cell.triangleHead = cell.particleHead = -1;
             }
             particleNodes_.push_back({i, cell.particleHead});
             cell.particleHead = Index(particleNodes_.size() - 1);
@@ -419,8 +467,14 @@ std::size_t HierarchicalHash::memoryBytes() const {
     std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(classOfExponent_) + bytesOf(parentBoxes_) + bytesOf(triangleNodes_) +
                         bytesOf(staticNodes_) + bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
     for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
-    for (const ClassTable& t : classes_) bytes += bytesOf(t.cells);
-    return bytes;
+    for (const ClassTable& t : classes_) bytes += bytesOf(t.cells) + bytesOf(t.staticCells);
+    return bytes + bytesOf(classCount_);
+}
+
+std::vector<std::uint64_t> HierarchicalHash::tableSizes() const {
+    std::vector<std::uint64_t> m;
+    for (const ClassTable& t : classes_) m.push_back(t.modulus.value());
+    return m;
 }
 
 }  // namespace tomato::spatial

@@ -12,14 +12,18 @@
 // classesAddedAtRunTime()). C^p must be the smallest class (sec. 5.3.3.2): triangles
 // smaller than r are stored in C^p.
 //
-// Tables (sec. 5.3.2). One table per class, of m cells with m a prime >= the element
-// count. A voxel v of class c is stored at key h^c(v) = (sum over the classes i from the
-// largest down to c of h~^i(ancestor of v in class i)) mod m (eq. 5.3, with h~ of eq.
-// 5.2): cells of different parents are shifted apart, which lowers conflicts. Each cell
-// has a triangle list, a particle list and a child-presence flag ("a triangle is stored
-// below this cell"), which lets a query stop descending early. Lists and flags carry the
-// step's timestamp: a stale cell reads as empty, so nothing is cleared or reallocated
-// between steps.
+// Tables (sec. 5.3.2). One table per class, of m_c cells with m_c a prime >= the element
+// count (triangles, plus the particles of the last step). C^p, which receives the
+// particles, grows in the middle of a step when more particles come than it was sized
+// for (the first step, a growing fluid): only its own triangles are then re-inserted,
+// not every table re-sized the step after. So each class has its own modulus, and a
+// voxel v of class c is stored at key h^c(v) = (h^{c'}(parent of v in the next larger
+// class c') + h~^c(v)) mod m_c, which with one m for all classes is eq. 5.3's sum over
+// the ancestors (h~ of eq. 5.2): cells of different parents are shifted apart, which
+// lowers conflicts. Each cell has a triangle list, a particle list and a child-presence
+// flag ("a triangle is stored below this cell"), which lets a query stop descending
+// early. Lists and flags carry the step's timestamp: a stale cell reads as empty, so
+// nothing is cleared or reallocated between steps.
 //
 // A step, in this order:
 //   beginStep();                                    new timestamp, no triangle
@@ -119,24 +123,39 @@ public:
     std::vector<int> classExponents() const;  // largest first; the last is C^p
     int particleClassExponent() const { return particleExponent_; }
     int classesAddedAtRunTime() const { return addedAtRunTime_; }
-    std::uint64_t tableSize() const { return tableSize_; }
+    // Cells of each class table, largest class first (as classExponents()).
+    std::vector<std::uint64_t> tableSizes() const;
     std::size_t memoryBytes() const;
 
 private:
-    // One cell of a class table: its triangle list, its particle list and its child flag,
-    // each valid only when its stamp is the current step's. Kept together so that a
-    // query touches one cache line per class, not several arrays.
-    // The static triangles' list and child flag carry the static epoch instead: they stay
-    // valid across steps until the static set or the tables change (32 bytes).
+    // One cell of a class table, 16 bytes (a query touches one cache line per class):
+    // its triangle and particle lists, valid when `stamp` is the current step's, and its
+    // child flag, set when `childStamp` is. Every fresh page of a table costs a page fault
+    // (about 14 us on this VM, the price of a whole step of the cloth scene's queries), so
+    // the cell is kept small.
     struct Cell {
-        std::uint32_t triangleStamp = 0, childStamp = 0, particleStamp = 0;
-        std::uint32_t staticStamp = 0, staticChildStamp = 0;
-        Index triangleHead = -1, particleHead = -1, staticHead = -1;
+        std::uint32_t stamp = 0, childStamp = 0;
+        Index triangleHead = -1, particleHead = -1;
+    };
+    // The static triangles' list and child flag of a cell, valid while they carry the
+    // static epoch (across steps, until the static set or the tables change). In their
+    // own array, allocated only when there are static triangles.
+    struct StaticCell {
+        std::uint32_t stamp = 0, childStamp = 0;
+        Index head = -1;
     };
     struct ClassTable {
         int exponent = 0;
         Real inverseCell = 1;
+        PrimeModulus modulus;
         std::vector<Cell> cells;
+        std::vector<StaticCell> staticCells;  // empty without static triangles
+        // This class's key of a voxel whose parent (next larger class) has key
+        // `parentKey`: (parentKey + h~(v)) mod m_c in one reduction (the parent's key may
+        // exceed m_c; the 64-bit sum wraps the same way for every caller).
+        std::uint64_t chain(std::uint64_t parentKey, const Voxel& v) const {
+            return modulus.reduce(parentKey + hashVoxelRaw(v));
+        }
     };
     using Node = HierarchicalHashNode;
     // Recently met voxels of one class and their eq. 5.3 keys, direct-mapped by the
@@ -173,7 +192,9 @@ private:
     int classOfBox(const AABB& box) const;
     void setUpClasses();
     void addClass(int exponent);
-    void resizeTables(std::uint64_t m);
+    void sizeTables();                 // per-class sizes for this step's elements
+    bool sizeTable(int classIndex, std::uint64_t elements);  // true: resized (keys changed)
+    void rekeyParticleClass();         // C^p resized: its triangles re-inserted
     int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
     void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
                  std::vector<CandidatePair>& out);
@@ -183,7 +204,8 @@ private:
                     std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
     std::uint64_t ancestorKey(const Voxel& a, int classIndex, bool isStatic);
-    void insertRange(Index begin, Index end, bool isStatic);
+    // onlyClass >= 0: only the triangles of that class.
+    void insertRange(Index begin, Index end, bool isStatic, int onlyClass = -1);
     static constexpr Index kParallelFrom = 4096;  // fewer points: path queries on one thread
     int levels(int from, int to) const { return classes_[from].exponent - classes_[to].exponent; }
 
@@ -192,8 +214,7 @@ private:
     std::vector<ClassTable> classes_;  // largest exponent first, C^p last
     int particleExponent_ = 0;
     int addedAtRunTime_ = 0;
-    std::uint64_t tableSize_ = 0;
-    PrimeModulus modulus_;
+    std::vector<std::uint64_t> classCount_;  // per class: triangles this step (scratch of sizeTables)
     std::uint32_t stamp_ = 0;
     bool inserted_ = false;
     Index particleCountHint_ = 0;
@@ -217,7 +238,7 @@ void HierarchicalHash::forEachParticleInCell(const Vec3& p, Visit&& visit) const
     const int c = int(classes_.size()) - 1;
     const ClassTable& t = classes_[c];
     const std::uint64_t key = keyOf(voxelOf(p, t.inverseCell), c);
-    if (t.cells[key].particleStamp != stamp_) return;
+    if (t.cells[key].stamp != stamp_) return;
     for (Index n = t.cells[key].particleHead; n >= 0; n = particleNodes_[n].next) visit(particleNodes_[n].item);
 }
 

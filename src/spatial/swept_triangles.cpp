@@ -11,6 +11,9 @@ Index SweptTriangles::add(const Vec3Array& xStart, const Vec3Array& xEnd,
                          std::to_string(xStart.size()) + " vs " + std::to_string(xEnd.size()) + ")");
     const Index first = count();
     const Index n = Index(xStart.size());
+    // One exact allocation instead of doubling from empty: the copies of a growing vector
+    // touch twice the pages, and on the first step every fresh page is a page fault.
+    boxes_.reserve(boxes_.size() + triangles.size());
     for (const TriangleIndices& t : triangles) {
         AABB box;
         for (Index v : t) {
