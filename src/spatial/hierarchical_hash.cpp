@@ -217,15 +217,16 @@ void HierarchicalHash::insertTriangles() {
                 t.staticCells.assign(t.cells.size(), StaticCell{});
         }
         staticNodes_.clear();
+        // A box is at most its class's cell size on every axis (eq. 5.1), so it spans at
+        // most 2 x 2 x 2 voxels: 8 nodes per triangle is a bound, reserved once.
         if (staticNodes_.capacity() < 8 * std::size_t(nStatic)) staticNodes_.reserve(8 * std::size_t(nStatic));
         insertRange(0, nStatic, true);
         staticValid_ = true;
         staticVersion_ = triangles_.version();
     }
-    // A box is at most its class's cell size on every axis (eq. 5.1), so it spans at most
-    // 2 x 2 x 2 voxels: 8 nodes per triangle is a bound, reserved once, and the lists never
-    // reallocate (a growing vector's copies would touch twice the pages, each fresh page
-    // a page fault on the first step; reserved but unused capacity is never touched).
+    // Headroom so that a count varying from step to step stops reallocating after warm-up.
+    // (Reserving the 8-per-triangle bound up front instead measured slower on the cloth
+    // scene: fewer page faults, but slower vertex queries afterwards; round 8.)
     if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
         triangleNodes_.reserve(2 * triangleNodes_.size());
     triangleNodes_.clear();
