@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <set>
 
 #include "core/rng.h"
@@ -345,26 +344,4 @@ TEST(SpatialBroadPhase, ClassSkippingGivesThePairsOfBruteForce) {
                 EXPECT_TRUE(got.count(pr));
             }
     }
-}
-
-TEST(SpatialBroadPhase, VectorisedPathBoxTestEqualsTheScalarOne) {
-    // Coordinates from a small set, so that boxes touch, coincide and nest often (the
-    // closed-interval borders), plus infinities, -0 and NaN.
-    const Real values[] = {-1.5, -0.0, 0.0, 0.25, 0.5, 1.0, 2.0, std::numeric_limits<Real>::infinity(),
-                           -std::numeric_limits<Real>::infinity(), std::numeric_limits<Real>::quiet_NaN()};
-    const int nv = int(sizeof(values) / sizeof(values[0]));
-    Rng rng(21);
-    auto pick = [&] { return values[std::min(int(rng.uniform(0, nv)), nv - 1)]; };
-    int met = 0, tested = 0;
-    for (int k = 0; k < 200000; ++k) {
-        Vec3 lo, hi;
-        AABB box;
-        for (int a = 0; a < 3; ++a) lo[a] = pick(), hi[a] = pick(), box.min[a] = pick(), box.max[a] = pick();
-        const bool scalar = pathMeetsBox(lo, hi, box);
-        ASSERT_EQ(PathBox(lo, hi).meets(box), scalar) << "lo " << lo.transpose() << " hi " << hi.transpose()
-                                                     << " box " << box.min.transpose() << " / " << box.max.transpose();
-        met += scalar, ++tested;
-    }
-    EXPECT_GT(met, 1000);  // both outcomes are exercised (about 1 % meet)
-    EXPECT_LT(met, tested - 1000);
 }

@@ -299,14 +299,18 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic, int on
 namespace {
 // The cell-list walk of a path query, shared by the per-step and the static lists. Raw
 // pointers: with vectors the compiler reloads each data pointer per entry (the push_back
-// into `out` might alias them). The box test is PathBox (swept_triangles.h), as in the
-// uniform hash.
-inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* boxes, const PathBox& path,
+// into `out` might alias them). The box test is pathMeetsBox (swept_triangles.h) with the
+// axes reordered, z before y: a cloth lies across x and z, so its thin y extent rarely
+// rejects and testing it last saves comparisons (the result does not depend on the order).
+inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* boxes, const Vec3& lo, const Vec3& hi,
                      std::uint32_t* seenBy, std::uint32_t stamp, Index point, const PathFilter& filter,
                      std::vector<CandidatePair>& out) {
+    const Real lx = lo.x(), ly = lo.y(), lz = lo.z(), hx = hi.x(), hy = hi.y(), hz = hi.z();
     for (; k >= 0; k = nodes[k].next) {
         const Index tri = nodes[k].item;
-        if (path.meets(boxes[tri]) && seenBy[tri] != stamp) {
+        const AABB& b = boxes[tri];
+        if (lx <= b.max.x() && b.min.x() <= hx && lz <= b.max.z() && b.min.z() <= hz && ly <= b.max.y() &&
+            b.min.y() <= hy && seenBy[tri] != stamp) {
             seenBy[tri] = stamp;
             if (!filter.isOwn(point, tri)) out.push_back({point, tri});
         }
@@ -339,12 +343,12 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
         // Box test first (in walkList): most triangles of a larger cell are far from a
         // short path, and a rejected one needs no "already paired" mark.
         if (cell.stamp == stamp_)
-            walkList(triangleNodes_.data(), cell.triangleHead, boxes, q.path, seenBy, q.stamp, point, filter, out);
+            walkList(triangleNodes_.data(), cell.triangleHead, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
         bool child = cell.childStamp == stamp_;
         if (!table.staticCells.empty()) {
             const StaticCell& sc = table.staticCells[key];
             if (sc.stamp == staticEpoch_)
-                walkList(staticNodes_.data(), sc.head, boxes, q.path, seenBy, q.stamp, point, filter, out);
+                walkList(staticNodes_.data(), sc.head, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
             child = child || sc.childStamp == staticEpoch_;
         }
         if (c < p && !child) break;
@@ -362,7 +366,8 @@ void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd
             std::fill(q.seenBy.begin(), q.seenBy.end(), 0);
             q.stamp = 1;
         }
-        q.path = PathBox(xStart[i].cwiseMin(xEnd[i]), xStart[i].cwiseMax(xEnd[i]));
+        q.lo = xStart[i].cwiseMin(xEnd[i]);
+        q.hi = xStart[i].cwiseMax(xEnd[i]);
         Voxel last;
         traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) {
             last = v;

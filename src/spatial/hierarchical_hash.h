@@ -182,7 +182,7 @@ private:
         std::vector<KeyMemo> memo;            // per class
         std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
-        PathBox path{Vec3::Zero(), Vec3::Zero()};  // the current point's path box
+        Vec3 lo, hi;                          // the current point's path box
         // The last visited voxel's deepest class reached (the child flags stopped the
         // descent there, or C^p) and its eq. 5.3 key.
         int depth = 0;

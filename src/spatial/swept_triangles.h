@@ -8,10 +8,6 @@
 #include <cstdint>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "core/aabb.h"
 #include "core/types.h"
 
@@ -52,46 +48,6 @@ inline bool pathMeetsBox(const Vec3& lo, const Vec3& hi, const AABB& box) {
     return lo.x() <= box.max.x() && box.min.x() <= hi.x() && lo.y() <= box.max.y() && box.min.y() <= hi.y() &&
            lo.z() <= box.max.z() && box.min.z() <= hi.z();
 }
-
-// The same test for one path box against many triangle boxes, the inner loop of both
-// hashes' cell walks: the six comparisons as three two-lane SSE2 comparisons and one
-// branch, instead of a chain of six data-dependent branches that mispredict on the
-// boxes of a cell (about half fail on one axis or another). lo <= max is tested as
-// -max <= -lo (negation is exact), so every lane is "box value <= query value" against
-// the query (hx, hy | hz, -lx | -ly, -lz); a NaN compares false, as in pathMeetsBox.
-// Equal to pathMeetsBox for all inputs (tested).
-class PathBox {
-public:
-    PathBox(const Vec3& lo, const Vec3& hi) {
-#if defined(__SSE2__)
-        a_ = _mm_set_pd(hi.y(), hi.x());
-        b_ = _mm_set_pd(-lo.x(), hi.z());
-        c_ = _mm_set_pd(-lo.z(), -lo.y());
-#else
-        lo_ = lo, hi_ = hi;
-#endif
-    }
-    bool meets(const AABB& box) const {
-#if defined(__SSE2__)
-        static_assert(sizeof(AABB) == 6 * sizeof(Real), "AABB must be min then max, six doubles");
-        const Real* p = box.min.data();  // min.x, min.y, min.z, max.x, max.y, max.z
-        const __m128d negHigh = _mm_set_pd(-0.0, 0.0), negBoth = _mm_set1_pd(-0.0);
-        const __m128d A = _mm_loadu_pd(p), B = _mm_xor_pd(_mm_loadu_pd(p + 2), negHigh),
-                      C = _mm_xor_pd(_mm_loadu_pd(p + 4), negBoth);
-        const __m128d all = _mm_and_pd(_mm_and_pd(_mm_cmple_pd(A, a_), _mm_cmple_pd(B, b_)), _mm_cmple_pd(C, c_));
-        return _mm_movemask_pd(all) == 3;
-#else
-        return pathMeetsBox(lo_, hi_, box);
-#endif
-    }
-
-private:
-#if defined(__SSE2__)
-    __m128d a_, b_, c_;
-#else
-    Vec3 lo_, hi_;
-#endif
-};
 
 // Static obstacles (a real feature for unmoving boundaries; not in the thesis, which
 // re-inserts everything every step): triangles added with addStatic() keep the first

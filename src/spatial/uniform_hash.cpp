@@ -154,14 +154,14 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
             std::fill(seenBy_.begin(), seenBy_.end(), 0);
             queryStamp_ = 1;
         }
-        const PathBox path(xStart[i].cwiseMin(xEnd[i]), xStart[i].cwiseMax(xEnd[i]));
+        const Vec3 lo = xStart[i].cwiseMin(xEnd[i]), hi = xStart[i].cwiseMax(xEnd[i]);
         traverseVoxels(xStart[i], xEnd[i], cell_, [&](const Voxel& v) {
             const Cell& cell = cells_[hashVoxel(v, modulus_)];
             if (cell.triangleStamp == stamp_)
                 for (Index e = cell.triangleHead; e >= 0; e = triangleNodes_[e].next) {
                     const Index tri = triangleNodes_[e].item;
                     // The same order as the hierarchical hash: box test, then "already paired".
-                    if (path.meets(boxes[tri]) && seenBy_[tri] != queryStamp_) {
+                    if (pathMeetsBox(lo, hi, boxes[tri]) && seenBy_[tri] != queryStamp_) {
                         seenBy_[tri] = queryStamp_;
                         if (!filter.isOwn(i, tri)) out.push_back({i, tri});
                     }
@@ -169,7 +169,7 @@ void UniformHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool i
             if (cell.staticStamp == staticEpoch_)
                 for (Index e = cell.staticHead; e >= 0; e = staticNodes_[e].next) {
                     const Index tri = staticNodes_[e].item;
-                    if (path.meets(boxes[tri]) && seenBy_[tri] != queryStamp_) {
+                    if (pathMeetsBox(lo, hi, boxes[tri]) && seenBy_[tri] != queryStamp_) {
                         seenBy_[tri] = queryStamp_;
                         if (!filter.isOwn(i, tri)) out.push_back({i, tri});
                     }
