@@ -123,6 +123,18 @@ TEST_P(FluidAtRest, StaysAtRestInATank) {
             ref += 1000 * 9.81 * (surface - x.y());
         }
         EXPECT_NEAR(sum / ref, 1.0, 0.05);
+        // And it settles: over the second second the kinetic energy keeps falling, to
+        // a mean speed of about 0.008 m/s (round 8). With the density solve's warm start
+        // at 0.85 of last step's stiffness (round 7) the column kept ringing at 0.03 m/s
+        // however long it ran; the check fails there.
+        Real speed = 0;
+        int frames = 0;
+        for (int frame = 12; frame < 60; ++frame) {
+            f.advance(1.0 / 30, kGravity, frame / 30.0);
+            if (frame >= 45) speed += std::sqrt(2 * f.kineticEnergy() / m0), ++frames;
+        }
+        EXPECT_LT(speed / frames, 0.015);
+        EXPECT_TRUE(allInside(f, lo, hi));
     }
 }
 

@@ -9,7 +9,7 @@ namespace {
 // Relative density below which a particle counts as deficient (see step()).
 constexpr Real kDeficientDensity = 0.9;
 // Share of last step's (smoothed) stiffness the density solve starts from (warmStart).
-constexpr Real kDensityWarmFactor = 0.85;
+constexpr Real kDensityWarmFactor = 0.7;
 }  // namespace
 
 DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
@@ -166,7 +166,13 @@ void DfsphSolver::warmStart(const StepContext& c) {
     // shorter still (factor 0.7 rescaled: the 1e5 collapse took 190 steps instead of
     // 92, worst particle 70 %). Unsmoothed, a large factor made water at rest ring
     // (FluidAtRest): the sweeps' particle-scale, alternating part of kappa was carried
-    // over and grew; the Shepard average removes that part. The divergence solve
+    // over and grew; the Shepard average removes most of it. (4) (round 8) The share is
+    // 0.7, not 0.85: at 0.85 water at rest never settled (the tank of FluidAtRest rang
+    // at a mean speed of 0.03 m/s through 2 s, the pressure at depth swinging 0.98-1.21
+    // of rho g h from frame to frame); at 0.75 it still rang at 0.013 m/s, at 0.7 it
+    // settles (0.008 m/s after 2 s, pressure 1.01-1.12). The price: the dam break's mean
+    // density error at tolerance 0.1 % rose from 0.029 to 0.032 %, and DFSPH's matched
+    // ratio to WCSPH fell (docs/benchmarks.md "## SPH", round 8). The divergence solve
     // keeps half its (dt-rescaled) stiffness: 0.75 ran away in the first 0.03 s.
     FluidParticles& p = c.p;
     const Index n = p.size();
