@@ -10,7 +10,8 @@
 // Robustness (round 3): both solves are warm-started only where the particle is
 // compressed now, and deficient (splash) particles get no divergence solve. Warm start
 // (round 7): last step's stiffness smoothed over the neighbours; the density solve
-// takes 0.85 of it as it is, the divergence solve half of it rescaled to the new dt;
+// takes 0.7 of it as it is (round 8; 0.85 kept water at rest ringing), the divergence
+// solve half of it rescaled to the new dt;
 // see step() and warmStart().
 // Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in one
 // 16-byte record per neighbour-list entry together with the neighbour's index
