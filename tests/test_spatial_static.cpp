@@ -3,6 +3,7 @@
 // grow, a class is added at run time, or the static set is replaced.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -89,14 +90,23 @@ std::size_t floorPairs(const std::vector<std::vector<CandidatePair>>& steps, Ind
         for (const CandidatePair& c : s) n += c.triangle < floorTriangles;
     return n;
 }
+
+// Runs `run` with the static obstacle and re-inserted; the pairs must be the same
+// sequence at every step. Returns the static run's pairs.
+template <class Hash>
+std::vector<std::vector<CandidatePair>> expectSameAsReinserted(Hash& withStaticHash, Hash& reinsertedHash) {
+    const auto withStatic = run(withStaticHash, true);
+    const auto reinserted = run(reinsertedHash, false);
+    EXPECT_EQ(withStatic.size(), reinserted.size());
+    for (std::size_t k = 0; k < std::min(withStatic.size(), reinserted.size()); ++k)
+        EXPECT_EQ(withStatic[k], reinserted[k]) << "step " << k;
+    return withStatic;
+}
 }  // namespace
 
 TEST(SpatialStatic, HierarchicalStaticObstacleGivesTheReinsertedPairs) {
     HierarchicalHash a({.particleRadius = 0.125}), b({.particleRadius = 0.125});
-    const auto withStatic = run(a, true);
-    const auto reinserted = run(b, false);
-    ASSERT_EQ(withStatic.size(), reinserted.size());
-    for (std::size_t k = 0; k < withStatic.size(); ++k) EXPECT_EQ(withStatic[k], reinserted[k]) << "step " << k;
+    const auto withStatic = expectSameAsReinserted(a, b);
     EXPECT_GT(floorPairs(withStatic, 2 * 64 + 2 * 16), 0u);  // particles do cross the floor
     EXPECT_EQ(a.classesAddedAtRunTime(), 1);
     EXPECT_EQ(a.classExponents(), b.classExponents());
@@ -107,10 +117,7 @@ TEST(SpatialStatic, HierarchicalStaticTrianglesInTheParticleClassSurviveItsGrowt
     // 3000 particles arrive at step 4, C^p is resized in the middle of the step (its own
     // modulus), and its static and moving triangles are re-keyed into the new table.
     HierarchicalHash a({.particleRadius = 0.3}), b({.particleRadius = 0.3});
-    const auto withStatic = run(a, true);
-    const auto reinserted = run(b, false);
-    ASSERT_EQ(withStatic.size(), reinserted.size());
-    for (std::size_t k = 0; k < withStatic.size(); ++k) EXPECT_EQ(withStatic[k], reinserted[k]) << "step " << k;
+    const auto withStatic = expectSameAsReinserted(a, b);
     EXPECT_EQ(a.particleClassExponent(), -1);
     EXPECT_GT(floorPairs(withStatic, 2 * 64), 0u);  // pairs with the small plate, a C^p triangle
     // The particle table was sized for the 3400 particles and its triangles, at least.
@@ -119,10 +126,7 @@ TEST(SpatialStatic, HierarchicalStaticTrianglesInTheParticleClassSurviveItsGrowt
 
 TEST(SpatialStatic, UniformStaticObstacleGivesTheReinsertedPairs) {
     UniformHash a(0.25), b(0.25);
-    const auto withStatic = run(a, true);
-    const auto reinserted = run(b, false);
-    ASSERT_EQ(withStatic.size(), reinserted.size());
-    for (std::size_t k = 0; k < withStatic.size(); ++k) EXPECT_EQ(withStatic[k], reinserted[k]) << "step " << k;
+    const auto withStatic = expectSameAsReinserted(a, b);
     EXPECT_GT(floorPairs(withStatic, 2 * 64 + 2 * 16), 0u);
 }
 

@@ -105,10 +105,11 @@ void HierarchicalHash::sizeTables() {
     // m; docs/benchmarks.md, round 8.)
     const std::uint64_t total = std::uint64_t(triangles_.count()) + std::uint64_t(particleCountHint_);
     for (int c = 0; c < int(classes_.size()); ++c) sizeTable(c, total);
-    // Triangles per class: C^p's count sizes it in collect().
-    const int smallest = classes_.back().exponent;
-    classCount_.assign(classes_.size(), 0);
-    for (Index t = 0; t < triangles_.count(); ++t) ++classCount_[std::size_t(classOfExponent_[std::size_t(triangleClass_[t] - smallest)])];
+    // C^p's own triangles: with the particles they size it in collect().
+    const int p = int(classes_.size()) - 1, smallest = classes_.back().exponent;
+    particleClassTriangles_ = 0;
+    for (Index t = 0; t < triangles_.count(); ++t)
+        particleClassTriangles_ += classOfExponent_[std::size_t(triangleClass_[t] - smallest)] == p;
 }
 
 void HierarchicalHash::rekeyParticleClass() {
@@ -396,7 +397,7 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     if (insert) {
         // More particles than C^p was sized for (the first step, or a growing fluid).
         const int p = int(classes_.size()) - 1;
-        if (sizeTable(p, classCount_[std::size_t(p)] + std::uint64_t(n))) rekeyParticleClass();
+        if (sizeTable(p, particleClassTriangles_ + std::uint64_t(n))) rekeyParticleClass();
     }
     // Below a few thousand points a parallel region costs more than it saves (and far
     // more on a loaded machine, where a descheduled thread stalls the whole region).
@@ -469,7 +470,7 @@ std::size_t HierarchicalHash::memoryBytes() const {
                         bytesOf(staticNodes_) + bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
     for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
     for (const ClassTable& t : classes_) bytes += bytesOf(t.cells) + bytesOf(t.staticCells);
-    return bytes + bytesOf(classCount_);
+    return bytes;
 }
 
 std::vector<std::uint64_t> HierarchicalHash::tableSizes() const {

@@ -214,7 +214,7 @@ private:
     std::vector<ClassTable> classes_;  // largest exponent first, C^p last
     int particleExponent_ = 0;
     int addedAtRunTime_ = 0;
-    std::vector<std::uint64_t> classCount_;  // per class: triangles this step (scratch of sizeTables)
+    std::uint64_t particleClassTriangles_ = 0;  // triangles in C^p this step (sizeTables)
     std::uint32_t stamp_ = 0;
     bool inserted_ = false;
     Index particleCountHint_ = 0;
