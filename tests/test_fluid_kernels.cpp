@@ -105,6 +105,26 @@ TEST(FluidKernels, LaplaciansMatchFiniteDifferences) {
     }
 }
 
+// The DFSPH density pass's float pair (W, (dW/dr)/r) against the double kernel it
+// replaces, across the support (both pieces, q = 1/2, r = 0, beyond h).
+TEST(FluidKernels, FloatPairKernelMatchesCubicSpline) {
+    CubicSplineKernel c(h);
+    for (int k = 0; k <= 1200; ++k) {
+        const Real r = h * k / 1000.0;
+        float w, dwr;
+        c.WdWr(float(r * r), w, dwr);
+        ASSERT_TRUE(std::isfinite(w) && std::isfinite(dwr)) << "r/h = " << r / h;
+        EXPECT_NEAR(w, c.W(r), 2e-6 * c.W(0)) << "r/h = " << r / h;
+        // (dW/dr)/r, its limit l (-2) / h^2 at r = 0.
+        const Real ref = r > 0 ? c.dW(r) / r : -2 * c.l / (h * h);
+        EXPECT_NEAR(dwr, ref, 2e-6 * 2 * c.l / (h * h)) << "r/h = " << r / h;
+        if (r >= h) {
+            EXPECT_EQ(w, 0);
+            EXPECT_EQ(dwr, 0);
+        }
+    }
+}
+
 TEST(FluidKernels, CoincidentPointsHaveZeroGradient) {
     SpikyKernel s(h);
     CubicSplineKernel c(h);

@@ -217,38 +217,16 @@ StepResult DfsphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Vec3 xi = p.x[i], vi = p.v[i];
-        Real rho = 0, sq = 0, dx = 0, dy = 0, dz = 0, sw = 0, swv = 0, wsum = 0;
+        Real rho = 0, sq = 0;
         Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+        const Index b0 = nl.begin(i), b1 = nl.end(i);
+        // Pass 1: kernels, pair records, density and alpha's sums. Self needs no case
+        // of its own: r = 0 gives W(0) and a zero gradient. Few live values, so the
+        // loop keeps its sums in registers (with the warm-start sums below it spilled
+        // them, and the kernel's latency chain stalled every pair).
+        for (Index e = b0; e < b1; ++e) {
             const Index j = nl.indices[e];
-            if (j == i) {  // self: W(0), no gradient
-                rho += p.mass[i] * W_.k;
-                wsum += p.mass[i] * W_.k, sw += p.mass[i] * W_.k * warm_[i], swv += p.mass[i] * W_.k * warm_v_[i];
-                pair_[e] = Pair{0, 0, 0, i};
-                pair_w_[e] = 0;
-            } else if (j < n) {
-                const Vec3 r = xi - p.x[j];
-                Real w, dwr;
-                W_.WdWr(r.squaredNorm(), w, dwr);
-                rho += p.mass[j] * w;
-                // (dW/dr)/r stays finite as r -> 0, so coincident particles get a
-                // vanishing gradient without a test.
-                const Vec3 gj = (p.mass[j] * dwr) * r;
-                // Float pair gradient; the sums below use it so that the solver's
-                // linearisation and its updates see the same numbers. g_ji = -g_ij
-                // exactly (r is negated exactly, r^2 is the same), so momentum is kept.
-                const Pair pr{float(gj.x()), float(gj.y()), float(gj.z()), j};
-                pair_[e] = pr;
-                pair_w_[e] = float(p.mass[j] * w);
-                wsum += p.mass[j] * w, sw += p.mass[j] * w * warm_[j], swv += p.mass[j] * w * warm_v_[j];
-                const Vec3 gf(pr.x, pr.y, pr.z);
-                g += gf;
-                sq += gf.squaredNorm();
-                // D rho_i / Dt of the step's start velocities, for the divergence
-                // solve's warm-start test (as densityRate, read here from the pair).
-                const Vec3& vj = p.v[j];
-                dx += (vi.x() - vj.x()) * pr.x, dy += (vi.y() - vj.y()) * pr.y, dz += (vi.z() - vj.z()) * pr.z;
-            } else {
+            if (j >= n) {  // boundary sample: a zero record, its density and gradient here
                 pair_[e] = Pair{0, 0, 0, i};
                 pair_w_[e] = 0;
                 const Index b = j - n;
@@ -256,7 +234,37 @@ StepResult DfsphSolver::step(const StepContext& c) {
                 const Real rl = r.norm();
                 rho += bs.psi[b] * W_.W(rl);
                 gb += bs.psi[b] * W_.grad(r, rl);
+                continue;
             }
+            const Vec3 r = xi - p.x[j];
+            float w, dwr;
+            W_.WdWr(float(r.squaredNorm()), w, dwr);
+            const Real mj = p.mass[j];
+            rho += mj * w;
+            // (dW/dr)/r stays finite as r -> 0, so coincident particles get a
+            // vanishing gradient without a test.
+            const Vec3 gj = (mj * dwr) * r;
+            // Float pair gradient; the sums below use it so that the solver's
+            // linearisation and its updates see the same numbers. g_ji = -g_ij
+            // exactly (r is negated exactly, r^2 is the same), so momentum is kept.
+            const Pair pr{float(gj.x()), float(gj.y()), float(gj.z()), j};
+            pair_[e] = pr;
+            pair_w_[e] = float(mj * w);
+            const Vec3 gf(pr.x, pr.y, pr.z);
+            g += gf;
+            sq += gf.squaredNorm();
+        }
+        // Pass 2, over the records just written: the warm starts' Shepard sums and
+        // D rho_i / Dt of the step's start velocities (the divergence solve's
+        // warm-start test, as densityRate). Boundary records weigh 0 and point at i.
+        Real dx = 0, dy = 0, dz = 0, sw = 0, swv = 0, wsum = 0;
+        for (Index e = b0; e < b1; ++e) {
+            const Pair& pr = pair_[e];
+            const Index j = pr.j;
+            const Real mw = pair_w_[e];
+            wsum += mw, sw += mw * warm_[j], swv += mw * warm_v_[j];
+            const Vec3& vj = p.v[j];
+            dx += (vi.x() - vj.x()) * pr.x, dy += (vi.y() - vj.y()) * pr.y, dz += (vi.z() - vj.z()) * pr.z;
         }
         // Warm-start values smoothed over the neighbours (Shepard, weights m_j W_ij):
         // see warmStart().
