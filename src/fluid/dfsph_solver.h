@@ -19,7 +19,9 @@
 // sweeps run without branches), and each sweep is two gathers: the density change
 // from velocities, then the velocity update from kappa / rho (float), written in
 // place. The density rates the two warm starts test are taken from passes that read
-// the same pairs anyway (the density pass, the non-pressure force pass).
+// the same pairs anyway (the density pass, the non-pressure force pass). The density
+// pass walks each list twice (round 9): kernels in float with the records, then the
+// warm-start sums over the records, so neither loop runs out of registers.
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
 
