@@ -221,9 +221,9 @@ StepResult DfsphSolver::step(const StepContext& c) {
         Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
         const Index b0 = nl.begin(i), b1 = nl.end(i);
         // Pass 1: kernels, pair records, density and alpha's sums. Self needs no case
-        // of its own: r = 0 gives W(0) and a zero gradient. Few live values, so the
-        // loop keeps its sums in registers (with the warm-start sums below it spilled
-        // them, and the kernel's latency chain stalled every pair).
+        // of its own: r = 0 gives W(0) and a zero gradient. The warm-start sums and the
+        // rate are a second pass (below): in one loop with them the twelve running sums
+        // did not fit the registers and were spilled to the stack every pair (round 9).
         for (Index e = b0; e < b1; ++e) {
             const Index j = nl.indices[e];
             if (j >= n) {  // boundary sample: a zero record, its density and gradient here
