@@ -40,6 +40,7 @@ TEST(BenchSph, MatchedLadderFindsWcsphAtDfsphsError) {
     app::BenchSphOptions o;
     o.quick = true;
     o.match_tolerances = {0.001, 0.0002};
+    o.match_cfls = {0.15, 0.2};
     o.match_within = 0.1, o.match_max_runs = 6;
     const nlohmann::json j = app::benchSph(o);
     ASSERT_EQ(j["matched"].size(), 1u);
@@ -54,8 +55,18 @@ TEST(BenchSph, MatchedLadderFindsWcsphAtDfsphsError) {
                     l["sph_wall_per_sim_second"].get<double>() / l["dfsph_wall_per_sim_second"].get<double>(), 1e-12);
         EXPECT_EQ(l["dfsph"]["density_tolerance"].get<double>(), l["density_tolerance"].get<double>());
     }
+    // Each level's DFSPH ran at its own CFL factor: the quick case times a fixed step
+    // cfl h / vmax, so the step is proportional to it.
+    EXPECT_EQ(levels[0]["cfl"].get<double>(), 0.15);
+    EXPECT_EQ(levels[1]["cfl"].get<double>(), 0.2);
+    EXPECT_NEAR(levels[1]["dfsph"]["dt"].get<double>() / levels[0]["dfsph"]["dt"].get<double>(), 0.2 / 0.15, 1e-9);
     app::BenchSphOptions bad = o;
     bad.match_tolerances = {0};
+    EXPECT_THROW(app::benchSph(bad), InputError);
+    bad = o;
+    bad.match_cfls = {0.15};  // one CFL for two tolerances
+    EXPECT_THROW(app::benchSph(bad), InputError);
+    bad.match_cfls = {0.15, -0.2};
     EXPECT_THROW(app::benchSph(bad), InputError);
 }
 

@@ -136,9 +136,11 @@ nlohmann::json matchedLadder(const BenchSphOptions& o, long n, int steps) {
         return probes.back();
     };
     nlohmann::json levels = nlohmann::json::array();
-    for (double tol : o.match_tolerances) {
+    for (std::size_t k = 0; k < o.match_tolerances.size(); ++k) {
+        const double tol = o.match_tolerances[k];
         BenchSphOptions q = o;
         q.density_tolerance = tol;
+        if (!o.match_cfls.empty()) q.cfl = o.match_cfls[k];
         nlohmann::json d = runOne(q, n, "dfsph", 1, steps);
         const double target = d["mean_density_error"].get<double>();
         if (probes.empty()) wcsph(o.sound_speed_factor);
@@ -180,6 +182,7 @@ nlohmann::json matchedLadder(const BenchSphOptions& o, long n, int steps) {
                           {"sph_cpu_per_sim_second", wc},
                           {"wall_ratio", ww / dw},
                           {"cpu_ratio", wc / dc},
+                          {"cfl", q.cfl},
                           {"dfsph", d},
                           {"sph", w}});
     }
@@ -209,6 +212,11 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
     if (!o.match_tolerances.empty()) {
         for (double tol : o.match_tolerances)
             if (!(tol > 0)) throw InputError("bench sph: match tolerances must be > 0");
+        if (!o.match_cfls.empty() && o.match_cfls.size() != o.match_tolerances.size())
+            throw InputError("bench sph: give one match CFL per match tolerance (" +
+                             std::to_string(o.match_tolerances.size()) + "), or none");
+        for (double cfl : o.match_cfls)
+            if (!(cfl > 0)) throw InputError("bench sph: match CFL factors must be > 0");
         nlohmann::json matched = nlohmann::json::array();
         for (long n : sizes) matched.push_back({{"particles_requested", n}, {"levels", matchedLadder(o, n, steps)}});
         omp_set_num_threads(saved_threads);

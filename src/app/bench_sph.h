@@ -31,11 +31,14 @@
 //   "density_tolerance", "dfsph_mean_density_error", "sph_mean_density_error",
 //   "sound_speed_factor", "matched", "search_runs", "dfsph_wall_per_sim_second",
 //   "dfsph_cpu_per_sim_second", "sph_wall_per_sim_second", "sph_cpu_per_sim_second",
-//   "wall_ratio", "cpu_ratio", "dfsph": run, "sph": run}]}]}: per tolerance, one
+//   "wall_ratio", "cpu_ratio", "cfl", "dfsph": run, "sph": run}]}]}: per tolerance, one
 // DFSPH run and a secant search on WCSPH's sound speed (at most match_max_runs
 // runs, WCSPH runs reused across levels) until WCSPH's mean density error is within
 // match_within (relative) of DFSPH's; ratios are WCSPH / DFSPH seconds per
-// simulated second.
+// simulated second. match_cfls, if given, holds one DFSPH CFL factor per tolerance
+// (each level's "cfl"), so one ladder compares DFSPH at its cheapest setting for each
+// error level (a larger step with a tighter tolerance can beat a smaller step with a
+// looser one at the same measured error); empty: `cfl` for every level.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -58,6 +61,7 @@ struct BenchSphOptions {
     double max_density_tolerance = 0;  // dfsph: worst-particle compression bound, 0 = none
     double divergence_tolerance = 0.001;  // dfsph: divergence solve's per-step density change
     std::vector<double> match_tolerances;  // non-empty: the matched DFSPH / WCSPH ladder
+    std::vector<double> match_cfls;        // ladder: DFSPH's cfl per tolerance (empty: cfl)
     double match_within = 0.1;         // ladder: relative mismatch of the mean errors accepted
     int match_max_runs = 5;            // ladder: WCSPH search runs per level at most
 };

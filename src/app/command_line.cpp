@@ -66,10 +66,13 @@ int runCommandLine(int argc, char** argv) {
     bench->add_option("--solvers", bench_solvers, "sph: solvers to time (default sph dfsph clavet)");
     bench->add_option("--threads", bench_threads, "sph: thread counts (default 1 2); hash, cloth: the thread count");
     std::vector<double> bench_match;
+    std::vector<double> bench_match_cfl;
     double bench_duration = 0;
     bench->add_option("--match", bench_match,
                       "sph: DFSPH density tolerances of the matched ladder (WCSPH's sound speed searched to "
                       "DFSPH's measured density error at each), e.g. 0.001 0.0002");
+    bench->add_option("--match-cfl", bench_match_cfl,
+                      "sph: DFSPH's CFL factor for each --match tolerance (default 0.15 for all), e.g. 0.15 0.2");
     bench->add_option("--duration", bench_duration, "sph: simulated seconds timed per run (default 0.5)")
         ->check(CLI::PositiveNumber);
 
@@ -105,6 +108,7 @@ int runCommandLine(int argc, char** argv) {
             o.solvers = bench_solvers;
             o.threads = bench_threads;
             o.match_tolerances = bench_match;
+            o.match_cfls = bench_match_cfl;
             if (bench_duration > 0) o.duration = bench_duration;
             std::cout << benchSph(o).dump(2) << '\n';
             return kOk;
@@ -117,7 +121,7 @@ int runCommandLine(int argc, char** argv) {
         return kOk;
     } catch (const InputError& e) {
         // A bad benchmark option (e.g. a negative tolerance): nothing printed on stdout.
-        std::cerr << "error: " << e.what() << '\n';
+        std::cerr << e.what() << '\n';  // what() starts with "error: "
         return kBadInput;
     }
     if (*stability) return stabilityCommand(stab_opt, std::cout, std::cerr);

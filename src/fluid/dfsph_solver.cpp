@@ -34,21 +34,17 @@ void DfsphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists&
 void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
     alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n), kr_.resize(n);
-    drho_.resize(n), warm_s_.resize(n), warm_vs_.resize(n);
-    kappa_.resize(n), kappa_v_.resize(n), kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
-    warm_.resize(n, 0), warm_v_.resize(n, 0);
-    for (std::size_t i = old; i < std::size_t(n); ++i) warm_[i] = warm_v_[i] = 0;
+    drho_.resize(n), warm_s_.resize(n), inv_rho_.resize(n);
+    kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
+    warm_.resize(n, 0);
+    for (std::size_t i = old; i < std::size_t(n); ++i) warm_[i] = 0;
 }
 
 void DfsphSolver::permute(const std::vector<Index>& order) {
     // Warm-start values follow their particles.
-    auto apply = [&](std::vector<Real>& a) {
-        std::vector<Real>& tmp = error_;
-        for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
-        std::swap(a, tmp);
-    };
-    apply(warm_);
-    apply(warm_v_);
+    std::vector<Real>& tmp = error_;
+    for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = warm_[order[k]];
+    std::swap(warm_, tmp);
 }
 
 Real DfsphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const {
@@ -119,24 +115,25 @@ Real DfsphSolver::iterate(const StepContext& c) {
     FluidParticles& p = c.p;
     const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
-    std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
     std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
+    const Real scale = Density ? 1 / (dt * dt) : 1 / dt, irho0 = 1 / rho0;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real drho = densityRate(c, i);
-        Real source;
+        Real source, kappa;
         if constexpr (Density) {
             // Predicted density after this step; only compression is corrected.
             source = std::max<Real>(p.density[i] + dt * drho - rho0, 0);
-            kappa[i] = source * alpha_[i] / (dt * dt);
+            kappa = source * alpha_[i] * scale;
         } else {
             source = std::max<Real>(drho, 0);
-            kappa[i] = source * alpha_div_[i] / dt;
-            source *= dt;  // density change over the step, comparable to the other solver
+            kappa = source * alpha_div_[i] * scale;
+            drho_[i] = drho;  // the last sweep's is the density warm start's test
+            source *= dt;     // density change over the step, comparable to the other solver
         }
-        ksum[i] += kappa[i];
-        kr_[i] = float(kappa[i] / p.density[i]);
-        error_[i] = source / rho0;
+        ksum[i] += kappa;
+        kr_[i] = float(kappa * inv_rho_[i]);
+        error_[i] = source * irho0;
     }
     applyKr(c, dt);
     Real sum = 0, worst = 0;
@@ -145,58 +142,55 @@ Real DfsphSolver::iterate(const StepContext& c) {
     return n ? sum / n : 0;
 }
 
-template <bool Density>
-void DfsphSolver::warmStart(const StepContext& c) {
-    // Bender & Koschier 2017 / SPlisHSPlasH: half of last step's total stiffness, but
-    // (1) rescaled to this step's dt, since kappa ~ 1/dt^2 (density) or 1/dt
-    // (divergence) while the stored values are dt-free, and (2) only for particles
-    // that are compressed (or compressing) now. Applied to every particle, the warm
-    // start pushed a particle that had just bounced off a wall a second time (a
-    // geometric series doubling the impulse), which is what made splashes against the
-    // tank's ceiling and corners run away at the dam break's impact.
-    // (3) (round 7) The density solve starts from all of last step's stiffness, not
-    // rescaled by (dt_old / dt)^2, smoothed over the neighbours (the density pass's
-    // Shepard average). Why: the Jacobi sweeps stop at the tolerance, mostly after
-    // their minimum of two, so the share of the slowly varying (hydrostatic) pressure
-    // the warm start does not carry is rebuilt every step from a standing residual
-    // compression: carrying all of it lowers the measured mean density error at the
-    // same sweeps (docs/fluid.md "Known limits", round 7). kappa ~ p / rho^2 is a
-    // physical field, not a per-step correction: rescaled by (dt_old / dt)^2 it grew
-    // whenever the CFL step shrank, pushed harder, made particles faster and the step
-    // shorter still (factor 0.7 rescaled: the 1e5 collapse took 190 steps instead of
-    // 92, worst particle 70 %). Unsmoothed, a large factor made water at rest ring
-    // (FluidAtRest): the sweeps' particle-scale, alternating part of kappa was carried
-    // over and grew; the Shepard average removes most of it. (4) (round 8) The share is
-    // 0.7, not 0.85: at 0.85 water at rest never settled (the tank of FluidAtRest rang
-    // at a mean speed of 0.03 m/s through 2 s, the pressure at depth swinging 0.98-1.21
-    // of rho g h from frame to frame); at 0.75 it still rang at 0.013 m/s, at 0.7 it
-    // settles (0.008 m/s after 2 s, pressure 1.01-1.12). The price: the dam break's mean
-    // density error at tolerance 0.1 % rose from 0.029 to 0.032 %, and DFSPH's matched
-    // ratio to WCSPH fell (docs/benchmarks.md "## SPH", round 8). The divergence solve
-    // keeps half its (dt-rescaled) stiffness: 0.75 ran away in the first 0.03 s.
+bool DfsphSolver::warmStart(const StepContext& c) {
+    // Bender & Koschier 2017 / SPlisHSPlasH start from half of last step's stiffness,
+    // rescaled to this step's dt. Here, for the density solve only:
+    // (1) Only for particles that are compressed (or compressing) now. Applied to every
+    // particle, the warm start pushed a particle that had just bounced off a wall a
+    // second time (a geometric series doubling the impulse), which is what made
+    // splashes against the tank's ceiling and corners run away at the dam break's
+    // impact. The test reads D rho_i / Dt from the divergence solve's last sweep (before
+    // its update) plus gravity's part at the boundary: known before the non-pressure
+    // pass, so that pass applies the warm start too (round 10).
+    // (2) (round 7) Last step's stiffness not rescaled by (dt_old / dt)^2, smoothed over
+    // the neighbours (the density pass's Shepard average). Why: the Jacobi sweeps stop
+    // at the tolerance, mostly after their minimum of two, so the share of the slowly
+    // varying (hydrostatic) pressure the warm start does not carry is rebuilt every
+    // step from a standing residual compression: carrying all of it lowers the measured
+    // mean density error at the same sweeps (docs/fluid.md "Known limits", round 7).
+    // kappa ~ p / rho^2 is a physical field, not a per-step correction: rescaled by
+    // (dt_old / dt)^2 it grew whenever the CFL step shrank, pushed harder, made
+    // particles faster and the step shorter still (factor 0.7 rescaled: the 1e5
+    // collapse took 190 steps instead of 92, worst particle 70 %). Unsmoothed, a large
+    // factor made water at rest ring (FluidAtRest): the sweeps' particle-scale,
+    // alternating part of kappa was carried over and grew; the Shepard average removes
+    // most of it. (3) (round 8) The share is 0.7, not 0.85: at 0.85 water at rest never
+    // settled (the tank of FluidAtRest rang at a mean speed of 0.03 m/s through 2 s, the
+    // pressure at depth swinging 0.98-1.21 of rho g h from frame to frame); at 0.75 it
+    // still rang at 0.013 m/s, at 0.7 it settles (0.008 m/s after 2 s, pressure
+    // 1.01-1.12). The price: the dam break's mean density error at tolerance 0.1 % rose
+    // from 0.029 to 0.032 %, and DFSPH's matched ratio to WCSPH fell
+    // (docs/benchmarks.md "## SPH", round 8).
+    // (4) (round 10) The divergence solve starts from zero: its warm start (half of the
+    // dt-rescaled stiffness) did not change CPU x sqrt(error) on the dam break (the
+    // solve mostly stops after one sweep anyway), and without it the density pass needs
+    // neither the start velocities' density rate nor a second Shepard sum, and the step
+    // one pass over the pairs less: 6 % less per step.
     FluidParticles& p = c.p;
     const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
-    std::vector<Real>& kappa = Density ? kappa_ : kappa_v_;
-    std::vector<Real>& ksum = Density ? kappa_sum_ : kappa_v_sum_;
-    std::vector<Real>& stored = Density ? warm_s_ : warm_vs_;
-    const Real scale = Density ? kDensityWarmFactor : 0.5 / dt;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real k = 0;
-        if (stored[i] > 0) {
-            const Real drho = drho_[i];
-            const bool compressing = Density ? p.density[i] + dt * drho > rho0 : drho > 0 && alpha_div_[i] > 0;
-            if (compressing) k = scale * stored[i];
-        }
-        kappa[i] = k;
-        ksum[i] = k;
-        kr_[i] = float(k / p.density[i]);
+        if (warm_s_[i] > 0 && p.density[i] + dt * (drho_[i] + dt * c.gravity.dot(boundary_grad_[i])) > rho0)
+            k = kDensityWarmFactor * warm_s_[i];
+        kappa_sum_[i] = k;
+        kr_[i] = float(k * inv_rho_[i]);
     }
-    // Nothing to apply (e.g. the first step, a fluid at rest): skip the pass.
+    // Nothing to apply (e.g. the first step, a fluid at rest): no pass.
     bool any = false;
     for (Index i = 0; i < n && !any; ++i) any = kr_[i] != 0;
-    if (any) applyKr(c, dt);
+    return any;
 }
 
 StepResult DfsphSolver::step(const StepContext& c) {
@@ -216,15 +210,14 @@ StepResult DfsphSolver::step(const StepContext& c) {
     for (const Vec3& v : bs.v) moving_samples_ = moving_samples_ || v.squaredNorm() > 0;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i], vi = p.v[i];
-        Real rho = 0, sq = 0;
+        const Vec3 xi = p.x[i];
+        Real rho = 0, rhob = 0, sq = 0, sw = 0;
         Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
-        const Index b0 = nl.begin(i), b1 = nl.end(i);
-        // Pass 1: kernels, pair records, density and alpha's sums. Self needs no case
-        // of its own: r = 0 gives W(0) and a zero gradient. The warm-start sums and the
-        // rate are a second pass (below): in one loop with them the twelve running sums
-        // did not fit the registers and were spilled to the stack every pair (round 9).
-        for (Index e = b0; e < b1; ++e) {
+        // Kernels, pair records, density, alpha's sums and the warm start's Shepard sum.
+        // Self needs no case of its own: r = 0 gives W(0) and a zero gradient. (Round 9
+        // walked each list twice, as twelve running sums did not fit the registers; with
+        // the divergence warm start gone (round 10), one loop holds the rest.)
+        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
             const Index j = nl.indices[e];
             if (j >= n) {  // boundary sample: a zero record, its density and gradient here
                 pair_[e] = Pair{0, 0, 0, i};
@@ -232,15 +225,16 @@ StepResult DfsphSolver::step(const StepContext& c) {
                 const Index b = j - n;
                 const Vec3 r = xi - bs.x[b];
                 const Real rl = r.norm();
-                rho += bs.psi[b] * W_.W(rl);
+                rhob += bs.psi[b] * W_.W(rl);
                 gb += bs.psi[b] * W_.grad(r, rl);
                 continue;
             }
             const Vec3 r = xi - p.x[j];
             float w, dwr;
             W_.WdWr(float(r.squaredNorm()), w, dwr);
-            const Real mj = p.mass[j];
-            rho += mj * w;
+            const Real mj = p.mass[j], mw = mj * w;
+            rho += mw;
+            sw += mw * warm_[j];
             // (dW/dr)/r stays finite as r -> 0, so coincident particles get a
             // vanishing gradient without a test.
             const Vec3 gj = (mj * dwr) * r;
@@ -254,25 +248,14 @@ StepResult DfsphSolver::step(const StepContext& c) {
             g += gf;
             sq += gf.squaredNorm();
         }
-        // Pass 2, over the records just written: the warm starts' Shepard sums and
-        // D rho_i / Dt of the step's start velocities (the divergence solve's
-        // warm-start test, as densityRate). Boundary records weigh 0 and point at i.
-        Real dx = 0, dy = 0, dz = 0, sw = 0, swv = 0, wsum = 0;
-        for (Index e = b0; e < b1; ++e) {
-            const Pair& pr = pair_[e];
-            const Index j = pr.j;
-            const Real mw = pair_w_[e];
-            wsum += mw, sw += mw * warm_[j], swv += mw * warm_v_[j];
-            const Vec3& vj = p.v[j];
-            dx += (vi.x() - vj.x()) * pr.x, dy += (vi.y() - vj.y()) * pr.y, dz += (vi.z() - vj.z()) * pr.z;
-        }
-        // Warm-start values smoothed over the neighbours (Shepard, weights m_j W_ij):
-        // see warmStart().
-        warm_s_[i] = sw / wsum, warm_vs_[i] = swv / wsum;
+        // Warm-start value smoothed over the fluid neighbours (Shepard, weights m_j W_ij;
+        // rho holds their sum here, W(0) m_i > 0 at least): see warmStart().
+        warm_s_[i] = sw / rho;
+        rho += rhob;
         walls_.add(xi, rho, gb);
         p.density[i] = rho;
+        inv_rho_[i] = 1 / rho;
         boundary_grad_[i] = gb;
-        drho_[i] = dx + dy + dz + vi.dot(gb) + (moving_samples_ ? movingSampleRate(c, i) : 0);
         const Real denom = (g + gb).squaredNorm() + sq;
         // A particle with (almost) no neighbours cannot be compressed: no correction.
         alpha_[i] = denom > 1e-6 * rho0 * rho0 / std::pow(s_.radius, 2) ? rho / denom : 0;
@@ -297,8 +280,8 @@ StepResult DfsphSolver::step(const StepContext& c) {
         result.mean_density_error = n ? sum / n : 0;
     }
 
-    // Divergence-free solver, warm-started (warmStart).
-    warmStart<false>(c);
+    // Divergence-free solver, from zero (warmStart, (4)).
+    std::fill(kappa_v_sum_.begin(), kappa_v_sum_.end(), Real(0));
     int iters = 0;
     bool converged = false;
     for (int it = 0; it < s_.max_iterations && !converged; ++it) {
@@ -315,13 +298,16 @@ StepResult DfsphSolver::step(const StepContext& c) {
     // on v* before the constant-density solve: applied after it (until 2026-12-13) it
     // moved the particles off the solved positions.
     const Real nu = s_.viscosity / rho0, h2 = s_.radius * s_.radius, xsph = s_.xsph;
+    // The constant-density solve's warm start: its kappa are known before this pass
+    // (warmStart), so the pass applies it as well, v = v* - dt (sum_j (kr_i + kr_j)
+    // m_j grad W_ij + kr_i boundary), as applyKr would, one pass over the pairs less.
+    const bool warm = warmStart(c);
     if (nu > 0 || xsph > 0) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             const Vec3 xi = p.x[i], vi = p.v[i];
-            const Real rhoi = p.density[i];
-            Vec3 a = Vec3::Zero(), dv = Vec3::Zero();
-            Real drho = 0;
+            const Real rhoi = p.density[i], ki = kr_[i];
+            Vec3 a = Vec3::Zero(), dv = Vec3::Zero(), kg = Vec3::Zero();
             for (Index e = off[i]; e < off[i + 1]; ++e) {
                 const Pair& g = pair_[e];  // j = i itself (zero terms) for self and boundary
                 const Index j = g.j;
@@ -333,30 +319,18 @@ StepResult DfsphSolver::step(const StepContext& c) {
                 const Real inv = 1 / (A * B);
                 a += (10 * nu * B * inv) * vij.dot(r) * gv;
                 dv -= (2 * pair_w_[e] * A * inv) * vij;
-                drho += vij.dot(gv);
+                kg += (ki + Real(kr_[j])) * gv;
             }
-            const Vec3 vs = vi + dt * (a + c.gravity) + xsph * dv;
-            acc_[i] = vs;  // v*, swapped in below
-            // The density solve's warm-start test: D rho_i / Dt of v*, its fluid part
-            // from the velocities before this pass (gravity, uniform, cancels in it;
-            // viscosity and XSPH, a few percent of the rate, are left out), the
-            // boundary part from v*_i itself.
-            drho_[i] = drho + vs.dot(boundary_grad_[i]) + (moving_samples_ ? movingSampleRate(c, i) : 0);
+            acc_[i] = vi + dt * (a + c.gravity) + xsph * dv - dt * (kg + ki * boundary_grad_[i]);
         }
-        std::swap(p.v, acc_);  // v = v* (no copy; acc_ keeps the old buffer)
+        std::swap(p.v, acc_);  // the new velocities (no copy; acc_ keeps the old buffer)
     } else {
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            p.v[i] += dt * c.gravity;
-            drho_[i] = 0;
-        }
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i)
-            if (warm_s_[i] > 0) drho_[i] = densityRate(c, i);
+        for (Index i = 0; i < n; ++i) p.v[i] += dt * c.gravity;
+        if (warm) applyKr(c, dt);
     }
 
-    // Constant-density solver, warm-started likewise.
-    warmStart<true>(c);
+    // Constant-density solver, warm-started above.
     converged = false;
     for (int it = 0; it < s_.max_iterations && !converged; ++it) {
         ++iters;
@@ -370,8 +344,7 @@ StepResult DfsphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);
-        // Density: the stiffness itself (see warmStart); divergence: times dt, dt-free.
-        warm_[i] = kappa_sum_[i], warm_v_[i] = kappa_v_sum_[i] * dt;
+        warm_[i] = kappa_sum_[i];  // the stiffness itself (see warmStart)
         p.x[i] += dt * p.v[i];
     }
     return result;

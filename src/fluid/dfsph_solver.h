@@ -7,21 +7,18 @@
 // per-particle sum of psi grad W (Akinci 2012), from samples and walls alike.
 // Reported pressure p_i = rho_i * sum of the stiffness terms kappa_i over the step's
 // iterations (the DFSPH pressure; Fluid averages it over a frame's sub-steps).
-// Robustness (round 3): both solves are warm-started only where the particle is
+// Robustness (round 3): the density solve is warm-started only where the particle is
 // compressed now, and deficient (splash) particles get no divergence solve. Warm start
-// (round 7): last step's stiffness smoothed over the neighbours; the density solve
-// takes 0.7 of it as it is (round 8; 0.85 kept water at rest ringing), the divergence
-// solve half of it rescaled to the new dt;
+// (round 7): 0.7 of last step's stiffness smoothed over the neighbours (round 8; 0.85
+// kept water at rest ringing); the divergence solve starts from zero (round 10);
 // see step() and warmStart().
 // Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in one
 // 16-byte record per neighbour-list entry together with the neighbour's index
 // (boundary entries point at the particle itself with a zero gradient, so the Jacobi
 // sweeps run without branches), and each sweep is two gathers: the density change
 // from velocities, then the velocity update from kappa / rho (float), written in
-// place. The density rates the two warm starts test are taken from passes that read
-// the same pairs anyway (the density pass, the non-pressure force pass). The density
-// pass walks each list twice (round 9): kernels in float with the records, then the
-// warm-start sums over the records, so neither loop runs out of registers.
+// place. The density pass computes the kernels in float; the non-pressure pass also
+// applies the density solve's warm start (round 10).
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
 
@@ -43,10 +40,10 @@ private:
     // update. Returns the mean of the (clamped) source over particles.
     template <bool Density>
     Real iterate(const StepContext& c);
-    // Warm start of either solver from last step's stiffness (see the .cpp for why
-    // it is masked and rescaled); drho_ holds D rho_i / Dt of the state it starts from.
-    template <bool Density>
-    void warmStart(const StepContext& c);
+    // The density solve's warm start from last step's stiffness (see the .cpp for why
+    // it is masked and smoothed): sets kappa_sum_ and kr_; false if all are zero.
+    // drho_ holds D rho_i / Dt from the divergence solve's last sweep.
+    bool warmStart(const StepContext& c);
     // D rho_i / Dt from the current velocities (fluid pairs, walls, moving samples).
     Real densityRate(const StepContext& c, Index i) const;
     // The moving boundary samples' part of it: - sum_b psi_b v_b . grad W_ib.
@@ -63,11 +60,11 @@ private:
     FluidSettings s_;
     CubicSplineKernel W_;
     WallField walls_;
-    std::vector<Real> alpha_, alpha_div_, kappa_, kappa_v_, kappa_sum_, kappa_v_sum_, error_, drho_;
+    std::vector<Real> alpha_, alpha_div_, inv_rho_, kappa_sum_, kappa_v_sum_, error_, drho_;
     std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)
     Real worst_error_ = 0;  // worst particle of the last sweep (predicted compression / rho0)
-    // Last step's summed stiffness (density) and times dt (divergence); _s: smoothed.
-    std::vector<Real> warm_, warm_v_, warm_s_, warm_vs_;
+    // Last step's summed stiffness of the density solve, and smoothed (_s).
+    std::vector<Real> warm_, warm_s_;
     Vec3Array boundary_grad_, acc_;
     std::vector<Pair> pair_;     // aligned with nl.indices
     std::vector<float> pair_w_;  // m_j W_ij (XSPH weights), aligned likewise
