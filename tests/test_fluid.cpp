@@ -312,6 +312,29 @@ TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
     omp_set_num_threads(saved_threads);
 }
 
+// A one-layer sheet of water falling onto the floor: every particle is deficient (a
+// lattice sheet sees 8 of 26 neighbours), so the divergence solve leaves it to the
+// density solve. Its rates then are not that solve's residual: counted, they held the
+// mean over the tolerance and each solve swept to its cap near the floor (round 10; the
+// 1e4 dam break's six capped solves at cfl 0.2 were such splash particles).
+TEST(Fluid, DfsphDivergenceSolveConvergesBesideDeficientParticles) {
+    FluidSettings s = settingsFor(SolverKind::DFSPH);
+    s.cfl = 0.2, s.dt = 0.002;
+    const Vec3 lo(0, 0, 0), hi(0.2, 0.2, 0.2);
+    // One layer, one spacing thick, within h = 0.04 of the floor, falling at 1 m/s.
+    Fluid f(s, {block(Vec3(0.01, 0.02, 0.01), Vec3(0.19, 0.04, 0.19), Vec3(0, -1, 0))}, {tank(lo, hi)});
+    ASSERT_GT(f.particleCount(), 50);
+    int steps = 0;
+    for (int frame = 0; frame < 3; ++frame) {
+        const FrameStats st = f.advance(0.004, kGravity, frame * 0.004);
+        steps += st.steps;
+        EXPECT_EQ(st.capped_solves, 0) << "frame " << frame;
+        EXPECT_LT(st.mean_iterations, 20) << "frame " << frame;
+    }
+    EXPECT_GT(steps, 0);
+    EXPECT_TRUE(allInside(f, lo, hi));
+}
+
 // CFL stepping lands exactly on the frame end and reports its steps.
 TEST(Fluid, CflSubStepsLandOnTheFrame) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);

@@ -126,7 +126,11 @@ Real DfsphSolver::iterate(const StepContext& c) {
             source = std::max<Real>(p.density[i] + dt * drho - rho0, 0);
             kappa = source * alpha_[i] * scale;
         } else {
-            source = std::max<Real>(drho, 0);
+            // Deficient particles (alpha_div_ = 0) are left to the density solve, so
+            // their rate is not this solve's residual either: counted, a few splash
+            // particles hitting a wall held the mean over the tolerance, and the solve
+            // swept to its cap with nothing left to correct (round 10).
+            source = alpha_div_[i] > 0 ? std::max<Real>(drho, 0) : 0;
             kappa = source * alpha_div_[i] * scale;
             drho_[i] = drho;  // the last sweep's is the density warm start's test
             source *= dt;     // density change over the step, comparable to the other solver
