@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/rng.h"
+#include "fluid/dfsph_pair_loops.h"
 #include "fluid/kernels.h"
 #include "spatial/hierarchical_hash.h"
 
@@ -112,7 +113,7 @@ TEST(FluidKernels, FloatPairKernelMatchesCubicSpline) {
     for (int k = 0; k <= 1200; ++k) {
         const Real r = h * k / 1000.0;
         float w, dwr;
-        c.WdWr(float(r * r), w, dwr);
+        splineWdWr(splineConstants(c), float(r * r), w, dwr);
         ASSERT_TRUE(std::isfinite(w) && std::isfinite(dwr)) << "r/h = " << r / h;
         EXPECT_NEAR(w, c.W(r), 2e-6 * c.W(0)) << "r/h = " << r / h;
         // (dW/dr)/r, its limit l (-2) / h^2 at r = 0.

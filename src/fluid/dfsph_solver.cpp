@@ -12,7 +12,9 @@ constexpr Real kDeficientDensity = 0.9;
 constexpr Real kDensityWarmFactor = 0.7;
 }  // namespace
 
-DfsphSolver::DfsphSolver(const FluidSettings& s) : s_(s), W_(s.radius) {}
+DfsphSolver::DfsphSolver(const FluidSettings& s, const DfsphPairLoops& loops) : s_(s), W_(s.radius), loops_(loops) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(Real), "the pair loops read positions as xyz triples");
+}
 
 Real DfsphSolver::particleMass(Real spacing) const {
     return s_.rest_density / latticeKernelSum(s_.radius, spacing, [&](Real r) { return W_.W(r); });
@@ -56,22 +58,16 @@ Real DfsphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) 
 void DfsphSolver::applyKr(const StepContext& c, Real dt) {
     FluidParticles& p = c.p;
     const Index n = p.size();
-    const auto& off = c.nl.offsets;
+    const auto& nl = c.nl;
     // Reads kappa / rho only, so velocities are updated in place.
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Real ki = kr_[i];
-        Real dx = 0, dy = 0, dz = 0;
-        for (Index e = off[i]; e < off[i + 1]; ++e) {
-            const Pair& g = pair_[e];
-            // kr_i + kr_j is the same double for the pair (i, j) and (j, i), and
-            // g_ji = -g_ij exactly: momentum is kept with float kr.
-            const Real k = ki + Real(kr_[g.j]);
-            dx += k * g.x, dy += k * g.y, dz += k * g.z;
-        }
+        Vec3 d;
+        loops_.kr(pair_.data(), nl.begin(i), nl.end(i), kr_.data(), ki, d.data());
         // Boundary term as in Bender & Koschier 2015 with Akinci samples (kappa_i only;
         // mirroring it, 2 kappa_i, was measured to pump energy into tank edges).
-        p.v[i] -= dt * (Vec3(dx, dy, dz) + ki * boundary_grad_[i]);
+        p.v[i] -= dt * (d + ki * boundary_grad_[i]);
     }
 }
 
@@ -94,18 +90,12 @@ Real DfsphSolver::movingSampleRate(const StepContext& c, Index i) const {
 
 Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
     const FluidParticles& p = c.p;
-    const auto& off = c.nl.offsets;
-    const Vec3 vi = p.v[i];
+    const Vec3& vi = p.v[i];
     // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
-    Real dx = 0, dy = 0, dz = 0;
-    for (Index e = off[i]; e < off[i + 1]; ++e) {
-        const Pair& g = pair_[e];
-        const Vec3& vj = p.v[g.j];
-        dx += (vi.x() - vj.x()) * g.x, dy += (vi.y() - vj.y()) * g.y, dz += (vi.z() - vj.z()) * g.z;
-    }
     // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
     // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
-    Real drho = dx + dy + dz + vi.dot(boundary_grad_[i]);
+    Real drho = loops_.rate(pair_.data(), c.nl.begin(i), c.nl.end(i), p.v.data()->data(), vi.data()) +
+                vi.dot(boundary_grad_[i]);
     if (moving_samples_) drho += movingSampleRate(c, i);
     return drho;
 }
@@ -212,46 +202,29 @@ StepResult DfsphSolver::step(const StepContext& c) {
     pair_w_.resize(nl.indices.size());
     moving_samples_ = false;
     for (const Vec3& v : bs.v) moving_samples_ = moving_samples_ || v.squaredNorm() > 0;
+    const SplineConstants sc = splineConstants(W_);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Vec3 xi = p.x[i];
-        Real rho = 0, rhob = 0, sq = 0, sw = 0;
-        Vec3 g = Vec3::Zero(), gb = Vec3::Zero();
-        // Kernels, pair records, density, alpha's sums and the warm start's Shepard sum.
-        // Self needs no case of its own: r = 0 gives W(0) and a zero gradient. (Round 9
-        // walked each list twice, as twelve running sums did not fit the registers; with
-        // the divergence warm start gone (round 10), one loop holds the rest.)
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j >= n) {  // boundary sample: a zero record, its density and gradient here
-                pair_[e] = Pair{0, 0, 0, i};
-                pair_w_[e] = 0;
+        // Kernels, pair records, density, alpha's sums and the warm start's Shepard
+        // sum over the fluid neighbours (dfsph_pair_loops.h). Self needs no case of its
+        // own: r = 0 gives W(0) and a zero gradient.
+        const DensitySums f = loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(),
+                                             p.mass.data(), warm_.data(), sc, pair_.data(), pair_w_.data());
+        Real rho = f.rho, rhob = 0;
+        Vec3 gb = Vec3::Zero();
+        if (f.boundary)  // boundary samples: their density and gradient here
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j < n) continue;
                 const Index b = j - n;
                 const Vec3 r = xi - bs.x[b];
                 const Real rl = r.norm();
                 rhob += bs.psi[b] * W_.W(rl);
                 gb += bs.psi[b] * W_.grad(r, rl);
-                continue;
             }
-            const Vec3 r = xi - p.x[j];
-            float w, dwr;
-            W_.WdWr(float(r.squaredNorm()), w, dwr);
-            const Real mj = p.mass[j], mw = mj * w;
-            rho += mw;
-            sw += mw * warm_[j];
-            // (dW/dr)/r stays finite as r -> 0, so coincident particles get a
-            // vanishing gradient without a test.
-            const Vec3 gj = (mj * dwr) * r;
-            // Float pair gradient; the sums below use it so that the solver's
-            // linearisation and its updates see the same numbers. g_ji = -g_ij
-            // exactly (r is negated exactly, r^2 is the same), so momentum is kept.
-            const Pair pr{float(gj.x()), float(gj.y()), float(gj.z()), j};
-            pair_[e] = pr;
-            pair_w_[e] = float(mj * w);
-            const Vec3 gf(pr.x, pr.y, pr.z);
-            g += gf;
-            sq += gf.squaredNorm();
-        }
+        const Vec3 g(f.gx, f.gy, f.gz);
+        const Real sw = f.sw, sq = f.sq;
         // Warm-start value smoothed over the fluid neighbours (Shepard, weights m_j W_ij;
         // rho holds their sum here, W(0) m_i > 0 at least): see warmStart().
         warm_s_[i] = sw / rho;
@@ -309,23 +282,10 @@ StepResult DfsphSolver::step(const StepContext& c) {
     if (nu > 0 || xsph > 0) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            const Vec3 xi = p.x[i], vi = p.v[i];
-            const Real rhoi = p.density[i], ki = kr_[i];
-            Vec3 a = Vec3::Zero(), dv = Vec3::Zero(), kg = Vec3::Zero();
-            for (Index e = off[i]; e < off[i + 1]; ++e) {
-                const Pair& g = pair_[e];  // j = i itself (zero terms) for self and boundary
-                const Index j = g.j;
-                const Vec3 r = xi - p.x[j], vij = vi - p.v[j];
-                const Vec3 gv(g.x, g.y, g.z);
-                // One division for both terms: 1 / (A B) with A = rho_j (r^2 + 0.01 h^2)
-                // (viscosity), B = rho_i + rho_j (XSPH).
-                const Real rhoj = p.density[j], A = rhoj * (r.squaredNorm() + 0.01 * h2), B = rhoi + rhoj;
-                const Real inv = 1 / (A * B);
-                a += (10 * nu * B * inv) * vij.dot(r) * gv;
-                dv -= (2 * pair_w_[e] * A * inv) * vij;
-                kg += (ki + Real(kr_[j])) * gv;
-            }
-            acc_[i] = vi + dt * (a + c.gravity) + xsph * dv - dt * (kg + ki * boundary_grad_[i]);
+            const ForceSums f = loops_.forces(i, pair_.data(), pair_w_.data(), off[i], off[i + 1], p.x.data()->data(),
+                                              p.v.data()->data(), p.density.data(), kr_.data(), nu, h2);
+            const Vec3 a(f.a[0], f.a[1], f.a[2]), dv(f.dv[0], f.dv[1], f.dv[2]), kg(f.kg[0], f.kg[1], f.kg[2]);
+            acc_[i] = p.v[i] + dt * (a + c.gravity) + xsph * dv - dt * (kg + Real(kr_[i]) * boundary_grad_[i]);
         }
         std::swap(p.v, acc_);  // the new velocities (no copy; acc_ keeps the old buffer)
     } else {

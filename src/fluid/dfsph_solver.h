@@ -18,7 +18,9 @@
 // sweeps run without branches), and each sweep is two gathers: the density change
 // from velocities, then the velocity update from kappa / rho (float), written in
 // place. The density pass computes the kernels in float; the non-pressure pass also
-// applies the density solve's warm start (round 10).
+// applies the density solve's warm start (round 10). These three loops run eight
+// pairs per instruction where the processor has AVX-512 (dfsph_pair_loops.h, round 11).
+#include "fluid/dfsph_pair_loops.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
 
@@ -26,7 +28,8 @@ namespace tomato::fluid {
 
 class DfsphSolver final : public FluidSolver {
 public:
-    explicit DfsphSolver(const FluidSettings& s);
+    // loops: the pair loops' version (tests compare them; by default the fastest).
+    explicit DfsphSolver(const FluidSettings& s, const DfsphPairLoops& loops = bestDfsphPairLoops());
     void setup(const WallSet& walls, Real spacing) override;
     Real particleMass(Real spacing) const override;
     void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
@@ -51,14 +54,11 @@ private:
     // v_i -= dt sum_j (kr_i + kr_j) m_j grad W_ij (+ boundary), kr_ = kappa / rho.
     void applyKr(const StepContext& c, Real dt);
 
-    // One neighbour-list entry as the sweeps read it: 16 bytes, one stream.
-    struct Pair {
-        float x, y, z;  // m_j grad W_ij (zero for self and boundary entries)
-        Index j;        // the neighbour; i itself for self and boundary entries
-    };
+    using Pair = DfsphPair;
 
     FluidSettings s_;
     CubicSplineKernel W_;
+    DfsphPairLoops loops_;
     WallField walls_;
     std::vector<Real> alpha_, alpha_div_, inv_rho_, kappa_sum_, kappa_v_sum_, error_, drho_;
     std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)

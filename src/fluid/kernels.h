@@ -87,23 +87,6 @@ struct CubicSplineKernel {
         if (r >= h || r <= kCoincidentFraction * h) return Vec3::Zero();
         return (dW(r) / r) * rv;
     }
-    // W and (dW/dr) / r from r^2 in float, for the DFSPH density pass (its pair
-    // gradients are stored in float anyway; SPlisHSPlasH runs in float throughout).
-    // The spline as W = k (2 (1-q)+^3 - 8 (1/2-q)+^3) needs only max(), no branch;
-    // (dW/dr)/r = l (3q - 2) / h^2 inside, -l (1-q)+^2 / (h^2 q) outside. GCC
-    // compiles that select to a branch around the outer piece's division; an
-    // arithmetic select that always divides was measured 3 % slower on the whole
-    // DFSPH step (the branch mispredicts only on inner pairs, ~1/8). r^2 is the same
-    // for (i, j) and (j, i), so the gradient factor is too. At r = 0: W(0) and a
-    // finite factor; beyond the support: 0, 0.
-    void WdWr(float r2, float& w, float& dwr) const {
-        const float q = std::sqrt(r2) * float(inv_h);
-        const float f = std::max(1 - q, 0.0f), g = std::max(0.5f - q, 0.0f);
-        w = float(k) * (2 * f * f * f - 8 * g * g * g);
-        const float lh2 = float(l * inv_h * inv_h);
-        const float d_in = lh2 * (3 * q - 2), d_out = -lh2 * f * f / (q + 1e-30f);
-        dwr = q <= 0.5f ? d_in : d_out;
-    }
     // W and dW/dr together (one q, one branch).
     void WdW(Real r, Real& w, Real& dw) const {
         const Real q = r * inv_h;
