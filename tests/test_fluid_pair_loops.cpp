@@ -1,4 +1,4 @@
-// The DFSPH pair loops: every version this processor runs (AVX-512 where present)
+// The SPH solvers' pair loops (DFSPH and WCSPH): every version this processor runs (AVX-512 where present)
 // against the portable one, on lists whose lengths are not multiples of eight, with
 // boundary entries, a coincident pair and unequal masses; then whole DFSPH runs.
 #include <gtest/gtest.h>
@@ -10,6 +10,8 @@
 #include "fluid/dfsph_solver.h"
 #include "fluid/walls.h"
 #include "fluid/kernels.h"
+#include "fluid/sph_pair_loops.h"
+#include "fluid/sph_solver.h"
 
 namespace tomato::fluid {
 namespace {
@@ -193,6 +195,86 @@ TEST(FluidPairLoops, DfsphRunsAgreeAcrossVersions) {
             ASSERT_LT((x[v][i] - x[0][i]).norm(), 1e-9) << loops[v].name << " particle " << i;
             ASSERT_TRUE(x[0][i].allFinite());
         }
+}
+
+TEST(FluidPairLoops, EverySphVersionMatchesThePortableOne) {
+    const std::vector<SphPairLoops> loops = sphPairLoops();
+    ASSERT_STREQ(loops.front().name, "portable");
+    if (loops.size() == 1) GTEST_SKIP() << "this processor runs only the portable loops";
+    Cloud c = makeCloud();
+    std::vector<Real> pr2, mr;
+    for (Index i = 0; i < c.n; ++i) pr2.push_back(0.3 + 0.1 * c.warm[i]), mr.push_back(c.mass[i] / c.rho[i]);
+    const Real h = 2;
+    const Poly6Kernel p6(h);
+    const SpikyKernel sp(h);
+    const ViscosityKernel vi(h);
+    const SphConstants k{h, h * h, p6.k, sp.kg, vi.kl};
+    for (std::size_t v = 1; v < loops.size(); ++v) {
+        SCOPED_TRACE(loops[v].name);
+        for (Index i = 0; i < c.n; ++i) {
+            const Index b = c.offsets[i], e = c.offsets[i + 1];
+            bool s0 = false, s1 = true;
+            const Real r0 = loops[0].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(), k, &s0);
+            const Real r1 = loops[v].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(), k, &s1);
+            EXPECT_EQ(s0, i % 5 == 0);
+            EXPECT_EQ(s1, s0);
+            EXPECT_GT(r0, c.mass[i] * p6.W(0));
+            expectNear(r1, r0, "density");
+            Real a0[3], a1[3], w0[3], w1[3], d0[3], d1[3];
+            loops[0].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
+                            k, a0, w0);
+            loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
+                            k, a1, w1);
+            loops[0].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k, d0);
+            loops[v].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k, d1);
+            for (int d = 0; d < 3; ++d) {
+                ASSERT_TRUE(std::isfinite(a0[d]) && std::isfinite(a1[d])) << "particle " << i;  // coincident pair
+                expectNear(a1[d], a0[d], "pressure"), expectNear(w1[d], w0[d], "viscosity");
+                expectNear(d1[d], d0[d], "xsph");
+            }
+        }
+    }
+}
+
+TEST(FluidPairLoops, PortableSphLoopsAreTheKernelSums) {
+    // The portable WCSPH loops against the kernels' own formulas for one particle.
+    Cloud c = makeCloud();
+    std::vector<Real> pr2(c.n, 0.25), mr;
+    for (Index i = 0; i < c.n; ++i) mr.push_back(c.mass[i] / c.rho[i]);
+    const Real h = 2;
+    const Poly6Kernel p6(h);
+    const SpikyKernel sp(h);
+    const ViscosityKernel vk(h);
+    const SphConstants k{h, h * h, p6.k, sp.kg, vk.kl};
+    const SphPairLoops p = sphPairLoops().front();
+    const Index i = 171;  // interior
+    Real rho = 0;
+    Vec3 ap = Vec3::Zero(), av = Vec3::Zero(), dv = Vec3::Zero();
+    const Vec3 xi(&c.x[3 * i]), vi(&c.v[3 * i]);
+    for (Index e = c.offsets[i]; e < c.offsets[i + 1]; ++e) {
+        const Index j = c.idx[e];
+        if (j >= c.n) continue;
+        const Vec3 r = xi - Vec3(&c.x[3 * j]), vj(&c.v[3 * j]);
+        rho += c.mass[j] * p6.W(r.squaredNorm());
+        if (j == i) continue;
+        ap -= c.mass[j] * (pr2[i] + pr2[j]) * sp.grad(r, r.norm());
+        av += c.mass[j] / c.rho[j] * vk.laplacian(r.norm()) * (vj - vi);
+        dv += 2 * c.mass[j] / (c.rho[i] + c.rho[j]) * p6.W(r.squaredNorm()) * (vj - vi);
+    }
+    bool samples = false;
+    EXPECT_NEAR(p.density(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.mass.data(), k, &samples),
+                rho, 1e-12 * rho);
+    Real a[3], w[3], d[3];
+    p.forces(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(), c.mass.data(), mr.data(),
+             pr2.data(), k, a, w);
+    p.xsph(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k,
+           d);
+    for (int q = 0; q < 3; ++q) {
+        EXPECT_NEAR(a[q], ap[q], 1e-12 * (1 + ap.norm()));
+        EXPECT_NEAR(w[q], av[q], 1e-12 * (1 + av.norm()));
+        EXPECT_NEAR(d[q], dv[q], 1e-12 * (1 + dv.norm()));
+    }
+    EXPECT_GT(ap.norm() + av.norm(), 0);
 }
 
 }  // namespace

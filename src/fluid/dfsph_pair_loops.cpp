@@ -1,7 +1,7 @@
 #include "fluid/dfsph_pair_loops.h"
 
 #if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
+#include "fluid/avx512_lanes.h"
 #define TOMATO_X86 1
 #endif
 
@@ -93,18 +93,9 @@ ForceSums forcesPortable(Index i, const DfsphPair* rec, const float* w, Index b,
 // exactly; only the order of the sums differs. Positions and velocities are gathered
 // as xyz triples (index 3 j); the records are read and written as two 512-bit halves
 // and transposed in registers.
-// GCC 12 warns "__Y may be used uninitialized" inside its own AVX-512 headers
-// (their _mm*_undefined_* pass-through operands) once these are inlined: not ours.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#define TOMATO_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,popcnt"), optimize("fp-contract=off")))
-
-// Lanes [0, m) of a step that starts at entry c of [c, e).
-TOMATO_AVX512 inline __mmask8 laneMask(Index c, Index e) {
-    const Index m = e - c;
-    return m >= 8 ? __mmask8(0xFF) : __mmask8((1u << m) - 1);
-}
+using avx512::laneMask;
+using avx512::loadTriples;
+using avx512::norm2;
 
 // The float masks of the records of lanes [0, 4) (half 0) or [4, 8) (half 1) of a
 // lane mask (always a prefix): four floats per record.
@@ -112,22 +103,6 @@ TOMATO_AVX512 inline __mmask16 recordMask(__mmask8 m, int half) {
     const unsigned bits = (unsigned(m) >> (4 * half)) & 0xF;
     const int count = __builtin_popcount(bits);
     return __mmask16(count == 4 ? 0xFFFFu : (1u << (4 * count)) - 1);
-}
-
-// The xyz triples base[3 j[l]], l = 0..7, as x, y, z lanes: eight masked 256-bit loads
-// and a transpose in registers (three eight-lane gathers were slower on Zen 4).
-TOMATO_AVX512 inline void loadTriples(const Real* base, const Index* j, __m512d& x, __m512d& y, __m512d& z) {
-    const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
-    auto row = [&](int l) { return _mm256_maskload_pd(base + 3 * j[l], xyz); };
-    const __m512d t0 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);  // x0 y0 z0 - x4 y4 z4 -
-    const __m512d t1 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
-    const __m512d t2 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
-    const __m512d t3 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
-    const __m512d u0 = _mm512_unpacklo_pd(t0, t1), u1 = _mm512_unpackhi_pd(t0, t1);  // x0 x1 z0 z1 .., y0 y1 - -
-    const __m512d u2 = _mm512_unpacklo_pd(t2, t3), u3 = _mm512_unpackhi_pd(t2, t3);
-    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-    x = _mm512_permutex2var_pd(u0, lo, u2), z = _mm512_permutex2var_pd(u0, hi, u2);
-    y = _mm512_permutex2var_pd(u1, lo, u3);
 }
 
 TOMATO_AVX512 DensitySums densityAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
@@ -157,8 +132,7 @@ TOMATO_AVX512 DensitySums densityAvx512(Index i, Index n, const Index* idx, Inde
         const __m512d mj = _mm512_mask_i32gather_pd(z0, fl, j, mass, 8);
         const __m512d wj = _mm512_mask_i32gather_pd(z0, fl, j, warm, 8);
         const __m512d rx = _mm512_sub_pd(xi, xj), ry = _mm512_sub_pd(yi, yj), rz = _mm512_sub_pd(zi, zj);
-        const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)),
-                                         _mm512_mul_pd(rz, rz));
+        const __m512d r2 = norm2(rx, ry, rz);
         // The spline as in splineWdWr, the same operations in the same order.
         const __m256 q = _mm256_mul_ps(_mm256_sqrt_ps(_mm512_cvtpd_ps(r2)), inv_h);
         const __m256 f = _mm256_max_ps(_mm256_sub_ps(one, q), zero), g = _mm256_max_ps(_mm256_sub_ps(half, q), zero);
@@ -178,8 +152,7 @@ TOMATO_AVX512 DensitySums densityAvx512(Index i, Index n, const Index* idx, Inde
         const __m256i jr = _mm256_mask_blend_epi32(fl, self, j);
         const __m512d gxd = _mm512_cvtps_pd(gx), gyd = _mm512_cvtps_pd(gy), gzd = _mm512_cvtps_pd(gz);
         gxs = _mm512_add_pd(gxs, gxd), gys = _mm512_add_pd(gys, gyd), gzs = _mm512_add_pd(gzs, gzd);
-        sq = _mm512_add_pd(sq, _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(gxd, gxd), _mm512_mul_pd(gyd, gyd)),
-                                             _mm512_mul_pd(gzd, gzd)));
+        sq = _mm512_add_pd(sq, norm2(gxd, gyd, gzd));
         _mm256_mask_storeu_ps(w + c, valid, _mm512_cvtpd_ps(mw));
         // Records: x0 y0 z0 j0 x1 ... from [x | y] and [z | j].
         const __m512 xy = _mm512_insertf32x8(_mm512_castps256_ps512(gx), gy, 1);
@@ -233,8 +206,7 @@ TOMATO_AVX512 ForceSums forcesAvx512(Index i, const DfsphPair* rec, const float*
         const __m512d gx = _mm512_cvtps_pd(gxf), gy = _mm512_cvtps_pd(gyf), gz = _mm512_cvtps_pd(gzf);
         const __m512d rx = _mm512_sub_pd(xi, xj), ry = _mm512_sub_pd(yi, yj), rz = _mm512_sub_pd(zi, zj);
         const __m512d vx = _mm512_sub_pd(vxi, vxj), vy = _mm512_sub_pd(vyi, vyj), vz = _mm512_sub_pd(vzi, vzj);
-        const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)),
-                                         _mm512_mul_pd(rz, rz));
+        const __m512d r2 = norm2(rx, ry, rz);
         const __m512d A = _mm512_mul_pd(rhoj, _mm512_add_pd(r2, soft)), B = _mm512_add_pd(rhoi, rhoj);
         const __m512d inv = _mm512_div_pd(one, _mm512_mul_pd(A, B));
         const __m512d vr = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vx, rx), _mm512_mul_pd(vy, ry)),
@@ -300,8 +272,6 @@ TOMATO_AVX512 void krAvx512(const DfsphPair* rec, Index b, Index e, const float*
     _mm256_store_pd(s, _mm256_add_pd(a0, a1));
     out[0] = s[0], out[1] = s[1], out[2] = s[2];
 }
-#undef TOMATO_AVX512
-#pragma GCC diagnostic pop
 #endif
 
 }  // namespace
@@ -309,9 +279,7 @@ TOMATO_AVX512 void krAvx512(const DfsphPair* rec, Index b, Index e, const float*
 std::vector<DfsphPairLoops> dfsphPairLoops() {
     std::vector<DfsphPairLoops> l{{"portable", &densityPortable, &ratePortable, &krPortable, &forcesPortable}};
 #if defined(TOMATO_X86)
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("popcnt"))
-        l.push_back({"avx512", &densityAvx512, &rateAvx512, &krAvx512, &forcesAvx512});
+    if (avx512::supported()) l.push_back({"avx512", &densityAvx512, &rateAvx512, &krAvx512, &forcesAvx512});
 #endif
     return l;
 }

@@ -7,9 +7,12 @@
 
 namespace tomato::fluid {
 
-SphSolver::SphSolver(const FluidSettings& s)
-    : s_(s), poly6_(s.radius), spiky_(s.radius), visc_(s.radius),
-      cohesion_k_(32 / (std::numbers::pi * std::pow(s.radius, 9))) {}
+SphSolver::SphSolver(const FluidSettings& s, const SphPairLoops& loops)
+    : s_(s), poly6_(s.radius), spiky_(s.radius), visc_(s.radius), loops_(loops),
+      k_{s.radius, s.radius * s.radius, poly6_.k, spiky_.kg, visc_.kl},
+      cohesion_k_(32 / (std::numbers::pi * std::pow(s.radius, 9))) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(Real), "the pair loops read positions as xyz triples");
+}
 
 Real SphSolver::cohesion(Real r) const {
     // Akinci et al. 2013, eq. 2: attraction at long range, repulsion below h/2.
@@ -39,7 +42,7 @@ void SphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists& n
 }
 
 void SphSolver::resize(Index n) {
-    acc_.resize(n), boundary_grad_.resize(n), smoothed_.resize(n), normal_.resize(n), error_.resize(n);
+    acc_.resize(n), boundary_grad_.resize(n), smoothed_.resize(n), normal_.resize(n), error_.resize(n), pr2_.resize(n), mr_.resize(n);
 }
 
 Real SphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const {
@@ -64,23 +67,25 @@ StepResult SphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         const Vec3 xi = p.x[i];
-        Real rho = 0;
+        bool samples = false;
+        Real rho = loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.mass.data(),
+                                  k_, &samples);
         Vec3 gb = Vec3::Zero();
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j < n) {
-                rho += p.mass[j] * poly6_.W((xi - p.x[j]).squaredNorm());
-            } else {
+        if (samples)
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j < n) continue;
                 const Index b = j - n;
                 const Vec3 r = xi - bs.x[b];
                 const Real r2 = r.squaredNorm();
                 rho += bs.psi[b] * poly6_.W(r2);
                 gb += bs.psi[b] * spiky_.grad(r, std::sqrt(r2));
             }
-        }
         walls_.add(xi, rho, gb);
         p.density[i] = rho;
         p.pressure[i] = std::max<Real>(k * (rho - rho0), 0);
+        pr2_[i] = p.pressure[i] / (rho * rho);
+        mr_[i] = p.mass[i] / rho;
         boundary_grad_[i] = gb;
         error_[i] = std::max<Real>(rho - rho0, 0) / rho0;
     }
@@ -102,36 +107,45 @@ StepResult SphSolver::step(const StepContext& c) {
         }
     }
 
-    // Pass 2: accelerations.
+    // Pass 2: accelerations (the pair loops without surface tension, this loop with it).
+    if (sigma > 0) {
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-        const Vec3 xi = p.x[i], vi = p.v[i];
-        const Real rhoi = p.density[i], pi_r2 = p.pressure[i] / (rhoi * rhoi);
-        Vec3 a_p = Vec3::Zero(), a_v = Vec3::Zero(), a_s = Vec3::Zero();
-        for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-            const Index j = nl.indices[e];
-            if (j >= n || j == i) continue;
-            const Vec3 r = xi - p.x[j];
-            const Real r2 = r.squaredNorm();
-            if (r2 >= h2) continue;
-            const Real rl = std::sqrt(r2);
-            const Real mj = p.mass[j], rhoj = p.density[j];
-            // eq. 9.5, symmetric: -sum m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W_spiky
-            a_p -= mj * (pi_r2 + p.pressure[j] / (rhoj * rhoj)) * spiky_.grad(r, rl);
-            a_v += (mj / rhoj) * visc_.laplacian(rl) * (p.v[j] - vi);
-            if (sigma > 0) {
+        for (Index i = 0; i < n; ++i) {
+            const Vec3 xi = p.x[i], vi = p.v[i];
+            const Real rhoi = p.density[i], pi_r2 = pr2_[i];
+            Vec3 a_p = Vec3::Zero(), a_v = Vec3::Zero(), a_s = Vec3::Zero();
+            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
+                const Index j = nl.indices[e];
+                if (j >= n || j == i) continue;
+                const Vec3 r = xi - p.x[j];
+                const Real r2 = r.squaredNorm();
+                if (r2 >= h2) continue;
+                const Real rl = std::sqrt(r2);
+                const Real mj = p.mass[j], rhoj = p.density[j];
+                // eq. 9.5, symmetric: -sum m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W_spiky
+                a_p -= mj * (pi_r2 + pr2_[j]) * spiky_.grad(r, rl);
+                a_v += mr_[j] * visc_.laplacian(rl) * (p.v[j] - vi);
                 // Akinci et al. 2013: cohesion m_j C(r) r/|r| plus curvature n_i - n_j,
                 // weighted by K_ij = 2 rho0 / (rho_i + rho_j) (antisymmetric pair terms).
                 const Real Kij = 2 * rho0 / (rhoi + rhoj);
                 const Vec3 coh = rl > kCoincidentFraction * s_.radius ? Vec3((mj * cohesion(rl) / rl) * r) : Vec3::Zero();
                 a_s -= Kij * (coh + normal_[i] - normal_[j]);
             }
+            // Akinci 2012: the boundary term is the derivative of the wall density, so the
+            // force stays conservative (a mirrored 2 p_i injects energy at tank edges).
+            a_p -= pi_r2 * boundary_grad_[i];
+            const Vec3 a = c.gravity + a_p + (mu / rhoi) * a_v + sigma * a_s;
+            acc_[i] = a;
         }
-        // Akinci 2012: the boundary term is the derivative of the wall density, so the
-        // force stays conservative (a mirrored 2 p_i injects energy at tank edges).
-        a_p -= pi_r2 * boundary_grad_[i];
-        const Vec3 a = c.gravity + a_p + (mu / rhoi) * a_v + sigma * a_s;
-        acc_[i] = a;
+    } else {
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Vec3 a_p, a_v;
+            loops_.forces(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.v.data()->data(),
+                          p.mass.data(), mr_.data(), pr2_.data(), k_, a_p.data(), a_v.data());
+            a_p -= pr2_[i] * boundary_grad_[i];  // the boundary term, as above
+            acc_[i] = c.gravity + a_p + (mu / p.density[i]) * a_v;
+        }
     }
 
     const Real dt = c.dt;
@@ -142,13 +156,9 @@ StepResult SphSolver::step(const StepContext& c) {
         // XSPH (Monaghan 1989): v_i += eps sum 2 m_j/(rho_i+rho_j) (v_j - v_i) W_ij.
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            Vec3 dv = Vec3::Zero();
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = nl.indices[e];
-                if (j >= n || j == i) continue;
-                dv += (2 * p.mass[j] / (p.density[i] + p.density[j])) *
-                      poly6_.W((p.x[i] - p.x[j]).squaredNorm()) * (p.v[j] - p.v[i]);
-            }
+            Vec3 dv;
+            loops_.xsph(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.v.data()->data(),
+                        p.mass.data(), p.density.data(), k_, dv.data());
             smoothed_[i] = p.v[i] + s_.xsph * dv;
         }
         std::swap(p.v, smoothed_);

@@ -10,12 +10,14 @@
 // (its poly6 Laplacian changes sign there), so a free drop evaporated.
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"
+#include "fluid/sph_pair_loops.h"
 
 namespace tomato::fluid {
 
 class SphSolver final : public FluidSolver {
 public:
-    explicit SphSolver(const FluidSettings& s);
+    // loops: the pair loops' version (tests compare them; by default the fastest).
+    explicit SphSolver(const FluidSettings& s, const SphPairLoops& loops = bestSphPairLoops());
     void setup(const WallSet& walls, Real spacing) override;
     Real particleMass(Real spacing) const override;
     void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
@@ -28,12 +30,14 @@ private:
     Poly6Kernel poly6_;
     SpikyKernel spiky_;
     ViscosityKernel visc_;
+    SphPairLoops loops_;
+    SphConstants k_;
     WallField walls_;
     Real mass_ = 0;
     Real cohesion_k_;
     Real cohesion(Real r) const;
     Vec3Array acc_, boundary_grad_, smoothed_, normal_;
-    std::vector<Real> error_;
+    std::vector<Real> error_, pr2_, mr_;  // pr2_ = p / rho^2, mr_ = m / rho
 };
 
 }  // namespace tomato::fluid
