@@ -6,7 +6,8 @@
 //               [--duration 0.5] [--large-duration 0.1] [--start 0] [--steps N] [--sound-speed 10]
 //               [--cfl 0.15] [--tolerance 0.0005] [--fixed-dt 0]
 //               [--max-tolerance 0] [--divergence-tolerance 0.001] [--match 0.001,0.0005,0.0002,0.0001]
-//               [--match-cfl 0.15,0.2] [--match-within 0.1] [--match-runs 5] [--quick]
+//               [--match-cfl 0.15,0.2] [--match-within 0.1] [--match-runs 5]
+//               [--pair-loops portable|avx512] [--quick]
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
         else if (a == "--match-cfl") o.match_cfls = listOf<double>(next());
         else if (a == "--match-within") o.match_within = std::stod(next());
         else if (a == "--match-runs") o.match_max_runs = std::stoi(next());
+        else if (a == "--pair-loops") o.pair_loops = next();
         else if (a == "--quick") o.quick = true;
         else if (a == "--json") continue;
         else {

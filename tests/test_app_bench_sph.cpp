@@ -70,6 +70,31 @@ TEST(BenchSph, MatchedLadderFindsWcsphAtDfsphsError) {
     EXPECT_THROW(app::benchSph(bad), InputError);
 }
 
+// --pair-loops: the runs name the loops they used; portable and the default (fastest)
+// give the same motion up to the order of the sums; an unknown name is bad input.
+TEST(BenchSph, PairLoopsAreNamedAndChosen) {
+    app::BenchSphOptions o;
+    o.quick = true;
+    o.threads = {1};
+    o.solvers = {"sph", "dfsph", "clavet"};
+    const nlohmann::json best = app::benchSph(o);
+    o.pair_loops = "portable";
+    o.solvers = {"sph", "dfsph"};
+    const nlohmann::json portable = app::benchSph(o);
+    const std::vector<std::string> names = {best["runs"][0]["pair_loops"], best["runs"][1]["pair_loops"]};
+    EXPECT_EQ(names[0], names[1]);
+    EXPECT_TRUE(names[0] == "portable" || names[0] == "avx512") << names[0];
+    EXPECT_EQ(best["runs"][2]["pair_loops"], "none");  // clavet has none
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_EQ(portable["runs"][k]["pair_loops"], "portable");
+        const double e0 = portable["runs"][k]["mean_density_error"], e1 = best["runs"][k]["mean_density_error"];
+        EXPECT_NEAR(e1, e0, 1e-9 + 1e-6 * e0);
+    }
+    app::BenchSphOptions bad = o;
+    bad.pair_loops = "sse9";
+    EXPECT_THROW(app::benchSph(bad), InputError);
+}
+
 TEST(FluidPly, WritesBinaryLittleEndianWithTheDocumentedHeader) {
     const std::string path = (std::filesystem::temp_directory_path() / "tomato_test_fluid.ply").string();
     Vec3Array x = {Vec3(1, 2, 3), Vec3(-1, 0.5, 0)}, v = {Vec3(0.1, 0.2, 0.3), Vec3(0, 0, -1)};

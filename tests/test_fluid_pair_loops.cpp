@@ -220,13 +220,23 @@ TEST(FluidPairLoops, EverySphVersionMatchesThePortableOne) {
             EXPECT_EQ(s1, s0);
             EXPECT_GT(r0, c.mass[i] * p6.W(0));
             expectNear(r1, r0, "density");
-            Real a0[3], a1[3], w0[3], w1[3], d0[3], d1[3];
+            Real a0[3], a1[3], w0[3], w1[3], d0[3], d1[3], m0[3], m1[3];
             loops[0].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
-                            k, a0, w0);
+                            c.rho.data(), k, a0, w0, m0);
             loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
-                            k, a1, w1);
+                            c.rho.data(), k, a1, w1, m1);
             loops[0].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k, d0);
             loops[v].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k, d1);
+            // Without XSPH the same pressure and viscosity sums.
+            Real a2[3], w2[3];
+            loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
+                            c.rho.data(), k, a2, w2, nullptr);
+            for (int d = 0; d < 3; ++d) {
+                EXPECT_EQ(a2[d], a1[d]);
+                EXPECT_EQ(w2[d], w1[d]);
+                expectNear(m0[d], d0[d], "merged xsph");
+                expectNear(m1[d], d0[d], "merged xsph");
+            }
             for (int d = 0; d < 3; ++d) {
                 ASSERT_TRUE(std::isfinite(a0[d]) && std::isfinite(a1[d])) << "particle " << i;  // coincident pair
                 expectNear(a1[d], a0[d], "pressure"), expectNear(w1[d], w0[d], "viscosity");
@@ -264,15 +274,16 @@ TEST(FluidPairLoops, PortableSphLoopsAreTheKernelSums) {
     bool samples = false;
     EXPECT_NEAR(p.density(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.mass.data(), k, &samples),
                 rho, 1e-12 * rho);
-    Real a[3], w[3], d[3];
+    Real a[3], w[3], d[3], m[3];
     p.forces(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(), c.mass.data(), mr.data(),
-             pr2.data(), k, a, w);
+             pr2.data(), c.rho.data(), k, a, w, m);
     p.xsph(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k,
            d);
     for (int q = 0; q < 3; ++q) {
         EXPECT_NEAR(a[q], ap[q], 1e-12 * (1 + ap.norm()));
         EXPECT_NEAR(w[q], av[q], 1e-12 * (1 + av.norm()));
         EXPECT_NEAR(d[q], dv[q], 1e-12 * (1 + dv.norm()));
+        EXPECT_NEAR(m[q], dv[q], 1e-12 * (1 + dv.norm()));
     }
     EXPECT_GT(ap.norm() + av.norm(), 0);
 }

@@ -36,6 +36,7 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
     fs.density_tolerance = o.density_tolerance;
     fs.max_density_tolerance = o.max_density_tolerance;
     fs.divergence_tolerance = o.divergence_tolerance;
+    fs.pair_loops = o.pair_loops;
     const bool clavet = fs.solver == fluid::SolverKind::Clavet;
     const Real vmax = std::sqrt(4 * g * a);  // front speed scale
     const Real c = o.sound_speed_factor * vmax;
@@ -111,7 +112,8 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
                     {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
                     {"density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.density_tolerance : 0.0},
                     {"max_density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.max_density_tolerance : 0.0},
-                    {"neighbour_search", f.neighbourSearchName()}};
+                    {"neighbour_search", f.neighbourSearchName()},
+                    {"pair_loops", fluid::pairLoopsName(fs)}};
 }
 
 // The matched ladder (issue 5's target): per DFSPH tolerance, WCSPH's sound speed

@@ -64,6 +64,7 @@ struct BenchSphOptions {
     std::vector<double> match_cfls;        // ladder: DFSPH's cfl per tolerance (empty: cfl)
     double match_within = 0.1;         // ladder: relative mismatch of the mean errors accepted
     int match_max_runs = 5;            // ladder: WCSPH search runs per level at most
+    std::string pair_loops;            // sph / dfsph pair loops by name ("" = fastest)
 };
 
 nlohmann::json benchSph(const BenchSphOptions& options);

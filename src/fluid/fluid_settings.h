@@ -47,6 +47,10 @@ struct FluidSettings {
     // Reorder particle arrays along the neighbour search's spatial order every this
     // many steps (memory locality); 0 = never. Reordering changes particle indices.
     int reorder_interval = 32;
+    // The pair loops of sph and dfsph by name: "" = the fastest this processor runs
+    // (avx512 where present), "portable" = the loops every processor runs; the vector
+    // loops only sum in another order (dfsph_pair_loops.h, sph_pair_loops.h).
+    std::string pair_loops;
 };
 
 enum class EmitterKind { Block, Sphere, Nozzle };

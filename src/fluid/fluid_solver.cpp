@@ -19,11 +19,34 @@ const char* solverName(SolverKind kind) {
     return "?";
 }
 
+namespace {
+// The pair loops named by s.pair_loops among those this processor runs.
+template <class Loops>
+Loops pickLoops(const FluidSettings& s, const std::vector<Loops>& all) {
+    if (s.pair_loops.empty()) return all.back();
+    std::string names;
+    for (const Loops& l : all) {
+        if (s.pair_loops == l.name) return l;
+        names += std::string(names.empty() ? "" : ", ") + l.name;
+    }
+    throw InputError("fluid '" + s.name + "': pair loops '" + s.pair_loops +
+                     "' are not available on this processor; use one of: " + names);
+}
+}  // namespace
+
+const char* pairLoopsName(const FluidSettings& s) {
+    switch (s.solver) {
+        case SolverKind::SPH: return pickLoops(s, sphPairLoops()).name;
+        case SolverKind::DFSPH: return pickLoops(s, dfsphPairLoops()).name;
+        default: return "none";
+    }
+}
+
 std::unique_ptr<FluidSolver> makeSolver(const FluidSettings& s) {
     switch (s.solver) {
-        case SolverKind::SPH: return std::make_unique<SphSolver>(s);
+        case SolverKind::SPH: return std::make_unique<SphSolver>(s, pickLoops(s, sphPairLoops()));
         case SolverKind::Clavet: return std::make_unique<ClavetSolver>(s);
-        case SolverKind::DFSPH: return std::make_unique<DfsphSolver>(s);
+        case SolverKind::DFSPH: return std::make_unique<DfsphSolver>(s, pickLoops(s, dfsphPairLoops()));
         case SolverKind::IISPH: break;
     }
     throw InputError("fluid '" + s.name + "': solver iisph is not available yet; use dfsph "

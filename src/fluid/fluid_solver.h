@@ -46,7 +46,10 @@ public:
     virtual void permute(const std::vector<Index>& order) { (void)order; }
 };
 
+// Throws InputError for pair loops (settings.pair_loops) this processor does not run.
 std::unique_ptr<FluidSolver> makeSolver(const FluidSettings& settings);
+// The name of the pair loops makeSolver picks ("none": a solver without them).
+const char* pairLoopsName(const FluidSettings& settings);
 
 // Helpers shared by the solvers.
 Real latticeKernelSum(Real h, Real spacing, const std::function<Real(Real)>& W);

@@ -36,12 +36,14 @@ Real densityPortable(Index i, Index n, const Index* idx, Index b, Index e, const
     return rho;
 }
 
-void forcesPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                    const Real* mass, const Real* mr, const Real* pr2, const SphConstants& k, Real* ap, Real* av) {
+template <bool Xsph>
+void forcesPortableT(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
+                     const Real* mass, const Real* mr, const Real* pr2, const Real* rho, const SphConstants& k, Real* ap,
+                     Real* av, Real* dv) {
     const Real* xi = x + 3 * i;
     const Real* vi = v + 3 * i;
     const Real pi = pr2[i];
-    Real a[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    Real a[3] = {0, 0, 0}, w[3] = {0, 0, 0}, d[3] = {0, 0, 0};
     for (Index c = b; c < e; ++c) {
         const Index j = idx[c];
         if (j >= n || j == i) continue;
@@ -56,8 +58,21 @@ void forcesPortable(Index i, Index n, const Index* idx, Index b, Index e, const 
         const Real* vj = v + 3 * j;
         a[0] -= s * (gr * rx), a[1] -= s * (gr * ry), a[2] -= s * (gr * rz);
         w[0] += t * (vj[0] - vi[0]), w[1] += t * (vj[1] - vi[1]), w[2] += t * (vj[2] - vi[2]);
+        if constexpr (Xsph) {  // as xsphPortable (pairs beyond h have W = 0 there)
+            const Real u = (2 * mj / (rho[i] + rho[j])) * poly6(k, r2);
+            d[0] += u * (vj[0] - vi[0]), d[1] += u * (vj[1] - vi[1]), d[2] += u * (vj[2] - vi[2]);
+        }
     }
-    for (int d = 0; d < 3; ++d) ap[d] = a[d], av[d] = w[d];
+    for (int q = 0; q < 3; ++q) ap[q] = a[q], av[q] = w[q];
+    if constexpr (Xsph)
+        for (int q = 0; q < 3; ++q) dv[q] = d[q];
+}
+
+void forcesPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
+                    const Real* mass, const Real* mr, const Real* pr2, const Real* rho, const SphConstants& k, Real* ap,
+                    Real* av, Real* dv) {
+    if (dv) return forcesPortableT<true>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
+    forcesPortableT<false>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
 }
 
 void xsphPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
@@ -128,15 +143,17 @@ TOMATO_AVX512 Real densityAvx512(Index i, Index n, const Index* idx, Index b, In
     return _mm512_reduce_add_pd(rho);
 }
 
-TOMATO_AVX512 void forcesAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                                const Real* mass, const Real* mr, const Real* pr2, const SphConstants& k, Real* ap,
-                                Real* av) {
+template <bool Xsph>
+TOMATO_AVX512 void forcesAvx512T(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
+                                 const Real* mass, const Real* mr, const Real* pr2, const Real* rho,
+                                 const SphConstants& k, Real* ap, Real* av, Real* dv) {
     const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]), zi = _mm512_set1_pd(x[3 * i + 2]);
     const __m512d vxi = _mm512_set1_pd(v[3 * i]), vyi = _mm512_set1_pd(v[3 * i + 1]), vzi = _mm512_set1_pd(v[3 * i + 2]);
     const __m512d pi = _mm512_set1_pd(pr2[i]), h = _mm512_set1_pd(k.h), h2 = _mm512_set1_pd(k.h2);
     const __m512d kdw = _mm512_set1_pd(k.spiky_dw), klap = _mm512_set1_pd(k.visc_lap);
     const __m512d rmin = _mm512_set1_pd(kCoincidentFraction * k.h), z0 = _mm512_setzero_pd();
-    __m512d ax = z0, ay = z0, az = z0, wx = z0, wy = z0, wz = z0;
+    const __m512d rhoi = _mm512_set1_pd(rho[i]), two = _mm512_set1_pd(2);
+    __m512d ax = z0, ay = z0, az = z0, wx = z0, wy = z0, wz = z0, dx = z0, dy = z0, dz = z0;
     for (Index c = b; c < e; c += 8) {
         const Lanes l = lanes(idx, c, e, i, n, false);
         __m512d xj, yj, zj;
@@ -161,9 +178,26 @@ TOMATO_AVX512 void forcesAvx512(Index i, Index n, const Index* idx, Index b, Ind
         wx = _mm512_add_pd(wx, _mm512_mul_pd(t, _mm512_sub_pd(vxj, vxi)));
         wy = _mm512_add_pd(wy, _mm512_mul_pd(t, _mm512_sub_pd(vyj, vyi)));
         wz = _mm512_add_pd(wz, _mm512_mul_pd(t, _mm512_sub_pd(vzj, vzi)));
+        if constexpr (Xsph) {
+            const __m512d rhoj = _mm512_mask_i32gather_pd(rhoi, in, l.j, rho, 8);
+            const __m512d u = _mm512_mul_pd(_mm512_div_pd(_mm512_mul_pd(two, mj), _mm512_add_pd(rhoi, rhoj)),
+                                            poly6(in, r2, k));
+            dx = _mm512_add_pd(dx, _mm512_mul_pd(u, _mm512_sub_pd(vxj, vxi)));
+            dy = _mm512_add_pd(dy, _mm512_mul_pd(u, _mm512_sub_pd(vyj, vyi)));
+            dz = _mm512_add_pd(dz, _mm512_mul_pd(u, _mm512_sub_pd(vzj, vzi)));
+        }
     }
     ap[0] = _mm512_reduce_add_pd(ax), ap[1] = _mm512_reduce_add_pd(ay), ap[2] = _mm512_reduce_add_pd(az);
     av[0] = _mm512_reduce_add_pd(wx), av[1] = _mm512_reduce_add_pd(wy), av[2] = _mm512_reduce_add_pd(wz);
+    if constexpr (Xsph)
+        dv[0] = _mm512_reduce_add_pd(dx), dv[1] = _mm512_reduce_add_pd(dy), dv[2] = _mm512_reduce_add_pd(dz);
+}
+
+TOMATO_AVX512 void forcesAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
+                                const Real* mass, const Real* mr, const Real* pr2, const Real* rho,
+                                const SphConstants& k, Real* ap, Real* av, Real* dv) {
+    if (dv) return forcesAvx512T<true>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
+    forcesAvx512T<false>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
 }
 
 TOMATO_AVX512 void xsphAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,

@@ -27,9 +27,11 @@ struct SphPairLoops {
                     const SphConstants& k, bool* boundary);
     // Over the fluid neighbours j != i within h: ap = -sum m_j (pr2_i + pr2_j) grad
     // W_spiky (eq. 9.5, pr2 = p / rho^2) and av = sum m_j / rho_j lap W_visc (v_j - v_i)
-    // (mr = m / rho, per particle: one division less per pair).
+    // (mr = m / rho, per particle: one division less per pair); dv not null: the XSPH
+    // sum of xsph() too, from the same velocities, in the same pass.
     void (*forces)(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                   const Real* mass, const Real* mr, const Real* pr2, const SphConstants& k, Real* ap, Real* av);
+                   const Real* mass, const Real* mr, const Real* pr2, const Real* rho, const SphConstants& k, Real* ap,
+                   Real* av, Real* dv);
     // XSPH: dv = sum 2 m_j / (rho_i + rho_j) W_poly6 (v_j - v_i) over the fluid neighbours.
     void (*xsph)(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
                  const Real* mass, const Real* rho, const SphConstants& k, Real* dv);

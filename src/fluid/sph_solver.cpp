@@ -138,33 +138,40 @@ StepResult SphSolver::step(const StepContext& c) {
             acc_[i] = a;
         }
     } else {
+        // XSPH in the same pass, from the step's start velocities (as DFSPH's
+        // non-pressure pass; until round 11 a pass of its own after the velocity update).
+        const bool xsph = s_.xsph > 0;
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            Vec3 a_p, a_v;
+            Vec3 a_p, a_v, dv = Vec3::Zero();
             loops_.forces(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.v.data()->data(),
-                          p.mass.data(), mr_.data(), pr2_.data(), k_, a_p.data(), a_v.data());
+                          p.mass.data(), mr_.data(), pr2_.data(), p.density.data(), k_, a_p.data(), a_v.data(),
+                          xsph ? dv.data() : nullptr);
             a_p -= pr2_[i] * boundary_grad_[i];  // the boundary term, as above
             acc_[i] = c.gravity + a_p + (mu / p.density[i]) * a_v;
+            smoothed_[i] = s_.xsph * dv;
         }
     }
 
+    // v += dt a + xsph dv: XSPH (Monaghan 1989), dv = sum 2 m_j / (rho_i + rho_j) (v_j - v_i)
+    // W_ij from the start velocities, computed above or, with surface tension, here.
     const Real dt = c.dt;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) p.v[i] += dt * acc_[i];
-
-    if (s_.xsph > 0) {
-        // XSPH (Monaghan 1989): v_i += eps sum 2 m_j/(rho_i+rho_j) (v_j - v_i) W_ij.
+    if (s_.xsph > 0 && sigma > 0) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Vec3 dv;
             loops_.xsph(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.v.data()->data(),
                         p.mass.data(), p.density.data(), k_, dv.data());
-            smoothed_[i] = p.v[i] + s_.xsph * dv;
+            smoothed_[i] = s_.xsph * dv;
         }
-        std::swap(p.v, smoothed_);
     }
+    const bool smooth = s_.xsph > 0;
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) p.x[i] += dt * p.v[i];
+    for (Index i = 0; i < n; ++i) {
+        p.v[i] += dt * acc_[i];
+        if (smooth) p.v[i] += smoothed_[i];
+        p.x[i] += dt * p.v[i];
+    }
 
     StepResult r;
     Real sum = 0;
