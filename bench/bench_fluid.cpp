@@ -7,7 +7,7 @@
 //               [--cfl 0.15] [--tolerance 0.0005] [--fixed-dt 0]
 //               [--max-tolerance 0] [--divergence-tolerance 0.001] [--match 0.001,0.0005,0.0002,0.0001]
 //               [--match-cfl 0.15,0.2] [--match-within 0.1] [--match-runs 5]
-//               [--pair-loops portable|avx512] [--quick]
+//               [--pair-loops portable|avx512] [--sph-cfl 0.4] [--quick]
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
         else if (a == "--steps") o.steps = std::stoi(next());
         else if (a == "--sound-speed") o.sound_speed_factor = std::stod(next());
         else if (a == "--cfl") o.cfl = std::stod(next());
+        else if (a == "--sph-cfl") o.sph_cfl = std::stod(next());
         else if (a == "--fixed-dt") o.fixed_dt = std::stod(next());
         else if (a == "--max-tolerance") o.max_density_tolerance = std::stod(next());
         else if (a == "--divergence-tolerance") o.divergence_tolerance = std::stod(next());

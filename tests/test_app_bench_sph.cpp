@@ -95,6 +95,22 @@ TEST(BenchSph, PairLoopsAreNamedAndChosen) {
     EXPECT_THROW(app::benchSph(bad), InputError);
 }
 
+// --sph-cfl: WCSPH's fixed step is sph_cfl h / (c + vmax), reported as "sph_cfl".
+TEST(BenchSph, SphCflSetsWcsphsStep) {
+    app::BenchSphOptions o;
+    o.quick = true;
+    o.threads = {1};
+    o.solvers = {"sph"};
+    const nlohmann::json a = app::benchSph(o);
+    o.sph_cfl = 0.8;
+    const nlohmann::json b = app::benchSph(o);
+    EXPECT_EQ(a["runs"][0]["sph_cfl"].get<double>(), 0.4);
+    EXPECT_EQ(b["runs"][0]["sph_cfl"].get<double>(), 0.8);
+    EXPECT_NEAR(b["runs"][0]["dt"].get<double>() / a["runs"][0]["dt"].get<double>(), 2, 1e-9);
+    o.sph_cfl = 0;
+    EXPECT_THROW(app::benchSph(o), InputError);
+}
+
 TEST(FluidPly, WritesBinaryLittleEndianWithTheDocumentedHeader) {
     const std::string path = (std::filesystem::temp_directory_path() / "tomato_test_fluid.ply").string();
     Vec3Array x = {Vec3(1, 2, 3), Vec3(-1, 0.5, 0)}, v = {Vec3(0.1, 0.2, 0.3), Vec3(0, 0, -1)};

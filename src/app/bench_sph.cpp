@@ -50,7 +50,7 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
         fs.cfl = o.cfl;
         fs.dt = fs.radius / vmax;
     } else {
-        fs.dt = 0.4 * fs.radius / (c + vmax);
+        fs.dt = o.sph_cfl * fs.radius / (c + vmax);
     }
     // XSPH as in the scenes: sph 0.1, dfsph 0.05 (without it DFSPH's Jacobi
     // solves need ~30 sweeps per step on this dam break instead of ~5).
@@ -110,6 +110,7 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
                     {"mean_iterations", iter_sum / count},
                     {"capped_solves", capped},
                     {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
+                    {"sph_cfl", fs.solver == fluid::SolverKind::DFSPH || o.fixed_dt > 0 ? 0.0 : o.sph_cfl},
                     {"density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.density_tolerance : 0.0},
                     {"max_density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.max_density_tolerance : 0.0},
                     {"neighbour_search", f.neighbourSearchName()},
@@ -208,6 +209,8 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
     if (o.fixed_dt < 0) throw InputError("bench sph: fixed dt must be >= 0");
     if (!(o.sound_speed_factor > 0) || !(o.cfl > 0 && o.cfl <= 1))
         throw InputError("bench sph: sound speed factor must be > 0 and cfl in (0, 1]");
+    if (!(o.sph_cfl > 0 && o.sph_cfl <= 2))
+        throw InputError("bench sph: the sph CFL factor must be in (0, 2]");
     const int saved_threads = omp_get_max_threads();
 
     nlohmann::json runs = nlohmann::json::array();

@@ -75,6 +75,9 @@ int runCommandLine(int argc, char** argv) {
                       "sph: DFSPH's CFL factor for each --match tolerance (default 0.15 for all), e.g. 0.15 0.2");
     bench->add_option("--duration", bench_duration, "sph: simulated seconds timed per run (default 0.5)")
         ->check(CLI::PositiveNumber);
+    double bench_sph_cfl = 0;
+    bench->add_option("--sph-cfl", bench_sph_cfl,
+                      "sph: WCSPH's (and clavet's) step factor, dt = F h / (c + vmax) (default 0.4)");
     std::string bench_pair_loops;
     bench->add_option("--pair-loops", bench_pair_loops,
                       "sph: the sph / dfsph pair loops, portable or avx512 (default: the fastest this processor runs)");
@@ -113,6 +116,7 @@ int runCommandLine(int argc, char** argv) {
             o.match_tolerances = bench_match;
             o.match_cfls = bench_match_cfl;
             o.pair_loops = bench_pair_loops;
+            if (bench_sph_cfl != 0) o.sph_cfl = bench_sph_cfl;
             if (bench_duration > 0) o.duration = bench_duration;
             std::cout << benchSph(o).dump(2) << '\n';
             return kOk;
