@@ -382,6 +382,23 @@ TEST(Fluid, MeshFloorLeaksNothing) {
     for (const Vec3& x : f.positions()) ASSERT_GT(x.y(), 0);
 }
 
+// WCSPH far past its step limit blows up while staying finite for a while; that is
+// reported as an instability (status 3 from `tomato run`), not written out.
+TEST(FluidErrors, BlownUpFluidIsAnInstability) {
+    FluidSettings s = settingsFor(SolverKind::SPH);
+    s.viscosity = 0, s.xsph = 0;
+    s.dt = 4 * s.radius / std::sqrt(s.stiffness);  // 4 h / c: far past the step limit (~1.2 h / c)
+    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))}, {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
+    try {
+        for (int frame = 0; frame < 50; ++frame) f.advance(0.02, kGravity, frame * 0.02);
+        FAIL() << "no instability reported";
+    } catch (const InstabilityError& e) {
+        EXPECT_THAT(e.what(), ::testing::AnyOf(::testing::HasSubstr("mean density error"),
+                                               ::testing::HasSubstr("non-finite")));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("fluid 'water' (sph)"));
+    }
+}
+
 TEST(FluidErrors, EmptyBlockIsAnInputError) {
     EXPECT_THAT([] { Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.005, 0.1))}, {}); },
                 ::testing::ThrowsMessage<InputError>(::testing::AllOf(::testing::HasSubstr("fluid 'water'"),

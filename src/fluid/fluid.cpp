@@ -10,6 +10,9 @@
 namespace tomato::fluid {
 namespace {
 
+// Mean compression (fraction of rho0) past which a step counts as blown up (advance()).
+constexpr Real kBlownUpDensityError = 1.0;
+
 void require(bool ok, const FluidSettings& s, const std::string& what) {
     if (!ok) throw InputError("fluid '" + s.name + "': " + what);
 }
@@ -214,6 +217,14 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         for (Index i = 0; i < p_.size(); ++i) pressure_sum_[i] += p_.pressure[i];
         enforceBoundaries(dt);
         checkFinite(t + dt, dt);
+        // A blown-up state can stay finite: WCSPH past its step limit (the bench's dam
+        // break at 1.5 h / (c + vmax)) ran on at a mean compression of 220 %. No liquid
+        // setting reaches a mean of 100 % (density doubled), so that is an instability.
+        if (r.mean_density_error > kBlownUpDensityError)
+            throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
+                                   "): the mean density error reached " + num(100 * r.mean_density_error) +
+                                   " % at t = " + num(t + dt) + " s with dt = " + num(dt) +
+                                   " s (the solver blew up); lower dt or cfl");
         t += dt;
         ++steps_;
         ++st.steps;
