@@ -219,8 +219,11 @@ FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
         checkFinite(t + dt, dt);
         // A blown-up state can stay finite: WCSPH past its step limit (the bench's dam
         // break at 1.5 h / (c + vmax)) ran on at a mean compression of 220 %. No liquid
-        // setting reaches a mean of 100 % (density doubled), so that is an instability.
-        if (r.mean_density_error > kBlownUpDensityError)
+        // setting reaches a mean of 100 % (density doubled) by itself, so that is an
+        // instability, unless the fluid started that compressed (overlapping emitters:
+        // FluidFree.CoincidentParticlesStayFinite starts at 200 %) and only relaxes.
+        if (steps_ == 0) first_density_error_ = r.mean_density_error;
+        if (r.mean_density_error > std::max(kBlownUpDensityError, 2 * first_density_error_))
             throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
                                    "): the mean density error reached " + num(100 * r.mean_density_error) +
                                    " % at t = " + num(t + dt) + " s with dt = " + num(dt) +

@@ -70,6 +70,7 @@ private:
     Real spacing_ = 0, mass_ = 0;
     Real emitted_until_ = -1;
     long long steps_ = 0;
+    Real first_density_error_ = 0;  // the first step's mean density error (advance())
     std::vector<Index> order_;
     Vec3Array scratch_v3_;
     std::vector<Real> scratch_r_;
