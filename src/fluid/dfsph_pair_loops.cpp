@@ -90,9 +90,10 @@ ForceSums forcesPortable(Index i, const DfsphPair* rec, const float* w, Index b,
 #if defined(TOMATO_X86)
 // AVX-512 versions: eight entries per step, the last partial step masked. No FMA
 // (fp-contract off), so each pair's record and weight are the portable ones' floats
-// exactly; only the order of the sums differs. Positions and velocities are gathered
-// as xyz triples (index 3 j); the records are read and written as two 512-bit halves
-// and transposed in registers.
+// exactly; only the order of the sums differs. The density and non-pressure passes
+// read eight xyz triples per step (avx512::loadTriples) and the records as two 512-bit
+// halves transposed in registers; the sweeps read one record and one neighbour per
+// pair (rateAvx512).
 using avx512::laneMask;
 using avx512::loadTriples;
 using avx512::norm2;
