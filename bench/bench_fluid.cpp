@@ -7,7 +7,7 @@
 //               [--cfl 0.15] [--tolerance 0.0005] [--fixed-dt 0]
 //               [--max-tolerance 0] [--divergence-tolerance 0.001] [--match 0.001,0.0005,0.0002,0.0001]
 //               [--match-cfl 0.15,0.2] [--match-within 0.1] [--match-runs 5]
-//               [--pair-loops portable|avx512] [--sph-cfl 0.4] [--quick]
+//               [--pair-loops portable|avx512] [--sph-cfl 0.8] [--quick]
 #include <cstdlib>
 #include <iostream>
 #include <sstream>

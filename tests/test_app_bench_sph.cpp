@@ -101,6 +101,8 @@ TEST(BenchSph, SphCflSetsWcsphsStep) {
     o.quick = true;
     o.threads = {1};
     o.solvers = {"sph"};
+    EXPECT_EQ(o.sph_cfl, 0.8);  // the default (round 11)
+    o.sph_cfl = 0.4;
     const nlohmann::json a = app::benchSph(o);
     o.sph_cfl = 0.8;
     const nlohmann::json b = app::benchSph(o);

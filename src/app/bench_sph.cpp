@@ -50,7 +50,7 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
         fs.cfl = o.cfl;
         fs.dt = fs.radius / vmax;
     } else {
-        fs.dt = o.sph_cfl * fs.radius / (c + vmax);
+        fs.dt = (clavet ? 0.4 : o.sph_cfl) * fs.radius / (c + vmax);
     }
     // XSPH as in the scenes: sph 0.1, dfsph 0.05 (without it DFSPH's Jacobi
     // solves need ~30 sweeps per step on this dam break instead of ~5).
@@ -110,7 +110,7 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
                     {"mean_iterations", iter_sum / count},
                     {"capped_solves", capped},
                     {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
-                    {"sph_cfl", fs.solver == fluid::SolverKind::DFSPH || o.fixed_dt > 0 ? 0.0 : o.sph_cfl},
+                    {"sph_cfl", fs.solver == fluid::SolverKind::SPH && o.fixed_dt == 0 ? o.sph_cfl : 0.0},
                     {"density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.density_tolerance : 0.0},
                     {"max_density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.max_density_tolerance : 0.0},
                     {"neighbour_search", f.neighbourSearchName()},

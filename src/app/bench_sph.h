@@ -16,10 +16,12 @@
 // step, "sim_seconds" the interval actually timed.
 // cpu_* is the process CPU time (all threads): on a loaded machine the 1-thread
 // cpu figure is the one comparable across runs.
-// sph and clavet run at a fixed dt = sph_cfl h / (c + vmax), c = sound_speed_factor x
-// vmax (vmax = sqrt(4 g a), the front speed); sph_cfl 0.4 is the classical acoustic
-// factor (Monaghan 1992), but on this dam break WCSPH keeps the same mean density error
-// up to 1.0 and explodes at 1.5 (docs/benchmarks.md "## SPH", round 11); dfsph runs CFL-adaptive (factor cfl, at most
+// sph runs at a fixed dt = sph_cfl h / (c + vmax), clavet at 0.4 h / (c + vmax),
+// c = sound_speed_factor x vmax (vmax = sqrt(4 g a), the front speed). 0.4 is the
+// classical acoustic factor (Monaghan 1992) and was the bench's until round 11; on this
+// dam break WCSPH keeps the same mean density error up to 1.0 and explodes at 1.5, so
+// its cheapest setting for an error, the fair one to compare with, is a large step:
+// default 0.8 (docs/benchmarks.md "## SPH", round 11); dfsph runs CFL-adaptive (factor cfl, at most
 // h / vmax) since it has no sound speed to resolve, with density_tolerance as its
 // mean-compression target (with a step count, `steps`, it runs at the fixed step
 // cfl h / vmax instead, so exactly that many steps are timed); fixed_dt > 0
@@ -58,7 +60,7 @@ struct BenchSphOptions {
     double start = 0;                  // simulated seconds run untimed first
     double sound_speed_factor = 10;    // sph / clavet: c = factor x vmax (~1 % compression)
     double cfl = 0.15;                 // dfsph (fraction of h per step at the fastest particle)
-    double sph_cfl = 0.4;              // sph / clavet: dt = sph_cfl h / (c + vmax)
+    double sph_cfl = 0.8;              // sph: dt = sph_cfl h / (c + vmax)
     double density_tolerance = 0.0005; // dfsph: mean compression (fraction of rho0)
     double fixed_dt = 0;               // > 0: every solver at this fixed dt (SPlisHSPlasH's 1 ms)
     double max_density_tolerance = 0;  // dfsph: worst-particle compression bound, 0 = none

@@ -77,7 +77,7 @@ int runCommandLine(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     double bench_sph_cfl = 0;
     bench->add_option("--sph-cfl", bench_sph_cfl,
-                      "sph: WCSPH's (and clavet's) step factor, dt = F h / (c + vmax) (default 0.4)");
+                      "sph: WCSPH's step factor, dt = F h / (c + vmax) (default 0.8; 0.4 is the classical one)");
     std::string bench_pair_loops;
     bench->add_option("--pair-loops", bench_pair_loops,
                       "sph: the sph / dfsph pair loops, portable or avx512 (default: the fastest this processor runs)");
