@@ -1,5 +1,5 @@
-// The SPH solvers' pair loops (DFSPH and WCSPH): every version this processor runs (AVX-512 where present)
-// against the portable one, on lists whose lengths are not multiples of eight, with
+// The SPH solvers' pair loops (DFSPH and WCSPH): every version this processor runs (AVX-512 where
+// present) against the portable one, on lists whose lengths are not multiples of eight, with
 // boundary entries, a coincident pair and unequal masses; then whole DFSPH runs.
 #include <gtest/gtest.h>
 
@@ -8,10 +8,10 @@
 
 #include "fluid/dfsph_pair_loops.h"
 #include "fluid/dfsph_solver.h"
-#include "fluid/walls.h"
 #include "fluid/kernels.h"
 #include "fluid/sph_pair_loops.h"
 #include "fluid/sph_solver.h"
+#include "fluid/walls.h"
 
 namespace tomato::fluid {
 namespace {
@@ -44,7 +44,8 @@ Cloud makeCloud() {
     c.offsets.push_back(0);
     for (Index i = 0; i < c.n; ++i) {
         for (Index j = 0; j < c.n; ++j) {
-            const Real dx = c.x[3 * i] - c.x[3 * j], dy = c.x[3 * i + 1] - c.x[3 * j + 1], dz = c.x[3 * i + 2] - c.x[3 * j + 2];
+            const Real dx = c.x[3 * i] - c.x[3 * j], dy = c.x[3 * i + 1] - c.x[3 * j + 1],
+                       dz = c.x[3 * i + 2] - c.x[3 * j + 2];
             if (dx * dx + dy * dy + dz * dz <= 4) c.idx.push_back(j);
             if (i % 5 == 0 && j == 3) c.idx.push_back(c.n + 2);  // a boundary sample mid-list
         }
@@ -73,10 +74,12 @@ TEST(FluidPairLoops, EveryVersionMatchesThePortableOne) {
         for (Index i = 0; i < c.n; ++i) {
             const Index b = c.offsets[i], e = c.offsets[i + 1];
             lengths_off_eight += (e - b) % 8 != 0;
-            const DensitySums s0 = loops[0].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(),
-                                                    c.warm.data(), k, rec0.data(), w0.data());
-            const DensitySums s1 = loops[v].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(),
-                                                    c.warm.data(), k, rec1.data(), w1.data());
+            const DensitySums s0 =
+                loops[0].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(),
+                                 c.warm.data(), k, rec0.data(), w0.data());
+            const DensitySums s1 =
+                loops[v].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(),
+                                 c.warm.data(), k, rec1.data(), w1.data());
             ASSERT_EQ(s0.boundary, s1.boundary) << "particle " << i;
             EXPECT_EQ(s0.boundary, i % 5 == 0);
             // Same operations per pair: the records are the same floats.
@@ -87,23 +90,25 @@ TEST(FluidPairLoops, EveryVersionMatchesThePortableOne) {
                 ASSERT_EQ(rec0[e2].j, rec1[e2].j);
                 ASSERT_EQ(w0[e2], w1[e2]);
             }
-            expectNear(s1.rho, s0.rho, "rho"), expectNear(s1.sw, s0.sw, "sw"), expectNear(s1.sq, s0.sq, "sq");
-            expectNear(s1.gx, s0.gx, "gx"), expectNear(s1.gy, s0.gy, "gy"), expectNear(s1.gz, s0.gz, "gz");
+            expectNear(s1.rho, s0.rho, "rho"), expectNear(s1.sw, s0.sw, "sw"),
+                expectNear(s1.sq, s0.sq, "sq");
+            expectNear(s1.gx, s0.gx, "gx"), expectNear(s1.gy, s0.gy, "gy"),
+                expectNear(s1.gz, s0.gz, "gz");
             EXPECT_GT(s0.rho, c.mass[i] * W.W(0));  // neighbours were summed
         }
         for (Index i = 0; i < c.n; ++i) {
             const Index b = c.offsets[i], e = c.offsets[i + 1];
             const Real* vi = &c.v[3 * i];
-            expectNear(loops[v].rate(rec0.data(), b, e, c.v.data(), vi), loops[0].rate(rec0.data(), b, e, c.v.data(), vi),
-                       "rate");
+            expectNear(loops[v].rate(rec0.data(), b, e, c.v.data(), vi),
+                       loops[0].rate(rec0.data(), b, e, c.v.data(), vi), "rate");
             Real k0[3], k1[3];
             loops[0].kr(rec0.data(), b, e, c.kr.data(), c.kr[i], k0);
             loops[v].kr(rec0.data(), b, e, c.kr.data(), c.kr[i], k1);
             for (int d = 0; d < 3; ++d) expectNear(k1[d], k0[d], "kr");
-            const ForceSums f0 = loops[0].forces(i, rec0.data(), w0.data(), b, e, c.x.data(), c.v.data(), c.rho.data(),
-                                                 c.kr.data(), 0.3, 4.0);
-            const ForceSums f1 = loops[v].forces(i, rec0.data(), w0.data(), b, e, c.x.data(), c.v.data(), c.rho.data(),
-                                                 c.kr.data(), 0.3, 4.0);
+            const ForceSums f0 = loops[0].forces(i, rec0.data(), w0.data(), b, e, c.x.data(),
+                                                 c.v.data(), c.rho.data(), c.kr.data(), 0.3, 4.0);
+            const ForceSums f1 = loops[v].forces(i, rec0.data(), w0.data(), b, e, c.x.data(),
+                                                 c.v.data(), c.rho.data(), c.kr.data(), 0.3, 4.0);
             for (int d = 0; d < 3; ++d)
                 expectNear(f1.a[d], f0.a[d], "viscosity"), expectNear(f1.dv[d], f0.dv[d], "xsph"),
                     expectNear(f1.kg[d], f0.kg[d], "warm start");
@@ -122,8 +127,9 @@ TEST(FluidPairLoops, PortableDensityIsTheKernelSum) {
     std::vector<float> w(c.idx.size());
     const DfsphPairLoops p = dfsphPairLoops().front();
     for (Index i = 0; i < c.n; ++i) {
-        const DensitySums s = p.density(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(),
-                                        c.mass.data(), c.warm.data(), k, rec.data(), w.data());
+        const DensitySums s =
+            p.density(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(),
+                      c.mass.data(), c.warm.data(), k, rec.data(), w.data());
         Real rho = 0;
         for (Index e = c.offsets[i]; e < c.offsets[i + 1]; ++e) {
             const Index j = c.idx[e];
@@ -132,7 +138,8 @@ TEST(FluidPairLoops, PortableDensityIsTheKernelSum) {
                 EXPECT_EQ(rec[e].x, 0.0f);
                 continue;
             }
-            const Vec3 r(c.x[3 * i] - c.x[3 * j], c.x[3 * i + 1] - c.x[3 * j + 1], c.x[3 * i + 2] - c.x[3 * j + 2]);
+            const Vec3 r(c.x[3 * i] - c.x[3 * j], c.x[3 * i + 1] - c.x[3 * j + 1],
+                         c.x[3 * i + 2] - c.x[3 * j + 2]);
             rho += c.mass[j] * W.W(r.norm());
             const Vec3 g = c.mass[j] * W.grad(r, r.norm());
             EXPECT_NEAR(rec[e].x, g.x(), 1e-5 * (1 + g.norm()));
@@ -179,7 +186,8 @@ TEST(FluidPairLoops, DfsphRunsAgreeAcrossVersions) {
             nl.offsets.assign(1, 0), nl.indices.clear();
             for (Index i = 0; i < p.size(); ++i) {
                 for (Index j = 0; j < p.size(); ++j)
-                    if ((p.x[i] - p.x[j]).squaredNorm() <= s.radius * s.radius) nl.indices.push_back(j);
+                    if ((p.x[i] - p.x[j]).squaredNorm() <= s.radius * s.radius)
+                        nl.indices.push_back(j);
                 nl.offsets.push_back(Index(nl.indices.size()));
             }
             solver.resize(p.size());
@@ -203,7 +211,8 @@ TEST(FluidPairLoops, EverySphVersionMatchesThePortableOne) {
     if (loops.size() == 1) GTEST_SKIP() << "this processor runs only the portable loops";
     Cloud c = makeCloud();
     std::vector<Real> pr2, mr;
-    for (Index i = 0; i < c.n; ++i) pr2.push_back(0.3 + 0.1 * c.warm[i]), mr.push_back(c.mass[i] / c.rho[i]);
+    for (Index i = 0; i < c.n; ++i)
+        pr2.push_back(0.3 + 0.1 * c.warm[i]), mr.push_back(c.mass[i] / c.rho[i]);
     const Real h = 2;
     const Poly6Kernel p6(h);
     const SpikyKernel sp(h);
@@ -214,23 +223,27 @@ TEST(FluidPairLoops, EverySphVersionMatchesThePortableOne) {
         for (Index i = 0; i < c.n; ++i) {
             const Index b = c.offsets[i], e = c.offsets[i + 1];
             bool s0 = false, s1 = true;
-            const Real r0 = loops[0].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(), k, &s0);
-            const Real r1 = loops[v].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(), k, &s1);
+            const Real r0 =
+                loops[0].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(), k, &s0);
+            const Real r1 =
+                loops[v].density(i, c.n, c.idx.data(), b, e, c.x.data(), c.mass.data(), k, &s1);
             EXPECT_EQ(s0, i % 5 == 0);
             EXPECT_EQ(s1, s0);
             EXPECT_GT(r0, c.mass[i] * p6.W(0));
             expectNear(r1, r0, "density");
             Real a0[3], a1[3], w0[3], w1[3], d0[3], d1[3], m0[3], m1[3];
-            loops[0].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
-                            c.rho.data(), k, a0, w0, m0);
-            loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
-                            c.rho.data(), k, a1, w1, m1);
-            loops[0].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k, d0);
-            loops[v].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k, d1);
+            loops[0].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(),
+                            mr.data(), pr2.data(), c.rho.data(), k, a0, w0, m0);
+            loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(),
+                            mr.data(), pr2.data(), c.rho.data(), k, a1, w1, m1);
+            loops[0].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(),
+                          c.rho.data(), k, d0);
+            loops[v].xsph(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(),
+                          c.rho.data(), k, d1);
             // Without XSPH the same pressure and viscosity sums.
             Real a2[3], w2[3];
-            loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(), mr.data(), pr2.data(),
-                            c.rho.data(), k, a2, w2, nullptr);
+            loops[v].forces(i, c.n, c.idx.data(), b, e, c.x.data(), c.v.data(), c.mass.data(),
+                            mr.data(), pr2.data(), c.rho.data(), k, a2, w2, nullptr);
             for (int d = 0; d < 3; ++d) {
                 EXPECT_EQ(a2[d], a1[d]);
                 EXPECT_EQ(w2[d], w1[d]);
@@ -238,7 +251,8 @@ TEST(FluidPairLoops, EverySphVersionMatchesThePortableOne) {
                 expectNear(m1[d], d0[d], "merged xsph");
             }
             for (int d = 0; d < 3; ++d) {
-                ASSERT_TRUE(std::isfinite(a0[d]) && std::isfinite(a1[d])) << "particle " << i;  // coincident pair
+                ASSERT_TRUE(std::isfinite(a0[d]) && std::isfinite(a1[d]))
+                    << "particle " << i;  // coincident pair
                 expectNear(a1[d], a0[d], "pressure"), expectNear(w1[d], w0[d], "viscosity");
                 expectNear(d1[d], d0[d], "xsph");
             }
@@ -272,13 +286,14 @@ TEST(FluidPairLoops, PortableSphLoopsAreTheKernelSums) {
         dv += 2 * c.mass[j] / (c.rho[i] + c.rho[j]) * p6.W(r.squaredNorm()) * (vj - vi);
     }
     bool samples = false;
-    EXPECT_NEAR(p.density(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.mass.data(), k, &samples),
+    EXPECT_NEAR(p.density(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(),
+                          c.mass.data(), k, &samples),
                 rho, 1e-12 * rho);
     Real a[3], w[3], d[3], m[3];
-    p.forces(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(), c.mass.data(), mr.data(),
-             pr2.data(), c.rho.data(), k, a, w, m);
-    p.xsph(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(), c.mass.data(), c.rho.data(), k,
-           d);
+    p.forces(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(),
+             c.mass.data(), mr.data(), pr2.data(), c.rho.data(), k, a, w, m);
+    p.xsph(i, c.n, c.idx.data(), c.offsets[i], c.offsets[i + 1], c.x.data(), c.v.data(),
+           c.mass.data(), c.rho.data(), k, d);
     for (int q = 0; q < 3; ++q) {
         EXPECT_NEAR(a[q], ap[q], 1e-12 * (1 + ap.norm()));
         EXPECT_NEAR(w[q], av[q], 1e-12 * (1 + av.norm()));

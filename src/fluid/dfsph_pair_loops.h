@@ -65,16 +65,18 @@ struct DfsphPairLoops {
     // Entries [b, e) of particle i's list (n fluid particles; x and mass of the fluid,
     // x as n xyz triples): writes the pair records and m_j W_ij (zero records, j = i,
     // for boundary entries j >= n) and returns the fluid sums.
-    DensitySums (*density)(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* mass,
-                           const Real* warm, const SplineConstants& k, DfsphPair* rec, float* w);
+    DensitySums (*density)(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                           const Real* mass, const Real* warm, const SplineConstants& k,
+                           DfsphPair* rec, float* w);
     // sum_j (v_i - v_j) . g_ij over records [b, e) (v as xyz triples).
     Real (*rate)(const DfsphPair* rec, Index b, Index e, const Real* v, const Real* vi);
     // sum_j (kr_i + kr_j) g_ij over records [b, e), into out[3].
     void (*kr)(const DfsphPair* rec, Index b, Index e, const float* kr, Real ki, Real* out);
     // The non-pressure sums of particle i over records [b, e) and weights w (x, v as
     // xyz triples; rho the densities; nu the kinematic viscosity, h2 = h^2).
-    ForceSums (*forces)(Index i, const DfsphPair* rec, const float* w, Index b, Index e, const Real* x, const Real* v,
-                        const Real* rho, const float* kr, Real nu, Real h2);
+    ForceSums (*forces)(Index i, const DfsphPair* rec, const float* w, Index b, Index e,
+                        const Real* x, const Real* v, const Real* rho, const float* kr, Real nu,
+                        Real h2);
 };
 
 // Every version this processor runs, the portable one first, the fastest last.

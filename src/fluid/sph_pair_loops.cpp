@@ -17,8 +17,8 @@ inline Real poly6(const SphConstants& k, Real r2) {  // Poly6Kernel::W
     return k.poly6 * d * d * d;
 }
 
-Real densityPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* mass,
-                     const SphConstants& k, bool* boundary) {
+Real densityPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                     const Real* mass, const SphConstants& k, bool* boundary) {
     const Real* xi = x + 3 * i;
     Real rho = 0;
     bool any = false;
@@ -37,9 +37,9 @@ Real densityPortable(Index i, Index n, const Index* idx, Index b, Index e, const
 }
 
 template <bool Xsph>
-void forcesPortableT(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                     const Real* mass, const Real* mr, const Real* pr2, const Real* rho, const SphConstants& k, Real* ap,
-                     Real* av, Real* dv) {
+void forcesPortableT(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                     const Real* v, const Real* mass, const Real* mr, const Real* pr2,
+                     const Real* rho, const SphConstants& k, Real* ap, Real* av, Real* dv) {
     const Real* xi = x + 3 * i;
     const Real* vi = v + 3 * i;
     const Real pi = pr2[i];
@@ -53,7 +53,8 @@ void forcesPortableT(Index i, Index n, const Index* idx, Index b, Index e, const
         if (r2 >= k.h2) continue;
         const Real rl = std::sqrt(r2), mj = mass[j];
         // SpikyKernel::grad: (dW/dr / r) r, zero for coincident particles.
-        const Real gr = rl <= kCoincidentFraction * k.h ? 0 : k.spiky_dw * (k.h - rl) * (k.h - rl) / rl;
+        const Real gr =
+            rl <= kCoincidentFraction * k.h ? 0 : k.spiky_dw * (k.h - rl) * (k.h - rl) / rl;
         const Real s = mj * (pi + pr2[j]), t = mr[j] * (k.visc_lap * (k.h - rl));
         const Real* vj = v + 3 * j;
         a[0] -= s * (gr * rx), a[1] -= s * (gr * ry), a[2] -= s * (gr * rz);
@@ -68,15 +69,16 @@ void forcesPortableT(Index i, Index n, const Index* idx, Index b, Index e, const
         for (int q = 0; q < 3; ++q) dv[q] = d[q];
 }
 
-void forcesPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                    const Real* mass, const Real* mr, const Real* pr2, const Real* rho, const SphConstants& k, Real* ap,
-                    Real* av, Real* dv) {
+void forcesPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                    const Real* v, const Real* mass, const Real* mr, const Real* pr2,
+                    const Real* rho, const SphConstants& k, Real* ap, Real* av, Real* dv) {
     if (dv) return forcesPortableT<true>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
     forcesPortableT<false>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
 }
 
-void xsphPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                  const Real* mass, const Real* rho, const SphConstants& k, Real* dv) {
+void xsphPortable(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                  const Real* v, const Real* mass, const Real* rho, const SphConstants& k,
+                  Real* dv) {
     const Real* xi = x + 3 * i;
     const Real* vi = v + 3 * i;
     Real d[3] = {0, 0, 0};
@@ -125,9 +127,11 @@ TOMATO_AVX512 inline __m512d poly6(__mmask8 m, __m512d r2, const SphConstants& k
     return _mm512_maskz_mul_pd(in, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(k.poly6), d), d), d);
 }
 
-TOMATO_AVX512 Real densityAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
-                                 const Real* mass, const SphConstants& k, bool* boundary) {
-    const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]), zi = _mm512_set1_pd(x[3 * i + 2]);
+TOMATO_AVX512 Real densityAvx512(Index i, Index n, const Index* idx, Index b, Index e,
+                                 const Real* x, const Real* mass, const SphConstants& k,
+                                 bool* boundary) {
+    const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]),
+                  zi = _mm512_set1_pd(x[3 * i + 2]);
     __m512d rho = _mm512_setzero_pd();
     bool any = false;
     for (Index c = b; c < e; c += 8) {
@@ -135,7 +139,8 @@ TOMATO_AVX512 Real densityAvx512(Index i, Index n, const Index* idx, Index b, In
         any = any || l.fluid != laneMask(c, e);
         __m512d xj, yj, zj;
         loadTriples(x, l.js, xj, yj, zj);
-        const __m512d r2 = norm2(_mm512_sub_pd(xi, xj), _mm512_sub_pd(yi, yj), _mm512_sub_pd(zi, zj));
+        const __m512d r2 =
+            norm2(_mm512_sub_pd(xi, xj), _mm512_sub_pd(yi, yj), _mm512_sub_pd(zi, zj));
         const __m512d mj = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), l.fluid, l.j, mass, 8);
         rho = _mm512_add_pd(rho, _mm512_mul_pd(mj, poly6(l.fluid, r2, k)));
     }
@@ -144,11 +149,14 @@ TOMATO_AVX512 Real densityAvx512(Index i, Index n, const Index* idx, Index b, In
 }
 
 template <bool Xsph>
-TOMATO_AVX512 void forcesAvx512T(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                                 const Real* mass, const Real* mr, const Real* pr2, const Real* rho,
-                                 const SphConstants& k, Real* ap, Real* av, Real* dv) {
-    const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]), zi = _mm512_set1_pd(x[3 * i + 2]);
-    const __m512d vxi = _mm512_set1_pd(v[3 * i]), vyi = _mm512_set1_pd(v[3 * i + 1]), vzi = _mm512_set1_pd(v[3 * i + 2]);
+TOMATO_AVX512 void forcesAvx512T(Index i, Index n, const Index* idx, Index b, Index e,
+                                 const Real* x, const Real* v, const Real* mass, const Real* mr,
+                                 const Real* pr2, const Real* rho, const SphConstants& k, Real* ap,
+                                 Real* av, Real* dv) {
+    const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]),
+                  zi = _mm512_set1_pd(x[3 * i + 2]);
+    const __m512d vxi = _mm512_set1_pd(v[3 * i]), vyi = _mm512_set1_pd(v[3 * i + 1]),
+                  vzi = _mm512_set1_pd(v[3 * i + 2]);
     const __m512d pi = _mm512_set1_pd(pr2[i]), h = _mm512_set1_pd(k.h), h2 = _mm512_set1_pd(k.h2);
     const __m512d kdw = _mm512_set1_pd(k.spiky_dw), klap = _mm512_set1_pd(k.visc_lap);
     const __m512d rmin = _mm512_set1_pd(kCoincidentFraction * k.h), z0 = _mm512_setzero_pd();
@@ -158,13 +166,15 @@ TOMATO_AVX512 void forcesAvx512T(Index i, Index n, const Index* idx, Index b, In
         const Lanes l = lanes(idx, c, e, i, n, false);
         __m512d xj, yj, zj;
         loadTriples(x, l.js, xj, yj, zj);
-        const __m512d rx = _mm512_sub_pd(xi, xj), ry = _mm512_sub_pd(yi, yj), rz = _mm512_sub_pd(zi, zj);
+        const __m512d rx = _mm512_sub_pd(xi, xj), ry = _mm512_sub_pd(yi, yj),
+                      rz = _mm512_sub_pd(zi, zj);
         const __m512d r2 = norm2(rx, ry, rz);
         const __mmask8 in = _mm512_mask_cmp_pd_mask(l.fluid, r2, h2, _CMP_LT_OQ);
         if (!in) continue;
         const __m512d rl = _mm512_sqrt_pd(r2), hr = _mm512_sub_pd(h, rl);
         const __mmask8 apart = _mm512_mask_cmp_pd_mask(in, rl, rmin, _CMP_GT_OQ);
-        const __m512d gr = _mm512_maskz_div_pd(apart, _mm512_mul_pd(_mm512_mul_pd(kdw, hr), hr), rl);
+        const __m512d gr =
+            _mm512_maskz_div_pd(apart, _mm512_mul_pd(_mm512_mul_pd(kdw, hr), hr), rl);
         const __m512d mj = _mm512_mask_i32gather_pd(z0, in, l.j, mass, 8);
         const __m512d mrj = _mm512_mask_i32gather_pd(z0, in, l.j, mr, 8);
         const __m512d pj = _mm512_mask_i32gather_pd(z0, in, l.j, pr2, 8);
@@ -180,30 +190,37 @@ TOMATO_AVX512 void forcesAvx512T(Index i, Index n, const Index* idx, Index b, In
         wz = _mm512_add_pd(wz, _mm512_mul_pd(t, _mm512_sub_pd(vzj, vzi)));
         if constexpr (Xsph) {
             const __m512d rhoj = _mm512_mask_i32gather_pd(rhoi, in, l.j, rho, 8);
-            const __m512d u = _mm512_mul_pd(_mm512_div_pd(_mm512_mul_pd(two, mj), _mm512_add_pd(rhoi, rhoj)),
-                                            poly6(in, r2, k));
+            const __m512d u = _mm512_mul_pd(
+                _mm512_div_pd(_mm512_mul_pd(two, mj), _mm512_add_pd(rhoi, rhoj)), poly6(in, r2, k));
             dx = _mm512_add_pd(dx, _mm512_mul_pd(u, _mm512_sub_pd(vxj, vxi)));
             dy = _mm512_add_pd(dy, _mm512_mul_pd(u, _mm512_sub_pd(vyj, vyi)));
             dz = _mm512_add_pd(dz, _mm512_mul_pd(u, _mm512_sub_pd(vzj, vzi)));
         }
     }
-    ap[0] = _mm512_reduce_add_pd(ax), ap[1] = _mm512_reduce_add_pd(ay), ap[2] = _mm512_reduce_add_pd(az);
-    av[0] = _mm512_reduce_add_pd(wx), av[1] = _mm512_reduce_add_pd(wy), av[2] = _mm512_reduce_add_pd(wz);
+    ap[0] = _mm512_reduce_add_pd(ax), ap[1] = _mm512_reduce_add_pd(ay),
+    ap[2] = _mm512_reduce_add_pd(az);
+    av[0] = _mm512_reduce_add_pd(wx), av[1] = _mm512_reduce_add_pd(wy),
+    av[2] = _mm512_reduce_add_pd(wz);
     if constexpr (Xsph)
-        dv[0] = _mm512_reduce_add_pd(dx), dv[1] = _mm512_reduce_add_pd(dy), dv[2] = _mm512_reduce_add_pd(dz);
+        dv[0] = _mm512_reduce_add_pd(dx), dv[1] = _mm512_reduce_add_pd(dy),
+        dv[2] = _mm512_reduce_add_pd(dz);
 }
 
-TOMATO_AVX512 void forcesAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                                const Real* mass, const Real* mr, const Real* pr2, const Real* rho,
-                                const SphConstants& k, Real* ap, Real* av, Real* dv) {
+TOMATO_AVX512 void forcesAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                                const Real* v, const Real* mass, const Real* mr, const Real* pr2,
+                                const Real* rho, const SphConstants& k, Real* ap, Real* av,
+                                Real* dv) {
     if (dv) return forcesAvx512T<true>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
     forcesAvx512T<false>(i, n, idx, b, e, x, v, mass, mr, pr2, rho, k, ap, av, dv);
 }
 
-TOMATO_AVX512 void xsphAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x, const Real* v,
-                              const Real* mass, const Real* rho, const SphConstants& k, Real* dv) {
-    const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]), zi = _mm512_set1_pd(x[3 * i + 2]);
-    const __m512d vxi = _mm512_set1_pd(v[3 * i]), vyi = _mm512_set1_pd(v[3 * i + 1]), vzi = _mm512_set1_pd(v[3 * i + 2]);
+TOMATO_AVX512 void xsphAvx512(Index i, Index n, const Index* idx, Index b, Index e, const Real* x,
+                              const Real* v, const Real* mass, const Real* rho,
+                              const SphConstants& k, Real* dv) {
+    const __m512d xi = _mm512_set1_pd(x[3 * i]), yi = _mm512_set1_pd(x[3 * i + 1]),
+                  zi = _mm512_set1_pd(x[3 * i + 2]);
+    const __m512d vxi = _mm512_set1_pd(v[3 * i]), vyi = _mm512_set1_pd(v[3 * i + 1]),
+                  vzi = _mm512_set1_pd(v[3 * i + 2]);
     const __m512d rhoi = _mm512_set1_pd(rho[i]), two = _mm512_set1_pd(2), z0 = _mm512_setzero_pd();
     __m512d dx = z0, dy = z0, dz = z0;
     for (Index c = b; c < e; c += 8) {
@@ -211,16 +228,19 @@ TOMATO_AVX512 void xsphAvx512(Index i, Index n, const Index* idx, Index b, Index
         __m512d xj, yj, zj, vxj, vyj, vzj;
         loadTriples(x, l.js, xj, yj, zj);
         loadTriples(v, l.js, vxj, vyj, vzj);
-        const __m512d r2 = norm2(_mm512_sub_pd(xi, xj), _mm512_sub_pd(yi, yj), _mm512_sub_pd(zi, zj));
+        const __m512d r2 =
+            norm2(_mm512_sub_pd(xi, xj), _mm512_sub_pd(yi, yj), _mm512_sub_pd(zi, zj));
         const __m512d mj = _mm512_mask_i32gather_pd(z0, l.fluid, l.j, mass, 8);
         const __m512d rhoj = _mm512_i32gather_pd(l.j, rho, 8);
-        const __m512d s = _mm512_mul_pd(_mm512_div_pd(_mm512_mul_pd(two, mj), _mm512_add_pd(rhoi, rhoj)),
-                                        poly6(l.fluid, r2, k));
+        const __m512d s =
+            _mm512_mul_pd(_mm512_div_pd(_mm512_mul_pd(two, mj), _mm512_add_pd(rhoi, rhoj)),
+                          poly6(l.fluid, r2, k));
         dx = _mm512_add_pd(dx, _mm512_mul_pd(s, _mm512_sub_pd(vxj, vxi)));
         dy = _mm512_add_pd(dy, _mm512_mul_pd(s, _mm512_sub_pd(vyj, vyi)));
         dz = _mm512_add_pd(dz, _mm512_mul_pd(s, _mm512_sub_pd(vzj, vzi)));
     }
-    dv[0] = _mm512_reduce_add_pd(dx), dv[1] = _mm512_reduce_add_pd(dy), dv[2] = _mm512_reduce_add_pd(dz);
+    dv[0] = _mm512_reduce_add_pd(dx), dv[1] = _mm512_reduce_add_pd(dy),
+    dv[2] = _mm512_reduce_add_pd(dz);
 }
 #endif
 
