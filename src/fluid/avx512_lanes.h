@@ -2,7 +2,7 @@
 // Helpers for the fluid solvers' AVX-512 pair loops (dfsph_pair_loops.cpp,
 // sph_pair_loops.cpp): eight neighbour-list entries per step, the last step masked.
 // x86 only, for functions compiled with TOMATO_AVX512 and called where
-// avx512Supported() holds. No FMA (fp-contract off), so a vector loop's per-pair values
+// avx512::supported() holds. No FMA (fp-contract off), so a vector loop's per-pair values
 // are its portable twin's exactly; only the order of the sums differs.
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
