@@ -260,48 +260,42 @@ TOMATO_AVX512 ForceSums forcesAvx512(Index i, const DfsphPair* rec, const float*
 // eight-lane gathers made slower than the portable loop on Zen 4 (round 11): here
 // each pair is one masked 256-bit load of v_j (x, y, z, -) against its record
 // widened to (g_x, g_y, g_z, 0), summed lane-wise.
+// A record as (g_x, g_y, g_z, 0) and an xyz triple as (x, y, z, 0).
+TOMATO_AVX512 inline __m256d gradient4(const DfsphPair& r) {
+    return _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&r.x), _mm_setzero_ps(), 0x8));
+}
+TOMATO_AVX512 inline __m256d triple4(const Real* p) {
+    return _mm256_maskload_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0));
+}
+
+// Two running sums (pairs c, c + 1) so the additions overlap; term(c) is pair c's.
+template <class Term>
+TOMATO_AVX512 inline __m256d sumPairs(Index b, Index e, Term term) {
+    __m256d a0 = _mm256_setzero_pd(), a1 = a0;
+    Index c = b;
+    for (; c + 2 <= e; c += 2) a0 = _mm256_add_pd(a0, term(c)), a1 = _mm256_add_pd(a1, term(c + 1));
+    if (c < e) a0 = _mm256_add_pd(a0, term(c));
+    return _mm256_add_pd(a0, a1);
+}
+
 TOMATO_AVX512 Real rateAvx512(const DfsphPair* rec, Index b, Index e, const Real* v,
                               const Real* vi) {
-    const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);
-    const __m256d v4 = _mm256_maskload_pd(vi, xyz);
-    __m256d a0 = _mm256_setzero_pd(), a1 = a0;
-    const __m128 zero = _mm_setzero_ps();
-    Index c = b;
-    for (; c + 2 <= e; c += 2) {
-        const __m256d g0 = _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&rec[c].x), zero, 0x8));
-        const __m256d g1 = _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&rec[c + 1].x), zero, 0x8));
-        const __m256d v0 = _mm256_maskload_pd(v + 3 * rec[c].j, xyz);
-        const __m256d v1 = _mm256_maskload_pd(v + 3 * rec[c + 1].j, xyz);
-        a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_sub_pd(v4, v0), g0));
-        a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_sub_pd(v4, v1), g1));
-    }
-    if (c < e) {
-        const __m256d g0 = _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&rec[c].x), zero, 0x8));
-        const __m256d v0 = _mm256_maskload_pd(v + 3 * rec[c].j, xyz);
-        a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_sub_pd(v4, v0), g0));
-    }
+    const __m256d v4 = triple4(vi);
     alignas(32) Real s[4];
-    _mm256_store_pd(s, _mm256_add_pd(a0, a1));
+    _mm256_store_pd(s, sumPairs(b, e, [&](Index c) {
+                        return _mm256_mul_pd(_mm256_sub_pd(v4, triple4(v + 3 * rec[c].j)),
+                                             gradient4(rec[c]));
+                    }));
     return s[0] + s[1] + s[2];
 }
 
 TOMATO_AVX512 void krAvx512(const DfsphPair* rec, Index b, Index e, const float* kr, Real ki,
                             Real* out) {
-    __m256d a0 = _mm256_setzero_pd(), a1 = a0;
-    const __m128 zero = _mm_setzero_ps();
-    Index c = b;
-    for (; c + 2 <= e; c += 2) {
-        const __m256d g0 = _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&rec[c].x), zero, 0x8));
-        const __m256d g1 = _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&rec[c + 1].x), zero, 0x8));
-        a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(ki + Real(kr[rec[c].j])), g0));
-        a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_set1_pd(ki + Real(kr[rec[c + 1].j])), g1));
-    }
-    if (c < e) {
-        const __m256d g0 = _mm256_cvtps_pd(_mm_blend_ps(_mm_loadu_ps(&rec[c].x), zero, 0x8));
-        a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_set1_pd(ki + Real(kr[rec[c].j])), g0));
-    }
     alignas(32) Real s[4];
-    _mm256_store_pd(s, _mm256_add_pd(a0, a1));
+    _mm256_store_pd(s, sumPairs(b, e, [&](Index c) {
+                        return _mm256_mul_pd(_mm256_set1_pd(ki + Real(kr[rec[c].j])),
+                                             gradient4(rec[c]));
+                    }));
     out[0] = s[0], out[1] = s[1], out[2] = s[2];
 }
 #endif
