@@ -133,7 +133,8 @@ TOMATO_AVX512 DensitySums densityAvx512(Index i, Index n, const Index* idx, Inde
         boundary = boundary || fl != valid;
         // Non-fluid lanes read x_i (so r = 0) and get a zero mass below.
         alignas(32) Index js[8];
-        _mm256_store_si256(reinterpret_cast<__m256i*>(js), _mm256_mask_blend_epi32(fl, self, j));
+        const __m256i jr = _mm256_mask_blend_epi32(fl, self, j);  // also the records' j
+        _mm256_store_si256(reinterpret_cast<__m256i*>(js), jr);
         __m512d xj, yj, zj;
         loadTriples(x, js, xj, yj, zj);
         const __m512d z0 = _mm512_setzero_pd();
@@ -162,7 +163,6 @@ TOMATO_AVX512 DensitySums densityAvx512(Index i, Index n, const Index* idx, Inde
         const __m256 gx = _mm512_cvtpd_ps(_mm512_mul_pd(md, rx)),
                      gy = _mm512_cvtpd_ps(_mm512_mul_pd(md, ry)),
                      gz = _mm512_cvtpd_ps(_mm512_mul_pd(md, rz));
-        const __m256i jr = _mm256_mask_blend_epi32(fl, self, j);
         const __m512d gxd = _mm512_cvtps_pd(gx), gyd = _mm512_cvtps_pd(gy),
                       gzd = _mm512_cvtps_pd(gz);
         gxs = _mm512_add_pd(gxs, gxd), gys = _mm512_add_pd(gys, gyd), gzs = _mm512_add_pd(gzs, gzd);
