@@ -128,8 +128,14 @@ TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
         const auto& f = j["frames"][i];
         EXPECT_EQ(f["index"], i + 1);
         EXPECT_NEAR(f["time"].get<double>(), (i + 1) / 30.0, 1e-9);
-        for (const char* key : {"kinetic_energy", "potential_energy", "error_estimate", "max_strain", "leaks"})
+        for (const char* key : {"kinetic_energy", "potential_energy", "error_estimate", "max_strain", "coupling_steps"})
             EXPECT_TRUE(f.contains(key) && f[key].is_number()) << key;
+        // Nothing counts leaks until the contact stage exists: no field, never a made-up 0.
+        EXPECT_FALSE(f.contains("leaks"));
+        // A cloth-only scene takes one coupling step per frame, the cloth sub-stepping in it.
+        EXPECT_EQ(f["coupling_steps"], 1);
+        ASSERT_EQ(f["cloths"].size(), 1u);
+        EXPECT_GT(f["cloths"][0]["steps"].get<int>(), 1);
     }
     // Falling cloth gains kinetic energy frame over frame.
     EXPECT_GT(j["frames"][2]["kinetic_energy"].get<double>(), j["frames"][0]["kinetic_energy"].get<double>());
@@ -141,7 +147,7 @@ TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
         const std::string name = s["name"];
         EXPECT_TRUE(s["seconds"].is_number());
         if (name == "cloth") cloth = true;
-        for (const char* absent : {"fluid", "hash", "broad_phase", "contact", "surface"}) EXPECT_NE(name, absent);
+        for (const char* absent : {"fluid", "neighbours", "hash", "broad_phase", "contact", "surface"}) EXPECT_NE(name, absent);
     }
     EXPECT_TRUE(cloth);
 

@@ -395,7 +395,8 @@ TEST(FluidErrors, BlownUpFluidIsAnInstability) {
     } catch (const InstabilityError& e) {
         EXPECT_THAT(e.what(), ::testing::AnyOf(::testing::HasSubstr("mean density error"),
                                                ::testing::HasSubstr("non-finite")));
-        EXPECT_THAT(e.what(), ::testing::HasSubstr("fluid 'water' (sph)"));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("fluid \"water\" (sph)"));
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("at step"));
     }
 }
 

@@ -28,8 +28,8 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame)
     const SceneDesc& scene = world.scene();
     if (scene.output.obj)
         for (const auto& c : world.cloths())
-            io::writeObj((dir / frameName("cloth_" + c.name + "_", frame, ".obj")).string(), c.cloth.positions(),
-                         c.cloth.triangles(), true, c.name);
+            io::writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(), c.cloth().positions(),
+                         c.cloth().triangles(), true, c.name());
     if (scene.output.ply)
         for (const auto& f : world.fluids())
             io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(), f.fluid->positions(),
@@ -38,6 +38,7 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame)
 
 void fillReport(RunReport& report, const World& world, double wall) {
     report.steps = world.steps();
+    report.coupling_steps = world.couplingSteps();
     report.simulated_seconds = world.time();
     report.wall_seconds = wall;
     report.stages.clear();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/timer.h"
 #include "spatial/hierarchical_hash.h"
 
 namespace tomato::fluid {
@@ -25,8 +26,8 @@ std::string num(Real v) {
 
 }  // namespace
 
-Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters,
-             std::vector<Boundary> boundaries)
+Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters, std::vector<Boundary> boundaries,
+             spatial::NeighbourSearch* search)
     : settings_(settings), boundaries_(std::move(boundaries)) {
     const FluidSettings& s = settings_;
     require(s.rest_density > 0, s, "rest_density must be > 0, got " + num(s.rest_density));
@@ -73,10 +74,14 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
     solver_ = makeSolver(s);
     solver_->setup(walls_, spacing_);
     mass_ = solver_->particleMass(spacing_);
-    // DESIGN.md: one hierarchical hash answers every neighbour query (its cell order
-    // also drives the particle reordering). It replaced the fluid's own sorted grid on
-    // 2026-12-13 once it passed the 1-vs-2-thread test, 5x faster on dam-break clouds.
-    search_ = std::make_unique<spatial::HierarchicalHash>();
+    // One hierarchical hash answers every neighbour query (its cell order also drives the
+    // particle reordering): the World's when it passes one, else the fluid's own.
+    if (search) {
+        search_ = search;
+    } else {
+        owned_search_ = std::make_unique<spatial::HierarchicalHash>();
+        search_ = owned_search_.get();
+    }
     if (!meshes_.empty()) {
         BoundarySamples& bs = meshes_.samples();
         spatial::NeighbourLists nl;
@@ -94,7 +99,10 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
 Fluid::~Fluid() = default;
 
 void Fluid::setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search) {
-    if (search) search_ = std::move(search);
+    if (!search) return;
+    owned_search_ = std::move(search);
+    search_ = owned_search_.get();
+    order_.clear();  // the old search's cell order no longer applies
 }
 
 void Fluid::emitUntil(Real t) {
@@ -143,7 +151,7 @@ void Fluid::buildNeighbours() {
     search_->build(*pts, settings_.radius, lists_);
     order_.clear();
     const std::vector<Index>* order = nullptr;
-    if (auto* hh = dynamic_cast<spatial::HierarchicalHash*>(search_.get())) order = &hh->order();
+    if (auto* hh = dynamic_cast<spatial::HierarchicalHash*>(search_)) order = &hh->order();
     if (order) {
         order_.reserve(n);
         for (Index k : *order)
@@ -167,89 +175,129 @@ void Fluid::enforceBoundaries(Real dt) {
     }
 }
 
-void Fluid::checkFinite(Real t, Real dt) const {
+StepStatus Fluid::failure(std::string reason, std::string advice) const {
+    StepStatus st;
+    st.ok = false;
+    st.object = "fluid \"" + settings_.name + "\" (" + solverName(settings_.solver) + ")";
+    st.step = steps_ + 1;
+    st.time = t_;
+    st.dt = step_dt_;
+    st.reason = std::move(reason);
+    st.advice = std::move(advice);
+    return st;
+}
+
+void Fluid::beginFrame(Real time, Real frame_dt) {
+    t_ = time, frame_dt_ = frame_dt, end_ = time + frame_dt;
+    fixed_steps_ = int(std::ceil(frame_dt / settings_.dt - 1e-9));
+    frame_ = FrameStats{};
+    frame_err_sum_ = frame_iter_sum_ = 0;
+}
+
+StepStatus Fluid::proposeDt(const Vec3& gravity, Real& dt) {
+    const FluidSettings& s = settings_;
+    const Real left = end_ - t_;
+    emitUntil(t_);  // the CFL step sees the particles born by now
+    if (s.cfl > 0) {
+        const Real cfl_dt = solver_->cflDt(p_, s.cfl, gravity);
+        // A CFL step below min_dt means some particle has run away: report it as an
+        // instability (exit 3) instead of crawling on at min_dt for hours.
+        if (!(cfl_dt >= s.min_dt)) {
+            step_dt_ = cfl_dt;
+            return failure("went unstable: the CFL time step fell below min_dt " + num(s.min_dt) +
+                               " s (a particle ran away)",
+                           "lower cfl or dt, or raise viscosity");
+        }
+        dt = std::min(cfl_dt, s.dt);
+        if (dt >= left) dt = left;
+        else if (dt > 0.5 * left) dt = 0.5 * left;  // no sliver at the frame end
+    } else if (frame_.steps + 1 < fixed_steps_) {
+        dt = frame_dt_ / fixed_steps_;  // equal steps that land on the frame end
+    } else if (left <= s.dt * (1 + 1e-9)) {
+        dt = left;
+    } else {
+        // Shorter steps than planned (another object's): equal steps to the frame end.
+        dt = left / std::ceil(left / s.dt - 1e-9);
+    }
+    return StepStatus::success();
+}
+
+void Fluid::predict(Real dt, const Vec3& gravity) {
+    step_dt_ = dt;
+    emitUntil(t_);
+    if (settings_.reorder_interval > 0 && steps_ > 0 && steps_ % settings_.reorder_interval == 0) reorder();
+    {
+        Stopwatch watch;
+        buildNeighbours();
+        neighbour_seconds_ += watch.seconds();
+    }
+    x_old_.assign(p_.x.begin(), p_.x.end());
+    StepContext ctx{p_, lists_, meshes_.samples(), dt, gravity};
+    step_result_ = solver_->step(ctx);
+    // The frame's pressure is the mean over its steps: DFSPH's per-step value (rho times
+    // the step's kappa sum) swings by +-10 % from step to step at rest as the Jacobi
+    // solves leave and then remove compression; its mean is rho g h.
+    pressure_sum_.resize(p_.size(), 0);
+    for (Index i = 0; i < p_.size(); ++i) pressure_sum_[i] += p_.pressure[i];
+    enforceBoundaries(dt);
+}
+
+StepStatus Fluid::commit() {
     for (Index i = 0; i < p_.size(); ++i)
         if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.density[i]) ||
             !std::isfinite(p_.pressure[i]))
-            throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
-                                   "): particle " + std::to_string(i) + " became non-finite at t = " + num(t) +
-                                   " s with dt = " + num(dt) + " s; lower dt or cfl, or raise viscosity");
+            return failure("went unstable: particle " + std::to_string(i) + " became non-finite",
+                           "lower dt or cfl, or raise viscosity");
+    const StepResult& r = step_result_;
+    // A blown-up state can stay finite: WCSPH past its step limit (the bench's dam break
+    // at 1.5 h / (c + vmax)) runs on at a mean compression of 220 %. No liquid setting
+    // reaches a mean of 100 % (density doubled) by itself, so that is an instability,
+    // unless the fluid started that compressed (overlapping emitters:
+    // FluidFree.CoincidentParticlesStayFinite starts at 200 %) and only relaxes.
+    if (steps_ == 0) first_density_error_ = r.mean_density_error;
+    if (r.mean_density_error > std::max(kBlownUpDensityError, 2 * first_density_error_))
+        return failure("blew up: the mean density error reached " + num(100 * r.mean_density_error) + " %",
+                       "lower dt or cfl");
+    ++steps_;
+    ++frame_.steps;
+    frame_.dts.push_back(step_dt_);
+    frame_.max_density_error = std::max(frame_.max_density_error, r.max_density_error);
+    frame_err_sum_ += r.mean_density_error;
+    frame_iter_sum_ += r.iterations;
+    frame_.capped_solves += r.capped;
+    t_ += step_dt_;
+    return StepStatus::success();
+}
+
+FrameStats Fluid::endFrame() {
+    FrameStats st = std::move(frame_);
+    frame_ = FrameStats{};
+    if (st.steps) {
+        for (Index i = 0; i < p_.size(); ++i) p_.pressure[i] = pressure_sum_[i] / st.steps, pressure_sum_[i] = 0;
+        st.dt_min = *std::min_element(st.dts.begin(), st.dts.end());
+        st.dt_max = *std::max_element(st.dts.begin(), st.dts.end());
+        st.dt_mean = frame_dt_ / st.steps;
+        st.mean_density_error = frame_err_sum_ / st.steps;
+        st.mean_iterations = frame_iter_sum_ / st.steps;
+    }
+    emitUntil(end_);
+    st.particles = p_.size();
+    return st;
 }
 
 FrameStats Fluid::advance(Real frame_dt, const Vec3& gravity, Real time) {
-    FrameStats st;
-    if (!(frame_dt > 0)) return st;
-    const FluidSettings& s = settings_;
-    const Real end = time + frame_dt;
-    Real t = time;
-    // Fixed stepping: equal sub-steps that land on the frame end.
-    const int fixed_steps = int(std::ceil(frame_dt / s.dt - 1e-9));
-    Real err_sum = 0, iter_sum = 0;
-    while (t < end - 1e-12 * std::max<Real>(1, std::abs(end))) {
-        emitUntil(t);
-        Real dt;
-        if (s.cfl > 0) {
-            const Real cfl_dt = solver_->cflDt(p_, s.cfl, gravity);
-            // A CFL step below min_dt means some particle has run away: report it as an
-            // instability (exit 3) instead of crawling on at min_dt for hours.
-            if (!(cfl_dt >= s.min_dt))
-                throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
-                                       "): the CFL time step fell to " + num(cfl_dt) + " s, below min_dt " +
-                                       num(s.min_dt) + " s, at t = " + num(t) +
-                                       " s (a particle ran away); lower cfl or dt, or raise viscosity");
-            dt = std::min(cfl_dt, s.dt);
-            const Real left = end - t;
-            if (dt >= left) dt = left;
-            else if (dt > 0.5 * left) dt = 0.5 * left;  // no sliver at the frame end
-        } else {
-            dt = frame_dt / fixed_steps;
-            if (st.steps + 1 == fixed_steps) dt = end - t;
+    if (!(frame_dt > 0)) return FrameStats{};
+    beginFrame(time, frame_dt);
+    while (t_ < end_ - 1e-12 * std::max<Real>(1, std::abs(end_))) {
+        Real dt = 0;
+        StepStatus status = proposeDt(gravity, dt);
+        if (status.ok) {
+            predict(dt, gravity);
+            status = commit();
         }
-        if (s.reorder_interval > 0 && steps_ > 0 && steps_ % s.reorder_interval == 0) reorder();
-        buildNeighbours();
-        x_old_.assign(p_.x.begin(), p_.x.end());
-        StepContext ctx{p_, lists_, meshes_.samples(), dt, gravity};
-        const StepResult r = solver_->step(ctx);
-        // The frame's pressure is the mean over its sub-steps: DFSPH's per-step value
-        // (rho times the step's kappa sum) swings by +-10 % from step to step at rest
-        // as the Jacobi solves leave and then remove compression; its mean is rho g h.
-        pressure_sum_.resize(p_.size(), 0);
-        for (Index i = 0; i < p_.size(); ++i) pressure_sum_[i] += p_.pressure[i];
-        enforceBoundaries(dt);
-        checkFinite(t + dt, dt);
-        // A blown-up state can stay finite: WCSPH past its step limit (the bench's dam
-        // break at 1.5 h / (c + vmax)) ran on at a mean compression of 220 %. No liquid
-        // setting reaches a mean of 100 % (density doubled) by itself, so that is an
-        // instability, unless the fluid started that compressed (overlapping emitters:
-        // FluidFree.CoincidentParticlesStayFinite starts at 200 %) and only relaxes.
-        if (steps_ == 0) first_density_error_ = r.mean_density_error;
-        if (r.mean_density_error > std::max(kBlownUpDensityError, 2 * first_density_error_))
-            throw InstabilityError("fluid '" + settings_.name + "' (" + solverName(settings_.solver) +
-                                   "): the mean density error reached " + num(100 * r.mean_density_error) +
-                                   " % at t = " + num(t + dt) + " s with dt = " + num(dt) +
-                                   " s (the solver blew up); lower dt or cfl");
-        t += dt;
-        ++steps_;
-        ++st.steps;
-        st.dts.push_back(dt);
-        st.max_density_error = std::max(st.max_density_error, r.max_density_error);
-        err_sum += r.mean_density_error;
-        iter_sum += r.iterations;
-        st.capped_solves += r.capped;
+        if (!status.ok) throw InstabilityError(status.message() + "; " + status.advice);
     }
-    if (st.steps) {
-        for (Index i = 0; i < p_.size(); ++i) p_.pressure[i] = pressure_sum_[i] / st.steps, pressure_sum_[i] = 0;
-    }
-    emitUntil(end);
-    if (st.steps) {
-        st.dt_min = *std::min_element(st.dts.begin(), st.dts.end());
-        st.dt_max = *std::max_element(st.dts.begin(), st.dts.end());
-        st.dt_mean = frame_dt / st.steps;
-        st.mean_density_error = err_sum / st.steps;
-        st.mean_iterations = iter_sum / st.steps;
-    }
-    st.particles = p_.size();
-    return st;
+    return endFrame();
 }
 
 Real Fluid::kineticEnergy() const {

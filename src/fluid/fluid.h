@@ -1,9 +1,17 @@
 #pragma once
 // One fluid at run time (thesis 9.1): its particles, emitters, boundaries, pressure
-// solver and neighbour search, advanced frame by frame with fixed or CFL-adaptive
-// sub-steps. What the World calls. Callers may read the particle arrays between calls;
-// only advance() writes them. Particle order may change (spatial reordering every
-// settings.reorder_interval steps), so indices are not identities across frames.
+// solver and neighbour search, advanced with fixed or CFL-adaptive steps.
+//
+// The World drives it through the coupled step (DESIGN.md "The pipeline"):
+//   beginFrame();  per coupling step: proposeDt(); predict(); [contact corrects the
+//   predicted positions() / velocities(), the step's start is startPositions()];
+//   commit();  endFrame() at the frame end.
+// advance() runs that sequence alone for one frame (tests, benchmarks).
+//
+// Callers may read the particle arrays between calls; only predict() writes them, and
+// the contact stage may correct positions and velocities between predict() and
+// commit(). Particle order may change (spatial reordering every
+// settings.reorder_interval steps), so indices are not identities across steps.
 #include <memory>
 #include <vector>
 
@@ -12,6 +20,7 @@
 #include "fluid/fluid_settings.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/mesh_boundary.h"
+#include "core/step_status.h"
 #include "fluid/walls.h"
 #include "spatial/neighbour_lists.h"
 
@@ -21,14 +30,39 @@ class Fluid {
 public:
     // Throws InputError (naming the fluid) on bad settings, an emitter producing no
     // particle, mixed emitter spacings, or fluid starting outside a tank, below a
-    // plane, inside a solid box or on a boundary mesh.
-    Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters,
-          std::vector<Boundary> boundaries);
+    // plane, inside a solid box or on a boundary mesh. `search` answers the neighbour
+    // queries (the World's hierarchical hash, shared by every fluid; it must outlive the
+    // fluid); null: the fluid owns a hierarchical hash of its own.
+    Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters, std::vector<Boundary> boundaries,
+          spatial::NeighbourSearch* search = nullptr);
     ~Fluid();
 
+    // --- the coupled step ---
+    // Starts a frame [time, time + frame_dt] and the fluid's clock at `time`.
+    void beginFrame(Real time, Real frame_dt);
+    // This fluid's next step on its clock: the fixed dt (equal steps that land on the
+    // frame end) or the CFL step (never a sliver before the frame end). Not ok when the
+    // CFL step fell below min_dt (a particle ran away).
+    StepStatus proposeDt(const Vec3& gravity, Real& dt);
+    // Emits what is due, then neighbours, density, pressure and viscosity, and the
+    // predicted x(t + dt), v(t + dt) against the fluid's own static boundaries. dt may be
+    // shorter than proposeDt's (another object's step).
+    void predict(Real dt, const Vec3& gravity);
+    // Accepts the (possibly corrected) prediction and advances the clock: not ok on a
+    // non-finite or blown-up state, which is left as it is for the report.
+    StepStatus commit();
+    // Ends the frame: emits what is due at its end, averages the frame's pressures.
+    FrameStats endFrame();
+    Real time() const { return t_; }  // the fluid's clock
+    const Vec3Array& startPositions() const { return x_old_; }  // the step's x(t)
+    long long steps() const { return steps_; }
+    // Seconds spent building neighbour lists since the fluid was made (the World's
+    // "neighbours" stage).
+    double neighbourSeconds() const { return neighbour_seconds_; }
+
     // Advances by frame_dt from `time` (the scene time at the frame start), in as many
-    // sub-steps as dt or the CFL condition need. Throws InstabilityError on a
-    // non-finite state.
+    // steps as dt or the CFL condition need, through the coupled step above. Throws
+    // InstabilityError with the failed step's message.
     FrameStats advance(Real frame_dt, const Vec3& gravity, Real time);
 
     const Vec3Array& positions() const { return p_.x; }
@@ -44,9 +78,9 @@ public:
     const FluidSettings& settings() const { return settings_; }
     const BoundarySamples& boundarySamples() const { return meshes_.samples(); }
 
-    // Swap the neighbour search (benchmarks, comparisons). Default:
-    // spatial::HierarchicalHash, whose cell order also drives the particle reordering;
-    // any other spatial::NeighbourSearch works without reordering.
+    // Swap the neighbour search (benchmarks, comparisons); the fluid then owns it.
+    // Default: spatial::HierarchicalHash, whose cell order also drives the particle
+    // reordering; any other spatial::NeighbourSearch works without reordering.
     void setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search);
     const char* neighbourSearchName() const { return search_->name(); }
 
@@ -55,7 +89,7 @@ private:
     void reorder();
     void buildNeighbours();
     void enforceBoundaries(Real dt);
-    void checkFinite(Real t, Real dt) const;
+    StepStatus failure(std::string reason, std::string advice) const;
 
     FluidSettings settings_;
     std::vector<Emitter> emitters_;
@@ -63,7 +97,8 @@ private:
     WallSet walls_;
     MeshBoundary meshes_;
     std::unique_ptr<FluidSolver> solver_;
-    std::unique_ptr<spatial::NeighbourSearch> search_;
+    std::unique_ptr<spatial::NeighbourSearch> owned_search_;  // null when the World's is used
+    spatial::NeighbourSearch* search_ = nullptr;
     FluidParticles p_;
     spatial::NeighbourLists lists_;
     Vec3Array combined_, x_old_;
@@ -74,7 +109,15 @@ private:
     std::vector<Index> order_;
     Vec3Array scratch_v3_;
     std::vector<Real> scratch_r_;
-    std::vector<Real> pressure_sum_;  // per particle, over the frame's sub-steps
+    std::vector<Real> pressure_sum_;  // per particle, over the frame's steps
+    // The step between predict() and commit(), and the frame's running statistics.
+    Real t_ = 0, end_ = 0, frame_dt_ = 0;  // the clock and the frame it is in
+    int fixed_steps_ = 1;                   // equal fixed steps of the frame (cfl == 0)
+    Real step_dt_ = 0;
+    StepResult step_result_;
+    FrameStats frame_;
+    Real frame_err_sum_ = 0, frame_iter_sum_ = 0;
+    double neighbour_seconds_ = 0;
 };
 
 }  // namespace tomato::fluid

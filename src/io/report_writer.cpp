@@ -16,6 +16,7 @@ nlohmann::json toJson(const RunReport& r) {
     j["status"] = r.status;
     j["message"] = r.message;
     j["steps"] = r.steps;
+    j["coupling_steps"] = r.coupling_steps;
     j["simulated_seconds"] = number(r.simulated_seconds);
     j["wall_seconds"] = number(r.wall_seconds);
     j["threads"] = r.threads;
@@ -23,6 +24,12 @@ nlohmann::json toJson(const RunReport& r) {
     for (const auto& s : r.stages) j["stages"].push_back({{"name", s.name}, {"seconds", number(s.seconds)}});
     j["frames"] = nlohmann::json::array();
     for (const auto& f : r.frames) {
+        nlohmann::json cloths = nlohmann::json::array();
+        for (const auto& c : f.cloths)
+            cloths.push_back({{"name", c.name},
+                              {"steps", c.steps},
+                              {"dt_min", number(c.dt_min)},
+                              {"dt_max", number(c.dt_max)}});
         nlohmann::json fluids = nlohmann::json::array();
         for (const auto& fl : f.fluids)
             fluids.push_back({{"name", fl.name},
@@ -38,8 +45,9 @@ nlohmann::json toJson(const RunReport& r) {
                                {"potential_energy", number(f.potential_energy)},
                                {"error_estimate", number(f.error_estimate)},
                                {"max_strain", number(f.max_strain)},
-                               {"leaks", f.leaks},
+                               {"coupling_steps", f.coupling_steps},
                                {"wall_seconds", number(f.wall_seconds)},
+                               {"cloths", cloths},
                                {"fluids", fluids}});
     }
     j["events"] = r.events;

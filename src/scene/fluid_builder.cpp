@@ -1,10 +1,5 @@
 #include "scene/fluid_builder.h"
 
-#include <cmath>
-#include <numbers>
-
-#include "scene/mesh_import.h"
-
 namespace tomato {
 
 namespace {
@@ -26,30 +21,6 @@ fluid::EmitterKind emitterKind(EmitterKind k) {
         case EmitterKind::Nozzle: return fluid::EmitterKind::Nozzle;
     }
     return fluid::EmitterKind::Block;
-}
-
-// A UV sphere fine enough that its chords stay well inside one SPH radius of the
-// true surface for the sizes scenes use (48 x 24 facets).
-void tessellateSphere(const Vec3& c, Real r, fluid::Boundary& b) {
-    const int slices = 48, stacks = 24;
-    b.vertices.push_back(c + Vec3(0, r, 0));
-    for (int i = 1; i < stacks; ++i) {
-        const Real phi = std::numbers::pi * i / stacks;
-        for (int j = 0; j < slices; ++j) {
-            const Real theta = 2 * std::numbers::pi * j / slices;
-            b.vertices.push_back(c + r * Vec3(std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)));
-        }
-    }
-    b.vertices.push_back(c - Vec3(0, r, 0));
-    const int south = int(b.vertices.size()) - 1;
-    auto ring = [&](int i, int j) { return 1 + (i - 1) * slices + (j % slices); };
-    for (int j = 0; j < slices; ++j) b.triangles.push_back(Vec3i(0, ring(1, j + 1), ring(1, j)));
-    for (int i = 1; i + 1 < stacks; ++i)
-        for (int j = 0; j < slices; ++j) {
-            b.triangles.push_back(Vec3i(ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)));
-            b.triangles.push_back(Vec3i(ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)));
-        }
-    for (int j = 0; j < slices; ++j) b.triangles.push_back(Vec3i(south, ring(stacks - 1, j), ring(stacks - 1, j + 1)));
 }
 
 std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at, const std::string& prefix) {
@@ -95,9 +66,9 @@ std::vector<fluid::EmitterSettings> fluidEmitters(const FluidDesc& d) {
     return out;
 }
 
-std::vector<fluid::Boundary> fluidBoundaries(const SceneDesc& scene) {
+std::vector<fluid::Boundary> fluidBoundaries(const std::vector<Obstacle>& obstacles) {
     std::vector<fluid::Boundary> out;
-    for (const ObstacleDesc& o : scene.obstacles) {
+    for (const Obstacle& o : obstacles) {
         fluid::Boundary b;
         b.name = o.name;
         switch (o.shape) {
@@ -112,31 +83,23 @@ std::vector<fluid::Boundary> fluidBoundaries(const SceneDesc& scene) {
                 b.point = o.point;
                 b.normal = o.normal;
                 break;
-            case ObstacleShape::Sphere:
+            case ObstacleShape::Sphere:  // sampled from its triangles, as a mesh
+            case ObstacleShape::Mesh:
                 b.kind = fluid::Boundary::Kind::Mesh;
-                tessellateSphere(o.center, o.radius, b);
+                b.vertices = o.vertices;
+                for (const auto& t : o.triangles) b.triangles.push_back(Vec3i(int(t[0]), int(t[1]), int(t[2])));
                 break;
-            case ObstacleShape::Mesh: {
-                b.kind = fluid::Boundary::Kind::Mesh;
-                TriangleMesh m;
-                try {
-                    m = importMesh(resolveScenePath(scene, o.mesh));
-                } catch (const InputError& e) {
-                    throw InputError(locate(e, o.where.at("mesh"), "obstacle \"" + o.name + "\": "));
-                }
-                for (const Vec3& p : m.vertices) b.vertices.push_back(o.scale * p + o.translate);
-                for (const auto& t : m.triangles) b.triangles.push_back(Vec3i(t[0], t[1], t[2]));
-                break;
-            }
         }
         out.push_back(std::move(b));
     }
     return out;
 }
 
-std::unique_ptr<fluid::Fluid> buildFluid(const SceneDesc& scene, const FluidDesc& desc) {
+std::unique_ptr<fluid::Fluid> buildFluid(const FluidDesc& desc, const std::vector<Obstacle>& obstacles,
+                                         spatial::NeighbourSearch* search) {
     try {
-        return std::make_unique<fluid::Fluid>(fluidSettings(desc), fluidEmitters(desc), fluidBoundaries(scene));
+        return std::make_unique<fluid::Fluid>(fluidSettings(desc), fluidEmitters(desc), fluidBoundaries(obstacles),
+                                              search);
     } catch (const InputError& e) {
         // Errors from the fluid module name the fluid but carry no location: put them at
         // the fluid's name in the scene file.

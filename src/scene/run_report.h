@@ -18,6 +18,13 @@ struct FluidFrameRecord {
     Real max_density_error = 0, mean_density_error = 0;
 };
 
+// One cloth's account of a frame: its own sub-steps inside the coupling steps.
+struct ClothFrameRecord {
+    std::string name;
+    int steps = 0;
+    Real dt_min = 0, dt_max = 0;
+};
+
 struct FrameRecord {
     int index = 0;      // 1-based
     Real time = 0;      // simulated seconds at the end of the frame
@@ -25,8 +32,9 @@ struct FrameRecord {
     Real potential_energy = 0;
     Real error_estimate = 0;  // step doubling on the frame's first step, max over cloths
     Real max_strain = 0;      // max |l - L| / L over every spring of every cloth
-    int leaks = 0;            // particles that crossed a membrane (contact issue)
+    int coupling_steps = 0;   // coupling steps of the World in this frame
     Real wall_seconds = 0;    // wall time spent on this frame
+    std::vector<ClothFrameRecord> cloths;
     std::vector<FluidFrameRecord> fluids;
 };
 
@@ -39,7 +47,8 @@ struct RunReport {
     std::string scene;
     std::string status = "ok";  // "ok" | "unstable" | "error"
     std::string message;
-    long long steps = 0;
+    long long steps = 0;           // steps of the finest object
+    long long coupling_steps = 0;  // coupling steps of the World
     Real simulated_seconds = 0;
     double wall_seconds = 0;
     int threads = 1;

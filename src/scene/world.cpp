@@ -25,67 +25,92 @@ constexpr Real kSmallestDt = 1e-9;
 }  // namespace
 
 World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps) {
-    cloths_.reserve(scene.cloths.size());
-    for (const ClothDesc& d : scene.cloths)
-        cloths_.push_back({d.name, buildCloth(scene, d), d.integrator.on_instability, d.integrator.dt});
-    for (const FluidDesc& d : scene.fluids) fluids_.push_back({d.name, buildFluid(scene, d)});
+    obstacles_ = buildObstacles(scene_);
+    // The hash serves the fluids' neighbour lists (and, with the contact stage, the broad
+    // phase of whatever collides): a scene without a fluid builds none.
+    if (!scene_.fluids.empty()) {
+        hash_ = std::make_unique<spatial::HierarchicalHash>();
+        for (const Obstacle& o : obstacles_)
+            if (!o.triangles.empty()) hash_->addStaticTriangles(o.vertices, o.triangles);
+    }
+    cloths_.reserve(scene_.cloths.size());
+    for (const ClothDesc& d : scene_.cloths)
+        cloths_.emplace_back(d.name, buildCloth(scene_, d), d.integrator.on_instability, d.integrator.dt);
+    for (const FluidDesc& d : scene_.fluids) fluids_.push_back({d.name, buildFluid(d, obstacles_, hash_.get())});
     // Only stages this scene has are created, so report.json lists only those.
     if (!cloths_.empty()) cloth_stage_ = stages_.slot("cloth");
-    if (!fluids_.empty()) fluid_stage_ = stages_.slot("fluid");
+    if (!fluids_.empty()) {
+        neighbour_stage_ = stages_.slot("neighbours");
+        fluid_stage_ = stages_.slot("fluid");
+    }
 }
 
 long long World::steps() const {
     long long n = 0;
-    for (const auto& c : cloths_) n = std::max(n, c.steps);
+    for (const auto& c : cloths_) n = std::max(n, c.steps());
     for (const auto& f : fluids_) n = std::max(n, f.steps);
     return n;
 }
 
-void World::advanceCloth(ClothObject& c, Real t_end, FrameRecord& record) {
-    const Vec3& g = scene_.gravity;
-    bool first = true;  // the frame's error estimate is taken on its first step
-    while (t_end - c.time > 1e-12 * std::max<Real>(1, t_end)) {
-        // A whole number of equal steps to the frame end, none longer than dt.
-        const Real remaining = t_end - c.time;
-        const Real n = std::ceil(remaining / c.dt - 1e-9);
-        const Real h = remaining / std::max<Real>(1, n);
-        if (first) {
-            record.error_estimate = std::max(record.error_estimate, c.cloth.errorEstimate(h, g));
-            first = false;
-        }
-        if (c.cloth.step(h, g)) {
-            c.time += h;
-            ++c.steps;
-            continue;
-        }
-        // The step failed and the cloth restored its state: apply the scene's policy.
-        const Real predicted = c.cloth.predictedMaxDt();
-        const std::string where = "cloth \"" + c.name + "\" went unstable at step " +
-                                  std::to_string(c.steps + 1) + " (t = " + fmt(c.time) +
-                                  " s) with " + std::string(cloth::toString(c.cloth.settings().kind)) +
-                                  ", dt = " + fmt(h) + " s against a predicted largest stable dt of " +
-                                  fmt(predicted) + " s";
-        switch (c.on_instability) {
-            case cloth::OnInstability::Stop:
-                throw InstabilityError(where + "; lower dt, add a velocity filter, or set `on_instability implicit`");
-            case cloth::OnInstability::HalveDt:
-                if (h / 2 < kSmallestDt) throw InstabilityError(where + "; halving dt did not help (dt < 1e-9 s)");
-                c.dt = h / 2;
-                events_.push_back(where + "; dt halved to " + fmt(c.dt) + " s");
-                break;
-            case cloth::OnInstability::Implicit: {
-                if (cloth::isImplicit(c.cloth.settings().kind))
-                    throw InstabilityError(where + "; the implicit integrator could not recover");
-                cloth::IntegratorSettings s = c.cloth.settings();
-                s.kind = cloth::IntegratorKind::BackwardEuler;
-                s.filter = 0;
-                c.cloth.setSettings(s);
-                events_.push_back(where + "; switched to backward_euler");
-                break;
-            }
+void World::applyPolicy(ClothObject* c, const StepStatus& st) {
+    const std::string where = st.message();
+    if (c == nullptr) throw InstabilityError(where + "; " + st.advice);
+    switch (c->policy()) {
+        case cloth::OnInstability::Stop:
+            throw InstabilityError(where + "; lower dt, add a velocity filter, or set `on_instability implicit`");
+        case cloth::OnInstability::HalveDt:
+            if (st.dt / 2 < kSmallestDt) throw InstabilityError(where + "; halving dt did not help (dt < 1e-9 s)");
+            c->setDt(st.dt / 2);
+            events_.push_back(where + "; dt halved to " + fmt(c->dt()) + " s");
+            return;
+        case cloth::OnInstability::Implicit: {
+            if (cloth::isImplicit(c->cloth().settings().kind))
+                throw InstabilityError(where + "; the implicit integrator could not recover");
+            cloth::IntegratorSettings s = c->cloth().settings();
+            s.kind = cloth::IntegratorKind::BackwardEuler;
+            s.filter = 0;
+            c->cloth().setSettings(s);
+            events_.push_back(where + "; switched to backward_euler");
+            return;
         }
     }
-    c.time = t_end;
+}
+
+void World::predictCloths(Real t_end, FrameRecord& record) {
+    ScopedStage stage(stages_, cloth_stage_);
+    const Vec3& g = scene_.gravity;
+    for (ClothObject& c : cloths_) {
+        c.beginStep();
+        for (;;) {
+            const StepStatus st = c.predict(t_end, g, record.error_estimate);
+            if (st.ok) break;
+            applyPolicy(&c, st);  // throws, or changes the cloth so the sub-step can be retried
+        }
+    }
+}
+
+void World::predictFluids(Real h) {
+    Stopwatch watch;
+    double neighbours = 0;
+    for (FluidObject& f : fluids_) {
+        const double before = f.fluid->neighbourSeconds();
+        f.fluid->predict(h, scene_.gravity);
+        neighbours += f.fluid->neighbourSeconds() - before;
+    }
+    stages_.add(neighbour_stage_, neighbours);
+    stages_.add(fluid_stage_, watch.seconds() - neighbours);
+}
+
+void World::commit() {
+    if (!fluids_.empty()) {
+        ScopedStage stage(stages_, fluid_stage_);
+        for (FluidObject& f : fluids_) {
+            const StepStatus st = f.fluid->commit();
+            if (!st.ok) applyPolicy(nullptr, st);
+            ++f.steps;
+        }
+    }
+    for (ClothObject& c : cloths_) c.commit();
 }
 
 FrameRecord World::advanceFrame() {
@@ -94,33 +119,47 @@ FrameRecord World::advanceFrame() {
     const Real t_end = (frame_ + 1) * frame_dt_;
     Stopwatch wall;
     const Vec3& g = scene_.gravity;
-    if (!cloths_.empty()) {
-        ScopedStage stage(stages_, cloth_stage_);
-        for (ClothObject& c : cloths_) advanceCloth(c, t_end, record);
-    }
-    if (!fluids_.empty()) {
-        ScopedStage stage(stages_, fluid_stage_);
-        for (FluidObject& f : fluids_) {
-            fluid::FrameStats st;
-            try {
-                st = f.fluid->advance(frame_dt_, g, t_end - frame_dt_);
-            } catch (const InstabilityError& e) {
-                throw InstabilityError("fluid \"" + f.name + "\" went unstable in frame " +
-                                       std::to_string(record.index) + ": " + e.what());
+    // The coupling clock runs from the frame start over [t0, t0 + frame_dt], as every
+    // fluid's own clock does, so that a fluid alone takes exactly the steps of
+    // Fluid::advance; the frame then ends exactly at t_end.
+    const Real t0 = t_end - frame_dt_, end = t0 + frame_dt_;
+    const Real tolerance = 1e-12 * std::max<Real>(1, std::abs(end));
+    for (ClothObject& c : cloths_) c.beginFrame();
+    for (FluidObject& f : fluids_) f.fluid->beginFrame(t0, frame_dt_);
+    Real t = t0;
+    while (t < end - tolerance) {
+        // The coupling step: the smallest step any fluid asks for, to the frame end.
+        Real h = end - t;
+        if (!fluids_.empty()) {
+            ScopedStage stage(stages_, fluid_stage_);
+            for (FluidObject& f : fluids_) {
+                Real dt = h;
+                const StepStatus st = f.fluid->proposeDt(g, dt);
+                if (!st.ok) applyPolicy(nullptr, st);
+                h = std::min(h, dt);
             }
-            f.steps += st.steps;
-            record.fluids.push_back({f.name, int(st.particles), st.steps, st.dt_min, st.dt_max,
-                                     st.max_density_error, st.mean_density_error});
         }
+        const Real t1 = t + h;
+        if (!cloths_.empty()) predictCloths(t1 >= end - tolerance ? t_end : t1, record);
+        if (!fluids_.empty()) predictFluids(h);
+        // The contact stage corrects the predicted states here, before they are committed.
+        commit();
+        t = t1;
+        ++coupling_steps_;
+        ++record.coupling_steps;
     }
-    for (const FluidObject& f : fluids_) {
+    for (FluidObject& f : fluids_) {
+        const fluid::FrameStats st = f.fluid->endFrame();
+        record.fluids.push_back({f.name, int(st.particles), st.steps, st.dt_min, st.dt_max, st.max_density_error,
+                                 st.mean_density_error});
         record.kinetic_energy += f.fluid->kineticEnergy();
         record.potential_energy += f.fluid->potentialEnergy(g);
     }
     for (const ClothObject& c : cloths_) {
-        record.kinetic_energy += c.cloth.kineticEnergy();
-        record.potential_energy += c.cloth.potentialEnergy(g);
-        record.max_strain = std::max(record.max_strain, c.cloth.maxStrain());
+        record.cloths.push_back({c.name(), c.frameSteps(), c.frameDtMin(), c.frameDtMax()});
+        record.kinetic_energy += c.cloth().kineticEnergy();
+        record.potential_energy += c.cloth().potentialEnergy(g);
+        record.max_strain = std::max(record.max_strain, c.cloth().maxStrain());
     }
     ++frame_;
     record.time = t_end;

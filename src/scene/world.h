@@ -1,8 +1,20 @@
 #pragma once
 // World: the run-time state built from a SceneDesc, holding only the parts the scene
-// needs (DESIGN.md "The pipeline": no fluid, no SPH stage; nothing to collide, no broad
-// phase). It advances frame by frame; each object sub-steps with its own dt so that it
-// lands exactly on the frame time, and each pipeline stage is timed into stages().
+// needs (DESIGN.md "The pipeline": no fluid, no SPH stage and no hash; nothing to
+// collide, no broad phase). It advances frame by frame in coupling steps of length h
+// that land exactly on the frame time, h = min(each fluid's step, the frame end); the
+// contact stage's step limit joins that minimum when it exists. Inside each h:
+//   1. each cloth predicts: its own sub-steps to t + h (ClothObject::predict);
+//   2. each fluid predicts its step (Fluid::predict);
+//   [3. broad and narrow phase, response: corrects the predictions (contact stage)]
+//   4. commit: every object accepts its prediction, or reports a failed StepStatus
+//      to the one failure policy (applyPolicy).
+// Each stage is timed into stages().
+//
+// The World owns the scene's one hierarchical hash, made only when the scene has a
+// fluid (its neighbour lists; the broad phase of the contact stage will use it too),
+// and the obstacles, static geometry every cloth and fluid sees; their triangles are
+// registered in the hash as static triangles.
 //
 // A caller may read every object's state between frames and may touch only the cloths'
 // external-force buffers and drag forces (the studio's vertex picking).
@@ -10,25 +22,19 @@
 #include <string>
 #include <vector>
 
-#include "cloth/cloth.h"
+#include "core/step_status.h"
 #include "core/timer.h"
 #include "fluid/fluid.h"
+#include "scene/cloth_object.h"
+#include "scene/obstacles.h"
 #include "scene/run_report.h"
 #include "scene/scene_desc.h"
+#include "spatial/hierarchical_hash.h"
 
 namespace tomato {
 
 class World {
 public:
-    struct ClothObject {
-        std::string name;
-        cloth::Cloth cloth;
-        cloth::OnInstability on_instability;
-        Real dt;               // current step, s (halved by on_instability halve_dt)
-        Real time = 0;         // simulated time of this object, s
-        long long steps = 0;
-    };
-
     struct FluidObject {
         std::string name;
         std::unique_ptr<fluid::Fluid> fluid;
@@ -37,35 +43,50 @@ public:
 
     // Builds every object the scene asks for; throws InputError (bad mesh, bad pins).
     explicit World(const SceneDesc& scene);
+    World(const World&) = delete;
+    World& operator=(const World&) = delete;
 
     // Advances every object to the next frame time and returns that frame's record.
-    // Throws InstabilityError with a message naming the object, step, time, dt and the
-    // predicted largest stable dt when an object goes unstable under `on_instability stop`
-    // (or cannot be rescued by the other policies).
+    // Throws InstabilityError with a message naming the object, its step, the time, dt
+    // and the predicted largest stable dt when an object goes unstable under
+    // `on_instability stop` (or cannot be rescued by the other policies).
     FrameRecord advanceFrame();
 
-    int frame() const { return frame_; }            // frames completed
+    int frame() const { return frame_; }  // frames completed
     Real time() const { return frame_ * frame_dt_; }
     Real frameDt() const { return frame_dt_; }
-    long long steps() const;                         // steps of the finest object
+    long long steps() const;  // steps of the finest object
+    long long couplingSteps() const { return coupling_steps_; }
     const std::vector<ClothObject>& cloths() const { return cloths_; }
     std::vector<ClothObject>& cloths() { return cloths_; }
     const std::vector<FluidObject>& fluids() const { return fluids_; }
+    const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+    // The scene's hierarchical hash; null when the scene has nothing that needs it.
+    const spatial::HierarchicalHash* hash() const { return hash_.get(); }
     const StageTimes& stages() const { return stages_; }
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
     const SceneDesc& scene() const { return scene_; }
 
 private:
-    void advanceCloth(ClothObject& c, Real t_end, FrameRecord& record);
+    void predictCloths(Real t_end, FrameRecord& record);
+    void predictFluids(Real h);
+    void commit();
+    // The one failure policy: throws InstabilityError for `stop` (and for fluids, which
+    // have no other), or changes the cloth (halved dt, implicit integrator) and records
+    // an event so that the failed sub-step can be taken again.
+    void applyPolicy(ClothObject* cloth, const StepStatus& status);
 
     SceneDesc scene_;
     Real frame_dt_;
     int frame_ = 0;
+    long long coupling_steps_ = 0;
+    std::vector<Obstacle> obstacles_;
+    std::unique_ptr<spatial::HierarchicalHash> hash_;  // before fluids_: they point at it
     std::vector<ClothObject> cloths_;
-    StageTimes stages_;
     std::vector<FluidObject> fluids_;
-    std::size_t cloth_stage_ = 0, fluid_stage_ = 0;
+    StageTimes stages_;
+    std::size_t cloth_stage_ = 0, fluid_stage_ = 0, neighbour_stage_ = 0;
     std::vector<std::string> events_;
 };
 

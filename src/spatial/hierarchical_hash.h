@@ -94,6 +94,7 @@ public:
     Real epsilon() const { return settings_.epsilon; }
     void beginStep();
     SweptTriangles& triangles() { return triangles_; }
+    const SweptTriangles& triangles() const { return triangles_; }
     // An unmoving obstacle (x: its vertex positions), added once, before the step's moving
     // triangles: it keeps its ids and its cells from step to step (not re-inserted while
     // the static set, the tables and the classes are unchanged). Returns its first id.
