@@ -101,7 +101,7 @@ TEST(BenchSph, SphCflSetsWcsphsStep) {
     o.quick = true;
     o.threads = {1};
     o.solvers = {"sph"};
-    EXPECT_EQ(o.sph_cfl, 0.8);  // the default (round 11)
+    EXPECT_EQ(o.sph_cfl, 0.8);  // the default: WCSPH's error does not depend on it up to ~1
     o.sph_cfl = 0.4;
     const nlohmann::json a = app::benchSph(o);
     o.sph_cfl = 0.8;

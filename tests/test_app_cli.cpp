@@ -1,5 +1,5 @@
 // The `tomato` command end to end, through the real binary: exit codes, messages, the
-// files `run` writes and the report.json contract (DESIGN.md "The command line contract").
+// files `run` writes and the report.json contract (docs/user-guide.md).
 #include <gtest/gtest.h>
 
 #include <array>

@@ -124,9 +124,9 @@ TEST_P(FluidAtRest, StaysAtRestInATank) {
         }
         EXPECT_NEAR(sum / ref, 1.0, 0.05);
         // And it settles: over the second second the kinetic energy keeps falling, to
-        // a mean speed of about 0.008 m/s (round 8). With the density solve's warm start
-        // at 0.85 of last step's stiffness (round 7) the column kept ringing at 0.03 m/s
-        // however long it ran; the check fails there.
+        // a mean speed of about 0.008 m/s. With the density solve's warm start at 0.85
+        // of last step's stiffness the column keeps ringing at 0.03 m/s however long it
+        // runs; the check fails there.
         Real speed = 0;
         int frames = 0;
         for (int frame = 12; frame < 60; ++frame) {
@@ -244,16 +244,16 @@ TEST(Fluid, DfsphKeepsDensityErrorUnderOnePercent) {
 
 // DFSPH runs a CFL-adaptive dam break through the impact on the far wall and the
 // splash against the tank's ceiling (the scene of scenes/dam_break.tomato at spacing
-// 2 cm, 2000 particles). Before 2026-12-13 (round 3) splash particles were kicked to
-// 10-200 m/s by the divergence solver and its warm start there, the CFL step fell
-// below min_dt and the run stopped at t = 0.6 s (InstabilityError).
+// 2 cm, 2000 particles). A divergence solve or warm start that acts on splash
+// particles kicks them to 10-200 m/s there; the CFL step then falls below min_dt and
+// the run stops at t = 0.6 s (InstabilityError).
 TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);
     s.viscosity = 0.01, s.wall_friction = 0, s.xsph = 0.05;
     s.cfl = 0.4, s.dt = 0.005;
     const Vec3 lo(0, 0, 0), hi(0.8, 0.6, 0.2);
     // One thread: a behaviour test, and two spinning OpenMP threads on a loaded 2-core
-    // machine made it 25x slower (18 s instead of 0.7 s).
+    // machine make it 25x slower (18 s instead of 0.7 s).
     const int saved_threads = omp_get_max_threads();
     omp_set_num_threads(1);
     Fluid f(s, {block(lo, Vec3(0.2, 0.4, 0.2))}, {tank(lo, hi)});
@@ -270,10 +270,10 @@ TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
         for (const Vec3& v : f.velocities()) ASSERT_LT(v.norm(), 8.0) << "frame " << frame;
         // CFL-limited at the impact on the far wall (frames 19-27, 0.32-0.47 s; before
         // and after it the step is s.dt = 5 ms and a frame's dt_min only the even split
-        // of its last two steps, 3.3 ms, which until round 7 was what a per-frame
-        // "dt_min < 4 ms" checked: a late falling droplet made it fail or pass)...
+        // of its last two steps, 3.3 ms, so a per-frame "dt_min < 4 ms" would check
+        // nothing: a late falling droplet would make it fail or pass)...
         if (frame >= 19 && frame <= 27) cfl_limited = cfl_limited || st.dt_max < 0.8 * s.dt;
-        ASSERT_GT(st.dt_min, 2e-4);  // ...but never crawling (old: ~1e-6 before the stop)
+        ASSERT_GT(st.dt_min, 2e-4);  // ...but never crawling (~1e-6 where it blows up)
     }
     EXPECT_TRUE(cfl_limited);
     EXPECT_LT(err_sum / steps, 0.01);
@@ -284,8 +284,8 @@ TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
 // The worst-particle stopping rule (FluidSettings::max_density_tolerance): on a small
 // collapse hitting the far wall the density solve must keep sweeping where the mean
 // rule alone stops, and the run must stay inside the tank. It does NOT bound the
-// measured worst compression (16.7 % at the impact with and without a 1 % bound,
-// 2026-12-13): that particle's compression comes after the solve (the linear density
+// measured worst compression (16.7 % at the impact with and without a 1 % bound):
+// that particle's compression comes after the solve (the linear density
 // prediction and the wall clamp), see docs/fluid.md "Known limits".
 TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
     const int saved_threads = omp_get_max_threads();
@@ -305,8 +305,8 @@ TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
         }
         return sweeps;
     };
-    // Bound 0.1 % (0.2 % until round 7: with the round-7 warm start the worst predicted
-    // compression is smaller: at 0.2 % the rule added 6 % sweeps, at 0.1 % 26 %).
+    // Bound 0.1 %, not 0.2 %: with the warm start the worst predicted compression is
+    // small, so at 0.2 % the rule adds only 6 % sweeps, at 0.1 % 26 %.
     const Real mean_only = sweepsOf(0), bounded = sweepsOf(0.001);
     EXPECT_GT(bounded, 1.1 * mean_only);
     omp_set_num_threads(saved_threads);
@@ -314,9 +314,9 @@ TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
 
 // A one-layer sheet of water falling onto the floor: every particle is deficient (a
 // lattice sheet sees 8 of 26 neighbours), so the divergence solve leaves it to the
-// density solve. Its rates then are not that solve's residual: counted, they held the
-// mean over the tolerance and each solve swept to its cap near the floor (round 10; the
-// 1e4 dam break's six capped solves at cfl 0.2 were such splash particles).
+// density solve. Its rates then are not that solve's residual: counted, they would hold
+// the mean over the tolerance and each solve would sweep to its cap near the floor (as
+// splash particles do in the 1e4 dam break at cfl 0.2).
 TEST(Fluid, DfsphDivergenceSolveConvergesBesideDeficientParticles) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);
     s.cfl = 0.2, s.dt = 0.002;

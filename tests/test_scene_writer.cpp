@@ -149,7 +149,7 @@ TEST(SceneWriter, AnEmptyOutputBlockStaysEmpty) {
 }
 
 // Every linear-solver keyword the writer can print must parse back to the same solver
-// (the multigrid value was once written but rejected by the parser).
+// (a value the writer prints but the parser rejects would lose the user's scene).
 TEST(SceneWriter, RoundTripsEveryLinearSolver) {
     for (const auto kind : {cloth::LinearSolverKind::CG, cloth::LinearSolverKind::Cholmod,
                             cloth::LinearSolverKind::Multigrid}) {

@@ -1,5 +1,5 @@
-// The structures are reused across steps without allocating after warm-up (DESIGN.md:
-// no allocation inside a time step). Allocations are counted by replacing the global
+// The structures are reused across steps without allocating after warm-up (no
+// allocation inside a time step, docs/architecture.md). Allocations are counted by replacing the global
 // operator new in this test program.
 #include <gtest/gtest.h>
 

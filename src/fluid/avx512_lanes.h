@@ -31,7 +31,7 @@ TOMATO_AVX512 inline __mmask8 laneMask(Index c, Index e) {
 }
 
 // The xyz triples base[3 j[l]], l = 0..7, as x, y, z lanes: eight masked 256-bit loads
-// and a transpose in registers (three eight-lane gathers were slower on Zen 4).
+// and a transpose in registers (three eight-lane gathers are slower on AMD EPYC).
 TOMATO_AVX512 inline void loadTriples(const Real* base, const Index* j, __m512d& x, __m512d& y,
                                       __m512d& z) {
     const __m256i xyz = _mm256_setr_epi64x(-1, -1, -1, 0);

@@ -257,7 +257,7 @@ TOMATO_AVX512 ForceSums forcesAvx512(Index i, const DfsphPair* rec, const float*
 }
 
 // The two sweeps' loops gather one neighbour per pair (its velocity, its kr), which
-// eight-lane gathers made slower than the portable loop on Zen 4 (round 11): here
+// eight-lane gathers make slower than the portable loop on this AMD EPYC: here
 // each pair is one masked 256-bit load of v_j (x, y, z, -) against its record
 // widened to (g_x, g_y, g_z, 0), summed lane-wise.
 // A record as (g_x, g_y, g_z, 0) and an xyz triple as (x, y, z, 0).

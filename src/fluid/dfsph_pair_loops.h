@@ -53,7 +53,7 @@ struct DensitySums {
     bool boundary = false;         // the list holds boundary samples (left to the caller)
 };
 
-// The non-pressure pass's sums over particle i's list (round 10: one pass).
+// The non-pressure pass's sums over particle i's list (one pass for all three).
 struct ForceSums {
     Real a[3];   // viscosity: sum 10 nu m_j / rho_j (v_ij . r_ij) / (r^2 + 0.01 h^2) grad W_ij
     Real dv[3];  // XSPH: - sum 2 m_j W_ij / (rho_i + rho_j) v_ij

@@ -118,8 +118,8 @@ Real DfsphSolver::iterate(const StepContext& c) {
         } else {
             // Deficient particles (alpha_div_ = 0) are left to the density solve, so
             // their rate is not this solve's residual either: counted, a few splash
-            // particles hitting a wall held the mean over the tolerance, and the solve
-            // swept to its cap with nothing left to correct (round 10).
+            // particles hitting a wall would hold the mean over the tolerance, and the
+            // solve would sweep to its cap with nothing left to correct.
             source = alpha_div_[i] > 0 ? std::max<Real>(drho, 0) : 0;
             kappa = source * alpha_div_[i] * scale;
             drho_[i] = drho;  // the last sweep's is the density warm start's test
@@ -140,36 +140,35 @@ bool DfsphSolver::warmStart(const StepContext& c) {
     // Bender & Koschier 2017 / SPlisHSPlasH start from half of last step's stiffness,
     // rescaled to this step's dt. Here, for the density solve only:
     // (1) Only for particles that are compressed (or compressing) now. Applied to every
-    // particle, the warm start pushed a particle that had just bounced off a wall a
-    // second time (a geometric series doubling the impulse), which is what made
-    // splashes against the tank's ceiling and corners run away at the dam break's
-    // impact. The test reads D rho_i / Dt from the divergence solve's last sweep (before
-    // its update) plus gravity's part at the boundary: known before the non-pressure
-    // pass, so that pass applies the warm start too (round 10).
-    // (2) (round 7) Last step's stiffness not rescaled by (dt_old / dt)^2, smoothed over
-    // the neighbours (the density pass's Shepard average). Why: the Jacobi sweeps stop
-    // at the tolerance, mostly after their minimum of two, so the share of the slowly
+    // particle, the warm start pushes a particle that has just bounced off a wall a
+    // second time (a geometric series doubling the impulse), which makes splashes
+    // against the tank's ceiling and corners run away at the dam break's impact. The
+    // test reads D rho_i / Dt from the divergence solve's last sweep (before its
+    // update) plus gravity's part at the boundary: known before the non-pressure pass,
+    // so that pass applies the warm start too.
+    // (2) Last step's stiffness not rescaled by (dt_old / dt)^2, smoothed over the
+    // neighbours (the density pass's Shepard average). Why: the Jacobi sweeps stop at
+    // the tolerance, mostly after their minimum of two, so the share of the slowly
     // varying (hydrostatic) pressure the warm start does not carry is rebuilt every
     // step from a standing residual compression: carrying all of it lowers the measured
-    // mean density error at the same sweeps (docs/fluid.md "Known limits", round 7).
+    // mean density error at the same sweeps (docs/fluid.md "Known limits").
     // kappa ~ p / rho^2 is a physical field, not a per-step correction: rescaled by
-    // (dt_old / dt)^2 it grew whenever the CFL step shrank, pushed harder, made
+    // (dt_old / dt)^2 it grows whenever the CFL step shrinks, pushes harder, makes
     // particles faster and the step shorter still (factor 0.7 rescaled: the 1e5
-    // collapse took 190 steps instead of 92, worst particle 70 %). Unsmoothed, a large
-    // factor made water at rest ring (FluidAtRest): the sweeps' particle-scale,
-    // alternating part of kappa was carried over and grew; the Shepard average removes
-    // most of it. (3) (round 8) The share is 0.7, not 0.85: at 0.85 water at rest never
-    // settled (the tank of FluidAtRest rang at a mean speed of 0.03 m/s through 2 s, the
+    // collapse takes 190 steps instead of 92, worst particle 70 %). Unsmoothed, a large
+    // factor makes water at rest ring (FluidAtRest): the sweeps' particle-scale,
+    // alternating part of kappa is carried over and grows; the Shepard average removes
+    // most of it. (3) The share is 0.7, not 0.85: at 0.85 water at rest never settles
+    // (the tank of FluidAtRest rings at a mean speed of 0.03 m/s through 2 s, the
     // pressure at depth swinging 0.98-1.21 of rho g h from frame to frame); at 0.75 it
-    // still rang at 0.013 m/s, at 0.7 it settles (0.008 m/s after 2 s, pressure
-    // 1.01-1.12). The price: the dam break's mean density error at tolerance 0.1 % rose
-    // from 0.029 to 0.032 %, and DFSPH's matched ratio to WCSPH fell
-    // (docs/benchmarks.md "## SPH", round 8).
-    // (4) (round 10) The divergence solve starts from zero: its warm start (half of the
-    // dt-rescaled stiffness) did not change CPU x sqrt(error) on the dam break (the
+    // still rings at 0.013 m/s, at 0.7 it settles (0.008 m/s after 2 s, pressure
+    // 1.01-1.12). The price: at tolerance 0.1 % the dam break's mean density error is
+    // 0.032 % against 0.029 % at 0.85, and DFSPH's matched ratio to WCSPH is lower.
+    // (4) The divergence solve starts from zero: its warm start (half of the
+    // dt-rescaled stiffness) does not change CPU x sqrt(error) on the dam break (the
     // solve mostly stops after one sweep anyway), and without it the density pass needs
     // neither the start velocities' density rate nor a second Shepard sum, and the step
-    // one pass over the pairs less: 6 % less per step.
+    // makes one pass over the pairs less: 6 % less per step.
     FluidParticles& p = c.p;
     const Index n = p.size();
     const Real dt = c.dt, rho0 = s_.rest_density;
@@ -272,8 +271,8 @@ StepResult DfsphSolver::step(const StepContext& c) {
     // and XSPH (Monaghan 1989; symmetric weights 2 m_j W_ij / (rho_i + rho_j), so
     // momentum is kept too), then v* = v + dt a + xsph dv. XSPH damps the
     // particle-scale noise the Jacobi solves leave (drift along tank edges); it acts
-    // on v* before the constant-density solve: applied after it (until 2026-12-13) it
-    // moved the particles off the solved positions.
+    // on v* before the constant-density solve: applied after it, it would move the
+    // particles off the solved positions.
     const Real nu = s_.viscosity / rho0, h2 = s_.radius * s_.radius, xsph = s_.xsph;
     // The constant-density solve's warm start: its kappa are known before this pass
     // (warmStart), so the pass applies it as well, v = v* - dt (sum_j (kr_i + kr_j)

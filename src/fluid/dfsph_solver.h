@@ -7,19 +7,18 @@
 // per-particle sum of psi grad W (Akinci 2012), from samples and walls alike.
 // Reported pressure p_i = rho_i * sum of the stiffness terms kappa_i over the step's
 // iterations (the DFSPH pressure; Fluid averages it over a frame's sub-steps).
-// Robustness (round 3): the density solve is warm-started only where the particle is
-// compressed now, and deficient (splash) particles get no divergence solve. Warm start
-// (round 7): 0.7 of last step's stiffness smoothed over the neighbours (round 8; 0.85
-// kept water at rest ringing); the divergence solve starts from zero (round 10);
-// see step() and warmStart().
+// Robustness: the density solve is warm-started only where the particle is
+// compressed now, and deficient (splash) particles get no divergence solve. Warm start:
+// 0.7 of last step's stiffness smoothed over the neighbours (at 0.85 water at rest
+// keeps ringing); the divergence solve starts from zero; see step() and warmStart().
 // Speed: the pair gradients m_j grad W_ij are computed once per step, in float, in one
 // 16-byte record per neighbour-list entry together with the neighbour's index
 // (boundary entries point at the particle itself with a zero gradient, so the Jacobi
 // sweeps run without branches), and each sweep is two gathers: the density change
 // from velocities, then the velocity update from kappa / rho (float), written in
 // place. The density pass computes the kernels in float; the non-pressure pass also
-// applies the density solve's warm start (round 10). These three loops run eight
-// pairs per instruction where the processor has AVX-512 (dfsph_pair_loops.h, round 11).
+// applies the density solve's warm start. These three loops run eight pairs per
+// instruction where the processor has AVX-512 (dfsph_pair_loops.h).
 #include "fluid/dfsph_pair_loops.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/kernels.h"

@@ -139,7 +139,7 @@ StepResult SphSolver::step(const StepContext& c) {
         }
     } else {
         // XSPH in the same pass, from the step's start velocities (as DFSPH's
-        // non-pressure pass; until round 11 a pass of its own after the velocity update).
+        // non-pressure pass), rather than a pass of its own after the velocity update.
         const bool xsph = s_.xsph > 0;
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {

@@ -100,9 +100,9 @@ bool HierarchicalHash::sizeTable(int c, std::uint64_t elements) {
 void HierarchicalHash::sizeTables() {
     // Every table >= the element count, as the thesis: all triangles and the particles of
     // the last step (collect() grows C^p if more come). (Sized per class by the class's
-    // own elements instead, the tables had fewer cells and the linear hash of eq. 5.2
-    // more conflicts: the plates scene walked 20-200 % more list entries, depending on
-    // m; docs/benchmarks.md, round 8.)
+    // own elements instead, the tables have fewer cells and the linear hash of eq. 5.2
+    // more conflicts: the plates scene walks 20-200 % more list entries, depending on
+    // m.)
     const std::uint64_t total = std::uint64_t(triangles_.count()) + std::uint64_t(particleCountHint_);
     for (int c = 0; c < int(classes_.size()); ++c) sizeTable(c, total);
     // C^p's own triangles: with the particles they size it in collect().
@@ -226,8 +226,8 @@ void HierarchicalHash::insertTriangles() {
         staticVersion_ = triangles_.version();
     }
     // Headroom so that a count varying from step to step stops reallocating after warm-up.
-    // (Reserving the 8-per-triangle bound up front instead measured slower on the cloth
-    // scene: fewer page faults, but slower vertex queries afterwards; round 8.)
+    // (Reserving the 8-per-triangle bound up front instead measures slower on the cloth
+    // scene: fewer page faults, but slower vertex queries afterwards.)
     if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
         triangleNodes_.reserve(2 * triangleNodes_.size());
     triangleNodes_.clear();

@@ -1,6 +1,6 @@
 #pragma once
-// Fixed-radius neighbour lists in compressed-row form (thesis ch. 5; DESIGN.md: one
-// structure answers every neighbour query). Particle i's neighbours are
+// Fixed-radius neighbour lists in compressed-row form (thesis ch. 5; one structure
+// answers every neighbour query, docs/architecture.md). Particle i's neighbours are
 // indices[offsets[i] .. offsets[i+1]), the particle itself included, in no particular
 // order. Contiguous arrays, so SPH loops stream through them without pointer chasing.
 #include <vector>

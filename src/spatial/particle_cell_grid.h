@@ -5,7 +5,7 @@
 // r, in cell order (x fastest, then y, then z), and their positions are copied into
 // contiguous per-axis arrays in that order: a cell's 27 neighbours then come as 9
 // contiguous runs of memory, which is what makes the search fast on shuffled input
-// (PEERS.md: the gap between grid-ordered and shuffled input is memory locality).
+// (the gap between grid-ordered and shuffled input is memory locality).
 //
 // Where the particles' bounding box holds at most ~8 cells per particle the cells form
 // a dense grid (no hash conflicts at all). There each cell is cut along x into S bins

@@ -4,7 +4,7 @@
 // cell key (eq. 5.2 hash of its cell of size r, table of 2n) is sorted with its index;
 // a table gives each key's range of the sorted array; each particle, in the caller's
 // order, scans the ranges of its 27 neighbour cells. Positions are not reordered: with
-// shuffled input every candidate is a random memory access (PEERS.md).
+// shuffled input every candidate is a random memory access.
 #include <cstdint>
 #include <utility>
 #include <vector>
