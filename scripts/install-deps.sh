@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Tomato builds and tests with, only those missing.
-# Idempotent and quiet when everything is already there (README.md lists the packages).
+# Idempotent and quiet when everything is already there.
 set -euo pipefail
 
 packages=(
