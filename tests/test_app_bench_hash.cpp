@@ -1,4 +1,4 @@
-// `tomato bench hash --json` in quick mode: the JSON contract of docs/benchmarks.md and
+// `tomato bench hash --json` in quick mode: the JSON contract of bench_hash.h and
 // sane values (every structure finds the same neighbour count).
 #include <gtest/gtest.h>
 

@@ -43,7 +43,7 @@ namespace tomato::cloth {
 
 // Which springs' ends exchange. The thesis filters over all spring-connected neighbours
 // (Algorithm 1); Structural keeps only the stretch springs (mesh edges): a third of the
-// exchanges on a grid (an option, measured in benchmarks.md; not the thesis's filter).
+// exchanges on a grid (an option, measured in docs/cloth.md; not the thesis's filter).
 enum class FilterNeighbours { AllSprings, Structural };
 
 class VelocityFilter {
