@@ -17,7 +17,7 @@ namespace {
 
 const Vec3 kGravity(0, -9.81, 0);
 
-// N x N sheet, k = 1000 / L0 on every spring (the stiff case), 0.2 kg, two corners
+// N x N sheet, k = 1000 / L0 on every spring (the stiff benchmark case), 0.2 kg, two corners
 // pinned. grid = false gives the same triangles as an imported mesh (mesh springs).
 ForceModel stiffSheet(int n, bool grid = true) {
     Material mat;

@@ -1,5 +1,5 @@
 // Mesh import through assimp: each format reads to the same triangle mesh, and each kind
-// of bad file gives an InputError naming the file (issue 2, item 3).
+// of bad file gives an InputError naming the file.
 #include <gtest/gtest.h>
 
 #include <cstdint>
