@@ -1,6 +1,6 @@
 // The structures are reused across steps without allocating after warm-up (no
-// allocation inside a time step, docs/architecture.md). Allocations are counted by replacing the global
-// operator new in this test program.
+// allocation inside a time step, docs/architecture.md). Allocations are counted by
+// replacing the global operator new in this test program.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,7 +1,8 @@
 // OpenMP in the spatial structures (results with one thread and two threads equal,
-// docs/architecture.md): neighbour lists equal as sequences, candidate pairs equal in order, for the
-// dense and the hashed particle grids; the parallel neighbour build (over 8192 points) equals
-// brute force; the division-free modulus of eqs. 5.2-5.3 equals the % operator.
+// docs/architecture.md): neighbour lists equal as sequences, candidate pairs equal in
+// order, for the dense and the hashed particle grids; the parallel neighbour build (over
+// 8192 points) equals brute force; the division-free modulus of eqs. 5.2-5.3 equals the %
+// operator.
 #include <gtest/gtest.h>
 #include <omp.h>
 

@@ -168,8 +168,8 @@ bool Cloth::acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array
     // Cumulative balance: an exponential instability (forward Euler's energy grows by
     // 1 + dt^2 k0 per step) never jumps 10x within one step, so the kinetic energy is
     // also held against the free energy of the reference state plus all the work put
-    // in since (the instability criterion: energy growth by more than 10x without external work). Only
-    // terms the step computed anyway: O(1) extra.
+    // in since (the instability criterion: energy growth by more than 10x without
+    // external work). Only terms the step computed anyway: O(1) extra.
     if (!(energy_ref_ >= 0)) energy_ref_ = e0;
     // Exchanged work also counts dt * sum |F_i| |v1_i| (forward Euler gains speed before
     // it moves), bounded by Cauchy-Schwarz: sum |F||v| <= sqrt(sum |F|^2/m * sum m |v|^2).
