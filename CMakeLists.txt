@@ -5,7 +5,7 @@ project(Tomato VERSION 0.1.0 LANGUAGES C CXX)
 # docs/ for the user side; ../shared/DESIGN.md for the architecture.
 
 option(TOMATO_BUILD_STUDIO "Build the Qt studio (ui/)" OFF)
-option(TOMATO_BUILD_BENCH "Build the benchmark programs (bench/)" ON)
+option(TOMATO_BUILD_BENCH "Build the Google Benchmark programs (bench/bench_*.cpp)" ON)
 option(TOMATO_BUILD_TESTS "Build the GoogleTest suite (tests/)" ON)
 option(TOMATO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
@@ -44,14 +44,14 @@ add_subdirectory(src/surface)
 add_subdirectory(grammar)
 add_subdirectory(src/scene)
 add_subdirectory(src/io)
+# bench/: the harness library tomato_bench (`tomato bench`) always; its Google Benchmark
+# programs only with TOMATO_BUILD_BENCH.
+add_subdirectory(bench)
 add_subdirectory(src/app)
 
 if(TOMATO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(TOMATO_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()
 if(TOMATO_BUILD_STUDIO)
   if(NOT EXISTS ${PROJECT_SOURCE_DIR}/ui/CMakeLists.txt)

@@ -1,4 +1,4 @@
-// Cloth solver benchmarks (thesis figs. 4.9, 4.12; issue 3): symplectic Euler step at
+// Cloth solver benchmarks (thesis figs. 4.9, 4.12): symplectic Euler step at
 // 128^2, velocity-filter overhead, stiff backward Euler with CG and CHOLMOD, step time
 // against vertex count at k0 = 1e6 per integrator, dt_max against lambda.
 // 1 m x 1 m sheet, N x N vertices, structural + shear + bend springs, two corners pinned.
@@ -11,17 +11,17 @@
 #include <vector>
 
 #include "cloth/cloth.h"
-#include "cloth/implicit_integrators.h"
-#include "app/plain_cloth_baseline.h"
-#include "cloth/multigrid.h"
 #include "cloth/explicit_integrators.h"
-#include "cloth/velocity_filter.h"
+#include "cloth/implicit_integrators.h"
+#include "cloth/multigrid.h"
 #include "cloth/springs.h"
 #include "cloth/stability.h"
+#include "cloth/velocity_filter.h"
+#include "harness/plain_cloth_baseline.h"
 
 using namespace tomato;
 using namespace tomato::cloth;
-using tomato::app::PlainClothBaseline;
+using tomato::bench::PlainClothBaseline;
 
 namespace {
 
@@ -45,13 +45,14 @@ void explicitStep(benchmark::State& state, Real lambda) {
 }
 
 // Same-run baseline for the peer figure (PEERS.md: 0.63 ms, a small driver): the plain
-// textbook symplectic Euler of app/plain_cloth_baseline.h (the one `tomato bench cloth`
+// textbook symplectic Euler of harness/plain_cloth_baseline.h (the one `tomato bench cloth`
 // times too), one thread. What Cloth::step adds on top (the instability check, pins, the
 // external buffer) is the difference.
 void BM_PlainSymplecticEulerBaseline(benchmark::State& state) {
     const int n = int(state.range(0));
     const auto c = gridCorners(n, n);
-    PlainClothBaseline plain(makeGrid(n, n, 1, 1, Vec3(0, 1, 0)), Material{}, {c[0], c[1]}, 1e-5, kGravity);
+    PlainClothBaseline plain(makeGrid(n, n, 1, 1, Vec3(0, 1, 0)), Material{}, {c[0], c[1]}, 1e-5,
+                             kGravity);
     for (int k = 0; k < 10; ++k) plain.step();
     for (auto _ : state) {
         plain.step();
@@ -63,7 +64,10 @@ BENCHMARK(BM_PlainSymplecticEulerBaseline)->Arg(128)->Unit(benchmark::kMilliseco
 void BM_SymplecticEulerStep(benchmark::State& state) { explicitStep(state, 0); }
 void BM_SymplecticEulerFilteredStep(benchmark::State& state) { explicitStep(state, 1.0); }
 BENCHMARK(BM_SymplecticEulerStep)->Args({128, 1})->Args({128, 2})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SymplecticEulerFilteredStep)->Args({128, 1})->Args({128, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SymplecticEulerFilteredStep)
+    ->Args({128, 1})
+    ->Args({128, 2})
+    ->Unit(benchmark::kMillisecond);
 
 // Stiff 128^2 backward Euler: k = 1000 / L0 (L0 = 1/127 m), dt = 0.01, CG tol 1e-6.
 void BM_BackwardEulerStiff(benchmark::State& state) {
@@ -88,10 +92,10 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
     reuse.tolerance = 1e-6;
     f.setGravity(kGravity);
     std::unique_ptr<LinearSolver> linear = solver == 4   ? makeMultigridCgSolver(f, 1e-6, 1000)
-                                        : solver == 0   ? makeCgSolver(1e-6, 1000)
-                                        : solver == 1 ? makeCholmodSolver(CholmodOrdering::Metis)
-                                        : solver == 2 ? makeCholmodSolver(CholmodOrdering::Amd)
-                                                      : makeCholmodSolver(reuse);
+                                           : solver == 0 ? makeCgSolver(1e-6, 1000)
+                                           : solver == 1 ? makeCholmodSolver(CholmodOrdering::Metis)
+                                           : solver == 2 ? makeCholmodSolver(CholmodOrdering::Amd)
+                                                         : makeCholmodSolver(reuse);
     LinearSolver* lin = linear.get();
     auto integ = makeImplicitIntegrator(IntegratorKind::BackwardEuler, f, std::move(linear));
     ClothState st;
@@ -112,7 +116,7 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
         return vmax;
     }();
     state.SetLabel(std::string(solver == 4   ? "cg+multigrid"
-                               : solver == 0   ? "cg+jacobi"
+                               : solver == 0 ? "cg+jacobi"
                                : solver == 1 ? "cholmod metis"
                                : solver == 2 ? "cholmod amd"
                                              : "cholmod metis reused as pcg preconditioner") +
@@ -120,12 +124,20 @@ void BM_BackwardEulerStiff(benchmark::State& state) {
 }
 // Iterations(20) for the reused factor: the factorisation is amortised over the steps.
 BENCHMARK(BM_BackwardEulerStiff)
-    ->Args({128, 0, 1, 0})->Args({128, 4, 1, 0})->Args({128, 1, 1, 0})->Args({128, 2, 1, 0})
-    ->Args({128, 0, 1, 1})->Args({128, 4, 1, 1})
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
+    ->Args({128, 0, 1, 0})
+    ->Args({128, 4, 1, 0})
+    ->Args({128, 1, 1, 0})
+    ->Args({128, 2, 1, 0})
+    ->Args({128, 0, 1, 1})
+    ->Args({128, 4, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 BENCHMARK(BM_BackwardEulerStiff)
-    ->Args({128, 3, 1, 0})->Args({128, 3, 1, 1})->Args({128, 3, 2, 0})
-    ->Unit(benchmark::kMillisecond)->Iterations(20);
+    ->Args({128, 3, 1, 0})
+    ->Args({128, 3, 1, 1})
+    ->Args({128, 3, 2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20);
 
 // Parts of one multigrid-PCG iteration on the stiff 0.2 kg sheet's matrix (flat sheet,
 // dt 0.01): 0 numeric setup (update), 1 V-cycle (apply), 2 product A x (block form),
@@ -147,13 +159,20 @@ void BM_MultigridParts(benchmark::State& state) {
     mg.update(J.matrix());
     VectorX r = VectorX::Random(3 * n * n), z(3 * n * n);
     for (auto _ : state) {
-        if (part == 0) mg.update(J.matrix());
-        else if (part == 1) mg.apply(r, z);
-        else if (part == 2) mg.multiply(r, z);
-        else z.noalias() = J.matrix() * r;
+        if (part == 0)
+            mg.update(J.matrix());
+        else if (part == 1)
+            mg.apply(r, z);
+        else if (part == 2)
+            mg.multiply(r, z);
+        else
+            z.noalias() = J.matrix() * r;
         benchmark::DoNotOptimize(z.data());
     }
-    state.SetLabel(part == 0 ? "update" : part == 1 ? "v-cycle" : part == 2 ? "block A x" : "eigen A x");
+    state.SetLabel(part == 0   ? "update"
+                   : part == 1 ? "v-cycle"
+                   : part == 2 ? "block A x"
+                               : "eigen A x");
 }
 BENCHMARK(BM_MultigridParts)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
@@ -237,8 +256,9 @@ void BM_StepAtK0(benchmark::State& state) {
     state.SetLabel(std::string(toString(kind)));
 }
 BENCHMARK(BM_StepAtK0)
-    ->ArgsProduct({{16, 32, 64, 128, 256}, {int(IntegratorKind::SymplecticEuler), int(IntegratorKind::Verlet),
-                                           int(IntegratorKind::RK4), int(IntegratorKind::BackwardEuler)}})
+    ->ArgsProduct({{16, 32, 64, 128, 256},
+                   {int(IntegratorKind::SymplecticEuler), int(IntegratorKind::Verlet),
+                    int(IntegratorKind::RK4), int(IntegratorKind::BackwardEuler)}})
     ->Unit(benchmark::kMillisecond);
 
 // Filter cost on the path Cloth::step takes (the double-buffered stepInto, check sums
@@ -255,8 +275,9 @@ void BM_FilterCost(benchmark::State& state) {
     pins[c[0]] = pins[c[1]] = 1;
     ForceModel f(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
     f.setGravity(kGravity);
-    auto integ = makeExplicitIntegrator(IntegratorKind::SymplecticEuler, f, mode == 0 ? 0.0 : 1.0,
-                                        mode == 2 ? FilterNeighbours::Structural : FilterNeighbours::AllSprings);
+    auto integ = makeExplicitIntegrator(
+        IntegratorKind::SymplecticEuler, f, mode == 0 ? 0.0 : 1.0,
+        mode == 2 ? FilterNeighbours::Structural : FilterNeighbours::AllSprings);
     ClothState a, b;
     a.x = mesh.rest, a.v.assign(n * n, Vec3::Zero());
     b = a;
@@ -271,7 +292,7 @@ void BM_FilterCost(benchmark::State& state) {
 }
 BENCHMARK(BM_FilterCost)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
-// A floor for the filter's cost (issue 3: "at most 5 % of a symplectic Euler step"). The
+// A floor for the filter's cost (the target: "at most 5 % of a symplectic Euler step"). The
 // cheapest conceivable form of Algorithm 1's exchange on a regular N x N grid: structure
 // of arrays, padded rows (no border tests), each vertex gathering its 12 spring
 // neighbours (structural, shear, bend) as acc_i = sum_d c_d w_(i+o_d) - (sum_d c_d) w_i,
@@ -319,11 +340,16 @@ template <bool kPerVertex>
     }
 }
 template <bool kPerVertex>
-void filterFloorBase(FilterFloorGrid& g) { filterFloorSweep<kPerVertex>(g); }
+void filterFloorBase(FilterFloorGrid& g) {
+    filterFloorSweep<kPerVertex>(g);
+}
 template <bool kPerVertex>
-[[gnu::target("avx2,fma")]] void filterFloorAvx2(FilterFloorGrid& g) { filterFloorSweep<kPerVertex>(g); }
+[[gnu::target("avx2,fma")]] void filterFloorAvx2(FilterFloorGrid& g) {
+    filterFloorSweep<kPerVertex>(g);
+}
 template <bool kPerVertex>
-[[gnu::target("avx512f,avx512vl,fma,prefer-vector-width=512")]] void filterFloorAvx512(FilterFloorGrid& g) {
+[[gnu::target("avx512f,avx512vl,fma,prefer-vector-width=512")]] void filterFloorAvx512(
+    FilterFloorGrid& g) {
     filterFloorSweep<kPerVertex>(g);
 }
 
@@ -336,8 +362,9 @@ void BM_FilterFloor(benchmark::State& state) {
         return;
     }
     using Sweep = void (*)(FilterFloorGrid&);
-    const Sweep table[2][3] = {{filterFloorBase<false>, filterFloorAvx2<false>, filterFloorAvx512<false>},
-                               {filterFloorBase<true>, filterFloorAvx2<true>, filterFloorAvx512<true>}};
+    const Sweep table[2][3] = {
+        {filterFloorBase<false>, filterFloorAvx2<false>, filterFloorAvx512<false>},
+        {filterFloorBase<true>, filterFloorAvx2<true>, filterFloorAvx512<true>}};
     const Sweep sweep = table[perVertex][isa];
     FilterFloorGrid g;
     for (auto _ : state) {
@@ -346,7 +373,9 @@ void BM_FilterFloor(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     state.SetLabel(std::string(perVertex ? "weight per vertex" : "weight per direction") +
-                   (isa == 0 ? ", baseline ISA" : isa == 1 ? ", AVX2" : ", AVX-512"));
+                   (isa == 0   ? ", baseline ISA"
+                    : isa == 1 ? ", AVX2"
+                               : ", AVX-512"));
 }
 BENCHMARK(BM_FilterFloor)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 
@@ -374,7 +403,14 @@ void BM_DtMaxVsLambda(benchmark::State& state) {
     state.counters["empirical_dt"] = empirical;
     state.counters["empirical_over_unfiltered_pred"] = empirical / base.predictedMaxDt();
 }
-BENCHMARK(BM_DtMaxVsLambda)->Arg(0)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DtMaxVsLambda)
+    ->Arg(0)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(16)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

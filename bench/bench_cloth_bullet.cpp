@@ -1,18 +1,18 @@
-// Cloth against Bullet's soft-body cloth (issue 3), same grid, same run: a 1 m x 1 m patch,
+// Cloth against Bullet's soft-body cloth, same grid, same run: a 1 m x 1 m patch,
 // N x N vertices, two corners pinned, 0.2 kg, under gravity. Bullet 3.24 (Debian
 // libbullet-dev, single precision) with its default soft-body settings (position-based
 // links; structural + diagonal links from CreatePatch, bending links of distance 2) and
 // ours: symplectic Euler at 1e-5 s, backward Euler with CG and with CHOLMOD at
 // 0.01 s. Each case reports ms per step, ms per simulated second and whether the sheet
 // stayed bounded (every vertex finite and within 3 m of the pins after 1 s simulated).
-#include <benchmark/benchmark.h>
-#include <omp.h>
-
+#include <BulletSoftBody/btDefaultSoftBodySolver.h>
 #include <BulletSoftBody/btSoftBodyHelpers.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
 #include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
-#include <BulletSoftBody/btDefaultSoftBodySolver.h>
+#include <benchmark/benchmark.h>
 #include <btBulletDynamicsCommon.h>
+#include <omp.h>
+
 #include <cmath>
 #include <memory>
 
@@ -39,9 +39,9 @@ void BM_BulletSoftBodyCloth(benchmark::State& state) {
     info.m_gravity = btVector3(0, btScalar(-9.81), 0);
     info.m_sparsesdf.Initialize();
     // Corners: (-0.5, 1, -0.5) .. (0.5, 1, 0.5); fixeds 1 + 2 pin the first two corners.
-    btSoftBody* cloth = btSoftBodyHelpers::CreatePatch(info, btVector3(-0.5, 1, -0.5), btVector3(0.5, 1, -0.5),
-                                                      btVector3(-0.5, 1, 0.5), btVector3(0.5, 1, 0.5), n, n, 1 + 2,
-                                                      true);
+    btSoftBody* cloth = btSoftBodyHelpers::CreatePatch(
+        info, btVector3(-0.5, 1, -0.5), btVector3(0.5, 1, -0.5), btVector3(-0.5, 1, 0.5),
+        btVector3(0.5, 1, 0.5), n, n, 1 + 2, true);
     cloth->generateBendingConstraints(2, cloth->m_materials[0]);
     cloth->setTotalMass(btScalar(0.2));
     world.addSoftBody(cloth);
@@ -67,7 +67,10 @@ void BM_BulletSoftBodyCloth(benchmark::State& state) {
     world.removeSoftBody(cloth);
     delete cloth;
 }
-BENCHMARK(BM_BulletSoftBodyCloth)->Args({128, 167})->Args({128, 100})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BulletSoftBodyCloth)
+    ->Args({128, 167})
+    ->Args({128, 100})
+    ->Unit(benchmark::kMillisecond);
 
 // 0: symplectic Euler at 0.9 x its predicted dt; 1: backward Euler CG; 2: backward Euler CHOLMOD.
 void BM_TomatoCloth(benchmark::State& state) {
@@ -94,12 +97,19 @@ void BM_TomatoCloth(benchmark::State& state) {
     // ~1e4 steps: only what was timed).
     if (which > 0)
         for (; done * dt < 1; ++done) bounded = cloth.step(dt, g) && bounded;
-    for (const Vec3& p : cloth.positions()) bounded = bounded && p.allFinite() && (p - Vec3(0, 1, -0.5)).norm() < 3;
+    for (const Vec3& p : cloth.positions())
+        bounded = bounded && p.allFinite() && (p - Vec3(0, 1, -0.5)).norm() < 3;
     state.counters["bounded"] = bounded;
     state.counters["steps_per_simulated_second"] = 1 / dt;
-    state.SetLabel(which == 0 ? "tomato symplectic euler" : which == 1 ? "tomato backward euler cg" : "tomato backward euler cholmod");
+    state.SetLabel(which == 0   ? "tomato symplectic euler"
+                   : which == 1 ? "tomato backward euler cg"
+                                : "tomato backward euler cholmod");
 }
-BENCHMARK(BM_TomatoCloth)->Args({128, 0})->Args({128, 1})->Args({128, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TomatoCloth)
+    ->Args({128, 0})
+    ->Args({128, 1})
+    ->Args({128, 2})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

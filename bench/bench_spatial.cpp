@@ -1,6 +1,6 @@
 // Google Benchmark: full neighbour-list builds of the hierarchical hash and the
 // references on shuffled jittered grids (~40 neighbours), and one broad-phase step.
-// The thesis-table reproduction is `tomato bench hash --json` (src/app/bench_hash.cpp).
+// The thesis-table reproduction is `tomato bench hash --json` (bench/harness/bench_hash.cpp).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -25,7 +25,8 @@ Vec3Array jitteredShuffled(long n, Real& radius) {
     for (int z = 0; z < side && long(p.size()) < n; ++z)
         for (int y = 0; y < side && long(p.size()) < n; ++y)
             for (int x = 0; x < side && long(p.size()) < n; ++x)
-                p.push_back(a * Vec3(x, y, z) + rng.uniformVec(Vec3::Constant(-0.25 * a), Vec3::Constant(0.25 * a)));
+                p.push_back(a * Vec3(x, y, z) +
+                            rng.uniformVec(Vec3::Constant(-0.25 * a), Vec3::Constant(0.25 * a)));
     std::shuffle(p.begin(), p.end(), rng.engine());
     return p;
 }
@@ -79,9 +80,15 @@ void BM_HierarchicalBroadPhase(benchmark::State& state) {
 }
 }  // namespace
 
-BENCHMARK(BM_NeighbourLists<HierarchicalHash>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighbourLists<HierarchicalHash>)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighbourLists<UniformHash>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighbourLists<SortedCellList>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighbourLists<SortedCellList>)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighbourLists<KdTreeSearch>)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HierarchicalBroadPhase)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -2,12 +2,13 @@
 // sane values (every structure finds the same neighbour count).
 #include <gtest/gtest.h>
 
-#include "app/bench_hash.h"
+#include "core/error.h"
+#include "harness/bench_hash.h"
 
 TEST(AppBenchHash, QuickModeHasTheContractedFields) {
-    tomato::app::BenchHashOptions o;
+    tomato::bench::BenchHashOptions o;
     o.quick = true;
-    const nlohmann::json j = tomato::app::benchHash(o);
+    const nlohmann::json j = tomato::bench::benchHash(o);
     EXPECT_EQ(j.at("threads").get<int>(), 1);  // the default: one thread, as the thesis
     ASSERT_EQ(j.at("scenes").size(), 2u);
     for (const auto& s : j.at("scenes")) {
@@ -26,10 +27,32 @@ TEST(AppBenchHash, QuickModeHasTheContractedFields) {
     EXPECT_GT(perParticle, 30);
     EXPECT_LT(perParticle, 50);
     for (const auto& r : j.at("scale")) {
-        EXPECT_DOUBLE_EQ(r.at("neighbours_per_particle").get<double>(), perParticle) << r.at("structure");
+        EXPECT_DOUBLE_EQ(r.at("neighbours_per_particle").get<double>(), perParticle)
+            << r.at("structure");
         EXPECT_GT(r.at("bytes").get<double>(), 0);
         EXPECT_GT(r.at("seconds").get<double>(), 0);
         EXPECT_EQ(r.at("n").get<long>(), 2000);
     }
     EXPECT_EQ(j.at("scale")[0].at("structure"), "hierarchical");
+}
+
+// The fig. 5.1 plates are a static obstacle by default; reinsert_plates gives them as
+// moving triangles every step (the thesis' setting). The cloth waves: never static.
+TEST(AppBenchHash, PlatesAreStaticUnlessReinserted) {
+    tomato::bench::BenchHashOptions o;
+    o.quick = true;
+    o.scaleSizes = {500};
+    o.structures = {"uniform"};
+    const nlohmann::json a = tomato::bench::benchHash(o);
+    o.reinsert_plates = true;
+    const nlohmann::json b = tomato::bench::benchHash(o);
+    ASSERT_EQ(a.at("scenes").size(), 2u);
+    EXPECT_EQ(a.at("scenes")[0].at("name"), "cloth");
+    EXPECT_FALSE(a.at("scenes")[0].at("static_mesh").get<bool>());
+    EXPECT_TRUE(a.at("scenes")[1].at("static_mesh").get<bool>());
+    EXPECT_FALSE(b.at("scenes")[1].at("static_mesh").get<bool>());
+    ASSERT_EQ(a.at("scale").size(), 1u);
+    EXPECT_EQ(a.at("scale")[0].at("structure"), "uniform");
+    o.structures = {"octree"};
+    EXPECT_THROW(tomato::bench::benchHash(o), tomato::InputError);
 }

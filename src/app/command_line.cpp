@@ -3,9 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "app/bench_cloth.h"
-#include "app/bench_hash.h"
-#include "app/bench_sph.h"
+#include "app/bench_command.h"
 #include "app/commands.h"
 #include "app/stability_report.h"
 #include "app/study.h"
@@ -50,37 +48,8 @@ int runCommandLine(int argc, char** argv) {
     stability->add_option("--lambda", stab_opt.lambdas, "filter strengths to analyse (default: 0 1)");
     stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")->check(CLI::PositiveNumber);
 
-    std::string bench_what;
-    bool bench_json = false, bench_quick = false;
-    std::vector<long> bench_sizes;
-    auto* bench = app.add_subcommand("bench", "Thesis reproductions and scale benchmarks (JSON on stdout)");
-    bench->add_option("WHAT", bench_what, "hash | sph | cloth")
-        ->required()
-        ->check(CLI::IsMember({"hash", "sph", "cloth"}));
-    bench->add_flag("--json", bench_json, "print the JSON report (the only format; accepted for scripts)");
-    bench->add_flag("--quick", bench_quick, "tiny sizes (a smoke test, seconds)");
-    bench->add_option("--sizes", bench_sizes,
-                      "particle counts (hash: 1e4 1e5 1e6; sph: 1e4 1e5) or grid sizes N (cloth: 16 .. 256)");
-    std::vector<std::string> bench_solvers;
-    std::vector<int> bench_threads;
-    bench->add_option("--solvers", bench_solvers, "sph: solvers to time (default sph dfsph clavet)");
-    bench->add_option("--threads", bench_threads, "sph: thread counts (default 1 2); hash, cloth: the thread count");
-    std::vector<double> bench_match;
-    std::vector<double> bench_match_cfl;
-    double bench_duration = 0;
-    bench->add_option("--match", bench_match,
-                      "sph: DFSPH density tolerances of the matched ladder (WCSPH's sound speed searched to "
-                      "DFSPH's measured density error at each), e.g. 0.001 0.0002");
-    bench->add_option("--match-cfl", bench_match_cfl,
-                      "sph: DFSPH's CFL factor for each --match tolerance (default 0.15 for all), e.g. 0.15 0.2");
-    bench->add_option("--duration", bench_duration, "sph: simulated seconds timed per run (default 0.5)")
-        ->check(CLI::PositiveNumber);
-    double bench_sph_cfl = 0;
-    bench->add_option("--sph-cfl", bench_sph_cfl,
-                      "sph: WCSPH's step factor, dt = F h / (c + vmax) (default 0.8; 0.4 is the classical one)");
-    std::string bench_pair_loops;
-    bench->add_option("--pair-loops", bench_pair_loops,
-                      "sph: the sph / dfsph pair loops, portable or avx512 (default: the fastest this processor runs)");
+    BenchCommand bench_cmd;
+    auto* bench = addBenchCommand(app, bench_cmd);
 
     try {
         app.parse(argc, argv);
@@ -98,40 +67,7 @@ int runCommandLine(int argc, char** argv) {
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
     }
-    if (*bench) try {
-        if (bench_what == "cloth") {
-            BenchClothOptions o;
-            o.quick = bench_quick;
-            for (long n : bench_sizes) o.sizes.push_back(int(n));
-            if (!bench_threads.empty()) o.threads = bench_threads.front();
-            std::cout << benchCloth(o).dump(2) << '\n';
-            return kOk;
-        }
-        if (bench_what == "sph") {
-            BenchSphOptions o;
-            o.quick = bench_quick;
-            o.sizes = bench_sizes;
-            o.solvers = bench_solvers;
-            o.threads = bench_threads;
-            o.match_tolerances = bench_match;
-            o.match_cfls = bench_match_cfl;
-            o.pair_loops = bench_pair_loops;
-            if (bench_sph_cfl != 0) o.sph_cfl = bench_sph_cfl;
-            if (bench_duration > 0) o.duration = bench_duration;
-            std::cout << benchSph(o).dump(2) << '\n';
-            return kOk;
-        }
-        BenchHashOptions o;
-        o.quick = bench_quick;
-        o.scaleSizes = bench_sizes;
-        if (!bench_threads.empty()) o.threads = bench_threads.front();
-        std::cout << benchHash(o).dump(2) << '\n';
-        return kOk;
-    } catch (const InputError& e) {
-        // A bad benchmark option (e.g. a negative tolerance): nothing printed on stdout.
-        std::cerr << e.what() << '\n';  // what() starts with "error: "
-        return kBadInput;
-    }
+    if (*bench) return runBench(bench_cmd, std::cout, std::cerr, isatty(STDERR_FILENO) != 0);
     if (*stability) return stabilityCommand(stab_opt, std::cout, std::cerr);
     if (*study) return studyScene(study_opt, std::cout, std::cerr);
     return kBadInput;

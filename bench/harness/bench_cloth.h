@@ -1,19 +1,20 @@
 #pragma once
-// `tomato bench cloth --json`: the cloth solver's benchmarks (thesis ch. 4; issue 3).
+// `tomato bench cloth --json`: the cloth solver's benchmarks (thesis ch. 4).
 // Reproductions of fig. 4.12 (step time against vertex count at k0 = 1e6, every
 // integrator), fig. 4.9 (largest stable dt against the filter's lambda: Algorithm 2's
 // prediction and the bisection), fig. 4.13 (time to simulate one second against k0,
 // 1e3 .. 1e8: where implicit wins), the filter's gain and cost, and the stiff 128^2
-// backward-Euler step (k = 1000/L0) with each linear solver. Results: docs/benchmarks.md
-// "## Cloth". Sheet: 1 m x 1 m, N x N vertices, structural + shear + bend springs, two
-// corners pinned, default material unless a row says otherwise.
+// backward-Euler step (k = 1000/L0) with each linear solver. Flags: bench/README.md;
+// results: docs/benchmarks.md "## Cloth". Sheet: 1 m x 1 m, N x N vertices, structural + shear +
+// bend springs, two corners pinned, default material unless a row says otherwise.
 //
 // JSON (names are a contract):
 //   {"threads": int,
 //    "step_time": [{"case", "integrator", "solver", "n", "vertices", "dt", "ms_per_step",
 //                   "cpu_ms_per_step", "iterations", "factorizations", "stable"}],
 //    "filter": {"lambda", "n", "dt_max_unfiltered", "dt_max_filtered", "gain",
-//               "predicted_filtered", "cost_fraction", "step_cost_fraction", "filter_ms", "step_ms"},
+//               "predicted_filtered", "cost_fraction", "step_cost_fraction", "filter_ms",
+//               "step_ms"},
 //    "symplectic": {"n", "springs", "plain_baseline_cpu_ms", "cloth_step_cpu_ms",
 //                   "cloth_step_over_plain", "filtered_step_cpu_ms"},
 //    "dt_max_vs_lambda": [{"lambda", "predicted", "empirical"}],
@@ -30,15 +31,18 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-namespace tomato::app {
+#include "harness/bench_progress.h"
+
+namespace tomato::bench {
 
 struct BenchClothOptions {
-    bool quick = false;          // tiny sizes and few steps: for tests (about a second)
-    std::vector<int> sizes;      // fig. 4.12 N values; empty: 16, 32, 64, 128, 256 (quick: 8, 16)
-    bool stiff = true;           // the stiff 128^2 backward-Euler rows (quick: 16^2)
-    int threads = 0;             // OpenMP threads; 0: leave as is
+    bool quick = false;      // tiny sizes and few steps: for tests (about a second)
+    std::vector<int> sizes;  // fig. 4.12 N values; empty: 16, 32, 64, 128, 256 (quick: 8, 16)
+    bool stiff = true;       // the stiff 128^2 backward-Euler rows (quick: 16^2)
+    int threads = 0;         // OpenMP threads; 0: leave as is
+    ProgressHook progress;   // called before each size, table or k0; empty: none
 };
 
 nlohmann::json benchCloth(const BenchClothOptions& options);
 
-}  // namespace tomato::app
+}  // namespace tomato::bench

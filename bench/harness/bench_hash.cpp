@@ -1,14 +1,15 @@
-#include "app/bench_hash.h"
-
-#include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <ctime>
-#include <limits>
-#include <memory>
+#include "harness/bench_hash.h"
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <functional>
+#include <limits>
+#include <memory>
+
+#include "core/error.h"
 #include "core/rng.h"
 #include "core/timer.h"
 #include "spatial/hierarchical_hash.h"
@@ -16,7 +17,7 @@
 #include "spatial/sorted_cell_list.h"
 #include "spatial/uniform_hash.h"
 
-namespace tomato::app {
+namespace tomato::bench {
 
 using namespace tomato::spatial;
 
@@ -38,7 +39,8 @@ void addGrid(Mesh& m, int n, Real size, const Vec3& centre) {
     const Index base = Index(m.x0.size());
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i)
-            m.x0.push_back(centre + Vec3((Real(i) / n - 0.5) * size, 0, (Real(j) / n - 0.5) * size));
+            m.x0.push_back(centre +
+                           Vec3((Real(i) / n - 0.5) * size, 0, (Real(j) / n - 0.5) * size));
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
             const Index a = base + j * (n + 1) + i;
@@ -67,7 +69,8 @@ struct HashScene {
             for (int y = 0; y < perAxis; ++y)
                 for (int x = 0; x < perAxis; ++x) {
                     p0.push_back(blockMin + spacing * Vec3(x, y, z) +
-                                 rng.uniformVec(Vec3::Constant(-0.1 * spacing), Vec3::Constant(0.1 * spacing)));
+                                 rng.uniformVec(Vec3::Constant(-0.1 * spacing),
+                                                Vec3::Constant(0.1 * spacing)));
                     v.push_back(Vec3(0, -3, 0));
                 }
         p1 = p0;
@@ -75,7 +78,8 @@ struct HashScene {
     void advance(int step) {
         mesh.x0 = mesh.x1;
         if (waving)
-            for (Vec3& x : mesh.x1) x.y() = 0.3 * std::sin(0.7 * step + 0.5 * x.x()) * std::cos(0.4 * x.z());
+            for (Vec3& x : mesh.x1)
+                x.y() = 0.3 * std::sin(0.7 * step + 0.5 * x.x()) * std::cos(0.4 * x.z());
         p0 = p1;
         for (std::size_t i = 0; i < p1.size(); ++i) {
             v[i].y() -= 9.81 * dt;
@@ -103,10 +107,11 @@ HashScene makePlatesScene(Rng& rng, Real smallestPlate) {
     // vertices. A plate of side L has triangles of box edge L/16 (+ 2 epsilon), i.e.
     // class dim = log2(L/16) + 1 (eq. 5.1). With the smallest plate of 2 m its triangles
     // (1/8 m) are in C^p = dim(r = 0.25) = 2^-2 and the others in 2^-1, 2^0, 2^1: one
-    // plate per class. (Round 2 used plates of 1..8 m: C^p then held the two smallest.)
+    // plate per class (with plates of 1..8 m, C^p would hold the two smallest).
     HashScene s;
     s.name = "plates";
-    for (int k = 0; k < 4; ++k) addGrid(s.mesh, 16, smallestPlate * std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
+    for (int k = 0; k < 4; ++k)
+        addGrid(s.mesh, 16, smallestPlate * std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
     s.reset(rng, Vec3(-0.6, 3.5, -0.6), 0.125, 10);
     return s;
 }
@@ -122,7 +127,8 @@ void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& 
         hash.beginStep();
         Index first = 0;
         if (!scene.staticMesh)
-            first = hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, hash.epsilon());
+            first = hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles,
+                                         hash.epsilon());
         else if (k == 0)
             first = hash.addStaticTriangles(scene.mesh.x1, scene.mesh.triangles);
         hash.insertTriangles();
@@ -131,7 +137,9 @@ void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& 
         // Cloth vertices are checked (sec. 5.3.3.2, the thesis' vertex-triangle contacts);
         // the plates are static obstacles: an unmoving vertex of an unmoving mesh has no
         // contact to find, so no simulator would query it.
-        if (scene.waving) hash.collectVertexCandidates(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, first, pairs);
+        if (scene.waving)
+            hash.collectVertexCandidates(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles, first,
+                                         pairs);
         seconds += w.seconds();
         Stopwatch ws;
         hash.build(scene.p1, scene.radius, lists);
@@ -140,7 +148,8 @@ void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& 
 }
 
 template <class MakeHash>
-void bestOf(int repeats, const HashScene& scene, int steps, MakeHash make, double& seconds, double& sph) {
+void bestOf(int repeats, const HashScene& scene, int steps, MakeHash make, double& seconds,
+            double& sph) {
     seconds = sph = std::numeric_limits<double>::infinity();
     for (int r = 0; r < repeats; ++r) {
         auto hash = make();
@@ -151,23 +160,32 @@ void bestOf(int repeats, const HashScene& scene, int steps, MakeHash make, doubl
     }
 }
 
-nlohmann::json runScene(const HashScene& scene, int steps, int repeats) {
+// One case per structure (7 uniform cells, the hierarchical hash) of each scene.
+constexpr int kCasesPerScene = 8;
+
+nlohmann::json runScene(const HashScene& scene, int steps, int repeats,
+                        const std::function<void(std::string)>& next) {
     nlohmann::json j;
     j["name"] = scene.name;
     j["triangles"] = scene.mesh.triangles.size();
     j["vertices"] = scene.mesh.x0.size();
     j["particles"] = scene.p0.size();
     j["steps"] = steps;
+    j["static_mesh"] = scene.staticMesh;
     j["uniform"] = nlohmann::json::array();
     for (int e = -3; e <= 3; ++e) {
         const Real cell = std::ldexp(1.0, e);
+        next(scene.name + " uniform 2^" + std::to_string(e));
         double s = 0, p = 0;
-        bestOf(repeats, scene, steps, [&] { return std::make_unique<UniformHash>(cell); }, s, p);
+        bestOf(
+            repeats, scene, steps, [&] { return std::make_unique<UniformHash>(cell); }, s, p);
         j["uniform"].push_back({{"cell", cell}, {"seconds", s}, {"sph_seconds", p}});
     }
+    next(scene.name + " hierarchical");
     double s = 0, p = 0;
     const HierarchicalHash::Settings settings{.particleRadius = scene.radius};
-    bestOf(repeats, scene, steps, [&] { return std::make_unique<HierarchicalHash>(settings); }, s, p);
+    bestOf(
+        repeats, scene, steps, [&] { return std::make_unique<HierarchicalHash>(settings); }, s, p);
     HierarchicalHash probe(settings);  // one step, to report the classes it chose
     double probeSeconds = 0, probeSph = 0;
     timeScene(scene, probe, 1, probeSeconds, probeSph);
@@ -186,7 +204,8 @@ Vec3Array scalePoints(long n, Real& radius) {
     for (int z = 0; z < side && long(p.size()) < n; ++z)
         for (int y = 0; y < side && long(p.size()) < n; ++y)
             for (int x = 0; x < side && long(p.size()) < n; ++x)
-                p.push_back(a * Vec3(x, y, z) + rng.uniformVec(Vec3::Constant(-0.25 * a), Vec3::Constant(0.25 * a)));
+                p.push_back(a * Vec3(x, y, z) +
+                            rng.uniformVec(Vec3::Constant(-0.25 * a), Vec3::Constant(0.25 * a)));
     std::shuffle(p.begin(), p.end(), rng.engine());
     return p;
 }
@@ -205,24 +224,42 @@ nlohmann::json runScale(long n, const Vec3Array& points, Real radius) {
     const double seconds = again.seconds();
     const std::size_t bytes = search.memoryBytes() + lists.offsets.capacity() * sizeof(Index) +
                               lists.indices.capacity() * sizeof(Index);
-    return {{"n", n},
-            {"structure", search.name()},
-            {"seconds", seconds},
-            {"first_seconds", firstSeconds},
-            {"cpu_seconds", cpu},
-            {"bytes", bytes},
-            {"neighbours_per_particle", double(lists.indices.size()) / double(std::max<long>(n, 1))}};
+    return {
+        {"n", n},
+        {"structure", search.name()},
+        {"seconds", seconds},
+        {"first_seconds", firstSeconds},
+        {"cpu_seconds", cpu},
+        {"bytes", bytes},
+        {"neighbours_per_particle", double(lists.indices.size()) / double(std::max<long>(n, 1))}};
 }
 
 bool wanted(const BenchHashOptions& o, const std::string& s) {
-    return o.structures.empty() || std::find(o.structures.begin(), o.structures.end(), s) != o.structures.end();
+    return o.structures.empty() ||
+           std::find(o.structures.begin(), o.structures.end(), s) != o.structures.end();
 }
 
 }  // namespace
 
 nlohmann::json benchHash(const BenchHashOptions& options) {
-    const int steps = options.steps > 0 ? options.steps : (options.quick ? 2 : 20);
-    const int repeats = options.repeats > 0 ? options.repeats : (options.quick ? 1 : 3);
+    const int steps = options.quick ? 2 : 20;
+    const int repeats = options.quick ? 1 : 3;
+    std::vector<long> sizes = options.scaleSizes;
+    if (sizes.empty())
+        sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000, 1000000};
+    const std::vector<std::string> all = {"hierarchical", "uniform", "cell_list", "nanoflann"};
+    for (const std::string& s : options.structures)
+        if (std::find(all.begin(), all.end(), s) == all.end())
+            throw InputError("bench hash: unknown structure '" + s +
+                             "' (hierarchical, uniform, cell_list, nanoflann)");
+    for (long n : sizes)
+        if (n < 1) throw InputError("bench hash: sizes must be >= 1, got " + std::to_string(n));
+    const int structures = int(std::count_if(
+        all.begin(), all.end(), [&](const std::string& s) { return wanted(options, s); }));
+    const int total = (options.scenes ? 2 * kCasesPerScene : 0) + int(sizes.size()) * structures;
+    auto next = [&](const std::string& label) {
+        if (options.progress) options.progress(label, total);
+    };
     // Every structure of one run uses the same thread count; the caller's is restored.
     struct ThreadCount {
         int saved = omp_get_max_threads();
@@ -234,26 +271,36 @@ nlohmann::json benchHash(const BenchHashOptions& options) {
     out["scenes"] = nlohmann::json::array();
     if (options.scenes) {
         Rng rng(55);
-        out["scenes"].push_back(runScene(makeClothScene(rng), steps, repeats));
+        out["scenes"].push_back(runScene(makeClothScene(rng), steps, repeats, next));
         HashScene plates = makePlatesScene(rng, kSmallestPlate);
-        // The plates are static obstacles; TOMATO_BENCH_HASH_REINSERT=1 re-inserts them
-        // every step as the thesis does (same JSON, for the with/without comparison).
-        const char* reinsert = std::getenv("TOMATO_BENCH_HASH_REINSERT");
-        plates.staticMesh = !(reinsert != nullptr && std::string(reinsert) == "1");
-        out["scenes"].push_back(runScene(plates, steps, repeats));
+        // The plates do not move: a simulator gives them once as a static obstacle. The
+        // thesis re-inserts them every step (reinsert_plates, for the comparison).
+        plates.staticMesh = !options.reinsert_plates;
+        out["scenes"].push_back(runScene(plates, steps, repeats, next));
     }
-    std::vector<long> sizes = options.scaleSizes;
-    if (sizes.empty()) sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000, 1000000};
     out["scale"] = nlohmann::json::array();
     for (long n : sizes) {
         Real radius = 0;
         const Vec3Array points = scalePoints(n, radius);
-        if (wanted(options, "hierarchical")) out["scale"].push_back(runScale<HierarchicalHash>(n, points, radius));
-        if (wanted(options, "uniform")) out["scale"].push_back(runScale<UniformHash>(n, points, radius));
-        if (wanted(options, "cell_list")) out["scale"].push_back(runScale<SortedCellList>(n, points, radius));
-        if (wanted(options, "nanoflann")) out["scale"].push_back(runScale<KdTreeSearch>(n, points, radius));
+        const std::string at = "scale " + countLabel(n) + " ";
+        if (wanted(options, "hierarchical")) {
+            next(at + "hierarchical");
+            out["scale"].push_back(runScale<HierarchicalHash>(n, points, radius));
+        }
+        if (wanted(options, "uniform")) {
+            next(at + "uniform");
+            out["scale"].push_back(runScale<UniformHash>(n, points, radius));
+        }
+        if (wanted(options, "cell_list")) {
+            next(at + "cell_list");
+            out["scale"].push_back(runScale<SortedCellList>(n, points, radius));
+        }
+        if (wanted(options, "nanoflann")) {
+            next(at + "nanoflann");
+            out["scale"].push_back(runScale<KdTreeSearch>(n, points, radius));
+        }
     }
     return out;
 }
 
-}  // namespace tomato::app
+}  // namespace tomato::bench

@@ -1,23 +1,24 @@
-#include "app/bench_sph.h"
+#include "harness/bench_sph.h"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <functional>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/timer.h"
 #include "fluid/fluid.h"
 
-namespace tomato::app {
+namespace tomato::bench {
 namespace {
 
 fluid::SolverKind kindOf(const std::string& name) {
     if (name == "sph") return fluid::SolverKind::SPH;
     if (name == "dfsph") return fluid::SolverKind::DFSPH;
     if (name == "clavet") return fluid::SolverKind::Clavet;
-    if (name == "iisph") return fluid::SolverKind::IISPH;
     throw InputError("bench sph: unknown solver '" + name + "' (sph, dfsph, clavet)");
 }
 
@@ -54,7 +55,9 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
     }
     // XSPH as in the scenes: sph 0.1, dfsph 0.05 (without it DFSPH's Jacobi
     // solves need ~30 sweeps per step on this dam break instead of ~5).
-    fs.xsph = fs.solver == fluid::SolverKind::SPH ? 0.1 : fs.solver == fluid::SolverKind::DFSPH ? 0.05 : 0;
+    fs.xsph = fs.solver == fluid::SolverKind::SPH     ? 0.1
+              : fs.solver == fluid::SolverKind::DFSPH ? 0.05
+                                                      : 0;
     fluid::EmitterSettings e;
     e.min = Vec3(0, 0, 0), e.max = Vec3(a, 2 * a, a), e.spacing = s;
     fluid::Boundary tank;
@@ -64,9 +67,8 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
     fluid::Fluid f(fs, {e}, {tank});
     const Vec3 grav(0, -g, 0);
     Real time = 0;
-    // Warm-up (buffers allocated), then the untimed lead-in.
+    // Warm-up (buffers allocated), untimed.
     f.advance(2 * fs.dt, grav, time), time += 2 * fs.dt;
-    if (o.start > time) f.advance(o.start - time, grav, time), time = o.start;
     // Timed: frames of 1/60 s (or single steps when a step count is asked).
     const Real frame = steps > 0 ? fs.dt : 1.0 / 60;
     const double duration = n > 50000 ? o.large_duration : o.duration;
@@ -91,40 +93,47 @@ nlohmann::json runOne(const BenchSphOptions& o, long n, const std::string& name,
     const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     const double sim = steps > 0 ? steps * fs.dt : duration;
     const double np = f.particleCount();
-    return nlohmann::json{{"solver", name},
-                    {"particles", f.particleCount()},
-                    {"threads", t},
-                    {"steps", count},
-                    {"dt", sim / count},
-                    {"dt_min", dt_min},
-                    {"dt_max", dt_max},
-                    {"start", time - sim},
-                    {"sim_seconds", sim},
-                    {"us_per_particle_step", 1e6 * wall / (np * count)},
-                    {"sim_seconds_per_wall_second", sim / wall},
-                    {"wall_seconds", wall},
-                    {"cpu_seconds", cpu},
-                    {"cpu_us_per_particle_step", 1e6 * cpu / (np * count)},
-                    {"mean_density_error", err_sum / count},
-                    {"max_density_error", err_max},
-                    {"mean_iterations", iter_sum / count},
-                    {"capped_solves", capped},
-                    {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
-                    {"sph_cfl", fs.solver == fluid::SolverKind::SPH && o.fixed_dt == 0 ? o.sph_cfl : 0.0},
-                    {"density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.density_tolerance : 0.0},
-                    {"max_density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.max_density_tolerance : 0.0},
-                    {"neighbour_search", f.neighbourSearchName()},
-                    {"pair_loops", fluid::pairLoopsName(fs)}};
+    return nlohmann::json{
+        {"solver", name},
+        {"particles", f.particleCount()},
+        {"threads", t},
+        {"steps", count},
+        {"dt", sim / count},
+        {"dt_min", dt_min},
+        {"dt_max", dt_max},
+        {"start", time - sim},
+        {"sim_seconds", sim},
+        {"us_per_particle_step", 1e6 * wall / (np * count)},
+        {"sim_seconds_per_wall_second", sim / wall},
+        {"wall_seconds", wall},
+        {"cpu_seconds", cpu},
+        {"cpu_us_per_particle_step", 1e6 * cpu / (np * count)},
+        {"mean_density_error", err_sum / count},
+        {"max_density_error", err_max},
+        {"mean_iterations", iter_sum / count},
+        {"capped_solves", capped},
+        {"sound_speed", fs.solver == fluid::SolverKind::DFSPH ? 0.0 : c},
+        {"sph_cfl", fs.solver == fluid::SolverKind::SPH && o.fixed_dt == 0 ? o.sph_cfl : 0.0},
+        {"density_tolerance", fs.solver == fluid::SolverKind::DFSPH ? fs.density_tolerance : 0.0},
+        {"max_density_tolerance",
+         fs.solver == fluid::SolverKind::DFSPH ? fs.max_density_tolerance : 0.0},
+        {"divergence_tolerance",
+         fs.solver == fluid::SolverKind::DFSPH ? fs.divergence_tolerance : 0.0},
+        {"cfl", fs.solver == fluid::SolverKind::DFSPH && o.fixed_dt == 0 ? o.cfl : 0.0},
+        {"fixed_dt", o.fixed_dt},
+        {"neighbour_search", f.neighbourSearchName()},
+        {"pair_loops", fluid::pairLoopsName(fs)}};
 }
 
-// The matched ladder (issue 5's target): per DFSPH tolerance, WCSPH's sound speed
+// The matched ladder: per DFSPH tolerance, WCSPH's sound speed
 // is searched until its mean density error over the same interval is within
 // match_within of DFSPH's measured one. WCSPH's compression scales about as
 // (vmax / c)^2, so the search is a secant on log(error) against log(c), started
 // from the two measured WCSPH runs closest to the target (the first guess from
 // c = sound_speed_factor and the c^-2 law). Every WCSPH run keeps its own largest
-// stable step for its c (dt = 0.4 h / (c + vmax)): WCSPH is not slowed to lose.
-nlohmann::json matchedLadder(const BenchSphOptions& o, long n, int steps) {
+// stable step for its c (dt = sph_cfl h / (c + vmax)): WCSPH is not slowed to lose.
+nlohmann::json matchedLadder(const BenchSphOptions& o, long n, int steps,
+                             const std::function<void(const std::string&)>& next) {
     struct Probe {
         double c, err;
         nlohmann::json run;
@@ -141,6 +150,9 @@ nlohmann::json matchedLadder(const BenchSphOptions& o, long n, int steps) {
     nlohmann::json levels = nlohmann::json::array();
     for (std::size_t k = 0; k < o.match_tolerances.size(); ++k) {
         const double tol = o.match_tolerances[k];
+        std::ostringstream label;
+        label << "ladder " << countLabel(n) << " tolerance " << tol;
+        next(label.str());
         BenchSphOptions q = o;
         q.density_tolerance = tol;
         if (!o.match_cfls.empty()) q.cfl = o.match_cfls[k];
@@ -152,7 +164,8 @@ nlohmann::json matchedLadder(const BenchSphOptions& o, long n, int steps) {
         for (; searched < o.match_max_runs; ++searched) {
             std::vector<const Probe*> by(probes.size());
             for (std::size_t k = 0; k < probes.size(); ++k) by[k] = &probes[k];
-            std::sort(by.begin(), by.end(), [&](const Probe* x, const Probe* y) { return miss(*x) < miss(*y); });
+            std::sort(by.begin(), by.end(),
+                      [&](const Probe* x, const Probe* y) { return miss(*x) < miss(*y); });
             if (miss(*by[0]) <= o.match_within) break;
             double c;
             if (by.size() < 2 || std::abs(std::log(by[0]->err / by[1]->err)) < 1e-9) {
@@ -211,10 +224,21 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
         throw InputError("bench sph: sound speed factor must be > 0 and cfl in (0, 1]");
     if (!(o.sph_cfl > 0 && o.sph_cfl <= 2))
         throw InputError("bench sph: the sph CFL factor must be in (0, 2]");
+    for (long n : sizes)
+        if (n < 1) throw InputError("bench sph: sizes must be >= 1, got " + std::to_string(n));
+    for (int t : threads)
+        if (t < 1)
+            throw InputError("bench sph: thread counts must be >= 1, got " + std::to_string(t));
+    const bool ladder = !o.match_tolerances.empty();
+    const int total = int(sizes.size()) * (ladder ? int(o.match_tolerances.size())
+                                                  : int(solvers.size() * threads.size()));
+    auto next = [&](const std::string& label) {
+        if (o.progress) o.progress(label, total);
+    };
     const int saved_threads = omp_get_max_threads();
 
     nlohmann::json runs = nlohmann::json::array();
-    if (!o.match_tolerances.empty()) {
+    if (ladder) {
         for (double tol : o.match_tolerances)
             if (!(tol > 0)) throw InputError("bench sph: match tolerances must be > 0");
         if (!o.match_cfls.empty() && o.match_cfls.size() != o.match_tolerances.size())
@@ -223,13 +247,17 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
         for (double cfl : o.match_cfls)
             if (!(cfl > 0)) throw InputError("bench sph: match CFL factors must be > 0");
         nlohmann::json matched = nlohmann::json::array();
-        for (long n : sizes) matched.push_back({{"particles_requested", n}, {"levels", matchedLadder(o, n, steps)}});
+        for (long n : sizes)
+            matched.push_back(
+                {{"particles_requested", n}, {"levels", matchedLadder(o, n, steps, next)}});
         omp_set_num_threads(saved_threads);
         return {{"runs", runs}, {"matched", matched}};
     }
     for (long n : sizes)
         for (const std::string& name : solvers)
             for (int t : threads) {
+                next(name + " " + countLabel(n) + ", " + std::to_string(t) +
+                     (t == 1 ? " thread" : " threads"));
                 omp_set_num_threads(t);
                 runs.push_back(runOne(o, n, name, t, steps));
             }
@@ -237,4 +265,4 @@ nlohmann::json benchSph(const BenchSphOptions& o) {
     return {{"runs", runs}};
 }
 
-}  // namespace tomato::app
+}  // namespace tomato::bench

@@ -1,9 +1,9 @@
 #pragma once
-// The same-run baseline of the symplectic Euler target (issue 3; PEERS.md's 0.63 ms is a
+// The same-run baseline of the symplectic Euler target (a peer's figure comes from a
 // plain driver): the textbook loop on the benchmark sheet, spring forces (eq. 9.7) with
 // projected damping (eq. 9.10) and gravity only; no instability check, no external
 // buffer, pins as a zero inverse mass, one thread. Header-only so that `tomato bench
-// cloth` (src/app/bench_cloth.cpp) and bench/bench_cloth.cpp time exactly the same loop.
+// cloth` (harness/bench_cloth.cpp) and bench/bench_cloth.cpp time exactly the same loop.
 #include <vector>
 
 #include "cloth/cloth_mesh.h"
@@ -11,16 +11,22 @@
 #include "cloth/springs.h"
 #include "core/types.h"
 
-namespace tomato::app {
+namespace tomato::bench {
 
 class PlainClothBaseline {
-public:
+  public:
     // mesh: the sheet; pinned: vertices held fixed; dt: the step.
-    PlainClothBaseline(const cloth::ClothMesh& mesh, const cloth::Material& mat, const std::vector<Index>& pinned,
-                       Real dt, const Vec3& gravity)
-        : masses_(cloth::lumpedMasses(mesh, mat.mass)), x_(mesh.rest), v_(x_.size(), Vec3::Zero()),
-          f_(x_.size()), h_(dt), d_(mat.damping), g_(gravity) {
-        for (const cloth::Spring& s : cloth::buildSprings(mesh, mat)) springs_.push_back({s.i, s.j, s.stiffness, s.rest});
+    PlainClothBaseline(const cloth::ClothMesh& mesh, const cloth::Material& mat,
+                       const std::vector<Index>& pinned, Real dt, const Vec3& gravity)
+        : masses_(cloth::lumpedMasses(mesh, mat.mass)),
+          x_(mesh.rest),
+          v_(x_.size(), Vec3::Zero()),
+          f_(x_.size()),
+          h_(dt),
+          d_(mat.damping),
+          g_(gravity) {
+        for (const cloth::Spring& s : cloth::buildSprings(mesh, mat))
+            springs_.push_back({s.i, s.j, s.stiffness, s.rest});
         inv_m_.resize(masses_.size());
         for (std::size_t i = 0; i < masses_.size(); ++i) inv_m_[i] = 1 / masses_[i];
         for (Index p : pinned) inv_m_[p] = 0;
@@ -51,7 +57,7 @@ public:
 
     const Vec3Array& positions() const { return x_; }
 
-private:
+  private:
     struct S {
         Index i, j;
         Real k, rest;
@@ -63,4 +69,4 @@ private:
     Vec3 g_;
 };
 
-}  // namespace tomato::app
+}  // namespace tomato::bench

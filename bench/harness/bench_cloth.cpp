@@ -1,23 +1,25 @@
-#include "app/bench_cloth.h"
+#include "harness/bench_cloth.h"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <functional>
 #include <memory>
 #include <string>
 
-#include "app/plain_cloth_baseline.h"
 #include "cloth/cloth.h"
 #include "cloth/implicit_integrators.h"
 #include "cloth/linear_solver.h"
 #include "cloth/springs.h"
 #include "cloth/stability.h"
 #include "cloth/velocity_filter.h"
+#include "core/error.h"
 #include "core/timer.h"
+#include "harness/plain_cloth_baseline.h"
 
-namespace tomato::app {
+namespace tomato::bench {
 
 using namespace tomato::cloth;
 using nlohmann::json;
@@ -91,7 +93,7 @@ json stepRow(const std::string& label, const IntegratorSettings& s, int n, Real 
 }
 
 // Same-run baseline for the symplectic Euler target: the plain textbook loop
-// (app/plain_cloth_baseline.h) on the same sheet. CPU ms per step.
+// (harness/plain_cloth_baseline.h) on the same sheet. CPU ms per step.
 Real plainSymplecticMs(int n, int reps) {
     PlainClothBaseline plain(sheet(n), Material{}, twoCorners(n), 1e-5, kGravity);
     for (int k = 0; k < 10; ++k) plain.step();
@@ -107,11 +109,14 @@ Real plainSymplecticMs(int n, int reps) {
 Real explicitDt(const Cloth& cloth) { return std::min<Real>(0.01, 0.9 * cloth.predictedMaxDt()); }
 
 // Fig. 4.12: every integrator at k0 = 1e6.
-void figure412(json& rows, const std::vector<int>& sizes, int steps) {
+void figure412(json& rows, const std::vector<int>& sizes, int steps,
+               const std::function<void(const std::string&)>& next) {
     for (int n : sizes) {
+        next("fig. 4.12 step time " + std::to_string(n) + "^2");
         const Material mat = materialAtK0(n, 1e6);
         std::vector<IntegratorSettings> all;
-        for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::Verlet, IntegratorKind::RK4}) {
+        for (IntegratorKind kind :
+             {IntegratorKind::SymplecticEuler, IntegratorKind::Verlet, IntegratorKind::RK4}) {
             IntegratorSettings s;
             s.kind = kind;
             all.push_back(s);
@@ -119,7 +124,8 @@ void figure412(json& rows, const std::vector<int>& sizes, int steps) {
         IntegratorSettings ffb;
         ffb.filter = 1.0;
         all.push_back(ffb);
-        for (LinearSolverKind solver : {LinearSolverKind::CG, LinearSolverKind::Multigrid, LinearSolverKind::Cholmod}) {
+        for (LinearSolverKind solver :
+             {LinearSolverKind::CG, LinearSolverKind::Multigrid, LinearSolverKind::Cholmod}) {
             IntegratorSettings s;
             s.kind = IntegratorKind::BackwardEuler;
             s.solver = solver;
@@ -162,7 +168,8 @@ void stiffRows(json& rows, int n, bool unit_mass, int steps) {
     choices.push_back({"cholmod_metis_reused_pcg", makeCholmodSolver(reuse)});
     for (Choice& c : choices) {
         LinearSolver* solver = c.solver.get();
-        auto integrator = makeImplicitIntegrator(IntegratorKind::BackwardEuler, forces, std::move(c.solver));
+        auto integrator =
+            makeImplicitIntegrator(IntegratorKind::BackwardEuler, forces, std::move(c.solver));
         ClothState st;
         st.x = mesh.rest;
         st.v.assign(mesh.rest.size(), Vec3::Zero());
@@ -183,10 +190,11 @@ void stiffRows(json& rows, int n, bool unit_mass, int steps) {
         IntegratorSettings s;
         s.kind = IntegratorKind::BackwardEuler;
         const std::string name = c.name;
-        s.solver = name == "cg_multigrid"       ? LinearSolverKind::Multigrid
+        s.solver = name == "cg_multigrid"     ? LinearSolverKind::Multigrid
                    : name.rfind("cg", 0) == 0 ? LinearSolverKind::CG
                                               : LinearSolverKind::Cholmod;
-        json row = stepRow(unit_mass ? "stiff_unit_mass" : "stiff", s, n, 0.01, t, solver->factorizations() - f0);
+        json row = stepRow(unit_mass ? "stiff_unit_mass" : "stiff", s, n, 0.01, t,
+                           solver->factorizations() - f0);
         row["solver"] = c.name;
         rows.push_back(row);
     }
@@ -200,14 +208,26 @@ json benchCloth(const BenchClothOptions& o) {
     out["threads"] = omp_get_max_threads();
     const bool quick = o.quick;
     std::vector<int> sizes = o.sizes;
-    if (sizes.empty()) sizes = quick ? std::vector<int>{8, 16} : std::vector<int>{16, 32, 64, 128, 256};
+    if (sizes.empty())
+        sizes = quick ? std::vector<int>{8, 16} : std::vector<int>{16, 32, 64, 128, 256};
+    for (int n : sizes)
+        if (n < 2)
+            throw InputError("bench cloth: grid sizes must be >= 2, got " + std::to_string(n));
     const int steps = quick ? 3 : 50;
+    const std::vector<Real> k0s =
+        quick ? std::vector<Real>{1e3, 1e6} : std::vector<Real>{1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+    const int total = int(sizes.size()) + (o.stiff ? 2 : 0) + 2 + int(k0s.size());
+    auto next = [&](const std::string& label) {
+        if (o.progress) o.progress(label, total);
+    };
 
     json rows = json::array();
-    figure412(rows, sizes, steps);
+    figure412(rows, sizes, steps, next);
     if (o.stiff) {
         const int n = quick ? 16 : 128;
+        next("stiff " + std::to_string(n) + "^2 backward Euler");
         stiffRows(rows, n, false, quick ? 2 : 10);
+        next("stiff " + std::to_string(n) + "^2 backward Euler, unit mass");
         stiffRows(rows, n, true, quick ? 2 : 10);
     }
     out["step_time"] = rows;
@@ -215,6 +235,7 @@ json benchCloth(const BenchClothOptions& o) {
     // Filter gain on a handkerchief-like sheet (default material, two corners pinned, no
     // gravity in the bisection), and its cost next to a symplectic Euler step at 128^2.
     {
+        next("filter gain and cost");
         const int n = quick ? 8 : 24;
         const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
         const Material mat;
@@ -234,7 +255,8 @@ json benchCloth(const BenchClothOptions& o) {
         for (int round = 0; round < 5; ++round) {
             plain_ms = std::min(plain_ms, plainSymplecticMs(nc, std::max(1, reps / 5)));
             step_ms = std::min(step_ms, timeSteps(cloth, 1e-5, std::max(1, reps / 5)).cpu_ms);
-            filtered_ms = std::min(filtered_ms, timeSteps(filtered_cloth, 1e-5, std::max(1, reps / 5)).cpu_ms);
+            filtered_ms = std::min(filtered_ms,
+                                   timeSteps(filtered_cloth, 1e-5, std::max(1, reps / 5)).cpu_ms);
         }
         out["symplectic"] = {{"n", nc},
                              {"springs", cloth.springs().size()},
@@ -264,6 +286,7 @@ json benchCloth(const BenchClothOptions& o) {
 
     // Fig. 4.9: dt_max against lambda, symplectic Euler, undamped 16^2 sheet.
     {
+        next("fig. 4.9 dt_max against lambda");
         const int n = quick ? 8 : 16;
         const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
         Material mat;
@@ -271,7 +294,8 @@ json benchCloth(const BenchClothOptions& o) {
         EmpiricalOptions eo;
         eo.steps = quick ? 100 : 400;
         json list = json::array();
-        for (Real lambda : quick ? std::vector<Real>{0, 1} : std::vector<Real>{0, 0.25, 0.5, 1, 2, 4, 8}) {
+        for (Real lambda :
+             quick ? std::vector<Real>{0, 1} : std::vector<Real>{0, 0.25, 0.5, 1, 2, 4, 8}) {
             IntegratorSettings s;
             s.filter = lambda;
             const Cloth cloth(mesh, mat, twoCorners(n), s);
@@ -288,7 +312,8 @@ json benchCloth(const BenchClothOptions& o) {
     {
         const int n = quick ? 8 : 32;
         json list = json::array();
-        for (Real k0 : quick ? std::vector<Real>{1e3, 1e6} : std::vector<Real>{1e3, 1e4, 1e5, 1e6, 1e7, 1e8}) {
+        for (Real k0 : k0s) {
+            next("fig. 4.13 k0 = " + countLabel(long(k0)));
             const Material mat = materialAtK0(n, k0);
             std::vector<IntegratorSettings> all(4);
             all[1].filter = 1.0;
@@ -316,4 +341,4 @@ json benchCloth(const BenchClothOptions& o) {
     return out;
 }
 
-}  // namespace tomato::app
+}  // namespace tomato::bench
