@@ -12,9 +12,9 @@
 //              "max_density_error", "mean_iterations", "capped_solves", "sound_speed",
 //              "sph_cfl", "density_tolerance", "max_density_tolerance",
 //              "divergence_tolerance", "cfl", "fixed_dt", "neighbour_search", "pair_loops"}]}
-// A setting that does not apply to the run's solver is reported as 0 (sound_speed for
-// dfsph; sph_cfl but for sph; the tolerances and cfl but for dfsph; cfl and sph_cfl
-// under a fixed dt).
+// A setting that does not apply to the run is reported as 0: sound_speed for dfsph;
+// sph_cfl for clavet and dfsph; the tolerances and cfl for sph and clavet; cfl and
+// sph_cfl under a fixed dt.
 // The timed interval is `duration` simulated seconds from the start of the collapse
 // (after two untimed warm-up steps; "start" is where timing began), `large_duration`
 // for runs over 50,000 particles (so the default 1e5 runs finish in minutes), neighbour
@@ -26,8 +26,8 @@
 // classical acoustic factor (Monaghan 1992); on this dam break WCSPH keeps the same mean
 // density error up to 1.0 and explodes at 1.5, so its cheapest setting for an error, the
 // fair one to compare with, is a large step: default 0.8 (docs/benchmarks.md "## SPH");
-// dfsph runs CFL-adaptive (factor cfl, at most
-// h / vmax) since it has no sound speed to resolve, with density_tolerance as its
+// dfsph runs CFL-adaptive (factor cfl, at most h / vmax) since it has no sound speed to
+// resolve, with density_tolerance as its
 // mean-compression target (with a step count, `steps`, it runs at the fixed step
 // cfl h / vmax instead, so exactly that many steps are timed); fixed_dt > 0
 // overrides both. "capped_solves" counts the DFSPH pressure solves that stopped at
