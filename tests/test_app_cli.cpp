@@ -274,3 +274,134 @@ TEST_F(Cli, FluidStartingOutsideItsTankIsBadInput) {
     EXPECT_NE(r.output.find("outside.tomato:2:"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
 }
+
+// ---- one error contract: bad input exits 2, says where and what to do, writes nothing
+
+namespace {
+
+// Nothing at all under `out`: no folder, or an empty one.
+void expectNothingWritten(const fs::path& out) {
+    if (!fs::exists(out)) return;
+    ASSERT_TRUE(fs::is_directory(out));
+    for (const auto& e : fs::directory_iterator(out)) ADD_FAILURE() << "written: " << e.path();
+}
+
+void expectHas(const std::string& text, const std::string& fragment) {
+    EXPECT_NE(text.find(fragment), std::string::npos) << "no \"" << fragment << "\" in:\n" << text;
+}
+
+}  // namespace
+
+TEST_F(Cli, RunOutIsAnExistingFileIsBadInput) {
+    const fs::path file = dir_ / "afile";
+    std::ofstream(file) << "keep me\n";
+    const Result r = tomato("run " + source("tests/data/scenes/small_sheet.tomato") + " --out " + file.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, file.string());
+    expectHas(r.output, "not a folder");
+    std::ifstream in(file);
+    std::stringstream s;
+    s << in.rdbuf();
+    EXPECT_EQ(s.str(), "keep me\n");
+    // Nothing beside it either (no report.json next to the file).
+    EXPECT_FALSE(fs::exists(dir_ / "report.json"));
+}
+
+TEST_F(Cli, RunOutUnderAFileIsBadInput) {
+    const fs::path file = dir_ / "afile";
+    std::ofstream(file) << "keep me\n";
+    const Result r = tomato("run " + source("tests/data/scenes/small_sheet.tomato") + " --out " + (file / "sub").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, (file / "sub").string());
+    expectHas(r.output, "cannot create the output folder");
+}
+
+namespace {
+// A scene whose cloth "hanky" takes its mesh from tests/data; the `mesh` keyword is at 3:5.
+std::string meshClothScene(const std::string& mesh, const std::string& extra = "") {
+    return "scene \"s\" {\n  cloth \"hanky\" {\n    mesh \"" + source("tests/data/meshes/" + mesh) + "\"" + extra +
+           "\n  }\n}\n";
+}
+}  // namespace
+
+TEST_F(Cli, MeshWithARepeatedVertexIsLocated) {
+    const std::string scene = writeScene("repeat.tomato", meshClothScene("repeated_vertex.obj"));
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, "repeat.tomato:3:5: error:");
+    expectHas(r.output, "cloth \"hanky\"");
+    expectHas(r.output, "repeated_vertex.obj");
+    expectHas(r.output, "triangle 1");
+    expectHas(r.output, "remove");
+    expectNothingWritten(out);
+}
+
+TEST_F(Cli, GarbageMeshIsLocated) {
+    const std::string scene = writeScene("garbage.tomato", meshClothScene("garbage.obj"));
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, "garbage.tomato:3:5: error:");
+    expectHas(r.output, "cloth \"hanky\"");
+    expectHas(r.output, "garbage.obj");
+    expectHas(r.output, "expected");  // what the file should be
+    expectNothingWritten(out);
+}
+
+TEST_F(Cli, UnreadableMeshIsLocated) {
+    const fs::path mesh = dir_ / "locked.obj";
+    std::ofstream(mesh) << "v 0 0 0\nv 1 0 0\nv 1 0 1\nf 1 2 3\n";
+    fs::permissions(mesh, fs::perms::none);
+    if (std::ifstream(mesh).good()) GTEST_SKIP() << "running as root: permissions do not stop reading";
+    const std::string scene =
+        writeScene("locked.tomato", "scene \"s\" {\n  cloth \"hanky\" {\n    mesh \"locked.obj\"\n  }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, "locked.tomato:3:5: error:");
+    expectHas(r.output, "cloth \"hanky\"");
+    expectHas(r.output, "permissions");
+    expectNothingWritten(out);
+}
+
+TEST_F(Cli, PinPastTheMeshIsLocated) {
+    // quad.obj has 4 vertices; the `pin` keyword is at 4:5.
+    const std::string scene = writeScene("pins.tomato", meshClothScene("../scenes/meshes/quad.obj", "\n    pin 0 9"));
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, "pins.tomato:4:5: error:");
+    expectHas(r.output, "cloth \"hanky\"");
+    expectHas(r.output, "quad.obj");
+    expectHas(r.output, "pin index 9");
+    expectHas(r.output, "0..3");
+    expectNothingWritten(out);
+}
+
+TEST_F(Cli, StudyAndStabilityLocateMeshErrorsToo) {
+    const std::string scene = writeScene("repeat.tomato", meshClothScene("repeated_vertex.obj"));
+    for (const char* command : {"study ", "stability "}) {
+        const Result r = tomato(command + scene + " --json");
+        EXPECT_EQ(r.status, 2) << command << r.output;
+        expectHas(r.output, "repeat.tomato:3:5: error: cloth \"hanky\"");
+    }
+}
+
+TEST_F(Cli, BadRunNumbersAndMissingSceneAreBadInput) {
+    const std::string scene = source("tests/data/scenes/small_sheet.tomato");
+    const fs::path out = dir_ / "out";
+    for (const std::string& args : {std::string("--frames 0"), std::string("--frames -3"), std::string("--threads 0")}) {
+        const Result r = tomato("run " + scene + " --out " + out.string() + " " + args);
+        EXPECT_EQ(r.status, 2) << args << ":\n" << r.output;
+        expectHas(r.output, args.substr(0, args.find(' ')));
+        expectHas(r.output, ">= 1");
+        EXPECT_FALSE(fs::exists(out)) << args;
+    }
+    const std::string missing = (dir_ / "no_such_scene.tomato").string();
+    const Result r = tomato("run " + missing + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    expectHas(r.output, missing);
+    expectHas(r.output, "no such file");
+    EXPECT_FALSE(fs::exists(out));
+}

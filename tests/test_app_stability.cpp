@@ -2,6 +2,8 @@
 // of the bisection for symplectic Euler without the filter.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "app/stability_report.h"
 #include "scene/scene_parser.h"
 
@@ -28,4 +30,27 @@ TEST(Stability, ReportMatchesContractAndPredictionHolds) {
         }
     }
     EXPECT_TRUE(checked);
+}
+
+namespace {
+nlohmann::json stabilityJson(int jobs, std::string& err_text) {
+    app::StabilityOptions o;
+    o.scene = std::string(TOMATO_SOURCE_DIR) + "/tests/data/scenes/small_sheet.tomato";
+    o.lambdas = {0, 1};
+    o.steps = 100;
+    o.jobs = jobs;
+    o.progress = false;  // what the command line sets when stderr is not a terminal
+    std::ostringstream out, err;
+    EXPECT_EQ(app::stabilityCommand(o, out, err), 0) << err.str();
+    err_text = err.str();
+    return nlohmann::json::parse(out.str());
+}
+}  // namespace
+
+TEST(Stability, JobsDoNotChangeTheNumbersAndNoProgressOffATerminal) {
+    std::string err1, err2;
+    const auto a = stabilityJson(1, err1), b = stabilityJson(2, err2);
+    EXPECT_EQ(err1, "");
+    EXPECT_EQ(err2, "");
+    EXPECT_EQ(a, b);  // the report holds no timings: all of it must match
 }

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/progress.h"
 #include "app/study.h"
 #include "scene/scene_parser.h"
 
@@ -59,4 +61,58 @@ TEST(Study, ErrorFallsWithDtAndExplicitRunsPastTheLimitAreUnstable) {
             EXPECT_TRUE(run["error"].is_null());
         }
     }
+}
+
+namespace {
+// `tomato study` in process on the small sheet, cut down so that it stays cheap: a
+// three-rung ladder over 0.05 s.
+nlohmann::json studyJson(int jobs, std::string& err_text) {
+    app::StudyCommandOptions o;
+    o.scene = std::string(TOMATO_SOURCE_DIR) + "/tests/data/scenes/small_sheet.tomato";
+    o.study.duration = 0.05;
+    o.study.ladder_low = -2;
+    o.study.ladder_high = 0;
+    o.study.jobs = jobs;
+    o.progress = false;  // what the command line sets when stderr is not a terminal
+    std::ostringstream out, err;
+    EXPECT_EQ(app::studyScene(o, out, err), 0) << err.str();
+    err_text = err.str();
+    return nlohmann::json::parse(out.str());
+}
+}  // namespace
+
+TEST(Study, JobsDoNotChangeTheNumbersAndNoProgressOffATerminal) {
+    std::string err1, err2;
+    const auto a = studyJson(1, err1), b = studyJson(2, err2);
+    EXPECT_EQ(err1, "");
+    EXPECT_EQ(err2, "");
+    EXPECT_EQ(a["dt_anchor"], b["dt_anchor"]);
+    EXPECT_EQ(a["reference"]["dt"], b["reference"]["dt"]);
+    ASSERT_EQ(a["runs"].size(), 30u);  // 10 curves x 3 dts
+    ASSERT_EQ(a["runs"].size(), b["runs"].size());
+    for (std::size_t i = 0; i < a["runs"].size(); ++i) {
+        const auto &x = a["runs"][i], &y = b["runs"][i];
+        for (const char* k : {"integrator", "lambda", "dt", "error", "stable"}) EXPECT_EQ(x[k], y[k]) << i << " " << k;
+    }
+}
+
+TEST(Progress, SilentWhenDisabledAndCountsWhenEnabled) {
+    std::ostringstream off, on;
+    {
+        app::Progress p(off, false, "study", 2);
+        p.advance("a");
+        p.advance("b");
+        p.finish();
+    }
+    EXPECT_EQ(off.str(), "");
+    {
+        app::Progress p(on, true, "study", 2);
+        p.advance("first run");
+        EXPECT_NE(on.str().find("1/2"), std::string::npos) << on.str();
+        EXPECT_NE(on.str().find("first run"), std::string::npos) << on.str();
+        EXPECT_NE(on.str().find("left"), std::string::npos) << on.str();
+        p.advance("second run");
+    }  // the destructor ends the line
+    EXPECT_NE(on.str().find("2/2"), std::string::npos) << on.str();
+    EXPECT_EQ(on.str().back(), '\n');
 }

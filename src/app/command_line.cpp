@@ -7,6 +7,7 @@
 #include "app/bench_hash.h"
 #include "app/bench_sph.h"
 #include "app/commands.h"
+#include "app/parallel_jobs.h"
 #include "app/stability_report.h"
 #include "app/study.h"
 #include "core/error.h"
@@ -40,6 +41,11 @@ int runCommandLine(int argc, char** argv) {
     study->add_option("--cloth", study_opt.cloth, "which cloth (default: the first)");
     study->add_option("--duration", study_opt.study.duration, "simulated seconds (default: the scene's)");
     study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")->check(CLI::PositiveNumber);
+    study_opt.study.jobs = defaultJobs();
+    study->add_option("--jobs", study_opt.study.jobs,
+                      "runs side by side, one thread each (default: all cores); the numbers do not depend on it, "
+                      "the timings share the cores")
+        ->check(CLI::PositiveNumber);
 
     StabilityOptions stab_opt;
     bool stab_json = false;
@@ -49,6 +55,10 @@ int runCommandLine(int argc, char** argv) {
     stability->add_option("--cloth", stab_opt.cloth, "which cloth (default: the first)");
     stability->add_option("--lambda", stab_opt.lambdas, "filter strengths to analyse (default: 0 1)");
     stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")->check(CLI::PositiveNumber);
+    stab_opt.jobs = defaultJobs();
+    stability->add_option("--jobs", stab_opt.jobs,
+                          "bisections side by side, one thread each (default: all cores); the numbers do not depend on it")
+        ->check(CLI::PositiveNumber);
 
     std::string bench_what;
     bool bench_json = false, bench_quick = false;
@@ -132,8 +142,14 @@ int runCommandLine(int argc, char** argv) {
         std::cerr << e.what() << '\n';  // what() starts with "error: "
         return kBadInput;
     }
-    if (*stability) return stabilityCommand(stab_opt, std::cout, std::cerr);
-    if (*study) return studyScene(study_opt, std::cout, std::cerr);
+    if (*stability) {
+        stab_opt.progress = isatty(STDERR_FILENO) != 0;
+        return stabilityCommand(stab_opt, std::cout, std::cerr);
+    }
+    if (*study) {
+        study_opt.progress = isatty(STDERR_FILENO) != 0;
+        return studyScene(study_opt, std::cout, std::cerr);
+    }
     return kBadInput;
 }
 

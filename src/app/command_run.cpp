@@ -1,4 +1,5 @@
 #include <omp.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <iomanip>
@@ -45,19 +46,43 @@ void fillReport(RunReport& report, const World& world, double wall) {
     report.events = world.events();
 }
 
+// The output folder is input too: a path that cannot be a writable folder is refused
+// (exit 2) before anything is simulated or written.
+bool prepareOutputFolder(const std::filesystem::path& dir, std::ostream& err) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const std::string quoted = "\"" + dir.string() + "\"";
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+        err << "error: --out " << quoted
+            << " exists and is not a folder; give a folder path (created if missing), or move the file away\n";
+        return false;
+    }
+    fs::create_directories(dir, ec);
+    if (ec) {
+        err << "error: --out " << quoted << ": cannot create the output folder (" << ec.message()
+            << "); give a folder path you can write to\n";
+        return false;
+    }
+    if (access(dir.c_str(), W_OK | X_OK) != 0) {
+        err << "error: --out " << quoted << ": the output folder is not writable; give a folder you can write to\n";
+        return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     namespace fs = std::filesystem;
     if (opt.threads) {
         if (*opt.threads < 1) {
-            err << "error: --threads must be >= 1, got " << *opt.threads << '\n';
+            err << "error: --threads must be >= 1 (the number of OpenMP threads), got " << *opt.threads << '\n';
             return kBadInput;
         }
         omp_set_num_threads(*opt.threads);
     }
     if (opt.frames && *opt.frames < 1) {
-        err << "error: --frames must be >= 1, got " << *opt.frames << '\n';
+        err << "error: --frames must be >= 1 (the number of frames to simulate), got " << *opt.frames << '\n';
         return kBadInput;
     }
 
@@ -73,12 +98,7 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     const int frames = opt.frames ? std::min(*opt.frames, scene.frameCount()) : scene.frameCount();
 
     const fs::path dir(opt.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) {
-        err << "error: cannot create output folder " << dir.string() << ": " << ec.message() << '\n';
-        return kFailure;
-    }
+    if (!prepareOutputFolder(dir, err)) return kBadInput;
 
     RunReport report;
     report.scene = scene.name;

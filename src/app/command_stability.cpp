@@ -1,8 +1,11 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <sstream>
 
 #include "app/commands.h"
+#include "app/parallel_jobs.h"
+#include "app/progress.h"
 #include "app/stability_report.h"
 #include "cloth/stability.h"
 #include "core/error.h"
@@ -13,10 +16,22 @@ namespace tomato::app {
 
 namespace {
 nlohmann::json num(Real v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// The lambdas asked for, and the cloth's own filter if it has one.
+std::vector<Real> analysedLambdas(const ClothDesc& desc, const StabilityOptions& opt) {
+    std::vector<Real> lambdas = opt.lambdas;
+    if (desc.integrator.filter > 0 &&
+        std::find(lambdas.begin(), lambdas.end(), desc.integrator.filter) == lambdas.end())
+        lambdas.push_back(desc.integrator.filter);
+    return lambdas;
+}
+
 }  // namespace
 
-nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& opt) {
-    cloth::Cloth c = buildCloth(scene, desc);
+nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& opt,
+                               Progress* progress) {
+    const cloth::ClothMesh mesh = buildClothMesh(scene, desc);
+    const cloth::Cloth c = buildCloth(desc, mesh);
     const Real k0 = c.k0();
     nlohmann::json j;
     j["cloth"] = desc.name;
@@ -26,30 +41,53 @@ nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, co
     j["boxerman_dt_max"] = num(cloth::boxermanMaxDt(k0, desc.material.damping / mean_mass));
     j["results"] = nlohmann::json::array();
 
-    std::vector<Real> lambdas = opt.lambdas;
-    if (desc.integrator.filter > 0 &&
-        std::find(lambdas.begin(), lambdas.end(), desc.integrator.filter) == lambdas.end())
-        lambdas.push_back(desc.integrator.filter);
-
+    const std::vector<Real> lambdas = analysedLambdas(desc, opt);
     using cloth::IntegratorKind;
-    const cloth::ClothMesh mesh = buildClothMesh(scene, desc);
-    const std::vector<Index> pins = pinnedVertices(desc, Index(mesh.rest.size()));
+    struct Case {
+        IntegratorKind kind;
+        Real lambda;
+        Real k = 0, empirical = 0;
+    };
+    std::vector<Case> cases;
     for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
                                 IntegratorKind::Verlet, IntegratorKind::RK4})
-        for (Real lambda : lambdas) {
-            const Real k = lambda > 0 ? cloth::largestEigenvalue(c.forceModel(), c.positions(), lambda) : k0;
+        for (Real lambda : lambdas) cases.push_back({kind, lambda});
+
+    const std::vector<Index> pins = pinnedVertices(desc, Index(mesh.rest.size()));
+    // The filtered spectrum depends on lambda only; each is computed once, on one thread
+    // like the jobs, so that it too is the same for any --jobs. Each job has a cloth of
+    // its own: a ForceModel keeps scratch buffers and cannot be shared across threads.
+    std::vector<Real> k_of(lambdas.size(), k0);
+    runJobs(opt.jobs, int(lambdas.size()), [&](int i) {
+        if (lambdas[i] > 0) {
+            const cloth::Cloth own = buildCloth(desc, mesh);
+            k_of[i] = cloth::largestEigenvalue(own.forceModel(), own.positions(), lambdas[i]);
+        }
+    });
+    runJobs(
+        opt.jobs, int(cases.size()),
+        [&](int i) {
+            Case& e = cases[i];
+            e.k = k_of[std::size_t(i) % lambdas.size()];
             cloth::IntegratorSettings s = desc.integrator;
-            s.kind = kind;
-            s.filter = lambda;
+            s.kind = e.kind;
+            s.filter = e.lambda;
             cloth::EmpiricalOptions eo;
             eo.steps = opt.steps;
-            const Real empirical = cloth::empiricalMaxDt(mesh, desc.material, pins, s, eo);
-            j["results"].push_back({{"integrator", std::string(cloth::toString(kind))},
-                                    {"lambda", lambda},
-                                    {"k0", k},
-                                    {"predicted_dt_max", num(cloth::predictedMaxDt(kind, k))},
-                                    {"empirical_dt_max", num(empirical)}});
-        }
+            e.empirical = cloth::empiricalMaxDt(mesh, desc.material, pins, s, eo);
+        },
+        [&](int i) {
+            if (!progress) return;
+            std::ostringstream label;
+            label << cloth::toString(cases[i].kind) << " lambda " << cases[i].lambda;
+            progress->advance(label.str());
+        });
+    for (const Case& e : cases)
+        j["results"].push_back({{"integrator", std::string(cloth::toString(e.kind))},
+                                {"lambda", e.lambda},
+                                {"k0", e.k},
+                                {"predicted_dt_max", num(cloth::predictedMaxDt(e.kind, e.k))},
+                                {"empirical_dt_max", num(e.empirical)}});
     return j;
 }
 
@@ -67,7 +105,15 @@ int stabilityCommand(const StabilityOptions& opt, std::ostream& out, std::ostrea
         }
         for (Real l : opt.lambdas)
             if (!(l >= 0)) throw InputError("--lambda must be >= 0, got " + std::to_string(l));
-        out << stabilityReport(scene, *desc, opt).dump(2) << '\n';
+        if (opt.jobs < 1) throw InputError("--jobs must be >= 1 (the number of runs side by side), got " +
+                                           std::to_string(opt.jobs));
+        const int total = int(4 * analysedLambdas(*desc, opt).size());
+        nlohmann::json report;
+        {
+            Progress progress(err, opt.progress, "stability of cloth \"" + desc->name + "\"", total);
+            report = stabilityReport(scene, *desc, opt, &progress);
+        }
+        out << report.dump(2) << '\n';
         return kOk;
     } catch (const InputError& e) {
         err << e.what() << '\n';

@@ -6,8 +6,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 
 #include "app/commands.h"
+#include "app/parallel_jobs.h"
+#include "app/progress.h"
 #include "app/study.h"
 #include "core/error.h"
 #include "core/timer.h"
@@ -25,13 +28,17 @@ Real rmsDistance(const Vec3Array& a, const Vec3Array& b) {
     return std::sqrt(sum / Real(a.size()));
 }
 
+// The number of runs studyCloth makes, for the progress line: the reference, then per
+// dt of the ladder 4 explicit integrators with and without the filter and 2 implicit.
+int studyRunCount(const StudyOptions& opt) { return 1 + 10 * (opt.ladder_high - opt.ladder_low + 1); }
+
 }  // namespace
 
-StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::IntegratorSettings& settings,
-                       Real duration) {
+StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::ClothMesh& mesh,
+                       const cloth::IntegratorSettings& settings, Real duration) {
     ClothDesc d = desc;
     d.integrator = settings;
-    cloth::Cloth c = buildCloth(scene, d);
+    cloth::Cloth c = buildCloth(d, mesh);
     StudyRun run;
     run.settings = settings;
     const long long n = std::max<long long>(1, std::llround(duration / settings.dt));
@@ -49,10 +56,11 @@ StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const clot
     return run;
 }
 
-StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt) {
+StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt, Progress* progress) {
     StudyResult result;
     result.cloth = desc.name;
     result.duration = opt.duration > 0 ? opt.duration : scene.duration;
+    const cloth::ClothMesh mesh = buildClothMesh(scene, desc);
 
     // The ladder is anchored at the predicted explicit limit, so it spans stable and
     // unstable explicit runs and shows where implicit methods take over.
@@ -61,20 +69,19 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
     probe.filter = 0;
     ClothDesc pd = desc;
     pd.integrator = probe;
-    const Real dt0 = buildCloth(scene, pd).predictedMaxDt();
+    const Real dt0 = buildCloth(pd, mesh).predictedMaxDt();
     result.dt_anchor = dt0;
     std::vector<Real> ladder;
     for (int k = opt.ladder_low; k <= opt.ladder_high; ++k) ladder.push_back(dt0 * std::ldexp(1.0, k));
 
+    // Job 0 is the reference, the longest run, so it starts first; the others are the
+    // ladder in report order.
+    std::vector<cloth::IntegratorSettings> settings;
     cloth::IntegratorSettings ref = desc.integrator;
     ref.kind = cloth::IntegratorKind::RK4;
     ref.filter = 0;
     ref.dt = ladder.front() / opt.reference_divisor;
-    result.reference = simulateCloth(scene, desc, ref, result.duration);
-    if (!result.reference.stable)
-        throw InstabilityError("the RK4 reference run of cloth \"" + desc.name + "\" went unstable at dt = " +
-                               std::to_string(ref.dt) + " s; the scene is too stiff to study");
-
+    settings.push_back(ref);
     using cloth::IntegratorKind;
     const IntegratorKind kinds[] = {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
                                     IntegratorKind::Verlet,       IntegratorKind::RK4,
@@ -90,11 +97,37 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
                 s.kind = kind;
                 s.filter = lambda;
                 s.dt = dt;
-                StudyRun run = simulateCloth(scene, desc, s, result.duration);
-                if (run.stable) run.error = rmsDistance(run.positions, result.reference.positions);
-                run.positions.clear();
-                result.runs.push_back(std::move(run));
+                settings.push_back(s);
             }
+    }
+
+    std::vector<StudyRun> runs(settings.size());
+    runJobs(
+        opt.jobs, int(settings.size()),
+        [&](int i) {
+            runs[i] = simulateCloth(scene, desc, mesh, settings[i], result.duration);
+            if (i == 0 && !runs[0].stable)
+                throw InstabilityError("the RK4 reference run of cloth \"" + desc.name +
+                                       "\" went unstable at dt = " + std::to_string(ref.dt) +
+                                       " s; the scene is too stiff to study");
+        },
+        [&](int i) {
+            if (!progress) return;
+            const auto& s = settings[i];
+            std::ostringstream label;
+            label.precision(3);
+            label << (i == 0 ? "reference " : "") << cloth::toString(s.kind);
+            if (s.filter > 0) label << " lambda " << s.filter;
+            label << " dt " << s.dt;
+            progress->advance(label.str());
+        });
+
+    result.reference = std::move(runs[0]);
+    for (std::size_t i = 1; i < runs.size(); ++i) {
+        StudyRun& run = runs[i];
+        if (run.stable) run.error = rmsDistance(run.positions, result.reference.positions);
+        run.positions.clear();
+        result.runs.push_back(std::move(run));
     }
     return result;
 }
@@ -142,9 +175,14 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
             return kBadInput;
         }
     }
+    if (opt.study.jobs < 1) {
+        err << "error: --jobs must be >= 1 (the number of runs side by side), got " << opt.study.jobs << '\n';
+        return kBadInput;
+    }
     StudyResult result;
     try {
-        result = studyCloth(scene, *desc, opt.study);
+        Progress progress(err, opt.progress, "study of cloth \"" + desc->name + "\"", studyRunCount(opt.study));
+        result = studyCloth(scene, *desc, opt.study, &progress);
     } catch (const InputError& e) {
         err << e.what() << '\n';
         return kBadInput;

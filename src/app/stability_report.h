@@ -17,9 +17,15 @@ struct StabilityOptions {
     std::string cloth;                  // empty: the first cloth
     std::vector<Real> lambdas{0, 1};    // filter strengths to analyse (0 = no filter)
     int steps = 400;                    // steps per bisection trial
+    int jobs = 1;                       // bisections side by side, each on one thread
+    bool progress = false;              // a live progress line on `err` (only on a terminal)
 };
 
-nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& options);
+class Progress;
+
+// `progress`, when given, advances once per bisection (integrator and lambda).
+nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& options,
+                               Progress* progress = nullptr);
 int stabilityCommand(const StabilityOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace tomato::app

@@ -19,6 +19,7 @@ struct StudyOptions {
     int ladder_high = 2;       //   largest stable dt of symplectic Euler
     Real reference_divisor = 16;  // reference dt = smallest ladder dt / divisor
     Real lambda = 1;           // filter strength of the filtered runs
+    int jobs = 1;              // runs side by side, each on one thread (same numbers for any N)
 };
 
 struct StudyRun {
@@ -38,16 +39,22 @@ struct StudyResult {
     std::vector<StudyRun> runs;
 };
 
-// Simulates one cloth alone for `duration` with the given settings.
-StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::IntegratorSettings& settings,
-                       Real duration);
-StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& options);
+class Progress;
+
+// Simulates one cloth alone (its mesh from buildClothMesh) for `duration` with the given
+// settings.
+StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::ClothMesh& mesh,
+                       const cloth::IntegratorSettings& settings, Real duration);
+// The reference and the ladder; `progress`, when given, advances once per run.
+StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& options,
+                       Progress* progress = nullptr);
 nlohmann::json toJson(const StudyResult& result);
 
 struct StudyCommandOptions {
     std::string scene;
     std::string cloth;  // empty: the first cloth
     std::string plot;   // PNG path; empty: no plot
+    bool progress = false;  // a live progress line on `err` (only on a terminal)
     StudyOptions study;
 };
 int studyScene(const StudyCommandOptions& options, std::ostream& out, std::ostream& err);

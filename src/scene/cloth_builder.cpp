@@ -1,27 +1,63 @@
 #include "scene/cloth_builder.h"
 
+#include "core/error.h"
 #include "scene/mesh_import.h"
 
 namespace tomato {
 
+namespace {
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+// What names the cloth's geometry in a message: the cloth, and its mesh file if any.
+std::string subject(const ClothDesc& desc) {
+    std::string s = "cloth " + quoted(desc.name);
+    if (desc.shape == ClothShape::Mesh) s += ", mesh " + quoted(desc.mesh);
+    return s;
+}
+
+// Errors from the cloth and mesh modules know nothing of the scene: put each unlocated
+// diagnostic at `at`, prefixed with what it is about. Located ones are kept as they are.
+[[noreturn]] void rethrowLocated(const InputError& e, const SourceLocation& at, const std::string& prefix) {
+    std::vector<Diagnostic> ds;
+    for (const auto& d : e.diagnostics()) {
+        if (d.where.line > 0)
+            ds.push_back(d);
+        else
+            ds.push_back({at, prefix + ": " + d.message});
+    }
+    throw InputError(ds);
+}
+
+}  // namespace
+
 cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
-    if (desc.shape == ClothShape::Grid)
-        return cloth::makeGrid(desc.grid_nx, desc.grid_ny, desc.size_x, desc.size_y, desc.center);
+    if (desc.shape == ClothShape::Grid) {
+        try {
+            return cloth::makeGrid(desc.grid_nx, desc.grid_ny, desc.size_x, desc.size_y, desc.center);
+        } catch (const InputError& e) {
+            rethrowLocated(e, desc.where.at("grid"), subject(desc));
+        }
+    }
     const std::string path = resolveScenePath(scene, desc.mesh);
+    const SourceLocation& at = desc.where.at("mesh");
     TriangleMesh mesh;
     try {
-        mesh = importMesh(path);
+        mesh = importMesh(path);  // its messages name the file
     } catch (const InputError& e) {
-        // Point at the scene's `mesh` keyword as well as at the file itself.
-        std::vector<Diagnostic> ds;
-        for (const auto& d : e.diagnostics())
-            ds.push_back({desc.where.at("mesh"), "cloth \"" + desc.name + "\": " + d.str()});
-        throw InputError(ds);
+        rethrowLocated(e, at, "cloth " + quoted(desc.name));
     }
     cloth::ClothMesh out;
     out.rest.reserve(mesh.vertices.size());
     for (const Vec3& p : mesh.vertices) out.rest.push_back(desc.scale * p + desc.translate);
     out.triangles = std::move(mesh.triangles);
+    // Checked here rather than first in the Cloth constructor, where the error would no
+    // longer know which file it came from.
+    try {
+        cloth::validate(out);
+    } catch (const InputError& e) {
+        rethrowLocated(e, at, "cloth " + quoted(desc.name) + ", mesh file " + quoted(path));
+    }
     return out;
 }
 
@@ -31,17 +67,16 @@ std::vector<Index> pinnedVertices(const ClothDesc& desc, Index vertex_count) {
         case PinMode::Corners:
             if (desc.shape != ClothShape::Grid)
                 throw InputError({{desc.where.at("pin"),
-                                   "cloth \"" + desc.name +
-                                       "\": `pin corners` needs a grid cloth; list vertex indices for a mesh"}});
+                                   subject(desc) + ": `pin corners` needs a grid cloth; list vertex indices for a mesh"}});
             return cloth::gridCorners(desc.grid_nx, desc.grid_ny);
         case PinMode::Indices: {
             std::vector<Index> out;
             for (int i : desc.pins) {
                 if (i < 0 || i >= vertex_count)
                     throw InputError({{desc.where.at("pin"),
-                                       "cloth \"" + desc.name + "\": pin index " + std::to_string(i) +
+                                       subject(desc) + ": pin index " + std::to_string(i) +
                                            " is out of range, the cloth has " + std::to_string(vertex_count) +
-                                           " vertices (0.." + std::to_string(vertex_count - 1) + ")"}});
+                                           " vertices; use indices 0.." + std::to_string(vertex_count - 1)}});
                 out.push_back(Index(i));
             }
             return out;
@@ -50,11 +85,18 @@ std::vector<Index> pinnedVertices(const ClothDesc& desc, Index vertex_count) {
     return {};
 }
 
-cloth::Cloth buildCloth(const SceneDesc& scene, const ClothDesc& desc) {
-    cloth::ClothMesh mesh = buildClothMesh(scene, desc);
+cloth::Cloth buildCloth(const ClothDesc& desc, cloth::ClothMesh mesh) {
     const auto n = static_cast<Index>(mesh.rest.size());
     std::vector<Index> pins = pinnedVertices(desc, n);
-    return cloth::Cloth(std::move(mesh), desc.material, std::move(pins), desc.integrator);
+    try {
+        return cloth::Cloth(std::move(mesh), desc.material, std::move(pins), desc.integrator);
+    } catch (const InputError& e) {
+        rethrowLocated(e, desc.where.loc, subject(desc));
+    }
+}
+
+cloth::Cloth buildCloth(const SceneDesc& scene, const ClothDesc& desc) {
+    return buildCloth(desc, buildClothMesh(scene, desc));
 }
 
 }  // namespace tomato

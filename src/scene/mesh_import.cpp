@@ -14,8 +14,11 @@ namespace tomato {
 
 namespace {
 
+// The path is in the message, not only in the location, because a builder re-locates
+// the diagnostic at the scene statement that names the file (cloth_builder.cpp,
+// fluid_builder.cpp) and the user still needs to know which file is bad.
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-    throw InputError(std::vector<Diagnostic>{Diagnostic{SourceLocation{path, 0, 0}, what}});
+    throw InputError(std::vector<Diagnostic>{Diagnostic{SourceLocation{}, "mesh file \"" + path + "\": " + what}});
 }
 
 }  // namespace
