@@ -379,10 +379,10 @@ TEST_F(Cli, PinPastTheMeshIsLocated) {
     expectNothingWritten(out);
 }
 
-TEST_F(Cli, StudyAndStabilityLocateMeshErrorsToo) {
+TEST_F(Cli, CheckStudyAndStabilityLocateMeshErrorsToo) {
     const std::string scene = writeScene("repeat.tomato", meshClothScene("repeated_vertex.obj"));
-    for (const char* command : {"study ", "stability "}) {
-        const Result r = tomato(command + scene + " --json");
+    for (const char* command : {"check ", "study --json ", "stability --json "}) {
+        const Result r = tomato(command + scene);
         EXPECT_EQ(r.status, 2) << command << r.output;
         expectHas(r.output, "repeat.tomato:3:5: error: cloth \"hanky\"");
     }

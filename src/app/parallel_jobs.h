@@ -31,7 +31,9 @@ inline void runJobs(int jobs, int count, const std::function<void(int)>& job,
     std::vector<std::exception_ptr> errors(std::size_t(std::max(count, 0)));
     auto worker = [&] {
         omp_set_num_threads(1);
-        for (int i; !failed && (i = next++) < count;) {
+        while (!failed) {
+            const int i = next++;
+            if (i >= count) break;
             try {
                 job(i);
             } catch (...) {
