@@ -295,7 +295,8 @@ void expectHas(const std::string& text, const std::string& fragment) {
 TEST_F(Cli, RunOutIsAnExistingFileIsBadInput) {
     const fs::path file = dir_ / "afile";
     std::ofstream(file) << "keep me\n";
-    const Result r = tomato("run " + source("tests/data/scenes/small_sheet.tomato") + " --out " + file.string());
+    const Result r =
+        tomato("run " + source("tests/data/scenes/small_sheet.tomato") + " --out " + file.string());
     EXPECT_EQ(r.status, 2) << r.output;
     expectHas(r.output, file.string());
     expectHas(r.output, "not a folder");
@@ -310,7 +311,8 @@ TEST_F(Cli, RunOutIsAnExistingFileIsBadInput) {
 TEST_F(Cli, RunOutUnderAFileIsBadInput) {
     const fs::path file = dir_ / "afile";
     std::ofstream(file) << "keep me\n";
-    const Result r = tomato("run " + source("tests/data/scenes/small_sheet.tomato") + " --out " + (file / "sub").string());
+    const Result r = tomato("run " + source("tests/data/scenes/small_sheet.tomato") + " --out " +
+                            (file / "sub").string());
     EXPECT_EQ(r.status, 2) << r.output;
     expectHas(r.output, (file / "sub").string());
     expectHas(r.output, "cannot create the output folder");
@@ -319,8 +321,8 @@ TEST_F(Cli, RunOutUnderAFileIsBadInput) {
 namespace {
 // A scene whose cloth "hanky" takes its mesh from tests/data; the `mesh` keyword is at 3:5.
 std::string meshClothScene(const std::string& mesh, const std::string& extra = "") {
-    return "scene \"s\" {\n  cloth \"hanky\" {\n    mesh \"" + source("tests/data/meshes/" + mesh) + "\"" + extra +
-           "\n  }\n}\n";
+    return "scene \"s\" {\n  cloth \"hanky\" {\n    mesh \"" + source("tests/data/meshes/" + mesh) +
+           "\"" + extra + "\n  }\n}\n";
 }
 }  // namespace
 
@@ -353,9 +355,10 @@ TEST_F(Cli, UnreadableMeshIsLocated) {
     const fs::path mesh = dir_ / "locked.obj";
     std::ofstream(mesh) << "v 0 0 0\nv 1 0 0\nv 1 0 1\nf 1 2 3\n";
     fs::permissions(mesh, fs::perms::none);
-    if (std::ifstream(mesh).good()) GTEST_SKIP() << "running as root: permissions do not stop reading";
-    const std::string scene =
-        writeScene("locked.tomato", "scene \"s\" {\n  cloth \"hanky\" {\n    mesh \"locked.obj\"\n  }\n}\n");
+    if (std::ifstream(mesh).good())
+        GTEST_SKIP() << "running as root: permissions do not stop reading";
+    const std::string scene = writeScene(
+        "locked.tomato", "scene \"s\" {\n  cloth \"hanky\" {\n    mesh \"locked.obj\"\n  }\n}\n");
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + scene + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << r.output;
@@ -367,7 +370,8 @@ TEST_F(Cli, UnreadableMeshIsLocated) {
 
 TEST_F(Cli, PinPastTheMeshIsLocated) {
     // quad.obj has 4 vertices; the `pin` keyword is at 4:5.
-    const std::string scene = writeScene("pins.tomato", meshClothScene("../scenes/meshes/quad.obj", "\n    pin 0 9"));
+    const std::string scene =
+        writeScene("pins.tomato", meshClothScene("../scenes/meshes/quad.obj", "\n    pin 0 9"));
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + scene + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << r.output;
@@ -391,7 +395,8 @@ TEST_F(Cli, CheckStudyAndStabilityLocateMeshErrorsToo) {
 TEST_F(Cli, BadRunNumbersAndMissingSceneAreBadInput) {
     const std::string scene = source("tests/data/scenes/small_sheet.tomato");
     const fs::path out = dir_ / "out";
-    for (const std::string& args : {std::string("--frames 0"), std::string("--frames -3"), std::string("--threads 0")}) {
+    for (const std::string& args :
+         {std::string("--frames 0"), std::string("--frames -3"), std::string("--threads 0")}) {
         const Result r = tomato("run " + scene + " --out " + out.string() + " " + args);
         EXPECT_EQ(r.status, 2) << args << ":\n" << r.output;
         expectHas(r.output, args.substr(0, args.find(' ')));

@@ -92,7 +92,8 @@ TEST(Study, JobsDoNotChangeTheNumbersAndNoProgressOffATerminal) {
     ASSERT_EQ(a["runs"].size(), b["runs"].size());
     for (std::size_t i = 0; i < a["runs"].size(); ++i) {
         const auto &x = a["runs"][i], &y = b["runs"][i];
-        for (const char* k : {"integrator", "lambda", "dt", "error", "stable"}) EXPECT_EQ(x[k], y[k]) << i << " " << k;
+        for (const char* k : {"integrator", "lambda", "dt", "error", "stable"})
+            EXPECT_EQ(x[k], y[k]) << i << " " << k;
     }
 }
 

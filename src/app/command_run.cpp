@@ -54,7 +54,8 @@ bool prepareOutputFolder(const std::filesystem::path& dir, std::ostream& err) {
     const std::string quoted = "\"" + dir.string() + "\"";
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
         err << "error: --out " << quoted
-            << " exists and is not a folder; give a folder path (created if missing), or move the file away\n";
+            << " exists and is not a folder; give a folder path (created if missing), or move the "
+               "file away\n";
         return false;
     }
     fs::create_directories(dir, ec);
@@ -64,7 +65,8 @@ bool prepareOutputFolder(const std::filesystem::path& dir, std::ostream& err) {
         return false;
     }
     if (access(dir.c_str(), W_OK | X_OK) != 0) {
-        err << "error: --out " << quoted << ": the output folder is not writable; give a folder you can write to\n";
+        err << "error: --out " << quoted
+            << ": the output folder is not writable; give a folder you can write to\n";
         return false;
     }
     return true;
@@ -76,13 +78,15 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     namespace fs = std::filesystem;
     if (opt.threads) {
         if (*opt.threads < 1) {
-            err << "error: --threads must be >= 1 (the number of OpenMP threads), got " << *opt.threads << '\n';
+            err << "error: --threads must be >= 1 (the number of OpenMP threads), got "
+                << *opt.threads << '\n';
             return kBadInput;
         }
         omp_set_num_threads(*opt.threads);
     }
     if (opt.frames && *opt.frames < 1) {
-        err << "error: --frames must be >= 1 (the number of frames to simulate), got " << *opt.frames << '\n';
+        err << "error: --frames must be >= 1 (the number of frames to simulate), got "
+            << *opt.frames << '\n';
         return kBadInput;
     }
 

@@ -28,8 +28,8 @@ std::vector<Real> analysedLambdas(const ClothDesc& desc, const StabilityOptions&
 
 }  // namespace
 
-nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& opt,
-                               Progress* progress) {
+nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
+                               const StabilityOptions& opt, Progress* progress) {
     const cloth::ClothMesh mesh = buildClothMesh(scene, desc);
     const cloth::Cloth c = buildCloth(desc, mesh);
     const Real k0 = c.k0();
@@ -105,12 +105,14 @@ int stabilityCommand(const StabilityOptions& opt, std::ostream& out, std::ostrea
         }
         for (Real l : opt.lambdas)
             if (!(l >= 0)) throw InputError("--lambda must be >= 0, got " + std::to_string(l));
-        if (opt.jobs < 1) throw InputError("--jobs must be >= 1 (the number of runs side by side), got " +
-                                           std::to_string(opt.jobs));
+        if (opt.jobs < 1)
+            throw InputError("--jobs must be >= 1 (the number of runs side by side), got " +
+                             std::to_string(opt.jobs));
         const int total = int(4 * analysedLambdas(*desc, opt).size());
         nlohmann::json report;
         {
-            Progress progress(err, opt.progress, "stability of cloth \"" + desc->name + "\"", total);
+            Progress progress(err, opt.progress, "stability of cloth \"" + desc->name + "\"",
+                              total);
             report = stabilityReport(scene, *desc, opt, &progress);
         }
         out << report.dump(2) << '\n';

@@ -30,7 +30,9 @@ Real rmsDistance(const Vec3Array& a, const Vec3Array& b) {
 
 // The number of runs studyCloth makes, for the progress line: the reference, then per
 // dt of the ladder 4 explicit integrators with and without the filter and 2 implicit.
-int studyRunCount(const StudyOptions& opt) { return 1 + 10 * (opt.ladder_high - opt.ladder_low + 1); }
+int studyRunCount(const StudyOptions& opt) {
+    return 1 + 10 * (opt.ladder_high - opt.ladder_low + 1);
+}
 
 }  // namespace
 
@@ -56,7 +58,8 @@ StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const clot
     return run;
 }
 
-StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt, Progress* progress) {
+StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt,
+                       Progress* progress) {
     StudyResult result;
     result.cloth = desc.name;
     result.duration = opt.duration > 0 ? opt.duration : scene.duration;
@@ -176,12 +179,14 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
         }
     }
     if (opt.study.jobs < 1) {
-        err << "error: --jobs must be >= 1 (the number of runs side by side), got " << opt.study.jobs << '\n';
+        err << "error: --jobs must be >= 1 (the number of runs side by side), got "
+            << opt.study.jobs << '\n';
         return kBadInput;
     }
     StudyResult result;
     try {
-        Progress progress(err, opt.progress, "study of cloth \"" + desc->name + "\"", studyRunCount(opt.study));
+        Progress progress(err, opt.progress, "study of cloth \"" + desc->name + "\"",
+                          studyRunCount(opt.study));
         result = studyCloth(scene, *desc, opt.study, &progress);
     } catch (const InputError& e) {
         err << e.what() << '\n';

@@ -11,7 +11,7 @@
 namespace tomato::app {
 
 class Progress {
-public:
+  public:
     Progress(std::ostream& out, bool enabled, std::string what, int total);
     ~Progress();
     Progress(const Progress&) = delete;
@@ -22,7 +22,7 @@ public:
     // Ends the line (once; later calls do nothing).
     void finish();
 
-private:
+  private:
     std::ostream& out_;
     bool enabled_;
     std::string what_;

@@ -24,8 +24,8 @@ struct StabilityOptions {
 class Progress;
 
 // `progress`, when given, advances once per bisection (integrator and lambda).
-nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc, const StabilityOptions& options,
-                               Progress* progress = nullptr);
+nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
+                               const StabilityOptions& options, Progress* progress = nullptr);
 int stabilityCommand(const StabilityOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace tomato::app

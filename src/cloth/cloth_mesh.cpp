@@ -44,25 +44,30 @@ std::vector<Index> gridCorners(int nx, int ny) {
 }
 
 void validate(const ClothMesh& mesh) {
-    if (mesh.rest.empty()) throw InputError("the mesh has no vertices; a cloth needs a triangle mesh");
+    if (mesh.rest.empty())
+        throw InputError("the mesh has no vertices; a cloth needs a triangle mesh");
     const Index n = static_cast<Index>(mesh.rest.size());
     for (const Vec3& p : mesh.rest)
         if (!p.allFinite())
-            throw InputError("a vertex position is not finite (NaN or infinite); fix the mesh file or the cloth's scale");
+            throw InputError(
+                "a vertex position is not finite (NaN or infinite); fix the mesh file or the "
+                "cloth's scale");
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
         for (Index v : tri)
             if (v < 0 || v >= n)
-                throw InputError("triangle " + std::to_string(t) + " (counting from 0) has vertex index " +
-                                 std::to_string(v) + " outside 0.." + std::to_string(n - 1) +
+                throw InputError("triangle " + std::to_string(t) +
+                                 " (counting from 0) has vertex index " + std::to_string(v) +
+                                 " outside 0.." + std::to_string(n - 1) +
                                  "; fix that face's indices in the mesh file");
         if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
             // Triangle numbers count the mesh's faces after triangulation; a repeat also
             // comes from two distinct vertices at one position, which import joins.
-            throw InputError("triangle " + std::to_string(t) + " (counting from 0) uses vertex " +
-                             std::to_string(tri[0] == tri[1] || tri[0] == tri[2] ? tri[0] : tri[1]) +
-                             " twice; remove that degenerate face from the mesh file, or move apart "
-                             "vertices that share a position");
+            throw InputError(
+                "triangle " + std::to_string(t) + " (counting from 0) uses vertex " +
+                std::to_string(tri[0] == tri[1] || tri[0] == tri[2] ? tri[0] : tri[1]) +
+                " twice; remove that degenerate face from the mesh file, or move apart "
+                "vertices that share a position");
     }
 }
 

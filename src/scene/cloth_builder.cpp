@@ -18,7 +18,8 @@ std::string subject(const ClothDesc& desc) {
 
 // Errors from the cloth and mesh modules know nothing of the scene: put each unlocated
 // diagnostic at `at`, prefixed with what it is about. Located ones are kept as they are.
-[[noreturn]] void rethrowLocated(const InputError& e, const SourceLocation& at, const std::string& prefix) {
+[[noreturn]] void rethrowLocated(const InputError& e, const SourceLocation& at,
+                                 const std::string& prefix) {
     std::vector<Diagnostic> ds;
     for (const auto& d : e.diagnostics()) {
         if (d.where.line > 0)
@@ -34,7 +35,8 @@ std::string subject(const ClothDesc& desc) {
 cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
     if (desc.shape == ClothShape::Grid) {
         try {
-            return cloth::makeGrid(desc.grid_nx, desc.grid_ny, desc.size_x, desc.size_y, desc.center);
+            return cloth::makeGrid(desc.grid_nx, desc.grid_ny, desc.size_x, desc.size_y,
+                                   desc.center);
         } catch (const InputError& e) {
             rethrowLocated(e, desc.where.at("grid"), subject(desc));
         }
@@ -66,17 +68,20 @@ std::vector<Index> pinnedVertices(const ClothDesc& desc, Index vertex_count) {
         case PinMode::None: return {};
         case PinMode::Corners:
             if (desc.shape != ClothShape::Grid)
-                throw InputError({{desc.where.at("pin"),
-                                   subject(desc) + ": `pin corners` needs a grid cloth; list vertex indices for a mesh"}});
+                throw InputError(
+                    {{desc.where.at("pin"),
+                      subject(desc) +
+                          ": `pin corners` needs a grid cloth; list vertex indices for a mesh"}});
             return cloth::gridCorners(desc.grid_nx, desc.grid_ny);
         case PinMode::Indices: {
             std::vector<Index> out;
             for (int i : desc.pins) {
                 if (i < 0 || i >= vertex_count)
-                    throw InputError({{desc.where.at("pin"),
-                                       subject(desc) + ": pin index " + std::to_string(i) +
-                                           " is out of range, the cloth has " + std::to_string(vertex_count) +
-                                           " vertices; use indices 0.." + std::to_string(vertex_count - 1)}});
+                    throw InputError(
+                        {{desc.where.at("pin"),
+                          subject(desc) + ": pin index " + std::to_string(i) +
+                              " is out of range, the cloth has " + std::to_string(vertex_count) +
+                              " vertices; use indices 0.." + std::to_string(vertex_count - 1)}});
                 out.push_back(Index(i));
             }
             return out;

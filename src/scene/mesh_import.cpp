@@ -18,7 +18,8 @@ namespace {
 // the diagnostic at the scene statement that names the file (cloth_builder.cpp,
 // fluid_builder.cpp) and the user still needs to know which file is bad.
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-    throw InputError(std::vector<Diagnostic>{Diagnostic{SourceLocation{}, "mesh file \"" + path + "\": " + what}});
+    throw InputError(std::vector<Diagnostic>{
+        Diagnostic{SourceLocation{}, "mesh file \"" + path + "\": " + what}});
 }
 
 }  // namespace
