@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cloth/cloth_mesh.h"
 #include "cloth/cloth_settings.h"
 #include "scene/scene_desc.h"
 
