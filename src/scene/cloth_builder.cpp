@@ -12,7 +12,7 @@ std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 // What names the cloth's geometry in a message: the cloth, and its mesh file if any.
 std::string subject(const ClothDesc& desc) {
     std::string s = "cloth " + quoted(desc.name);
-    if (desc.shape == ClothShape::Mesh) s += ", mesh " + quoted(desc.mesh);
+    if (desc.shape == ClothShape::Mesh) s += ", mesh file " + quoted(desc.mesh);
     return s;
 }
 
