@@ -410,3 +410,13 @@ TEST_F(Cli, BadRunNumbersAndMissingSceneAreBadInput) {
     expectHas(r.output, "no such file");
     EXPECT_FALSE(fs::exists(out));
 }
+
+TEST_F(Cli, JobsBelowOneIsBadInput) {
+    for (const char* command : {"study", "stability"}) {
+        const Result r =
+            tomato(std::string(command) + " " + source("tests/data/scenes/small_sheet.tomato") +
+                   " --json --jobs 0");
+        EXPECT_EQ(r.status, 2) << command << ":\n" << r.output;
+        expectHas(r.output, "--jobs must be >= 1");
+    }
+}

@@ -42,12 +42,10 @@ int runCommandLine(int argc, char** argv) {
     study->add_option("--duration", study_opt.study.duration, "simulated seconds (default: the scene's)");
     study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")->check(CLI::PositiveNumber);
     study_opt.study.jobs = defaultJobs();
-    study
-        ->add_option("--jobs", study_opt.study.jobs,
-                     "runs side by side, one thread each (default: all cores); the numbers do not "
-                     "depend on it, "
-                     "the timings share the cores")
-        ->check(CLI::PositiveNumber);
+    // --jobs below 1 is refused by the command itself, with a message that says why.
+    study->add_option("--jobs", study_opt.study.jobs,
+                      "runs side by side, one thread each (default: all cores); the numbers do not "
+                      "depend on it, the timings share the cores");
 
     StabilityOptions stab_opt;
     bool stab_json = false;
@@ -58,11 +56,9 @@ int runCommandLine(int argc, char** argv) {
     stability->add_option("--lambda", stab_opt.lambdas, "filter strengths to analyse (default: 0 1)");
     stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")->check(CLI::PositiveNumber);
     stab_opt.jobs = defaultJobs();
-    stability
-        ->add_option("--jobs", stab_opt.jobs,
-                     "bisections side by side, one thread each (default: all cores); the numbers "
-                     "do not depend on it")
-        ->check(CLI::PositiveNumber);
+    stability->add_option("--jobs", stab_opt.jobs,
+                          "bisections side by side, one thread each (default: all cores); the "
+                          "numbers do not depend on it");
 
     std::string bench_what;
     bool bench_json = false, bench_quick = false;

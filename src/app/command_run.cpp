@@ -51,7 +51,8 @@ void fillReport(RunReport& report, const World& world, double wall) {
 bool prepareOutputFolder(const std::filesystem::path& dir, std::ostream& err) {
     namespace fs = std::filesystem;
     std::error_code ec;
-    const std::string quoted = "\"" + dir.string() + "\"";
+    const std::string path = dir.string();
+    const auto quoted = std::quoted(path);  // refers to `path`, which must outlive it
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
         err << "error: --out " << quoted
             << " exists and is not a folder; give a folder path (created if missing), or move the "
