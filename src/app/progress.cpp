@@ -25,20 +25,31 @@ Progress::~Progress() {
 }
 
 void Progress::advance(std::string label) {
+    std::lock_guard lock(mutex_);
     ++count_;
+    show(label, count_ - 1);
+}
+
+void Progress::done(std::string label) {
+    std::lock_guard lock(mutex_);
+    ++count_;
+    show(label, count_);
+}
+
+void Progress::show(const std::string& label, int finished) {
     if (!enabled_) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     std::string line =
         what_ + ": " + std::to_string(count_) + "/" + std::to_string(total_) + " " + label;
-    const int done = count_ - 1;
-    if (done > 0 && total_ > done)
-        line += "  " + formatDuration(elapsed / done * (total_ - done)) + " left";
+    if (finished > 0 && total_ > finished)
+        line += "  " + formatDuration(elapsed / finished * (total_ - finished)) + " left";
     draw(line);
 }
 
 void Progress::finish() {
-    if (!enabled_) return;
+    std::lock_guard lock(mutex_);
+    if (!enabled_ || !open_) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     draw(what_ + ": " + std::to_string(count_) + "/" + std::to_string(total_) + " done in " +
