@@ -53,7 +53,9 @@ YY_DECL;
 #define S ctx.scene
 #define C ctx.cloth()
 #define F ctx.fluid()
+#define FS ctx.fluid().settings
 #define E ctx.emitter()
+#define ES ctx.emitter().settings
 #define O ctx.obstacle()
 #define OUT ctx.output()
 using tomato::Vec3;
@@ -115,6 +117,14 @@ using tomato::Vec3;
 %token <std::string> SURFACE_TENSION "surface_tension"
 %token <std::string> CFL "cfl"
 %token <std::string> XSPH "xsph"
+%token <std::string> NEAR_STIFFNESS "near_stiffness"
+%token <std::string> MIN_DT "min_dt"
+%token <std::string> WALL_FRICTION "wall_friction"
+%token <std::string> DENSITY_TOLERANCE "density_tolerance"
+%token <std::string> DIVERGENCE_TOLERANCE "divergence_tolerance"
+%token <std::string> MAX_DENSITY_TOLERANCE "max_density_tolerance"
+%token <std::string> MAX_ITERATIONS "max_iterations"
+%token <std::string> REORDER_INTERVAL "reorder_interval"
 %token <std::string> BOX "box"
 %token <std::string> INSIDE "inside"
 %token <std::string> PLANE "plane"
@@ -235,14 +245,22 @@ fluid_stmt:
   | sphere_head sphere_opts
   | nozzle_head nozzle_opts
   | "solver" word               { if (KEY(F, "solver", @1)) ctx.setFluidSolver($2, @2); }
-  | "rest_density" num          { if (KEY(F, "rest_density", @1)) F.rest_density = $2; }
-  | "stiffness" num             { if (KEY(F, "stiffness", @1)) F.stiffness = $2; }
-  | "viscosity" num             { if (KEY(F, "viscosity", @1)) F.viscosity = $2; }
-  | "surface_tension" num       { if (KEY(F, "surface_tension", @1)) F.surface_tension = $2; }
-  | "radius" num                { if (KEY(F, "radius", @1)) F.radius = $2; }
-  | "dt" num                    { if (KEY(F, "dt", @1)) F.dt = $2; }
-  | "cfl" num                   { if (KEY(F, "cfl", @1)) F.cfl = $2; }
-  | "xsph" num                  { if (KEY(F, "xsph", @1)) F.xsph = $2; }
+  | "rest_density" num          { if (KEY(F, "rest_density", @1)) FS.rest_density = $2; }
+  | "stiffness" num             { if (KEY(F, "stiffness", @1)) FS.stiffness = $2; }
+  | "near_stiffness" num        { if (KEY(F, "near_stiffness", @1)) FS.near_stiffness = $2; }
+  | "viscosity" num             { if (KEY(F, "viscosity", @1)) FS.viscosity = $2; }
+  | "surface_tension" num       { if (KEY(F, "surface_tension", @1)) FS.surface_tension = $2; }
+  | "radius" num                { if (KEY(F, "radius", @1)) FS.radius = $2; }
+  | "dt" num                    { if (KEY(F, "dt", @1)) FS.dt = $2; }
+  | "cfl" num                   { if (KEY(F, "cfl", @1)) FS.cfl = $2; }
+  | "min_dt" num                { if (KEY(F, "min_dt", @1)) FS.min_dt = $2; }
+  | "xsph" num                  { if (KEY(F, "xsph", @1)) FS.xsph = $2; }
+  | "wall_friction" num         { if (KEY(F, "wall_friction", @1)) FS.wall_friction = $2; }
+  | "density_tolerance" num     { if (KEY(F, "density_tolerance", @1)) FS.density_tolerance = $2; }
+  | "divergence_tolerance" num  { if (KEY(F, "divergence_tolerance", @1)) FS.divergence_tolerance = $2; }
+  | "max_density_tolerance" num { if (KEY(F, "max_density_tolerance", @1)) FS.max_density_tolerance = $2; }
+  | "max_iterations" int        { if (KEY(F, "max_iterations", @1)) FS.max_iterations = $2; }
+  | "reorder_interval" int      { if (KEY(F, "reorder_interval", @1)) FS.reorder_interval = $2; }
   | unknown
   | error
   ;
@@ -251,31 +269,31 @@ sphere_head: "sphere"           { ctx.beginEmitter(tomato::EmitterKind::Sphere, 
 nozzle_head: "nozzle"           { ctx.beginEmitter(tomato::EmitterKind::Nozzle, @1); } ;
 block_opts: %empty | block_opts block_opt ;
 block_opt:
-    "min" vec3                  { if (KEY(E, "min", @1)) E.min = $2; }
-  | "max" vec3                  { if (KEY(E, "max", @1)) E.max = $2; }
+    "min" vec3                  { if (KEY(E, "min", @1)) ES.min = $2; }
+  | "max" vec3                  { if (KEY(E, "max", @1)) ES.max = $2; }
   | spacing_opt
   | velocity_opt
   ;
 sphere_opts: %empty | sphere_opts sphere_opt ;
 sphere_opt:
-    "center" vec3               { if (KEY(E, "center", @1)) E.center = $2; }
+    "center" vec3               { if (KEY(E, "center", @1)) ES.center = $2; }
   | radius_opt
   | spacing_opt
   | velocity_opt
   ;
 nozzle_opts: %empty | nozzle_opts nozzle_opt ;
 nozzle_opt:
-    "at" vec3                   { if (KEY(E, "at", @1)) E.center = $2; }
-  | "direction" vec3            { if (KEY(E, "direction", @1)) E.direction = $2; }
-  | "speed" num                 { if (KEY(E, "speed", @1)) E.speed = $2; }
-  | "from" num                  { if (KEY(E, "from", @1)) E.from = $2; }
-  | "to" num                    { if (KEY(E, "to", @1)) E.to = $2; }
+    "at" vec3                   { if (KEY(E, "at", @1)) ES.center = $2; }
+  | "direction" vec3            { if (KEY(E, "direction", @1)) ES.direction = $2; }
+  | "speed" num                 { if (KEY(E, "speed", @1)) ES.speed = $2; }
+  | "from" num                  { if (KEY(E, "from", @1)) ES.from = $2; }
+  | "to" num                    { if (KEY(E, "to", @1)) ES.to = $2; }
   | radius_opt
   | spacing_opt
   ;
-radius_opt:   "radius" num      { if (KEY(E, "radius", @1)) E.radius = $2; } ;
-spacing_opt:  "spacing" num     { if (KEY(E, "spacing", @1)) E.spacing = $2; } ;
-velocity_opt: "velocity" vec3   { if (KEY(E, "velocity", @1)) E.velocity = $2; } ;
+radius_opt:   "radius" num      { if (KEY(E, "radius", @1)) ES.radius = $2; } ;
+spacing_opt:  "spacing" num     { if (KEY(E, "spacing", @1)) ES.spacing = $2; } ;
+velocity_opt: "velocity" vec3   { if (KEY(E, "velocity", @1)) ES.velocity = $2; } ;
 
 // ---- obstacle ---------------------------------------------------------------------
 obstacle_body: %empty | obstacle_body obstacle_stmt ;
@@ -400,6 +418,14 @@ kw:
   | "surface_tension" { $$ = std::move($1); }
   | "cfl" { $$ = std::move($1); }
   | "xsph" { $$ = std::move($1); }
+  | "near_stiffness" { $$ = std::move($1); }
+  | "min_dt" { $$ = std::move($1); }
+  | "wall_friction" { $$ = std::move($1); }
+  | "density_tolerance" { $$ = std::move($1); }
+  | "divergence_tolerance" { $$ = std::move($1); }
+  | "max_density_tolerance" { $$ = std::move($1); }
+  | "max_iterations" { $$ = std::move($1); }
+  | "reorder_interval" { $$ = std::move($1); }
   | "box" { $$ = std::move($1); }
   | "inside" { $$ = std::move($1); }
   | "plane" { $$ = std::move($1); }
@@ -480,6 +506,14 @@ int keywordToken(std::string_view word) {
         {"surface_tension", SceneParser::token::TOK_SURFACE_TENSION},
         {"cfl", SceneParser::token::TOK_CFL},
         {"xsph", SceneParser::token::TOK_XSPH},
+        {"near_stiffness", SceneParser::token::TOK_NEAR_STIFFNESS},
+        {"min_dt", SceneParser::token::TOK_MIN_DT},
+        {"wall_friction", SceneParser::token::TOK_WALL_FRICTION},
+        {"density_tolerance", SceneParser::token::TOK_DENSITY_TOLERANCE},
+        {"divergence_tolerance", SceneParser::token::TOK_DIVERGENCE_TOLERANCE},
+        {"max_density_tolerance", SceneParser::token::TOK_MAX_DENSITY_TOLERANCE},
+        {"max_iterations", SceneParser::token::TOK_MAX_ITERATIONS},
+        {"reorder_interval", SceneParser::token::TOK_REORDER_INTERVAL},
         {"box", SceneParser::token::TOK_BOX},
         {"inside", SceneParser::token::TOK_INSIDE},
         {"plane", SceneParser::token::TOK_PLANE},

@@ -23,6 +23,7 @@ FluidSettings settingsFor(SolverKind kind) {
     s.name = "water";
     s.solver = kind;
     s.radius = 2 * kSpacing;
+    s.stiffness = 1000;
     s.viscosity = 0.05;
     s.wall_friction = 20;
     if (kind == SolverKind::SPH) s.stiffness = 1000, s.dt = 0.0005, s.xsph = 0.1;
@@ -426,7 +427,8 @@ TEST(FluidErrors, BadSettingsAreInputErrors) {
     FluidSettings s = settingsFor(SolverKind::SPH);
     s.radius = -1;
     EXPECT_THROW(Fluid(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {}), InputError);
-    s = settingsFor(SolverKind::IISPH);
+    s = settingsFor(SolverKind::SPH);
+    s.max_iterations = 0;
     EXPECT_THROW(Fluid(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {}), InputError);
     EmitterSettings a = block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1)), b = a;
     b.spacing = 0.01;

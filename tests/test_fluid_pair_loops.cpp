@@ -158,6 +158,7 @@ TEST(FluidPairLoops, DfsphRunsAgreeAcrossVersions) {
     if (loops.size() == 1) GTEST_SKIP() << "this processor runs only the portable loops";
     FluidSettings s;
     s.solver = SolverKind::DFSPH;
+    s.stiffness = 1000;
     s.radius = 0.04, s.viscosity = 0.05, s.xsph = 0.1, s.wall_friction = 20;
     const Real spacing = 0.02;
     Boundary tank;

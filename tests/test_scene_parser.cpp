@@ -22,9 +22,10 @@ namespace {
 const std::string kRoot = TOMATO_SOURCE_DIR;
 const std::string kData = kRoot + "/tests/data/scenes";
 
-std::vector<Diagnostic> errorsOf(const std::string& text, const std::string& file = "t.tomato") {
+std::vector<Diagnostic> errorsOf(const std::string& text, const std::string& file = "t.tomato",
+                                 const SceneParseOptions& options = {}) {
     try {
-        parseSceneString(text, file);
+        parseSceneString(text, file, options);
     } catch (const InputError& e) {
         return e.diagnostics();
     }
@@ -38,8 +39,9 @@ std::string dump(const std::vector<Diagnostic>& ds) {
 }
 
 // Exactly one diagnostic, at line:col, whose message contains `part`.
-void expectOne(const std::string& text, int line, int col, const std::string& part) {
-    const auto ds = errorsOf(text);
+void expectOne(const std::string& text, int line, int col, const std::string& part,
+               const SceneParseOptions& options = {}) {
+    const auto ds = errorsOf(text, "t.tomato", options);
     ASSERT_EQ(ds.size(), 1u) << text << "\n" << dump(ds);
     EXPECT_EQ(ds[0].where.line, line) << dump(ds);
     EXPECT_EQ(ds[0].where.column, col) << dump(ds);
@@ -48,12 +50,21 @@ void expectOne(const std::string& text, int line, int col, const std::string& pa
 
 const char* kMinimal = "scene \"m\" { cloth \"c\" { grid 4 4 } }";
 
+// The reference scenes use statements this build cannot honour yet (png, maps, ...):
+// parse them as an editor would, keeping those statements.
+SceneParseOptions keepUnavailable() {
+    SceneParseOptions o;
+    o.accept_unavailable = true;
+    return o;
+}
+const SceneParseOptions kKeepUnavailable = keepUnavailable();
+
 }  // namespace
 
 // ---- constructs ------------------------------------------------------------------------
 
 TEST(SceneParser, EveryConstructOfTheReferenceScene) {
-    const SceneDesc s = parseSceneFile(kData + "/everything.tomato");
+    const SceneDesc s = parseSceneFile(kData + "/everything.tomato", kKeepUnavailable);
     EXPECT_EQ(s.name, "everything");
     EXPECT_EQ(s.source_file, kData + "/everything.tomato");
     EXPECT_DOUBLE_EQ(s.duration, 2.5);
@@ -100,16 +111,27 @@ TEST(SceneParser, EveryConstructOfTheReferenceScene) {
 
     ASSERT_EQ(s.fluids.size(), 1u);
     const FluidDesc& jet = s.fluids[0];
-    EXPECT_EQ(jet.solver, FluidSolverKind::IISPH);
-    EXPECT_DOUBLE_EQ(jet.rest_density, 998.2);
-    EXPECT_DOUBLE_EQ(jet.stiffness, 7);
-    EXPECT_DOUBLE_EQ(jet.viscosity, 1e-3);
-    EXPECT_DOUBLE_EQ(jet.surface_tension, 0.07);
-    EXPECT_DOUBLE_EQ(jet.radius, 0.03);
-    EXPECT_DOUBLE_EQ(jet.cfl, 0.4);
-    EXPECT_DOUBLE_EQ(jet.xsph, 0.1);
+    EXPECT_EQ(jet.name, "jet");
+    EXPECT_EQ(jet.settings.name, "jet");  // kept in step with the fluid's name
+    const fluid::FluidSettings& js = jet.settings;
+    EXPECT_EQ(js.solver, fluid::SolverKind::SPH);
+    EXPECT_DOUBLE_EQ(js.rest_density, 998.2);
+    EXPECT_DOUBLE_EQ(js.stiffness, 7);
+    EXPECT_DOUBLE_EQ(js.near_stiffness, 12);
+    EXPECT_DOUBLE_EQ(js.viscosity, 1e-3);
+    EXPECT_DOUBLE_EQ(js.surface_tension, 0.07);
+    EXPECT_DOUBLE_EQ(js.radius, 0.03);
+    EXPECT_DOUBLE_EQ(js.cfl, 0.4);
+    EXPECT_DOUBLE_EQ(js.min_dt, 1e-7);
+    EXPECT_DOUBLE_EQ(js.xsph, 0.1);
+    EXPECT_DOUBLE_EQ(js.wall_friction, 5);
+    EXPECT_DOUBLE_EQ(js.density_tolerance, 1e-4);
+    EXPECT_DOUBLE_EQ(js.divergence_tolerance, 2e-3);
+    EXPECT_DOUBLE_EQ(js.max_density_tolerance, 0.01);
+    EXPECT_EQ(js.max_iterations, 50);
+    EXPECT_EQ(js.reorder_interval, 0);
     ASSERT_EQ(jet.emitters.size(), 2u);
-    const EmitterDesc& nozzle = jet.emitters[0];
+    const fluid::EmitterSettings& nozzle = jet.emitters[0].settings;
     EXPECT_EQ(nozzle.kind, EmitterKind::Nozzle);
     EXPECT_EQ(nozzle.center, Vec3(0, 1.8, 0));
     EXPECT_EQ(nozzle.direction, Vec3(0, -1, 0));
@@ -118,7 +140,7 @@ TEST(SceneParser, EveryConstructOfTheReferenceScene) {
     EXPECT_DOUBLE_EQ(nozzle.from, 0.5);
     EXPECT_DOUBLE_EQ(nozzle.to, 2.5);
     EXPECT_DOUBLE_EQ(nozzle.spacing, 0.005);
-    const EmitterDesc& sphere = jet.emitters[1];
+    const fluid::EmitterSettings& sphere = jet.emitters[1].settings;
     EXPECT_EQ(sphere.kind, EmitterKind::Sphere);
     EXPECT_EQ(sphere.center, Vec3(0.5, 1, 0));
     EXPECT_DOUBLE_EQ(sphere.radius, 0.1);
@@ -169,11 +191,11 @@ TEST(SceneParser, EveryConstructOfTheReferenceScene) {
 }
 
 TEST(SceneParser, TheDesignSketchParses) {
-    const SceneDesc s = parseSceneFile(kData + "/handkerchief.tomato");
+    const SceneDesc s = parseSceneFile(kData + "/handkerchief.tomato", kKeepUnavailable);
     EXPECT_EQ(s.cloths.at(0).pin_mode, PinMode::Corners);
     EXPECT_DOUBLE_EQ(s.cloths.at(0).integrator.filter, 1.0);
-    EXPECT_EQ(s.fluids.at(0).emitters.at(0).kind, EmitterKind::Block);
-    EXPECT_EQ(s.fluids.at(0).emitters.at(0).min, Vec3(-0.1, 1.2, -0.1));
+    EXPECT_EQ(s.fluids.at(0).emitters.at(0).settings.kind, EmitterKind::Block);
+    EXPECT_EQ(s.fluids.at(0).emitters.at(0).settings.min, Vec3(-0.1, 1.2, -0.1));
     EXPECT_EQ(s.obstacles.at(1).normal, Vec3(0, 1, 0));
     EXPECT_TRUE(s.output.obj && s.output.ply && s.output.png && s.output.rib && s.output.surface);
     EXPECT_TRUE(s.output.visibility);
@@ -194,6 +216,19 @@ TEST(SceneParser, DefaultsWhenAKeywordIsLeftOut) {
     EXPECT_EQ(s.cloths[0].material, c.material);
     EXPECT_EQ(s.cloths[0].integrator, c.integrator);
     EXPECT_EQ(s.source_file, "");
+    // A fluid left without settings gets fluid::FluidSettings' defaults, the one set
+    // the language and the fluid module share.
+    const SceneDesc f = parseSceneString("scene \"m\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 } }");
+    fluid::FluidSettings fd;
+    fd.name = "w";
+    EXPECT_EQ(f.fluids[0].settings, fd);
+    EXPECT_EQ(f.fluids[0].emitters[0].settings.spacing, fluid::EmitterSettings{}.spacing);
+    // The values the scene language has always documented.
+    EXPECT_EQ(fd.solver, fluid::SolverKind::SPH);
+    EXPECT_EQ(fd.stiffness, 20);
+    EXPECT_EQ(fd.radius, 0.04);
+    EXPECT_EQ(fd.viscosity, 0.05);
+    EXPECT_EQ(fd.dt, 0.0005);
     // An empty output block turns everything off.
     const SceneDesc off = parseSceneString("scene \"m\" { output { } }");
     EXPECT_FALSE(off.output.obj || off.output.ply || off.output.png);
@@ -240,12 +275,12 @@ TEST(SceneParser, FluidRadiusAfterASphereEmitterBelongsToTheEmitter) {
     // Documented: emitter options are read greedily.
     const SceneDesc s = parseSceneString(
         "scene \"f\" { fluid \"w\" { radius 0.05 sphere center 0 0 0 radius 0.2 } }");
-    EXPECT_DOUBLE_EQ(s.fluids[0].radius, 0.05);
-    EXPECT_DOUBLE_EQ(s.fluids[0].emitters[0].radius, 0.2);
+    EXPECT_DOUBLE_EQ(s.fluids[0].settings.radius, 0.05);
+    EXPECT_DOUBLE_EQ(s.fluids[0].emitters[0].settings.radius, 0.2);
     // After a block emitter (which takes no radius) it is the fluid's again.
     const SceneDesc b = parseSceneString(
         "scene \"f\" { fluid \"w\" { block min 0 0 0 max 1 1 1 spacing 0.1 radius 0.3 } }");
-    EXPECT_DOUBLE_EQ(b.fluids[0].radius, 0.3);
+    EXPECT_DOUBLE_EQ(b.fluids[0].settings.radius, 0.3);
     expectOne("scene \"f\" { fluid \"w\" { sphere center 0 0 0 radius 0.2 radius 0.04 } }", 1, 56,
               "'radius' given twice in this block (first at 1:45)");
 }
@@ -397,11 +432,11 @@ TEST(SceneParserErrors, MessagesForEachClass) {
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 on_instability panic } }", 1, 49,
               "unknown on_instability reaction 'panic', expected stop, halve_dt or implicit");
     expectOne("scene \"x\" { fluid \"w\" { solver flip sphere center 0 0 0 radius 1 } }", 1, 32,
-              "unknown fluid solver 'flip', expected sph, clavet, dfsph or iisph");
+              "unknown fluid solver 'flip', expected sph, clavet or dfsph");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 pin some } }", 1, 38,
               "unknown pin mode 'some', expected corners, none or vertex indices");
     expectOne("scene \"x\" { output { visibility maybe } }", 1, 33,
-              "unknown visibility setting 'maybe', expected on or off");
+              "unknown visibility setting 'maybe', expected on or off", kKeepUnavailable);
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 mesh \"meshes/quad.obj\" } }", 1, 34,
               "a cloth is a grid or a mesh, not both (grid at 1:25)");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 scale 2 } }", 1, 34,
@@ -424,7 +459,8 @@ TEST(SceneParserErrors, MessagesForEachClass) {
               "pin corners needs a grid cloth");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 size 0 1 } }", 1, 34, "size x must be > 0, got 0");
     expectOne("scene \"x\" { duration 0 }", 1, 13, "duration must be > 0, got 0");
-    expectOne("scene \"x\" { output { surface resolution -0.1 } }", 1, 30, "resolution must be > 0, got -0.1");
+    expectOne("scene \"x\" { output { surface resolution -0.1 } }", 1, 30, "resolution must be > 0, got -0.1",
+              kKeepUnavailable);
     expectOne("scene \"x\" { light { intensity -1 } }", 1, 21, "intensity must be >= 0, got -1");
     expectOne("scene \"x\" { camera { eye 0 1 0 target 0 1 0 } }", 1, 32, "camera target must differ from eye");
     expectOne("scene \"x\" { camera { eye 0 0 1 target 0 0 0 up 0 0 2 } }", 1, 45,
@@ -436,8 +472,9 @@ TEST(SceneParserErrors, MessagesForEachClass) {
     expectOne("scene \"x\" { fluid \"w\" { nozzle at 0 0 0 direction 0 0 0 radius 1 speed 1 to 1 } }", 1, 41,
               "direction must be a non-zero vector");
     expectOne("scene \"x\" { obstacle \"o\" { plane maps \"nothere.png\" } }", 1, 34,
-              "friction map file 'nothere.png' not found");
-    expectOne("scene \"x\" { obstacle \"o\" { plane friction -0.1 0.1 } }", 1, 34, "static friction must be >= 0");
+              "friction map file 'nothere.png' not found", kKeepUnavailable);
+    expectOne("scene \"x\" { obstacle \"o\" { plane friction -0.1 0.1 } }", 1, 34, "static friction must be >= 0",
+              kKeepUnavailable);
     expectOne("scene \"\" { }", 1, 7, "scene name must not be empty");
     expectOne("scene \"x\" { cloth \"\" { grid 4 4 } }", 1, 19, "cloth name must not be empty");
     expectOne("scene \"x\" { cloth \"a/b\" { grid 4 4 } }", 1, 19, "must not contain '/'");

@@ -16,12 +16,20 @@ namespace {
 
 const std::string kRoot = TOMATO_SOURCE_DIR;
 
+// Statements this build cannot honour yet (png, maps, ...) are kept, as the studio
+// keeps them: the writer must write them back.
+SceneParseOptions keepUnavailable() {
+    SceneParseOptions o;
+    o.accept_unavailable = true;
+    return o;
+}
+
 // Round trip through text, the written text parsed as if it stood where `file` does
 // (so relative mesh paths still resolve).
 SceneDesc roundTrip(const SceneDesc& s, const std::string& file = "<string>") {
     const std::string text = writeScene(s);
     try {
-        return parseSceneString(text, file);
+        return parseSceneString(text, file, keepUnavailable());
     } catch (const InputError& e) {
         ADD_FAILURE() << "written scene does not parse:\n" << e.what() << "\n" << text;
         return {};
@@ -45,7 +53,7 @@ TEST(SceneWriter, RoundTripsEverySampleScene) {
     ASSERT_GE(files.size(), 3u);
     for (const auto& f : files) {
         SCOPED_TRACE(f);
-        const SceneDesc s = parseSceneFile(f);
+        const SceneDesc s = parseSceneFile(f, keepUnavailable());
         const SceneDesc back = roundTrip(s, f);
         EXPECT_TRUE(back == s) << writeScene(s) << "\n---\n" << writeScene(back);
         // The text is a fixed point.
@@ -83,20 +91,40 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
     s.cloths.push_back(m);
     FluidDesc f;
     f.name = "f";
-    f.solver = FluidSolverKind::Clavet;
+    // Every fluid setting the language has, none at its default (settings.name is left
+    // at its default: it is derived from the fluid's name).
+    fluid::FluidSettings& fs = f.settings;
+    fs.solver = fluid::SolverKind::SPH;
+    fs.rest_density = 998.25;
+    fs.stiffness = 1.0 / 3.0;
+    fs.near_stiffness = 2e-7;
+    fs.viscosity = 0;
+    fs.surface_tension = 0.0725;
+    fs.radius = 0.3;
+    fs.dt = std::nextafter(1e-3, 0.0);
+    fs.cfl = 0.45;
+    fs.min_dt = 1e-9;
+    fs.xsph = 1;
+    fs.wall_friction = 17.5;
+    fs.density_tolerance = 1e-5;
+    fs.divergence_tolerance = 3e-3;
+    fs.max_density_tolerance = 0.02;
+    fs.max_iterations = 2147483647;
+    fs.reorder_interval = 0;
     EmitterDesc e;
-    e.kind = EmitterKind::Nozzle;
-    e.center = Vec3(0, 1, 0);
-    e.radius = 0.25;
-    e.speed = 3;
-    e.from = 0;
-    e.to = 1e300;
+    e.settings.kind = EmitterKind::Nozzle;
+    e.settings.center = Vec3(0, 1, 0);
+    e.settings.radius = 0.25;
+    e.settings.speed = 3;
+    e.settings.from = 0;
+    e.settings.to = 1e300;
+    e.settings.spacing = 0.1;
     f.emitters.push_back(e);
     EmitterDesc b;
-    b.kind = EmitterKind::Block;
-    b.min = Vec3(-1, -1, -1);
-    b.max = Vec3(1, 1, 1);
-    b.spacing = 0.1;
+    b.settings.kind = EmitterKind::Block;
+    b.settings.min = Vec3(-1, -1, -1);
+    b.settings.max = Vec3(1, 1, 1);
+    b.settings.spacing = 0.1;
     f.emitters.push_back(b);
     s.fluids.push_back(f);
     for (auto shape : {ObstacleShape::Box, ObstacleShape::Plane, ObstacleShape::Sphere}) {
@@ -132,6 +160,50 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
     EXPECT_TRUE(std::signbit(back.gravity.x()));  // -0 survives
     EXPECT_EQ(back.gravity.z(), 5e-324);
     EXPECT_EQ(back.cloths[0].integrator.dt, c.integrator.dt);
+    // Field by field for the fluid, so a setting the writer forgot shows by name.
+    ASSERT_EQ(back.fluids.size(), 1u);
+    const fluid::FluidSettings& bs = back.fluids[0].settings;
+    EXPECT_EQ(bs.name, "f");  // derived from the fluid's name by the parser
+    EXPECT_EQ(bs.solver, fs.solver);
+    EXPECT_EQ(bs.rest_density, fs.rest_density);
+    EXPECT_EQ(bs.stiffness, fs.stiffness);
+    EXPECT_EQ(bs.near_stiffness, fs.near_stiffness);
+    EXPECT_EQ(bs.viscosity, fs.viscosity);
+    EXPECT_EQ(bs.surface_tension, fs.surface_tension);
+    EXPECT_EQ(bs.radius, fs.radius);
+    EXPECT_EQ(bs.dt, fs.dt);
+    EXPECT_EQ(bs.cfl, fs.cfl);
+    EXPECT_EQ(bs.min_dt, fs.min_dt);
+    EXPECT_EQ(bs.xsph, fs.xsph);
+    EXPECT_EQ(bs.wall_friction, fs.wall_friction);
+    EXPECT_EQ(bs.density_tolerance, fs.density_tolerance);
+    EXPECT_EQ(bs.divergence_tolerance, fs.divergence_tolerance);
+    EXPECT_EQ(bs.max_density_tolerance, fs.max_density_tolerance);
+    EXPECT_EQ(bs.max_iterations, fs.max_iterations);
+    EXPECT_EQ(bs.reorder_interval, fs.reorder_interval);
+}
+
+// Every solver the writer can print parses back to the same solver.
+TEST(SceneWriter, RoundTripsEveryFluidSolver) {
+    for (const auto kind : {fluid::SolverKind::SPH, fluid::SolverKind::Clavet, fluid::SolverKind::DFSPH}) {
+        SceneDesc s = parseSceneString("scene \"k\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 } }");
+        s.fluids[0].settings.solver = kind;
+        const SceneDesc back = roundTrip(s);
+        ASSERT_EQ(back.fluids.size(), 1u);
+        EXPECT_EQ(back.fluids[0].settings.solver, kind);
+    }
+}
+
+// A scene that uses nothing this build lacks is written without those statements, so
+// the written text passes `tomato check` (strict parsing) as it stands.
+TEST(SceneWriter, WritesNoUnavailableStatementsUnlessSet) {
+    const SceneDesc s = parseSceneString(
+        "scene \"w\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 }\n"
+        "  obstacle \"floor\" { plane } output { ply } }");
+    const std::string text = writeScene(s);
+    for (const char* kw : {"friction", "maps", "height_map", "png", "rib", "surface", "resolution", "visibility"})
+        EXPECT_EQ(text.find(std::string(" ") + kw + " "), std::string::npos) << kw << " written:\n" << text;
+    EXPECT_TRUE(parseSceneString(text) == s) << text;
 }
 
 TEST(SceneWriter, FormatsNumbersShortestAndExact) {

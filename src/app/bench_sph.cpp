@@ -17,7 +17,6 @@ fluid::SolverKind kindOf(const std::string& name) {
     if (name == "sph") return fluid::SolverKind::SPH;
     if (name == "dfsph") return fluid::SolverKind::DFSPH;
     if (name == "clavet") return fluid::SolverKind::Clavet;
-    if (name == "iisph") return fluid::SolverKind::IISPH;
     throw InputError("bench sph: unknown solver '" + name + "' (sph, dfsph, clavet)");
 }
 

@@ -29,23 +29,17 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
              std::vector<Boundary> boundaries)
     : settings_(settings), boundaries_(std::move(boundaries)) {
     const FluidSettings& s = settings_;
-    require(s.rest_density > 0, s, "rest_density must be > 0, got " + num(s.rest_density));
-    require(s.radius > 0, s, "radius must be > 0, got " + num(s.radius));
-    require(s.stiffness >= 0, s, "stiffness must be >= 0, got " + num(s.stiffness));
-    require(s.viscosity >= 0, s, "viscosity must be >= 0, got " + num(s.viscosity));
-    require(s.surface_tension >= 0, s, "surface_tension must be >= 0, got " + num(s.surface_tension));
-    require(s.dt > 0, s, "dt must be > 0, got " + num(s.dt));
-    require(s.cfl >= 0 && s.cfl <= 1, s, "cfl must be in [0, 1], got " + num(s.cfl));
-    require(s.xsph >= 0 && s.xsph <= 1, s, "xsph must be in [0, 1], got " + num(s.xsph));
-    require(!emitters.empty(), s, "has no emitter (block, sphere or nozzle)");
+    // The same checks as the scene validation (validateFluid), all reported at once.
+    if (const auto issues = validateFluid(s, emitters); !issues.empty()) {
+        std::vector<Diagnostic> ds;
+        for (const SettingIssue& i : issues)
+            ds.push_back({SourceLocation{}, "fluid '" + s.name + "': " +
+                                                (i.emitter >= 0 ? "emitter " + std::to_string(i.emitter + 1) + ": " : "") +
+                                                i.message});
+        throw InputError(std::move(ds));
+    }
     for (std::size_t k = 0; k < emitters.size(); ++k) emitters_.emplace_back(emitters[k], s.name, int(k));
     spacing_ = emitters.front().spacing;
-    for (const EmitterSettings& e : emitters)
-        require(e.spacing == spacing_, s, "all emitters must use the same spacing (got " + num(spacing_) +
-                                              " and " + num(e.spacing) + ")");
-    require(s.radius >= 1.5 * spacing_ && s.radius <= 6 * spacing_, s,
-            "radius " + num(s.radius) + " m should be 1.5 to 6 times the particle spacing " + num(spacing_) +
-                " m (2 is usual)");
     for (const Boundary& b : boundaries_) {
         if (b.kind == Boundary::Kind::Box)
             require((b.max - b.min).minCoeff() > 0, s, "boundary box '" + b.name + "' has an empty extent");

@@ -1,8 +1,9 @@
 #pragma once
 // What a user asks of one fluid (thesis 9.1, 3.2.3.4): the solver and its parameters,
 // the emitters that create particles and the boundaries that hold them. Plain values in
-// SI units; the scene module maps its FluidDesc/EmitterDesc/ObstacleDesc onto these
-// (the fluid module must not include scene/). Run-time state lives in fluid::Fluid.
+// SI units. The scene module embeds FluidSettings and EmitterSettings in its FluidDesc
+// and EmitterDesc, so the defaults here are the scene language's defaults (the fluid
+// module must not include scene/). Run-time state lives in fluid::Fluid.
 #include <string>
 #include <vector>
 
@@ -14,10 +15,14 @@ enum class SolverKind {
     SPH,     // Müller et al. 2003, weakly compressible (poly6 / spiky / viscosity kernels)
     Clavet,  // Clavet et al. 2005, double-density relaxation (prediction-relaxation)
     DFSPH,   // Bender & Koschier 2015, divergence-free + constant-density solvers
-    IISPH,   // Ihmsen et al. 2013 (not implemented: rejected with an InputError)
 };
 
+// The solvers by the names the scene language and `tomato bench sph` use.
 const char* solverName(SolverKind kind);
+// The solver named `name`, false when there is none by that name.
+bool solverByName(const std::string& name, SolverKind& kind);
+// "sph, clavet or dfsph": every solver this build has, for messages.
+std::string solverNames();
 
 struct FluidSettings {
     std::string name = "fluid";
@@ -25,11 +30,11 @@ struct FluidSettings {
     Real rest_density = 1000;  // kg/m^3
     // SPH: p = k (rho - rho0), k in m^2/s^2 (speed of sound sqrt(k)).
     // Clavet: displacement stiffness, same units (divided by h internally).
-    Real stiffness = 1000;
+    Real stiffness = 20;
     Real near_stiffness = 0;   // Clavet near-pressure stiffness; 0 = 2.5 x stiffness
     Real viscosity = 0.05;     // dynamic viscosity, Pa s (Clavet: linear impulse coefficient)
     Real surface_tension = 0;  // colour-field coefficient sigma, N/m (SPH only)
-    Real radius = 0.02;        // smoothing (support) radius h, m
+    Real radius = 0.04;        // smoothing (support) radius h, m
     Real dt = 0.0005;          // fixed step (cfl == 0), or the largest step (cfl > 0)
     Real cfl = 0;              // > 0: adaptive dt = cfl * h / (vmax [+ sound speed])
     Real min_dt = 1e-6;        // adaptive stepping never goes below this
@@ -49,8 +54,12 @@ struct FluidSettings {
     int reorder_interval = 32;
     // The pair loops of sph and dfsph by name: "" = the fastest this processor runs
     // (avx512 where present), "portable" = the loops every processor runs; the vector
-    // loops only sum in another order (dfsph_pair_loops.h, sph_pair_loops.h).
+    // loops only sum in another order (dfsph_pair_loops.h, sph_pair_loops.h). Not in
+    // the scene language on purpose: it changes speed and round-off, never the physics,
+    // and a scene naming avx512 would fail on a processor without it.
     std::string pair_loops;
+
+    bool operator==(const FluidSettings&) const = default;
 };
 
 enum class EmitterKind { Block, Sphere, Nozzle };
@@ -65,7 +74,25 @@ struct EmitterSettings {
     Real from = 0, to = 0;                         // nozzle pouring interval, s
     Real spacing = 0.01;                           // particle spacing, m (equal for all emitters)
     Vec3 velocity = Vec3::Zero();                  // initial velocity (block, sphere)
+
+    bool operator==(const EmitterSettings&) const = default;
 };
+
+// A setting out of range: `key` is the scene-language keyword of the setting (so the
+// scene module can point at where it was written), `message` says what is wrong
+// ("radius must be > 0, got -1"). `emitter` >= 0 names the emitter it concerns.
+struct SettingIssue {
+    std::string key;
+    std::string message;
+    int emitter = -1;
+};
+
+// Every range check on a fluid's settings; empty when they are usable.
+std::vector<SettingIssue> validateSettings(const FluidSettings& s);
+// validateSettings plus what depends on the emitters: at least one, one spacing shared
+// by all, and a smoothing radius of 1.5 to 6 particle spacings. Fluid's constructor
+// and the scene validation both use it, so they accept and reject the same fluids.
+std::vector<SettingIssue> validateFluid(const FluidSettings& s, const std::vector<EmitterSettings>& emitters);
 
 // A static solid the fluid cannot cross. Boxes and planes are handled analytically
 // (a tabulated wall density, equivalent to a half-space of Akinci 2012 boundary

@@ -9,25 +9,6 @@ namespace tomato {
 
 namespace {
 
-fluid::SolverKind solverKind(FluidSolverKind k) {
-    switch (k) {
-        case FluidSolverKind::SPH: return fluid::SolverKind::SPH;
-        case FluidSolverKind::Clavet: return fluid::SolverKind::Clavet;
-        case FluidSolverKind::DFSPH: return fluid::SolverKind::DFSPH;
-        case FluidSolverKind::IISPH: return fluid::SolverKind::IISPH;
-    }
-    return fluid::SolverKind::SPH;
-}
-
-fluid::EmitterKind emitterKind(EmitterKind k) {
-    switch (k) {
-        case EmitterKind::Block: return fluid::EmitterKind::Block;
-        case EmitterKind::Sphere: return fluid::EmitterKind::Sphere;
-        case EmitterKind::Nozzle: return fluid::EmitterKind::Nozzle;
-    }
-    return fluid::EmitterKind::Block;
-}
-
 // A UV sphere fine enough that its chords stay well inside one SPH radius of the
 // true surface for the sizes scenes use (48 x 24 facets).
 void tessellateSphere(const Vec3& c, Real r, fluid::Boundary& b) {
@@ -61,37 +42,15 @@ std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at, co
 }  // namespace
 
 fluid::FluidSettings fluidSettings(const FluidDesc& d) {
-    fluid::FluidSettings s;
+    fluid::FluidSettings s = d.settings;
     s.name = d.name;
-    s.solver = solverKind(d.solver);
-    s.rest_density = d.rest_density;
-    s.stiffness = d.stiffness;
-    s.viscosity = d.viscosity;
-    s.surface_tension = d.surface_tension;
-    s.radius = d.radius;
-    s.dt = d.dt;
-    s.cfl = d.cfl;
-    s.xsph = d.xsph;
     return s;
 }
 
 std::vector<fluid::EmitterSettings> fluidEmitters(const FluidDesc& d) {
     std::vector<fluid::EmitterSettings> out;
-    for (const EmitterDesc& e : d.emitters) {
-        fluid::EmitterSettings s;
-        s.kind = emitterKind(e.kind);
-        s.min = e.min;
-        s.max = e.max;
-        s.center = e.center;
-        s.radius = e.radius;
-        s.direction = e.direction;
-        s.speed = e.speed;
-        s.from = e.from;
-        s.to = e.to;
-        s.spacing = e.spacing;
-        s.velocity = e.velocity;
-        out.push_back(s);
-    }
+    out.reserve(d.emitters.size());
+    for (const EmitterDesc& e : d.emitters) out.push_back(e.settings);
     return out;
 }
 

@@ -13,6 +13,7 @@
 #include "cloth/cloth_settings.h"
 #include "core/error.h"
 #include "core/types.h"
+#include "fluid/fluid_settings.h"
 
 namespace tomato {
 
@@ -57,38 +58,28 @@ struct ClothDesc {
 
 // ---- fluid (semantics: SPH issue) ----------------------------------------------------
 
-enum class EmitterKind { Block, Sphere, Nozzle };
+using fluid::EmitterKind;
 
+// One emitter: the fluid module's settings as they are, plus where they were written.
 struct EmitterDesc {
-    EmitterKind kind = EmitterKind::Block;
-    Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // block
-    Vec3 center = Vec3::Zero();                    // sphere centre / nozzle position
-    Real radius = 0;                               // sphere / nozzle radius
-    Vec3 direction = Vec3(0, -1, 0);               // nozzle
-    Real speed = 0;                                // nozzle, m/s
-    Real from = 0, to = 0;                         // nozzle pouring interval, s
-    Real spacing = 0.01;                           // particle spacing, m
-    Vec3 velocity = Vec3::Zero();                  // initial velocity (block, sphere)
+    fluid::EmitterSettings settings;
     Provenance where;
     bool operator==(const EmitterDesc&) const = default;
 };
 
-enum class FluidSolverKind { SPH, Clavet, DFSPH, IISPH };
-
 struct FluidDesc {
     std::string name;
     std::vector<EmitterDesc> emitters;
-    FluidSolverKind solver = FluidSolverKind::SPH;
-    Real rest_density = 1000;   // kg/m^3
-    Real stiffness = 20;        // state-equation constant
-    Real viscosity = 0.05;      // Pa s
-    Real surface_tension = 0;   // colour-field coefficient
-    Real radius = 0.04;         // smoothing radius h, m
-    Real dt = 0.0005;           // fixed step, s (used when cfl == 0)
-    Real cfl = 0;               // CFL factor; > 0 selects adaptive stepping
-    Real xsph = 0;              // XSPH coefficient; 0 = off
+    // The solver and its parameters, defaults included, as the fluid module takes them.
+    // settings.name is derived: the builder (fluidSettings) sets it from `name`, and
+    // comparisons ignore it, so a desc built by hand need not keep the two in step.
+    fluid::FluidSettings settings;
     Provenance where;
-    bool operator==(const FluidDesc&) const = default;
+    bool operator==(const FluidDesc& o) const {
+        fluid::FluidSettings a = settings, b = o.settings;
+        a.name = b.name = name;
+        return name == o.name && emitters == o.emitters && a == b;
+    }
 };
 
 // ---- obstacles -----------------------------------------------------------------------

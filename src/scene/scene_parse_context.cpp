@@ -83,6 +83,7 @@ void SceneParseContext::beginCloth(const std::string& name, const Span& name_at)
 void SceneParseContext::beginFluid(const std::string& name, const Span& name_at) {
     FluidDesc f;
     f.name = name;
+    f.settings.name = name;
     f.where.loc = at(name_at);
     scene.fluids.push_back(std::move(f));
     blocks_.push_back({Block::Fluid, name_at, name});
@@ -130,7 +131,7 @@ void SceneParseContext::beginOutput(const Span& keyword_at) {
 
 void SceneParseContext::beginEmitter(EmitterKind kind, const Span& keyword_at) {
     EmitterDesc e;
-    e.kind = kind;
+    e.settings.kind = kind;
     e.where.loc = at(keyword_at);
     scene.fluids.back().emitters.push_back(std::move(e));
 }
@@ -199,13 +200,14 @@ void SceneParseContext::endBlock() {
         }
         case Block::Fluid: {
             for (const EmitterDesc& e : scene.fluids.back().emitters) {
+                const EmitterKind kind = e.settings.kind;
                 std::vector<const char*> required;
-                if (e.kind == EmitterKind::Block) required = {"min", "max"};
-                if (e.kind == EmitterKind::Sphere) required = {"center", "radius"};
-                if (e.kind == EmitterKind::Nozzle) required = {"at", "radius", "speed", "to"};
+                if (kind == EmitterKind::Block) required = {"min", "max"};
+                if (kind == EmitterKind::Sphere) required = {"center", "radius"};
+                if (kind == EmitterKind::Nozzle) required = {"at", "radius", "speed", "to"};
                 for (const char* kw : required)
                     if (!has(e.where, kw))
-                        errorAt(e.where.loc, std::string(emitterWord(e.kind)) + " emitter needs '" +
+                        errorAt(e.where.loc, std::string(emitterWord(kind)) + " emitter needs '" +
                                                  kw + "'");
             }
             break;
@@ -353,11 +355,9 @@ void SceneParseContext::setOnInstability(const std::string& word, const Span& s)
 }
 
 void SceneParseContext::setFluidSolver(const std::string& word, const Span& s) {
-    static const std::pair<const char*, FluidSolverKind> c[] = {{"sph", FluidSolverKind::SPH},
-                                                                {"clavet", FluidSolverKind::Clavet},
-                                                                {"dfsph", FluidSolverKind::DFSPH},
-                                                                {"iisph", FluidSolverKind::IISPH}};
-    choose(*this, "fluid solver", word, s, c, fluid().solver);
+    // The fluid module's list, so the language offers exactly the solvers that exist.
+    if (!fluid::solverByName(word, fluid().settings.solver))
+        error(s, "unknown fluid solver '" + word + "', expected " + fluid::solverNames());
 }
 
 void SceneParseContext::setPinWord(const std::string& word, const Span& s) {

@@ -26,7 +26,7 @@ SceneDesc parseText(const std::string& text, const std::string& filename,
     // Values are checked only once the text parsed cleanly: after a syntax error the
     // desc is partial and would draw false alarms.
     if (!ctx.hadSyntaxError() && ctx.scene.where.loc.line > 0) {
-        auto more = validateScene(scene);
+        auto more = validateScene(scene, options.accept_unavailable ? Unavailable::Accept : Unavailable::Reject);
         diagnostics.insert(diagnostics.end(), more.begin(), more.end());
     }
     if (!diagnostics.empty()) throw InputError(std::move(diagnostics));
@@ -53,11 +53,12 @@ SceneDesc parseSceneString(const std::string& text, const std::string& filename,
     return parseText(text, filename, options, canonical);
 }
 
-SceneDesc parseSceneFile(const std::string& path) {
+SceneDesc parseSceneFile(const std::string& path) { return parseSceneFile(path, SceneParseOptions{}); }
+
+SceneDesc parseSceneFile(const std::string& path, const SceneParseOptions& options) {
     namespace fs = std::filesystem;
     std::error_code ec;
     const auto st = fs::status(path, ec);
-    const SceneParseOptions options;
     const auto fail = [&](const std::string& why) {
         return InputError({Diagnostic{SourceLocation{path, 0, 0}, why}});
     };

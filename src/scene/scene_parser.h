@@ -18,10 +18,15 @@ struct SceneParseOptions {
     bool allow_includes = true;
     int max_include_depth = 16;
     std::size_t max_file_bytes = 64u << 20;  // per file, included or not
+    // Keep statements this build cannot honour yet (png, rib, surface output, obstacle
+    // maps and friction; scene_validation.h) instead of rejecting them: for editors that
+    // load and save scenes, not for runs.
+    bool accept_unavailable = false;
 };
 
 // Reads and parses a scene file; sets SceneDesc::source_file to `path`.
 SceneDesc parseSceneFile(const std::string& path);
+SceneDesc parseSceneFile(const std::string& path, const SceneParseOptions& options);
 
 // Parses scene text. `filename` names it in diagnostics and anchors relative includes
 // and mesh paths (SceneDesc::source_file is set to it unless it is "<string>").

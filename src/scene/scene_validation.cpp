@@ -106,8 +106,9 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
         f.error("max_iter", "max_iter must be >= 1, got " + std::to_string(i.cg_max_iterations));
 }
 
-void validateEmitter(const EmitterDesc& e, std::vector<Diagnostic>& out) {
-    Findings f(out, e.where);
+void validateEmitter(const EmitterDesc& d, std::vector<Diagnostic>& out) {
+    Findings f(out, d.where);
+    const fluid::EmitterSettings& e = d.settings;
     f.positive("spacing", "spacing", e.spacing);
     switch (e.kind) {
         case EmitterKind::Block:
@@ -140,18 +141,21 @@ void validateEmitter(const EmitterDesc& e, std::vector<Diagnostic>& out) {
 
 void validateFluid(const FluidDesc& fl, std::vector<Diagnostic>& out) {
     Findings f(out, fl.where);
-    if (fl.emitters.empty())
-        f.error("", "fluid " + quoteString(fl.name) +
-                        " needs at least one emitter: block, sphere or nozzle");
-    for (const auto& e : fl.emitters) validateEmitter(e, out);
-    f.positive("rest_density", "rest_density", fl.rest_density);
-    f.positive("stiffness", "stiffness", fl.stiffness);
-    f.nonNegative("viscosity", "viscosity", fl.viscosity);
-    f.nonNegative("surface_tension", "surface_tension", fl.surface_tension);
-    f.positive("radius", "radius", fl.radius);
-    f.positive("dt", "dt", fl.dt);
-    if (!(fl.cfl >= 0 && fl.cfl <= 1)) f.error("cfl", "cfl must be in [0, 1], got " + formatReal(fl.cfl));
-    if (!(fl.xsph >= 0 && fl.xsph <= 1)) f.error("xsph", "xsph must be in [0, 1], got " + formatReal(fl.xsph));
+    std::vector<fluid::EmitterSettings> emitters;
+    for (const auto& e : fl.emitters) {
+        validateEmitter(e, out);
+        emitters.push_back(e.settings);
+    }
+    // The fluid module's own checks (the ones Fluid's constructor makes), each put at
+    // the keyword of the setting it concerns.
+    for (const fluid::SettingIssue& i : fluid::validateFluid(fl.settings, emitters)) {
+        if (i.emitter >= 0 && i.emitter < int(fl.emitters.size()))
+            Findings(out, fl.emitters[i.emitter].where).error(i.key, i.message);
+        else if (i.key.empty())  // the fluid as a whole: name it
+            f.error(i.key, "fluid " + quoteString(fl.name) + " " + i.message);
+        else
+            f.error(i.key, i.message);
+    }
 }
 
 void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector<Diagnostic>& out) {
@@ -204,9 +208,44 @@ void validateView(const SceneDesc& s, std::vector<Diagnostic>& out) {
     f.positive("resolution", "resolution", o.surface_resolution);
 }
 
+// Statements the language has but this build cannot honour yet: parsed (and written)
+// so that scenes using them keep them, rejected here so that a run never silently
+// drops what the user asked for. A statement counts when its keyword was written or
+// its value differs from the default (a desc built in code has no provenance).
+void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
+    const std::string not_yet = " is not available in this build yet";
+    for (const auto& o : s.obstacles) {
+        Findings f(out, o.where);
+        const auto given = [&](const char* key, bool set) { return set || o.where.keys.count(key) > 0; };
+        if (given("maps", !o.friction_map.empty()))
+            f.error("maps", "friction maps (maps)" + not_yet + ": nothing reads them; remove 'maps'");
+        if (given("height_map", !o.height_map.empty()))
+            f.error("height_map", "height maps" + not_yet + ": nothing reads them; remove 'height_map'");
+        if (given("friction", o.static_friction != 0 || o.dynamic_friction != 0))
+            f.error("friction", "obstacle friction" + not_yet +
+                                    ": no solver reads it; remove 'friction' (a fluid's friction at "
+                                    "walls is its own 'wall_friction')");
+    }
+    const OutputDesc& o = s.output;
+    const OutputDesc defaults;
+    Findings f(out, o.where);
+    const auto given = [&](const char* key, bool set) { return set || o.where.keys.count(key) > 0; };
+    if (given("png", o.png))
+        f.error("png", "png output" + not_yet + " (frames are not rendered); remove 'png'");
+    if (given("rib", o.rib)) f.error("rib", "rib output" + not_yet + "; remove 'rib'");
+    if (given("surface", o.surface))
+        f.error("surface", "surface output (marching cubes)" + not_yet + "; remove 'surface'");
+    if (given("resolution", !(o.surface_resolution == defaults.surface_resolution)))
+        f.error("resolution", "'resolution' sets the surface output's voxel size, and surface output" + not_yet +
+                                  "; remove 'resolution'");
+    if (given("visibility", o.visibility != defaults.visibility))
+        f.error("visibility", "'visibility' sets the surface output's visibility correction, and surface output" +
+                                  not_yet + "; remove 'visibility'");
+}
+
 }  // namespace
 
-std::vector<Diagnostic> validateScene(const SceneDesc& s) {
+std::vector<Diagnostic> validateScene(const SceneDesc& s, Unavailable unavailable) {
     std::vector<Diagnostic> out;
     {
         Findings f(out, s.where);
@@ -248,6 +287,7 @@ std::vector<Diagnostic> validateScene(const SceneDesc& s) {
         validateObstacle(s, o, out);
     }
     validateView(s, out);
+    if (unavailable == Unavailable::Reject) validateAvailable(s, out);
     return out;
 }
 

@@ -10,7 +10,13 @@
 
 namespace tomato {
 
+// Statements the language has but this build cannot honour yet: `output { png, rib,
+// surface, resolution, visibility }` and obstacle `maps`, `height_map`, `friction`.
+// Reject: each is an error at its keyword (the command line). Accept: they are kept
+// (an editor that loads and saves scenes for a later build, the writer's round trip).
+enum class Unavailable { Reject, Accept };
+
 // Empty when the scene is valid. Messages read "mass must be > 0, got -1".
-std::vector<Diagnostic> validateScene(const SceneDesc& scene);
+std::vector<Diagnostic> validateScene(const SceneDesc& scene, Unavailable unavailable = Unavailable::Reject);
 
 }  // namespace tomato

@@ -35,15 +35,6 @@ std::string vec(const Vec3& v) {
 std::string num(double v) { return formatReal(v); }
 
 const char* word(PinMode m) { return m == PinMode::Corners ? "corners" : "none"; }
-const char* word(FluidSolverKind k) {
-    switch (k) {
-        case FluidSolverKind::SPH: return "sph";
-        case FluidSolverKind::Clavet: return "clavet";
-        case FluidSolverKind::DFSPH: return "dfsph";
-        case FluidSolverKind::IISPH: return "iisph";
-    }
-    return "sph";
-}
 
 void writeCloth(std::ostringstream& o, const ClothDesc& c) {
     o << "  cloth " << quoteString(c.name) << " {\n";
@@ -75,7 +66,8 @@ void writeCloth(std::ostringstream& o, const ClothDesc& c) {
     o << "  }\n";
 }
 
-void writeEmitter(std::ostringstream& o, const EmitterDesc& e) {
+void writeEmitter(std::ostringstream& o, const EmitterDesc& d) {
+    const fluid::EmitterSettings& e = d.settings;
     switch (e.kind) {
         case EmitterKind::Block:
             o << "    block min " << vec(e.min) << " max " << vec(e.max) << " spacing "
@@ -96,11 +88,17 @@ void writeEmitter(std::ostringstream& o, const EmitterDesc& e) {
 void writeFluid(std::ostringstream& o, const FluidDesc& f) {
     o << "  fluid " << quoteString(f.name) << " {\n";
     // Fluid settings first: after a sphere or nozzle emitter, `radius` is the emitter's.
-    o << "    solver " << word(f.solver) << " rest_density " << num(f.rest_density)
-      << " stiffness " << num(f.stiffness) << " viscosity " << num(f.viscosity)
-      << " surface_tension " << num(f.surface_tension) << "\n";
-    o << "    radius " << num(f.radius) << " dt " << num(f.dt) << " cfl " << num(f.cfl)
-      << " xsph " << num(f.xsph) << "\n";
+    // Every setting the language has is written; pair_loops is not in the language
+    // (fluid_settings.h) and is not written.
+    const fluid::FluidSettings& s = f.settings;
+    o << "    solver " << fluid::solverName(s.solver) << " rest_density " << num(s.rest_density)
+      << " stiffness " << num(s.stiffness) << " near_stiffness " << num(s.near_stiffness)
+      << " viscosity " << num(s.viscosity) << " surface_tension " << num(s.surface_tension) << "\n";
+    o << "    radius " << num(s.radius) << " dt " << num(s.dt) << " cfl " << num(s.cfl) << " min_dt "
+      << num(s.min_dt) << " xsph " << num(s.xsph) << " wall_friction " << num(s.wall_friction) << "\n";
+    o << "    density_tolerance " << num(s.density_tolerance) << " divergence_tolerance "
+      << num(s.divergence_tolerance) << " max_density_tolerance " << num(s.max_density_tolerance)
+      << " max_iterations " << s.max_iterations << " reorder_interval " << s.reorder_interval << "\n";
     for (const auto& e : f.emitters) writeEmitter(o, e);
     o << "  }\n";
 }
@@ -125,7 +123,10 @@ void writeObstacle(std::ostringstream& o, const ObstacleDesc& b) {
     o << "\n";
     if (!b.friction_map.empty()) o << "    maps " << quoteString(b.friction_map) << "\n";
     if (!b.height_map.empty()) o << "    height_map " << quoteString(b.height_map) << "\n";
-    o << "    friction " << num(b.static_friction) << " " << num(b.dynamic_friction) << "\n";
+    // Friction, maps and height maps are not honoured by this build (scene_validation.h):
+    // written only when set, so a scene without them stays valid once written.
+    if (b.static_friction != 0 || b.dynamic_friction != 0)
+        o << "    friction " << num(b.static_friction) << " " << num(b.dynamic_friction) << "\n";
     o << "  }\n";
 }
 
@@ -156,8 +157,13 @@ std::string writeScene(const SceneDesc& s) {
     if (out.png) o << " png " << out.png_width << " " << out.png_height;
     if (out.rib) o << " rib";
     if (out.surface) o << " surface";
-    o << " resolution " << num(out.surface_resolution) << " visibility "
-      << (out.visibility ? "on" : "off") << " }\n";
+    // The surface's settings only when they are in use or differ from the defaults: a
+    // statement this build cannot honour is an input error (scene_validation.h).
+    const OutputDesc defaults;
+    if (out.surface || !(out.surface_resolution == defaults.surface_resolution) ||
+        out.visibility != defaults.visibility)
+        o << " resolution " << num(out.surface_resolution) << " visibility " << (out.visibility ? "on" : "off");
+    o << " }\n";
     o << "}\n";
     return o.str();
 }

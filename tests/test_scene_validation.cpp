@@ -1,0 +1,210 @@
+// Scene validation (scene/scene_validation.h) of fluids and of statements this build
+// cannot honour: the fluid module's own checks (fluid::validateFluid) put at the
+// keyword that set the value, the solvers the language offers, and png/rib/surface
+// output, obstacle maps, height maps and friction rejected at their keyword.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "fluid/fluid.h"
+#include "scene/scene_parser.h"
+#include "scene/scene_validation.h"
+
+using namespace tomato;
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::string kRoot = TOMATO_SOURCE_DIR;
+const std::string kMap = kRoot + "/tests/data/scenes/maps/friction.png";
+
+std::vector<Diagnostic> errorsOf(const std::string& text, bool keep_unavailable = false) {
+    SceneParseOptions o;
+    o.accept_unavailable = keep_unavailable;
+    try {
+        parseSceneString(text, "v.tomato", o);
+    } catch (const InputError& e) {
+        return e.diagnostics();
+    }
+    return {};
+}
+
+std::string dump(const std::vector<Diagnostic>& ds) {
+    std::string s;
+    for (const auto& d : ds) s += "  " + d.str() + "\n";
+    return s;
+}
+
+// A fluid with one block emitter (spacing 0.01) and `settings` before it.
+std::string fluidWith(const std::string& settings) {
+    return "scene \"f\" {\n  fluid \"w\" { " + settings + " block min 0 0 0 max 0.1 0.1 0.1 }\n}\n";
+}
+
+}  // namespace
+
+// ---- fluid settings --------------------------------------------------------------------
+
+TEST(SceneValidationFluid, IisphIsNoSolverOfTheLanguage) {
+    const auto ds = errorsOf(fluidWith("solver iisph"));
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_EQ(ds[0].str(), "v.tomato:2:22: error: unknown fluid solver 'iisph', expected sph, clavet or dfsph");
+    // The solvers it lists are the ones that parse.
+    for (const char* name : {"sph", "clavet", "dfsph"}) {
+        const SceneDesc s = parseSceneString(fluidWith(std::string("solver ") + name));
+        EXPECT_STREQ(fluid::solverName(s.fluids[0].settings.solver), name);
+    }
+}
+
+TEST(SceneValidationFluid, EverySettingOutOfRangeIsReportedAtItsKeyword) {
+    struct Case {
+        std::string statement, message;
+    };
+    const std::vector<Case> cases = {
+        {"rest_density 0", "rest_density must be > 0, got 0"},
+        {"stiffness 0", "stiffness must be > 0, got 0"},
+        {"near_stiffness -1", "near_stiffness must be >= 0, got -1"},
+        {"viscosity -0.5", "viscosity must be >= 0, got -0.5"},
+        {"surface_tension -1", "surface_tension must be >= 0, got -1"},
+        {"dt 0", "dt must be > 0, got 0"},
+        {"cfl 1.5", "cfl must be in [0, 1], got 1.5"},
+        {"min_dt 0", "min_dt must be > 0, got 0"},
+        {"xsph -0.1", "xsph must be in [0, 1], got -0.1"},
+        {"wall_friction -2", "wall_friction must be >= 0, got -2"},
+        {"density_tolerance 0", "density_tolerance must be > 0, got 0"},
+        {"divergence_tolerance -1e-3", "divergence_tolerance must be > 0, got -0.001"},
+        {"max_density_tolerance -0.1", "max_density_tolerance must be >= 0, got -0.1"},
+        {"max_iterations 0", "max_iterations must be >= 1, got 0"},
+        {"reorder_interval -1", "reorder_interval must be >= 0 (0 = never), got -1"},
+        {"radius 0.1", "radius 0.1 m should be 1.5 to 6 times the particle spacing 0.01 m"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.statement);
+        // Written after a first statement, so the location is the keyword's, not the fluid's.
+        const auto ds = errorsOf(fluidWith("solver sph " + c.statement));
+        ASSERT_EQ(ds.size(), 1u) << dump(ds);
+        const Diagnostic& d = ds[0];
+        EXPECT_EQ(d.where.str(), "v.tomato:2:26") << dump(ds);
+        EXPECT_THAT(d.message, HasSubstr(c.message)) << dump(ds);
+    }
+}
+
+TEST(SceneValidationFluid, SurfaceTensionWithoutAnSphSolverIsAnError) {
+    for (const char* solver : {"clavet", "dfsph"}) {
+        SCOPED_TRACE(solver);
+        const auto ds = errorsOf(fluidWith(std::string("solver ") + solver + " surface_tension 0.07"));
+        ASSERT_EQ(ds.size(), 1u) << dump(ds);
+        EXPECT_THAT(ds[0].str(), HasSubstr("surface_tension applies to the sph solver only, this fluid uses " +
+                                           std::string(solver)));
+        // 0 is no surface tension: nothing is dropped.
+        EXPECT_TRUE(errorsOf(fluidWith(std::string("solver ") + solver + " surface_tension 0")).empty());
+    }
+    EXPECT_TRUE(errorsOf(fluidWith("solver sph surface_tension 0.07")).empty());
+}
+
+TEST(SceneValidationFluid, MinDtAboveDtWithCflSteppingIsAnError) {
+    const auto ds = errorsOf(fluidWith("cfl 0.4 dt 0.001 min_dt 0.01"));
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_EQ(ds[0].str(), "v.tomato:2:32: error: min_dt must be <= dt with cfl stepping, got min_dt 0.01 and dt 0.001");
+    EXPECT_TRUE(errorsOf(fluidWith("dt 0.001 min_dt 0.01")).empty());  // fixed steps: min_dt unused
+}
+
+TEST(SceneValidationFluid, EmittersWithDifferentSpacingsPointAtTheSecond) {
+    const auto ds = errorsOf(
+        "scene \"f\" {\n  fluid \"w\" {\n    block min 0 0 0 max 0.1 0.1 0.1 spacing 0.01\n"
+        "    block min 0.2 0 0 max 0.3 0.1 0.1 spacing 0.02\n  }\n}\n");
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_EQ(ds[0].str(), "v.tomato:4:39: error: all emitters must use the same spacing (got 0.01 and 0.02)");
+}
+
+TEST(SceneValidationFluid, TheFluidConstructorMakesTheSameChecks) {
+    fluid::FluidSettings s;
+    s.name = "w";
+    s.max_iterations = 0;
+    s.wall_friction = -1;
+    fluid::EmitterSettings e;
+    e.max = Vec3(0.1, 0.1, 0.1);
+    try {
+        fluid::Fluid f(s, {e}, {});
+        FAIL() << "bad settings accepted";
+    } catch (const InputError& err) {
+        const auto& ds = err.diagnostics();
+        ASSERT_EQ(ds.size(), 2u);
+        EXPECT_EQ(ds[0].message, "fluid 'w': wall_friction must be >= 0, got -1");
+        EXPECT_EQ(ds[1].message, "fluid 'w': max_iterations must be >= 1, got 0");
+    }
+    // The scene reports the same findings, with their keywords' locations.
+    const auto ds = errorsOf(fluidWith("max_iterations 0 wall_friction -1"));
+    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    EXPECT_EQ(ds[0].str(), "v.tomato:2:32: error: wall_friction must be >= 0, got -1");
+    EXPECT_EQ(ds[1].str(), "v.tomato:2:15: error: max_iterations must be >= 1, got 0");
+    EXPECT_TRUE(fluid::validateFluid(fluid::FluidSettings{}, {e}).empty());  // the defaults are usable
+}
+
+TEST(SceneValidationFluid, WholeNumbersOnlyForCounts) {
+    const auto ds = errorsOf(fluidWith("max_iterations 2.5"));
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("expected a whole number, got 2.5"));
+}
+
+// ---- statements this build cannot honour -----------------------------------------------
+
+TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
+    struct Case {
+        std::string text;
+        int column;
+        std::string what;
+    };
+    const std::string obstacle = "scene \"u\" { obstacle \"o\" { plane ";  // 33 characters
+    const std::string output = "scene \"u\" { output { obj ";              // 25 characters
+    const std::vector<Case> cases = {
+        {output + "png } }", 26, "png output"},
+        {output + "png 320 240 } }", 26, "png output"},
+        {output + "rib } }", 26, "rib output"},
+        {output + "surface } }", 26, "surface output"},
+        {output + "resolution 0.01 } }", 26, "'resolution'"},
+        {output + "visibility on } }", 26, "'visibility'"},
+        {obstacle + "maps \"" + kMap + "\" } }", 34, "friction maps"},
+        {obstacle + "height_map \"" + kMap + "\" } }", 34, "height maps"},
+        {obstacle + "friction 0.3 } }", 34, "obstacle friction"},
+        {obstacle + "friction 0 0 } }", 34, "obstacle friction"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.text);
+        const auto ds = errorsOf(c.text);
+        ASSERT_EQ(ds.size(), 1u) << dump(ds);
+        EXPECT_EQ(ds[0].where.str(), "v.tomato:1:" + std::to_string(c.column));
+        EXPECT_THAT(ds[0].message, HasSubstr(c.what));
+        EXPECT_THAT(ds[0].message, HasSubstr("is not available in this build yet"));
+        EXPECT_THAT(ds[0].message, HasSubstr("remove '"));
+        // An editor keeps them.
+        EXPECT_TRUE(errorsOf(c.text, true).empty()) << dump(errorsOf(c.text, true));
+    }
+}
+
+TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
+    const auto ds = errorsOf("scene \"u\" {\n  output { ply surface resolution 0.01 visibility off }\n}\n");
+    ASSERT_EQ(ds.size(), 3u) << dump(ds);
+    EXPECT_EQ(ds[0].where.str(), "v.tomato:2:16");
+    EXPECT_EQ(ds[1].where.str(), "v.tomato:2:24");
+    EXPECT_EQ(ds[2].where.str(), "v.tomato:2:40");
+}
+
+TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
+    SceneDesc s;
+    s.name = "built";
+    s.output.surface = true;
+    ObstacleDesc o;
+    o.name = "floor";
+    o.static_friction = 0.2;
+    s.obstacles.push_back(o);
+    const auto ds = validateScene(s);
+    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("obstacle friction is not available"));
+    EXPECT_THAT(ds[1].message, HasSubstr("surface output (marching cubes) is not available"));
+    EXPECT_TRUE(validateScene(s, Unavailable::Accept).empty());
+    // The defaults use nothing unavailable.
+    SceneDesc plain;
+    plain.name = "plain";
+    plain.obstacles.push_back(ObstacleDesc{});
+    plain.obstacles.back().name = "floor";
+    EXPECT_TRUE(validateScene(plain).empty()) << dump(validateScene(plain));
+}
