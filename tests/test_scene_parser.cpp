@@ -218,7 +218,8 @@ TEST(SceneParser, DefaultsWhenAKeywordIsLeftOut) {
     EXPECT_EQ(s.source_file, "");
     // A fluid left without settings gets fluid::FluidSettings' defaults, the one set
     // the language and the fluid module share.
-    const SceneDesc f = parseSceneString("scene \"m\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 } }");
+    const SceneDesc f =
+        parseSceneString("scene \"m\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 } }");
     fluid::FluidSettings fd;
     fd.name = "w";
     EXPECT_EQ(f.fluids[0].settings, fd);
@@ -459,8 +460,8 @@ TEST(SceneParserErrors, MessagesForEachClass) {
               "pin corners needs a grid cloth");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 size 0 1 } }", 1, 34, "size x must be > 0, got 0");
     expectOne("scene \"x\" { duration 0 }", 1, 13, "duration must be > 0, got 0");
-    expectOne("scene \"x\" { output { surface resolution -0.1 } }", 1, 30, "resolution must be > 0, got -0.1",
-              kKeepUnavailable);
+    expectOne("scene \"x\" { output { surface resolution -0.1 } }", 1, 30,
+              "resolution must be > 0, got -0.1", kKeepUnavailable);
     expectOne("scene \"x\" { light { intensity -1 } }", 1, 21, "intensity must be >= 0, got -1");
     expectOne("scene \"x\" { camera { eye 0 1 0 target 0 1 0 } }", 1, 32, "camera target must differ from eye");
     expectOne("scene \"x\" { camera { eye 0 0 1 target 0 0 0 up 0 0 2 } }", 1, 45,
@@ -473,8 +474,8 @@ TEST(SceneParserErrors, MessagesForEachClass) {
               "direction must be a non-zero vector");
     expectOne("scene \"x\" { obstacle \"o\" { plane maps \"nothere.png\" } }", 1, 34,
               "friction map file 'nothere.png' not found", kKeepUnavailable);
-    expectOne("scene \"x\" { obstacle \"o\" { plane friction -0.1 0.1 } }", 1, 34, "static friction must be >= 0",
-              kKeepUnavailable);
+    expectOne("scene \"x\" { obstacle \"o\" { plane friction -0.1 0.1 } }", 1, 34,
+              "static friction must be >= 0", kKeepUnavailable);
     expectOne("scene \"\" { }", 1, 7, "scene name must not be empty");
     expectOne("scene \"x\" { cloth \"\" { grid 4 4 } }", 1, 19, "cloth name must not be empty");
     expectOne("scene \"x\" { cloth \"a/b\" { grid 4 4 } }", 1, 19, "must not contain '/'");

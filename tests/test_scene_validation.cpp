@@ -46,7 +46,8 @@ std::string fluidWith(const std::string& settings) {
 TEST(SceneValidationFluid, IisphIsNoSolverOfTheLanguage) {
     const auto ds = errorsOf(fluidWith("solver iisph"));
     ASSERT_EQ(ds.size(), 1u) << dump(ds);
-    EXPECT_EQ(ds[0].str(), "v.tomato:2:22: error: unknown fluid solver 'iisph', expected sph, clavet or dfsph");
+    EXPECT_EQ(ds[0].str(),
+              "v.tomato:2:22: error: unknown fluid solver 'iisph', expected sph, clavet or dfsph");
     // The solvers it lists are the ones that parse.
     for (const char* name : {"sph", "clavet", "dfsph"}) {
         const SceneDesc s = parseSceneString(fluidWith(std::string("solver ") + name));
@@ -90,12 +91,15 @@ TEST(SceneValidationFluid, EverySettingOutOfRangeIsReportedAtItsKeyword) {
 TEST(SceneValidationFluid, SurfaceTensionWithoutAnSphSolverIsAnError) {
     for (const char* solver : {"clavet", "dfsph"}) {
         SCOPED_TRACE(solver);
-        const auto ds = errorsOf(fluidWith(std::string("solver ") + solver + " surface_tension 0.07"));
+        const auto ds =
+            errorsOf(fluidWith(std::string("solver ") + solver + " surface_tension 0.07"));
         ASSERT_EQ(ds.size(), 1u) << dump(ds);
-        EXPECT_THAT(ds[0].str(), HasSubstr("surface_tension applies to the sph solver only, this fluid uses " +
-                                           std::string(solver)));
+        EXPECT_THAT(ds[0].str(),
+                    HasSubstr("surface_tension applies to the sph solver only, this fluid uses " +
+                              std::string(solver)));
         // 0 is no surface tension: nothing is dropped.
-        EXPECT_TRUE(errorsOf(fluidWith(std::string("solver ") + solver + " surface_tension 0")).empty());
+        EXPECT_TRUE(
+            errorsOf(fluidWith(std::string("solver ") + solver + " surface_tension 0")).empty());
     }
     EXPECT_TRUE(errorsOf(fluidWith("solver sph surface_tension 0.07")).empty());
 }
@@ -103,7 +107,9 @@ TEST(SceneValidationFluid, SurfaceTensionWithoutAnSphSolverIsAnError) {
 TEST(SceneValidationFluid, MinDtAboveDtWithCflSteppingIsAnError) {
     const auto ds = errorsOf(fluidWith("cfl 0.4 dt 0.001 min_dt 0.01"));
     ASSERT_EQ(ds.size(), 1u) << dump(ds);
-    EXPECT_EQ(ds[0].str(), "v.tomato:2:32: error: min_dt must be <= dt with cfl stepping, got min_dt 0.01 and dt 0.001");
+    EXPECT_EQ(ds[0].str(),
+              "v.tomato:2:32: error: min_dt must be <= dt with cfl stepping, got min_dt 0.01 and "
+              "dt 0.001");
     EXPECT_TRUE(errorsOf(fluidWith("dt 0.001 min_dt 0.01")).empty());  // fixed steps: min_dt unused
 }
 
@@ -112,7 +118,8 @@ TEST(SceneValidationFluid, EmittersWithDifferentSpacingsPointAtTheSecond) {
         "scene \"f\" {\n  fluid \"w\" {\n    block min 0 0 0 max 0.1 0.1 0.1 spacing 0.01\n"
         "    block min 0.2 0 0 max 0.3 0.1 0.1 spacing 0.02\n  }\n}\n");
     ASSERT_EQ(ds.size(), 1u) << dump(ds);
-    EXPECT_EQ(ds[0].str(), "v.tomato:4:39: error: all emitters must use the same spacing (got 0.01 and 0.02)");
+    EXPECT_EQ(ds[0].str(),
+              "v.tomato:4:39: error: all emitters must use the same spacing (got 0.01 and 0.02)");
 }
 
 TEST(SceneValidationFluid, TheFluidConstructorMakesTheSameChecks) {
@@ -136,7 +143,8 @@ TEST(SceneValidationFluid, TheFluidConstructorMakesTheSameChecks) {
     ASSERT_EQ(ds.size(), 2u) << dump(ds);
     EXPECT_EQ(ds[0].str(), "v.tomato:2:32: error: wall_friction must be >= 0, got -1");
     EXPECT_EQ(ds[1].str(), "v.tomato:2:15: error: max_iterations must be >= 1, got 0");
-    EXPECT_TRUE(fluid::validateFluid(fluid::FluidSettings{}, {e}).empty());  // the defaults are usable
+    EXPECT_TRUE(
+        fluid::validateFluid(fluid::FluidSettings{}, {e}).empty());  // the defaults are usable
 }
 
 TEST(SceneValidationFluid, WholeNumbersOnlyForCounts) {
@@ -173,7 +181,7 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
         ASSERT_EQ(ds.size(), 1u) << dump(ds);
         EXPECT_EQ(ds[0].where.str(), "v.tomato:1:" + std::to_string(c.column));
         EXPECT_THAT(ds[0].message, HasSubstr(c.what));
-        EXPECT_THAT(ds[0].message, HasSubstr("is not available in this build yet"));
+        EXPECT_THAT(ds[0].message, HasSubstr(" not available in this build yet"));
         EXPECT_THAT(ds[0].message, HasSubstr("remove '"));
         // An editor keeps them.
         EXPECT_TRUE(errorsOf(c.text, true).empty()) << dump(errorsOf(c.text, true));
@@ -181,7 +189,8 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
-    const auto ds = errorsOf("scene \"u\" {\n  output { ply surface resolution 0.01 visibility off }\n}\n");
+    const auto ds =
+        errorsOf("scene \"u\" {\n  output { ply surface resolution 0.01 visibility off }\n}\n");
     ASSERT_EQ(ds.size(), 3u) << dump(ds);
     EXPECT_EQ(ds[0].where.str(), "v.tomato:2:16");
     EXPECT_EQ(ds[1].where.str(), "v.tomato:2:24");

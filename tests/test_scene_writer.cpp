@@ -185,8 +185,10 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
 
 // Every solver the writer can print parses back to the same solver.
 TEST(SceneWriter, RoundTripsEveryFluidSolver) {
-    for (const auto kind : {fluid::SolverKind::SPH, fluid::SolverKind::Clavet, fluid::SolverKind::DFSPH}) {
-        SceneDesc s = parseSceneString("scene \"k\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 } }");
+    for (const auto kind :
+         {fluid::SolverKind::SPH, fluid::SolverKind::Clavet, fluid::SolverKind::DFSPH}) {
+        SceneDesc s =
+            parseSceneString("scene \"k\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 } }");
         s.fluids[0].settings.solver = kind;
         const SceneDesc back = roundTrip(s);
         ASSERT_EQ(back.fluids.size(), 1u);
@@ -201,8 +203,10 @@ TEST(SceneWriter, WritesNoUnavailableStatementsUnlessSet) {
         "scene \"w\" { fluid \"w\" { block min 0 0 0 max 0.1 0.1 0.1 }\n"
         "  obstacle \"floor\" { plane } output { ply } }");
     const std::string text = writeScene(s);
-    for (const char* kw : {"friction", "maps", "height_map", "png", "rib", "surface", "resolution", "visibility"})
-        EXPECT_EQ(text.find(std::string(" ") + kw + " "), std::string::npos) << kw << " written:\n" << text;
+    for (const char* kw :
+         {"friction", "maps", "height_map", "png", "rib", "surface", "resolution", "visibility"})
+        EXPECT_EQ(text.find(std::string(" ") + kw + " "), std::string::npos) << kw << " written:\n"
+                                                                             << text;
     EXPECT_TRUE(parseSceneString(text) == s) << text;
 }
 

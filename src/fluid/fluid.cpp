@@ -33,9 +33,11 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
     if (const auto issues = validateFluid(s, emitters); !issues.empty()) {
         std::vector<Diagnostic> ds;
         for (const SettingIssue& i : issues)
-            ds.push_back({SourceLocation{}, "fluid '" + s.name + "': " +
-                                                (i.emitter >= 0 ? "emitter " + std::to_string(i.emitter + 1) + ": " : "") +
-                                                i.message});
+            ds.push_back(
+                {SourceLocation{},
+                 "fluid '" + s.name + "': " +
+                     (i.emitter >= 0 ? "emitter " + std::to_string(i.emitter + 1) + ": " : "") +
+                     i.message});
         throw InputError(std::move(ds));
     }
     for (std::size_t k = 0; k < emitters.size(); ++k) emitters_.emplace_back(emitters[k], s.name, int(k));

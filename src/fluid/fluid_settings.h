@@ -92,7 +92,8 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s);
 // validateSettings plus what depends on the emitters: at least one, one spacing shared
 // by all, and a smoothing radius of 1.5 to 6 particle spacings. Fluid's constructor
 // and the scene validation both use it, so they accept and reject the same fluids.
-std::vector<SettingIssue> validateFluid(const FluidSettings& s, const std::vector<EmitterSettings>& emitters);
+std::vector<SettingIssue> validateFluid(const FluidSettings& s,
+                                        const std::vector<EmitterSettings>& emitters);
 
 // A static solid the fluid cannot cross. Boxes and planes are handled analytically
 // (a tabulated wall density, equivalent to a half-space of Akinci 2012 boundary

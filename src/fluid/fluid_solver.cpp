@@ -76,7 +76,8 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s) {
     nonNegative("surface_tension", s.surface_tension);
     // Only sph has a surface-tension force: elsewhere the value would be dropped unseen.
     check(!(s.surface_tension > 0) || s.solver == SolverKind::SPH, "surface_tension",
-          std::string("surface_tension applies to the sph solver only, this fluid uses ") + solverName(s.solver) +
+          std::string("surface_tension applies to the sph solver only, this fluid uses ") +
+              solverName(s.solver) +
               (s.solver == SolverKind::Clavet ? " (its near pressure gives cohesion)" : "") +
               "; remove it or use solver sph");
     positive("radius", s.radius);
@@ -86,7 +87,8 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s) {
     // Adaptive steps lie in [min_dt, dt]: an empty interval would stop every run.
     if (s.cfl > 0 && s.min_dt > 0 && s.dt > 0)
         check(s.min_dt <= s.dt, "min_dt",
-              "min_dt must be <= dt with cfl stepping, got min_dt " + num(s.min_dt) + " and dt " + num(s.dt));
+              "min_dt must be <= dt with cfl stepping, got min_dt " + num(s.min_dt) + " and dt " +
+                  num(s.dt));
     unit("xsph", s.xsph);
     nonNegative("wall_friction", s.wall_friction);
     positive("density_tolerance", s.density_tolerance);
@@ -96,12 +98,15 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s) {
           "max_iterations must be >= 1, got " + std::to_string(s.max_iterations));
     check(s.reorder_interval >= 0, "reorder_interval",
           "reorder_interval must be >= 0 (0 = never), got " + std::to_string(s.reorder_interval));
-    check(s.pair_loops.empty() || s.pair_loops == "portable" || s.pair_loops == "avx512", "pair_loops",
-          "pair loops '" + s.pair_loops + "' do not exist; use portable or avx512 (or leave them unset)");
+    check(s.pair_loops.empty() || s.pair_loops == "portable" || s.pair_loops == "avx512",
+          "pair_loops",
+          "pair loops '" + s.pair_loops +
+              "' do not exist; use portable or avx512 (or leave them unset)");
     return out;
 }
 
-std::vector<SettingIssue> validateFluid(const FluidSettings& s, const std::vector<EmitterSettings>& emitters) {
+std::vector<SettingIssue> validateFluid(const FluidSettings& s,
+                                        const std::vector<EmitterSettings>& emitters) {
     std::vector<SettingIssue> out = validateSettings(s);
     if (emitters.empty()) {
         out.push_back({"", "needs at least one emitter: block, sphere or nozzle", -1});
@@ -118,7 +123,8 @@ std::vector<SettingIssue> validateFluid(const FluidSettings& s, const std::vecto
     // with (h / spacing)^3. A spacing <= 0 is the emitter's own error.
     if (spacing > 0 && s.radius > 0 && !(s.radius >= 1.5 * spacing && s.radius <= 6 * spacing))
         out.push_back({"radius",
-                       "radius " + num(s.radius) + " m should be 1.5 to 6 times the particle spacing " + num(spacing) +
+                       "radius " + num(s.radius) +
+                           " m should be 1.5 to 6 times the particle spacing " + num(spacing) +
                            " m (2 is usual)",
                        -1});
     return out;

@@ -207,8 +207,8 @@ void SceneParseContext::endBlock() {
                 if (kind == EmitterKind::Nozzle) required = {"at", "radius", "speed", "to"};
                 for (const char* kw : required)
                     if (!has(e.where, kw))
-                        errorAt(e.where.loc, std::string(emitterWord(kind)) + " emitter needs '" +
-                                                 kw + "'");
+                        errorAt(e.where.loc,
+                                std::string(emitterWord(kind)) + " emitter needs '" + kw + "'");
             }
             break;
         }

@@ -26,7 +26,8 @@ SceneDesc parseText(const std::string& text, const std::string& filename,
     // Values are checked only once the text parsed cleanly: after a syntax error the
     // desc is partial and would draw false alarms.
     if (!ctx.hadSyntaxError() && ctx.scene.where.loc.line > 0) {
-        auto more = validateScene(scene, options.accept_unavailable ? Unavailable::Accept : Unavailable::Reject);
+        auto more = validateScene(
+            scene, options.accept_unavailable ? Unavailable::Accept : Unavailable::Reject);
         diagnostics.insert(diagnostics.end(), more.begin(), more.end());
     }
     if (!diagnostics.empty()) throw InputError(std::move(diagnostics));
@@ -53,7 +54,9 @@ SceneDesc parseSceneString(const std::string& text, const std::string& filename,
     return parseText(text, filename, options, canonical);
 }
 
-SceneDesc parseSceneFile(const std::string& path) { return parseSceneFile(path, SceneParseOptions{}); }
+SceneDesc parseSceneFile(const std::string& path) {
+    return parseSceneFile(path, SceneParseOptions{});
+}
 
 SceneDesc parseSceneFile(const std::string& path, const SceneParseOptions& options) {
     namespace fs = std::filesystem;

@@ -213,34 +213,44 @@ void validateView(const SceneDesc& s, std::vector<Diagnostic>& out) {
 // drops what the user asked for. A statement counts when its keyword was written or
 // its value differs from the default (a desc built in code has no provenance).
 void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
-    const std::string not_yet = " is not available in this build yet";
+    const std::string not_yet = " not available in this build yet";
     for (const auto& o : s.obstacles) {
         Findings f(out, o.where);
-        const auto given = [&](const char* key, bool set) { return set || o.where.keys.count(key) > 0; };
+        const auto given = [&](const char* key, bool set) {
+            return set || o.where.keys.count(key) > 0;
+        };
         if (given("maps", !o.friction_map.empty()))
-            f.error("maps", "friction maps (maps)" + not_yet + ": nothing reads them; remove 'maps'");
+            f.error("maps",
+                    "friction maps ('maps') are" + not_yet + ": nothing reads them; remove 'maps'");
         if (given("height_map", !o.height_map.empty()))
-            f.error("height_map", "height maps" + not_yet + ": nothing reads them; remove 'height_map'");
+            f.error("height_map",
+                    "height maps are" + not_yet + ": nothing reads them; remove 'height_map'");
         if (given("friction", o.static_friction != 0 || o.dynamic_friction != 0))
-            f.error("friction", "obstacle friction" + not_yet +
-                                    ": no solver reads it; remove 'friction' (a fluid's friction at "
-                                    "walls is its own 'wall_friction')");
+            f.error("friction",
+                    "obstacle friction is" + not_yet +
+                        ": no solver reads it; remove 'friction' (a fluid's friction at "
+                        "walls is its own 'wall_friction')");
     }
     const OutputDesc& o = s.output;
     const OutputDesc defaults;
     Findings f(out, o.where);
-    const auto given = [&](const char* key, bool set) { return set || o.where.keys.count(key) > 0; };
+    const auto given = [&](const char* key, bool set) {
+        return set || o.where.keys.count(key) > 0;
+    };
     if (given("png", o.png))
-        f.error("png", "png output" + not_yet + " (frames are not rendered); remove 'png'");
-    if (given("rib", o.rib)) f.error("rib", "rib output" + not_yet + "; remove 'rib'");
+        f.error("png", "png output is" + not_yet + " (frames are not rendered); remove 'png'");
+    if (given("rib", o.rib)) f.error("rib", "rib output is" + not_yet + "; remove 'rib'");
     if (given("surface", o.surface))
-        f.error("surface", "surface output (marching cubes)" + not_yet + "; remove 'surface'");
+        f.error("surface", "surface output (marching cubes) is" + not_yet + "; remove 'surface'");
     if (given("resolution", !(o.surface_resolution == defaults.surface_resolution)))
-        f.error("resolution", "'resolution' sets the surface output's voxel size, and surface output" + not_yet +
-                                  "; remove 'resolution'");
+        f.error("resolution",
+                "'resolution' sets the surface output's voxel size, and surface output is" +
+                    not_yet + "; remove 'resolution'");
     if (given("visibility", o.visibility != defaults.visibility))
-        f.error("visibility", "'visibility' sets the surface output's visibility correction, and surface output" +
-                                  not_yet + "; remove 'visibility'");
+        f.error(
+            "visibility",
+            "'visibility' sets the surface output's visibility correction, and surface output is" +
+                not_yet + "; remove 'visibility'");
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ namespace tomato {
 enum class Unavailable { Reject, Accept };
 
 // Empty when the scene is valid. Messages read "mass must be > 0, got -1".
-std::vector<Diagnostic> validateScene(const SceneDesc& scene, Unavailable unavailable = Unavailable::Reject);
+std::vector<Diagnostic> validateScene(const SceneDesc& scene,
+                                      Unavailable unavailable = Unavailable::Reject);
 
 }  // namespace tomato

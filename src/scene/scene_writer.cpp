@@ -94,11 +94,13 @@ void writeFluid(std::ostringstream& o, const FluidDesc& f) {
     o << "    solver " << fluid::solverName(s.solver) << " rest_density " << num(s.rest_density)
       << " stiffness " << num(s.stiffness) << " near_stiffness " << num(s.near_stiffness)
       << " viscosity " << num(s.viscosity) << " surface_tension " << num(s.surface_tension) << "\n";
-    o << "    radius " << num(s.radius) << " dt " << num(s.dt) << " cfl " << num(s.cfl) << " min_dt "
-      << num(s.min_dt) << " xsph " << num(s.xsph) << " wall_friction " << num(s.wall_friction) << "\n";
+    o << "    radius " << num(s.radius) << " dt " << num(s.dt) << " cfl " << num(s.cfl)
+      << " min_dt " << num(s.min_dt) << " xsph " << num(s.xsph) << " wall_friction "
+      << num(s.wall_friction) << "\n";
     o << "    density_tolerance " << num(s.density_tolerance) << " divergence_tolerance "
       << num(s.divergence_tolerance) << " max_density_tolerance " << num(s.max_density_tolerance)
-      << " max_iterations " << s.max_iterations << " reorder_interval " << s.reorder_interval << "\n";
+      << " max_iterations " << s.max_iterations << " reorder_interval " << s.reorder_interval
+      << "\n";
     for (const auto& e : f.emitters) writeEmitter(o, e);
     o << "  }\n";
 }
@@ -162,7 +164,8 @@ std::string writeScene(const SceneDesc& s) {
     const OutputDesc defaults;
     if (out.surface || !(out.surface_resolution == defaults.surface_resolution) ||
         out.visibility != defaults.visibility)
-        o << " resolution " << num(out.surface_resolution) << " visibility " << (out.visibility ? "on" : "off");
+        o << " resolution " << num(out.surface_resolution) << " visibility "
+          << (out.visibility ? "on" : "off");
     o << " }\n";
     o << "}\n";
     return o.str();
