@@ -58,6 +58,7 @@ struct ClothDesc {
 
 // ---- fluid (semantics: SPH issue) ----------------------------------------------------
 
+// The language's emitter kinds are the fluid module's (no mirrored enum to keep in step).
 using fluid::EmitterKind;
 
 // One emitter: the fluid module's settings as they are, plus where they were written.

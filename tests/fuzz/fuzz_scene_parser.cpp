@@ -14,6 +14,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string text(reinterpret_cast<const char*>(data), size);
     tomato::SceneParseOptions options;
     options.allow_includes = false;  // no file access from fuzz input
+    // Keep the statements this build cannot honour yet, as the studio does: the writer
+    // must round-trip them too.
+    options.accept_unavailable = true;
     tomato::SceneDesc scene;
     try {
         scene = tomato::parseSceneString(text, "<string>", options);
