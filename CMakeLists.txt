@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(Tomato VERSION 0.1.0 LANGUAGES C CXX)
 
 # Tomato: liquids interacting with thin deformable shells. See README.md and
-# docs/ for the user side; ../shared/DESIGN.md for the architecture.
+# docs/ for the user side; docs/architecture.md for the architecture.
 
 option(TOMATO_BUILD_STUDIO "Build the Qt studio (ui/)" OFF)
 option(TOMATO_BUILD_BENCH "Build the Google Benchmark programs (bench/bench_*.cpp)" ON)

@@ -44,7 +44,7 @@ void explicitStep(benchmark::State& state, Real lambda) {
     state.counters["springs"] = Real(cloth.springs().size());
 }
 
-// Same-run baseline for the peer figure (PEERS.md: 0.63 ms, a small driver): the plain
+// Same-run baseline for the peer figure (docs/benchmarks.md "## Cloth"): the plain
 // textbook symplectic Euler of harness/plain_cloth_baseline.h (the one `tomato bench cloth`
 // times too), one thread. What Cloth::step adds on top (the instability check, pins, the
 // external buffer) is the difference.

@@ -1,5 +1,5 @@
 # tomato_module(<name> [DEPS targets...] [EXTRA_SOURCES files...])
-# One library per folder of src/ (DESIGN.md "Layout"), from every .cpp in the folder.
+# One library per folder of src/ (docs/architecture.md "Modules"), from every .cpp in the folder.
 # A folder with no sources yet (a later issue's module) is an INTERFACE target so the
 # dependency graph is in place from the start.
 function(tomato_module name)

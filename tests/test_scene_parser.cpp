@@ -517,7 +517,8 @@ TEST(SceneParserErrors, FilesThatCannotBeRead) {
         FAIL();
     } catch (const InputError& e) {
         EXPECT_EQ(e.diagnostics().at(0).str(),
-                  "/nonexistent/scene.tomato: error: cannot open scene file: no such file");
+                  "/nonexistent/scene.tomato: error: cannot open scene file: no such file; check the path "
+                  "(scenes/ holds the samples)");
     }
     EXPECT_THROW(parseSceneFile(kRoot + "/scenes"), InputError);
 }

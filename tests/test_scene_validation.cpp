@@ -217,3 +217,16 @@ TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
     plain.obstacles.back().name = "floor";
     EXPECT_TRUE(validateScene(plain).empty()) << dump(validateScene(plain));
 }
+
+TEST(SceneValidationFiles, AMissingMeshNamesTheObjectTheKeywordAndWhatToDo) {
+    const auto ds = errorsOf(
+        "scene \"m\" {\n  cloth \"hanky\" { mesh \"nothere.obj\" }\n"
+        "  obstacle \"table\" { mesh \"table_missing.obj\" }\n}\n");
+    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    EXPECT_EQ(ds[0].where.line, 2);
+    EXPECT_EQ(ds[0].where.column, 19);  // the mesh keyword
+    EXPECT_THAT(ds[0].message, HasSubstr("cloth \"hanky\": mesh file 'nothere.obj' not found"));
+    EXPECT_THAT(ds[0].message, HasSubstr("fix the path or add the file"));
+    EXPECT_EQ(ds[1].where.line, 3);
+    EXPECT_THAT(ds[1].message, HasSubstr("obstacle \"table\": mesh file 'table_missing.obj' not found"));
+}

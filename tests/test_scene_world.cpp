@@ -1,4 +1,4 @@
-// The World's coupled step (DESIGN.md "The pipeline"): coupling steps that land on the
+// The World's coupled step (docs/architecture.md "The pipeline"): coupling steps that land on the
 // frame times, cloths sub-stepping inside them, fluids predicting and committing, the
 // one failure policy, the shared hash and the World-level obstacles.
 #include <gmock/gmock.h>

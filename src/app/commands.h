@@ -1,5 +1,5 @@
 #pragma once
-// The subcommands of the `tomato` tool (DESIGN.md "The command line contract"), callable
+// The subcommands of the `tomato` tool (docs/user-guide.md "Commands"), callable
 // in process by tests. Each returns the process exit status: 0 ok, 1 internal or I/O
 // failure, 2 bad input (nothing written), 3 the simulation went unstable.
 #include <iosfwd>

@@ -1,6 +1,6 @@
 #pragma once
 // Errors a user can act on. Every module throws these; the command line and the studio
-// catch them (DESIGN.md "Conventions"). InputError maps to exit status 2 (bad scene or
+// catch them (docs/architecture.md, conventions). InputError maps to exit status 2 (bad scene or
 // file), InstabilityError to exit status 3 (a run blew up; see report.json).
 #include <stdexcept>
 #include <string>

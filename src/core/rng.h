@@ -1,6 +1,6 @@
 #pragma once
 // Deterministic random numbers for jitter, tests and benchmarks. A fixed seed makes
-// runs repeatable (DESIGN.md: "no hidden global state", determinism tested).
+// runs repeatable (no hidden global state; determinism is tested).
 #include <cstdint>
 #include <random>
 

@@ -1,6 +1,6 @@
 #pragma once
 // StepStatus: what every simulated object (cloth, fluid) reports about one of its steps,
-// so that the World applies the scene's `on_instability` policy in one place (DESIGN.md
+// so that the World applies the scene's `on_instability` policy in one place (docs/architecture.md
 // "The pipeline", commit). A failed status names the object, its own step, the time and
 // dt of that step and, where the object can predict one, its largest stable dt; the
 // World turns it into the report's message (exit status 3) or into an event.

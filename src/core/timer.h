@@ -1,6 +1,6 @@
 #pragma once
 // Wall-clock timing of pipeline stages: report.json lists, per stage that ran, the
-// seconds it took (DESIGN.md "The pipeline").
+// seconds it took (docs/architecture.md "The pipeline").
 #include <chrono>
 #include <string>
 #include <vector>

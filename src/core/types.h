@@ -1,7 +1,7 @@
 #pragma once
 // Shared numeric vocabulary of every module: the scalar type, small vectors and the
-// flat (structure-of-arrays) containers that hold simulation state (DESIGN.md
-// "Conventions": state as flat arrays of Eigen vectors).
+// flat (structure-of-arrays) containers that hold simulation state (docs/architecture.md,
+// conventions: state as flat arrays of Eigen vectors).
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 #include <cstdint>

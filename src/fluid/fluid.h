@@ -2,7 +2,7 @@
 // One fluid at run time (thesis 9.1): its particles, emitters, boundaries, pressure
 // solver and neighbour search, advanced with fixed or CFL-adaptive steps.
 //
-// The World drives it through the coupled step (DESIGN.md "The pipeline"):
+// The World drives it through the coupled step (docs/architecture.md "The pipeline"):
 //   beginFrame();  per coupling step: proposeDt(); predict(); [contact corrects the
 //   predicted positions() / velocities(), the step's start is startPositions()];
 //   commit();  endFrame() at the frame end.

@@ -1,6 +1,6 @@
 #pragma once
 // Run-time state of one fluid's particles and of the boundary samples they see, as flat
-// arrays (DESIGN.md: structure of arrays). A caller outside fluid/ may read these; only
+// arrays (structure of arrays). A caller outside fluid/ may read these; only
 // the Fluid and its solver write them.
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Writes a file so that no reader ever sees it half-written: the content goes to a
 // temporary file in the same folder, which is renamed over the target once complete
-// (DESIGN.md: "nothing half-written").
+// (a bad run never leaves a half-written file).
 #include <functional>
 #include <ostream>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-// report.json: the machine-readable account of a run (DESIGN.md "The command line
-// contract"). Non-finite numbers are written as null, never as NaN.
+// report.json: the machine-readable account of a run (format: docs/user-guide.md,
+// `tomato run`). Non-finite numbers are written as null, never as NaN.
 #include <string>
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// One cloth of the World and its part of the coupled step (DESIGN.md "The pipeline",
+// One cloth of the World and its part of the coupled step (docs/architecture.md "The pipeline",
 // stage 2): inside a coupling step [t, t + h] the cloth takes as many equal sub-steps of
 // at most its own dt as h needs (explicit integrators), or steps of h when its dt is
 // larger (implicit ones), so that it lands exactly on t + h.

@@ -1,6 +1,6 @@
 #pragma once
 // Obstacles at run time: the static geometry of the World, shared by every cloth and
-// every fluid (DESIGN.md "The pipeline"). Each obstacle keeps its analytic shape (box,
+// every fluid (docs/architecture.md "The pipeline"). Each obstacle keeps its analytic shape (box,
 // plane, sphere: exact distances and normals for the fluid's walls and, later, the
 // contact stage) and, where it is bounded, its triangles in world space (box faces, a
 // tessellated sphere, an imported mesh), which the World registers as static triangles

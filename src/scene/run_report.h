@@ -1,6 +1,6 @@
 #pragma once
 // What a run measured, as plain values: filled by the World and the runner, written as
-// report.json by io/report_writer.h (format: DESIGN.md "The command line contract").
+// report.json by io/report_writer.h (format: docs/user-guide.md, `tomato run`).
 #include <string>
 #include <vector>
 

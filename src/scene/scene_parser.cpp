@@ -65,12 +65,12 @@ SceneDesc parseSceneFile(const std::string& path, const SceneParseOptions& optio
     const auto fail = [&](const std::string& why) {
         return InputError({Diagnostic{SourceLocation{path, 0, 0}, why}});
     };
-    if (!fs::exists(st)) throw fail("cannot open scene file: no such file");
-    if (!fs::is_regular_file(st)) throw fail("cannot open scene file: not a regular file");
+    if (!fs::exists(st)) throw fail("cannot open scene file: no such file; check the path (scenes/ holds the samples)");
+    if (!fs::is_regular_file(st)) throw fail("cannot open scene file: not a regular file; give the path of a .tomato file");
     if (fs::file_size(path, ec) > options.max_file_bytes)
         throw fail("scene file is larger than " + std::to_string(options.max_file_bytes) + " bytes");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw fail("cannot open scene file");
+    if (!in) throw fail("cannot open scene file: it cannot be read; check its permissions");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return parseText(text, path, options, fs::weakly_canonical(path, ec).string());
 }

@@ -40,12 +40,14 @@ public:
                            " " + formatReal(lo.y()) + " " + formatReal(lo.z()) + " max " +
                            formatReal(hi.x()) + " " + formatReal(hi.y()) + " " + formatReal(hi.z()));
     }
-    void fileExists(const SceneDesc& scene, const std::string& key, const std::string& what,
-                    const std::string& path) {
+    // `object` names who needs the file ("cloth \"hanky\""), so the message stands alone.
+    void fileExists(const SceneDesc& scene, const std::string& object, const std::string& key,
+                    const std::string& what, const std::string& path) {
         const std::string resolved = resolveScenePath(scene, path);
         std::error_code ec;
         if (path.empty() || !std::filesystem::is_regular_file(resolved, ec))
-            error(key, what + " file '" + path + "' not found (looked for " + resolved + ")");
+            error(key, object + ": " + what + " file '" + path + "' not found (looked for " + resolved +
+                           "); paths are relative to the scene file's folder: fix the path or add the file");
     }
 
 private:
@@ -66,7 +68,7 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
         f.positive("size", "size y", c.size_y);
         f.finite("center", "center", c.center);
     } else {
-        f.fileExists(scene, "mesh", "mesh", c.mesh);
+        f.fileExists(scene, "cloth \"" + c.name + "\"", "mesh", "mesh", c.mesh);
         f.positive("scale", "scale", c.scale);
         f.finite("translate", "translate", c.translate);
     }
@@ -162,7 +164,7 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
     Findings f(out, o.where);
     switch (o.shape) {
         case ObstacleShape::Mesh:
-            f.fileExists(scene, "mesh", "mesh", o.mesh);
+            f.fileExists(scene, "obstacle \"" + o.name + "\"", "mesh", "mesh", o.mesh);
             f.positive("scale", "scale", o.scale);
             f.finite("translate", "translate", o.translate);
             break;
@@ -176,8 +178,8 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
             f.positive("radius", "radius", o.radius);
             break;
     }
-    if (!o.friction_map.empty()) f.fileExists(scene, "maps", "friction map", o.friction_map);
-    if (!o.height_map.empty()) f.fileExists(scene, "height_map", "height map", o.height_map);
+    if (!o.friction_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "maps", "friction map", o.friction_map);
+    if (!o.height_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "height_map", "height map", o.height_map);
     f.nonNegative("friction", "static friction", o.static_friction);
     f.nonNegative("friction", "dynamic friction", o.dynamic_friction);
 }

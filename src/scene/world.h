@@ -1,6 +1,6 @@
 #pragma once
 // World: the run-time state built from a SceneDesc, holding only the parts the scene
-// needs (DESIGN.md "The pipeline": no fluid, no SPH stage and no hash; nothing to
+// needs (docs/architecture.md "The pipeline": no fluid, no SPH stage and no hash; nothing to
 // collide, no broad phase). It advances frame by frame in coupling steps of length h
 // that land exactly on the frame time, h = min(each fluid's step, the frame end); the
 // contact stage's step limit joins that minimum when it exists. Inside each h:
