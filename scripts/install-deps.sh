@@ -10,7 +10,7 @@ packages=(
   libassimp-dev libpng-dev
   libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
   libbullet-dev
   python3 python3-matplotlib
 )

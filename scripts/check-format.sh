@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Fails when a C++ source of the tree is not formatted as .clang-format says, and lists
+# the files. Fix them with: scripts/check-format.sh --fix
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+mapfile -t files < <(git ls-files '*.cpp' '*.h' '*.hpp' '*.cc')
+if [ "${1:-}" = "--fix" ]; then
+  clang-format -i "${files[@]}"
+  exit 0
+fi
+bad=()
+for f in "${files[@]}"; do
+  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
+done
+if [ ${#bad[@]} -gt 0 ]; then
+  echo "error: ${#bad[@]} file(s) not formatted as .clang-format says; run scripts/check-format.sh --fix:" >&2
+  printf '  %s\n' "${bad[@]}" >&2
+  exit 1
+fi
