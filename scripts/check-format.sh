@@ -9,11 +9,9 @@ if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0
 fi
-bad=()
-for f in "${files[@]}"; do
-  clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
-done
-if [ ${#bad[@]} -gt 0 ]; then
+# One clang-format run over every file; its warnings start with the file's path.
+if ! report="$(clang-format --dry-run --Werror "${files[@]}" 2>&1)"; then
+  mapfile -t bad < <(printf '%s\n' "$report" | grep -oE '^[^:]+:[0-9]+:[0-9]+: (error|warning)' | cut -d: -f1 | sort -u)
   echo "error: ${#bad[@]} file(s) not formatted as .clang-format says; run scripts/check-format.sh --fix:" >&2
   printf '  %s\n' "${bad[@]}" >&2
   exit 1
