@@ -1,6 +1,6 @@
 #pragma once
 // Triangle-mesh import through assimp (OBJ, PLY, STL, and whatever else assimp reads)
-// for cloths and obstacles (issue 2, item 3). Polygons are triangulated and identical
+// for cloths and obstacles. Polygons are triangulated and identical
 // vertices joined, so a cloth made from an OBJ gets one vertex per position and its
 // springs connect across faces. A file that is missing, unreadable, corrupt, empty, or
 // holds only points or lines is an InputError naming the file and what to do.
