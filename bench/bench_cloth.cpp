@@ -354,7 +354,7 @@ template <bool kPerVertex>
 }
 
 void BM_FilterFloor(benchmark::State& state) {
-    const bool perVertex = state.range(0) != 0;
+    const bool per_vertex = state.range(0) != 0;
     const int isa = int(state.range(1));
     if ((isa == 1 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) ||
         (isa == 2 && !__builtin_cpu_supports("avx512f"))) {
@@ -365,14 +365,14 @@ void BM_FilterFloor(benchmark::State& state) {
     const Sweep table[2][3] = {
         {filterFloorBase<false>, filterFloorAvx2<false>, filterFloorAvx512<false>},
         {filterFloorBase<true>, filterFloorAvx2<true>, filterFloorAvx512<true>}};
-    const Sweep sweep = table[perVertex][isa];
+    const Sweep sweep = table[per_vertex][isa];
     FilterFloorGrid g;
     for (auto _ : state) {
         sweep(g);
         benchmark::DoNotOptimize(g.out[0].data());
         benchmark::ClobberMemory();
     }
-    state.SetLabel(std::string(perVertex ? "weight per vertex" : "weight per direction") +
+    state.SetLabel(std::string(per_vertex ? "weight per vertex" : "weight per direction") +
                    (isa == 0   ? ", baseline ISA"
                     : isa == 1 ? ", AVX2"
                                : ", AVX-512"));

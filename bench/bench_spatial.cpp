@@ -66,7 +66,7 @@ void BM_HierarchicalBroadPhase(benchmark::State& state) {
         p0.push_back(rng.uniformVec(Vec3(0, -0.05, 0), Vec3(3.2, 0.05, 3.2)));
         p1.push_back(p0.back() + Vec3(0, -0.03, 0));
     }
-    HierarchicalHash h({.particleRadius = 0.025});
+    HierarchicalHash h({.particle_radius = 0.025});
     std::vector<CandidatePair> pairs;
     for (auto _ : state) {
         h.beginStep();

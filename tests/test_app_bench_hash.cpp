@@ -23,11 +23,11 @@ TEST(AppBenchHash, QuickModeHasTheContractedFields) {
         EXPECT_GT(s.at("hierarchical").at("sph_seconds").get<double>(), 0);
     }
     ASSERT_EQ(j.at("scale").size(), 4u);
-    const double perParticle = j.at("scale")[0].at("neighbours_per_particle").get<double>();
-    EXPECT_GT(perParticle, 30);
-    EXPECT_LT(perParticle, 50);
+    const double per_particle = j.at("scale")[0].at("neighbours_per_particle").get<double>();
+    EXPECT_GT(per_particle, 30);
+    EXPECT_LT(per_particle, 50);
     for (const auto& r : j.at("scale")) {
-        EXPECT_DOUBLE_EQ(r.at("neighbours_per_particle").get<double>(), perParticle)
+        EXPECT_DOUBLE_EQ(r.at("neighbours_per_particle").get<double>(), per_particle)
             << r.at("structure");
         EXPECT_GT(r.at("bytes").get<double>(), 0);
         EXPECT_GT(r.at("seconds").get<double>(), 0);
@@ -41,7 +41,7 @@ TEST(AppBenchHash, QuickModeHasTheContractedFields) {
 TEST(AppBenchHash, PlatesAreStaticUnlessReinserted) {
     tomato::bench::BenchHashOptions o;
     o.quick = true;
-    o.scaleSizes = {500};
+    o.scale_sizes = {500};
     o.structures = {"uniform"};
     const nlohmann::json a = tomato::bench::benchHash(o);
     o.reinsert_plates = true;

@@ -291,7 +291,7 @@ TEST(Fluid, DfsphDamBreakSurvivesTheWallImpact) {
 TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
     const int saved_threads = omp_get_max_threads();
     omp_set_num_threads(1);
-    auto sweepsOf = [](Real bound) {
+    auto sweeps_of = [](Real bound) {
         FluidSettings s = settingsFor(SolverKind::DFSPH);
         s.viscosity = 0.01, s.wall_friction = 0, s.xsph = 0.05;
         s.cfl = 0.3, s.dt = 0.005;
@@ -308,7 +308,7 @@ TEST(Fluid, DfsphWorstParticleRuleSweepsLonger) {
     };
     // Bound 0.1 %, not 0.2 %: with the warm start the worst predicted compression is
     // small, so at 0.2 % the rule adds only 6 % sweeps, at 0.1 % 26 %.
-    const Real mean_only = sweepsOf(0), bounded = sweepsOf(0.001);
+    const Real mean_only = sweeps_of(0), bounded = sweeps_of(0.001);
     EXPECT_GT(bounded, 1.1 * mean_only);
     omp_set_num_threads(saved_threads);
 }

@@ -45,11 +45,11 @@ int expectGridEqualsBruteForce(const Vec3Array& p, Real radius, const std::strin
     return grid.xBinsPerCell();
 }
 
-Vec3Array jitteredLattice(Rng& rng, int perAxis, Real spacing, Real jitter, const Vec3& origin) {
+Vec3Array jitteredLattice(Rng& rng, int per_axis, Real spacing, Real jitter, const Vec3& origin) {
     Vec3Array p;
-    for (int z = 0; z < perAxis; ++z)
-        for (int y = 0; y < perAxis; ++y)
-            for (int x = 0; x < perAxis; ++x)
+    for (int z = 0; z < per_axis; ++z)
+        for (int y = 0; y < per_axis; ++y)
+            for (int x = 0; x < per_axis; ++x)
                 p.push_back(origin + spacing * Vec3(x, y, z) +
                             rng.uniformVec(Vec3::Constant(-jitter), Vec3::Constant(jitter)));
     std::shuffle(p.begin(), p.end(), rng.engine());
@@ -75,14 +75,14 @@ TEST(SpatialBins, PointsOnBinBordersAtDistanceExactlyR) {
     // border (bins of r / 8), and the lattice neighbours 4 steps away along an axis are
     // at distance exactly r (they are neighbours). 16^3 = 4096 points take the small-set
     // path, 21^3 = 9261 the large one.
-    for (const int perAxis : {16, 21}) {
+    for (const int per_axis : {16, 21}) {
         Vec3Array p;
-        for (int z = 0; z < perAxis; ++z)
-            for (int y = 0; y < perAxis; ++y)
-                for (int x = 0; x < perAxis; ++x) p.push_back(Vec3(x, y, z) * (0.25 / 4) - Vec3(0.5, 0.25, 0));
+        for (int z = 0; z < per_axis; ++z)
+            for (int y = 0; y < per_axis; ++y)
+                for (int x = 0; x < per_axis; ++x) p.push_back(Vec3(x, y, z) * (0.25 / 4) - Vec3(0.5, 0.25, 0));
         Rng rng(12);
         std::shuffle(p.begin(), p.end(), rng.engine());
-        EXPECT_EQ(expectGridEqualsBruteForce(p, 0.25, "borders " + std::to_string(perAxis)), 8);
+        EXPECT_EQ(expectGridEqualsBruteForce(p, 0.25, "borders " + std::to_string(per_axis)), 8);
     }
 }
 

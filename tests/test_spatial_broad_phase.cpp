@@ -45,9 +45,9 @@ struct MovingScene {
 
 // Random triangles of sizes over three orders of magnitude, each vertex moving on its
 // own (the triangles deform), and particles, some fast enough to cross many voxels.
-MovingScene randomScene(Rng& rng, int nTriangles, int nParticles) {
+MovingScene randomScene(Rng& rng, int n_triangles, int n_particles) {
     MovingScene s;
-    for (int t = 0; t < nTriangles; ++t) {
+    for (int t = 0; t < n_triangles; ++t) {
         const Vec3 c = rng.uniformVec(Vec3(-3, -3, -3), Vec3(3, 3, 3));
         const Real size = std::pow(10.0, rng.uniform(-2, 0.3));
         const Vec3 move = rng.uniformVec(Vec3::Constant(-0.2), Vec3::Constant(0.2));
@@ -59,7 +59,7 @@ MovingScene randomScene(Rng& rng, int nTriangles, int nParticles) {
         }
         s.triangles.push_back({base, base + 1, base + 2});
     }
-    for (int i = 0; i < nParticles; ++i) {
+    for (int i = 0; i < n_particles; ++i) {
         const Vec3 a = rng.uniformVec(Vec3(-3.5, -3.5, -3.5), Vec3(3.5, 3.5, 3.5));
         const Real speed = i % 10 == 0 ? 3.0 : 0.05;  // one in ten crosses dozens of voxels
         s.p0.push_back(a);
@@ -126,12 +126,12 @@ TEST(SpatialBroadPhase, HierarchicalCoversEveryCollidingPair) {
     Rng rng(12);
     for (int trial = 0; trial < 3; ++trial) {
         const MovingScene s = randomScene(rng, 300, 400);
-        HierarchicalHash h({.particleRadius = 0.01, .epsilon = 1e-6});
+        HierarchicalHash h({.particle_radius = 0.01, .epsilon = 1e-6});
         expectCoverage(h, s, true, "hierarchical particles");
-        HierarchicalHash v({.particleRadius = 0.01, .epsilon = 1e-6});
+        HierarchicalHash v({.particle_radius = 0.01, .epsilon = 1e-6});
         expectCoverage(v, s, false, "hierarchical vertices");
         // Particle class larger than the smallest triangles: they are stored in C^p.
-        HierarchicalHash coarse({.particleRadius = 0.3, .epsilon = 1e-6});
+        HierarchicalHash coarse({.particle_radius = 0.3, .epsilon = 1e-6});
         expectCoverage(coarse, s, true, "hierarchical coarse C^p");
     }
 }
@@ -156,7 +156,7 @@ TEST(SpatialBroadPhase, ClassesFollowEquation51WithSentinel) {
         x.push_back(Vec3(0, size / 2, 0));
         tris.push_back({b, b + 1, b + 2});
     }
-    HierarchicalHash h({.particleRadius = 0.1, .epsilon = 1e-9});
+    HierarchicalHash h({.particle_radius = 0.1, .epsilon = 1e-9});
     h.beginStep();
     h.triangles().add(x, x, tris, h.epsilon());
     h.insertTriangles();
@@ -173,7 +173,7 @@ TEST(SpatialBroadPhase, ClassesFollowEquation51WithSentinel) {
 TEST(SpatialBroadPhase, TriangleOutgrowingTheSentinelAddsAClass) {
     Rng rng(14);
     MovingScene s = randomScene(rng, 100, 300);
-    HierarchicalHash h({.particleRadius = 0.01, .epsilon = 1e-6});
+    HierarchicalHash h({.particle_radius = 0.01, .epsilon = 1e-6});
     expectCoverage(h, s, true, "before");
     const std::size_t before = h.classExponents().size();
     EXPECT_EQ(h.classesAddedAtRunTime(), 0);
@@ -191,7 +191,7 @@ TEST(SpatialBroadPhase, TriangleOutgrowingTheSentinelAddsAClass) {
 TEST(SpatialBroadPhase, ParticlesAreInsertedVerticesAreNot) {
     Rng rng(15);
     const MovingScene s = randomScene(rng, 50, 100);
-    HierarchicalHash h({.particleRadius = 0.05, .epsilon = 1e-6});
+    HierarchicalHash h({.particle_radius = 0.05, .epsilon = 1e-6});
     h.beginStep();
     h.triangles().add(s.x0, s.x1, s.triangles, h.epsilon());
     h.insertTriangles();
@@ -245,42 +245,42 @@ bool ownsVertex(const TriangleIndices& t, Index v) { return t[0] == v || t[1] ==
 template <class Hash>
 void expectVertexPairsWithOwnFilter(Hash& hash, const MovingScene& other, const MovingScene& sheet, const char* what) {
     hash.beginStep();
-    const Index firstOther = hash.triangles().add(other.x0, other.x1, other.triangles, hash.epsilon());
-    const Index firstSheet = hash.triangles().add(sheet.x0, sheet.x1, sheet.triangles, hash.epsilon());
+    const Index first_other = hash.triangles().add(other.x0, other.x1, other.triangles, hash.epsilon());
+    const Index first_sheet = hash.triangles().add(sheet.x0, sheet.x1, sheet.triangles, hash.epsilon());
     hash.insertTriangles();
     std::vector<CandidatePair> pairs;
-    hash.collectVertexCandidates(sheet.x0, sheet.x1, sheet.triangles, firstSheet, pairs);
+    hash.collectVertexCandidates(sheet.x0, sheet.x1, sheet.triangles, first_sheet, pairs);
     std::set<std::pair<Index, Index>> got;
     const auto& boxes = hash.triangles().boxes();
     for (const CandidatePair& c : pairs) {
         ASSERT_TRUE(got.insert({c.point, c.triangle}).second) << what << ": duplicate pair";
-        const Index k = c.triangle - firstSheet;
+        const Index k = c.triangle - first_sheet;
         if (k >= 0 && k < Index(sheet.triangles.size())) {
             ASSERT_FALSE(ownsVertex(sheet.triangles[k], c.point)) << what << ": vertex paired with its own triangle";
         }
         const Vec3 lo = sheet.x0[c.point].cwiseMin(sheet.x1[c.point]), hi = sheet.x0[c.point].cwiseMax(sheet.x1[c.point]);
         ASSERT_TRUE(pathMeetsBox(lo, hi, boxes[c.triangle])) << what << ": pair whose boxes do not overlap";
     }
-    int sheetContacts = 0, otherContacts = 0, ownSkipped = 0;
+    int sheet_contacts = 0, other_contacts = 0, own_skipped = 0;
     for (Index v = 0; v < Index(sheet.x0.size()); ++v)
         for (Index t = 0; t < Index(boxes.size()); ++t) {
             if (!segmentMeetsBox(sheet.x0[v], sheet.x1[v], boxes[t])) continue;
-            const Index k = t - firstSheet;
-            const bool inSheet = k >= 0 && k < Index(sheet.triangles.size());
-            if (inSheet && ownsVertex(sheet.triangles[k], v)) {
-                ++ownSkipped;
+            const Index k = t - first_sheet;
+            const bool in_sheet = k >= 0 && k < Index(sheet.triangles.size());
+            if (in_sheet && ownsVertex(sheet.triangles[k], v)) {
+                ++own_skipped;
                 continue;
             }
-            (inSheet ? sheetContacts : otherContacts) += 1;
+            (in_sheet ? sheet_contacts : other_contacts) += 1;
             ASSERT_TRUE(got.count({v, t})) << what << ": missed vertex " << v << " triangle " << t
-                                           << (inSheet ? " (same mesh, not its own)" : " (other mesh)");
+                                           << (in_sheet ? " (same mesh, not its own)" : " (other mesh)");
         }
-    EXPECT_EQ(firstOther, 0);
+    EXPECT_EQ(first_other, 0);
     // The sheet's vertices meet other triangles of the sheet and the other mesh, and
     // each meets its own triangles' boxes (those are the pairs filtered out).
-    EXPECT_GT(sheetContacts, 50) << what;
-    EXPECT_GT(otherContacts, 10) << what;
-    EXPECT_GT(ownSkipped, int(sheet.x0.size())) << what;
+    EXPECT_GT(sheet_contacts, 50) << what;
+    EXPECT_GT(other_contacts, 10) << what;
+    EXPECT_GT(own_skipped, int(sheet.x0.size())) << what;
 }
 
 }  // namespace
@@ -290,7 +290,7 @@ TEST(SpatialBroadPhase, OwnTrianglesAreFilteredAndNoOtherContactIsDropped) {
     for (int trial = 0; trial < 2; ++trial) {
         MovingScene other = randomScene(rng, 200, 0);
         const MovingScene sheet = crumpledSheet(rng, 14, 2.0);
-        HierarchicalHash h({.particleRadius = 0.02, .epsilon = 1e-6});
+        HierarchicalHash h({.particle_radius = 0.02, .epsilon = 1e-6});
         expectVertexPairsWithOwnFilter(h, other, sheet, "hierarchical");
         for (int e = -3; e <= 1; e += 2) {
             UniformHash u(std::ldexp(1.0, e));
@@ -306,7 +306,7 @@ TEST(SpatialBroadPhase, OwnTrianglesAreFilteredAndNoOtherContactIsDropped) {
 TEST(SpatialBroadPhase, ClassSkippingGivesThePairsOfBruteForce) {
     Rng rng(17);
     const MovingScene s = randomScene(rng, 300, 500);
-    auto pairsOf = [&](auto& hash) {
+    auto pairs_of = [&](auto& hash) {
         hash.beginStep();
         hash.triangles().add(s.x0, s.x1, s.triangles, hash.epsilon());
         hash.insertTriangles();
@@ -318,8 +318,8 @@ TEST(SpatialBroadPhase, ClassSkippingGivesThePairsOfBruteForce) {
         return got;
     };
     for (const Real r : {0.01, 0.06, 0.3}) {
-        HierarchicalHash h({.particleRadius = r, .epsilon = 1e-6});
-        const auto got = pairsOf(h);
+        HierarchicalHash h({.particle_radius = r, .epsilon = 1e-6});
+        const auto got = pairs_of(h);
         const auto& boxes = h.triangles().boxes();
         int meets = 0;
         for (Index i = 0; i < Index(s.p0.size()); ++i)
@@ -338,8 +338,8 @@ TEST(SpatialBroadPhase, ClassSkippingGivesThePairsOfBruteForce) {
         EXPECT_GE(h.classExponents().size(), 3u);
         // The uniform hash finds the same true contacts (all of them, in every layout).
         UniformHash u(0.25);
-        const auto fromUniform = pairsOf(u);
-        for (const auto& pr : fromUniform)
+        const auto from_uniform = pairs_of(u);
+        for (const auto& pr : from_uniform)
             if (segmentMeetsBox(s.p0[pr.first], s.p1[pr.first], boxes[pr.second])) {
                 EXPECT_TRUE(got.count(pr));
             }

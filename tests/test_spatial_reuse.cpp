@@ -13,11 +13,11 @@
 #include "spatial/uniform_hash.h"
 
 namespace {
-std::atomic<long> gAllocations{0};
+std::atomic<long> g_allocations{0};
 }
 
 void* operator new(std::size_t n) {
-    ++gAllocations;
+    ++g_allocations;
     if (void* p = std::malloc(n ? n : 1)) return p;
     throw std::bad_alloc();
 }
@@ -59,7 +59,7 @@ struct Scene {
 
 TEST(SpatialReuse, HierarchicalHashStepsWithoutAllocationAfterWarmUp) {
     Scene s;
-    HierarchicalHash h({.particleRadius = 0.06, .epsilon = 1e-6});
+    HierarchicalHash h({.particle_radius = 0.06, .epsilon = 1e-6});
     NeighbourLists lists;
     std::vector<CandidatePair> pairs;
     std::vector<Index> near;
@@ -80,9 +80,9 @@ TEST(SpatialReuse, HierarchicalHashStepsWithoutAllocationAfterWarmUp) {
     for (int k = 0; k < 3; ++k) step(k);
     pairs.reserve(2 * pairs.capacity());
     near.reserve(1024);
-    const long before = gAllocations.load();
+    const long before = g_allocations.load();
     for (int k = 3; k < 10; ++k) step(k);
-    EXPECT_EQ(gAllocations.load() - before, 0);
+    EXPECT_EQ(g_allocations.load() - before, 0);
     EXPECT_GT(pairs.size(), 0u);
     EXPECT_GT(lists.indices.size(), s.p1.size());
 }
@@ -106,7 +106,7 @@ TEST(SpatialReuse, UniformHashStepsWithoutAllocationAfterWarmUp) {
     // pairs are filtered by path box), so give it room rather than 2x an empty capacity.
     pairs.reserve(std::max<std::size_t>(2 * pairs.capacity(), 4096));
     lists.indices.reserve(2 * lists.indices.capacity());
-    const long before = gAllocations.load();
+    const long before = g_allocations.load();
     for (int k = 3; k < 10; ++k) step(k);
-    EXPECT_EQ(gAllocations.load() - before, 0);
+    EXPECT_EQ(g_allocations.load() - before, 0);
 }

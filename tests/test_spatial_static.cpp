@@ -39,7 +39,7 @@ Grid grid(int n, Real size, const Vec3& corner) {
 // huge moving triangle from step 6 (the hierarchical hash adds a class), the floor
 // replaced by a lifted copy at step 8.
 template <class Hash>
-std::vector<std::vector<CandidatePair>> run(Hash& hash, bool useStatic) {
+std::vector<std::vector<CandidatePair>> run(Hash& hash, bool use_static) {
     Grid floor = grid(8, 2.0, Vec3(0, 0.1, 0));
     const Grid big = grid(4, 4.0, Vec3(-1, -0.2, -1));
     for (const Vec3& p : big.x) floor.x.push_back(p);
@@ -57,14 +57,14 @@ std::vector<std::vector<CandidatePair>> run(Hash& hash, bool useStatic) {
             for (int i = 0; i < 3000; ++i) p0.push_back(rng.uniformVec(Vec3(0, 0.0, 0), Vec3(2, 0.8, 2)));
         if (k == 8) {
             for (Vec3& x : floor.x) x.y() += 0.25;
-            if (useStatic) hash.clearStaticTriangles();
+            if (use_static) hash.clearStaticTriangles();
         }
         p1 = p0;
         for (Vec3& p : p1) p.y() -= 0.05;
         c0 = c1;
         for (Vec3& x : c1) x.y() = 0.5 + 0.1 * std::sin(0.5 * k + 2 * x.x());
         hash.beginStep();
-        if (useStatic) {
+        if (use_static) {
             if (k == 0 || k == 8) {
                 EXPECT_EQ(hash.addStaticTriangles(floor.x, floor.triangles), 0);
             }
@@ -84,30 +84,30 @@ std::vector<std::vector<CandidatePair>> run(Hash& hash, bool useStatic) {
     return steps;
 }
 
-std::size_t floorPairs(const std::vector<std::vector<CandidatePair>>& steps, Index floorTriangles) {
+std::size_t floorPairs(const std::vector<std::vector<CandidatePair>>& steps, Index floor_triangles) {
     std::size_t n = 0;
     for (const auto& s : steps)
-        for (const CandidatePair& c : s) n += c.triangle < floorTriangles;
+        for (const CandidatePair& c : s) n += c.triangle < floor_triangles;
     return n;
 }
 
 // Runs `run` with the static obstacle and re-inserted; the pairs must be the same
 // sequence at every step. Returns the static run's pairs.
 template <class Hash>
-std::vector<std::vector<CandidatePair>> expectSameAsReinserted(Hash& withStaticHash, Hash& reinsertedHash) {
-    const auto withStatic = run(withStaticHash, true);
-    const auto reinserted = run(reinsertedHash, false);
-    EXPECT_EQ(withStatic.size(), reinserted.size());
-    for (std::size_t k = 0; k < std::min(withStatic.size(), reinserted.size()); ++k)
-        EXPECT_EQ(withStatic[k], reinserted[k]) << "step " << k;
-    return withStatic;
+std::vector<std::vector<CandidatePair>> expectSameAsReinserted(Hash& with_static_hash, Hash& reinserted_hash) {
+    const auto with_static = run(with_static_hash, true);
+    const auto reinserted = run(reinserted_hash, false);
+    EXPECT_EQ(with_static.size(), reinserted.size());
+    for (std::size_t k = 0; k < std::min(with_static.size(), reinserted.size()); ++k)
+        EXPECT_EQ(with_static[k], reinserted[k]) << "step " << k;
+    return with_static;
 }
 }  // namespace
 
 TEST(SpatialStatic, HierarchicalStaticObstacleGivesTheReinsertedPairs) {
-    HierarchicalHash a({.particleRadius = 0.125}), b({.particleRadius = 0.125});
-    const auto withStatic = expectSameAsReinserted(a, b);
-    EXPECT_GT(floorPairs(withStatic, 2 * 64 + 2 * 16), 0u);  // particles do cross the floor
+    HierarchicalHash a({.particle_radius = 0.125}), b({.particle_radius = 0.125});
+    const auto with_static = expectSameAsReinserted(a, b);
+    EXPECT_GT(floorPairs(with_static, 2 * 64 + 2 * 16), 0u);  // particles do cross the floor
     EXPECT_EQ(a.classesAddedAtRunTime(), 1);
     EXPECT_EQ(a.classExponents(), b.classExponents());
 }
@@ -116,22 +116,22 @@ TEST(SpatialStatic, HierarchicalStaticTrianglesInTheParticleClassSurviveItsGrowt
     // r = 0.3: C^p = 2^-1 holds the floor's small plate and the cloth. At step 0 and when
     // 3000 particles arrive at step 4, C^p is resized in the middle of the step (its own
     // modulus), and its static and moving triangles are re-keyed into the new table.
-    HierarchicalHash a({.particleRadius = 0.3}), b({.particleRadius = 0.3});
-    const auto withStatic = expectSameAsReinserted(a, b);
+    HierarchicalHash a({.particle_radius = 0.3}), b({.particle_radius = 0.3});
+    const auto with_static = expectSameAsReinserted(a, b);
     EXPECT_EQ(a.particleClassExponent(), -1);
-    EXPECT_GT(floorPairs(withStatic, 2 * 64), 0u);  // pairs with the small plate, a C^p triangle
+    EXPECT_GT(floorPairs(with_static, 2 * 64), 0u);  // pairs with the small plate, a C^p triangle
     // The particle table was sized for the 3400 particles and its triangles, at least.
     EXPECT_GE(a.tableSizes().back(), 3400u);
 }
 
 TEST(SpatialStatic, UniformStaticObstacleGivesTheReinsertedPairs) {
     UniformHash a(0.25), b(0.25);
-    const auto withStatic = expectSameAsReinserted(a, b);
-    EXPECT_GT(floorPairs(withStatic, 2 * 64 + 2 * 16), 0u);
+    const auto with_static = expectSameAsReinserted(a, b);
+    EXPECT_GT(floorPairs(with_static, 2 * 64 + 2 * 16), 0u);
 }
 
 TEST(SpatialStatic, StaticTrianglesMustComeBeforeMovingOnes) {
-    HierarchicalHash h({.particleRadius = 0.125});
+    HierarchicalHash h({.particle_radius = 0.125});
     const Grid g = grid(2, 1.0, Vec3::Zero());
     h.beginStep();
     h.triangles().add(g.x, g.x, g.triangles, h.epsilon());

@@ -128,9 +128,9 @@ TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
     }
     std::vector<CandidatePair> filtered1, filtered2, *filtered = &filtered1;
     auto run = [&](int threads, std::vector<CandidatePair>& particles, std::vector<CandidatePair>& vertices,
-                   std::vector<Index>& inCell) {
+                   std::vector<Index>& in_cell) {
         omp_set_num_threads(threads);
-        HierarchicalHash h({.particleRadius = 0.02});
+        HierarchicalHash h({.particle_radius = 0.02});
         for (int step = 0; step < 2; ++step) {  // the second step reuses the structure
             h.beginStep();
             const Index first = h.triangles().add(x0, x1, tris, h.epsilon());
@@ -142,8 +142,8 @@ TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
             h.collectVertexCandidates(x0, x1, vertices);
             h.collectVertexCandidates(x0, x1, tris, first, *filtered);  // own triangles filtered
         }
-        inCell.clear();
-        for (int k = 0; k < 50; ++k) h.forEachParticleInCell(p1[k], [&](Index i) { inCell.push_back(i); });
+        in_cell.clear();
+        for (int k = 0; k < 50; ++k) h.forEachParticleInCell(p1[k], [&](Index i) { in_cell.push_back(i); });
     };
     std::vector<CandidatePair> p1t, v1t, p2t, v2t;
     std::vector<Index> c1, c2;

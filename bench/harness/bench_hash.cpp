@@ -58,17 +58,17 @@ struct HashScene {
     bool waving = false;
     // An unmoving mesh given to the structures as a static obstacle (addStaticTriangles:
     // both keep its cells between steps) rather than re-inserted every step.
-    bool staticMesh = false;
+    bool static_mesh = false;
     Vec3Array p0, p1, v;
     Real radius = 0.25, dt = 0.01;
 
-    void reset(Rng& rng, const Vec3& blockMin, Real spacing, int perAxis) {
+    void reset(Rng& rng, const Vec3& block_min, Real spacing, int per_axis) {
         p0.clear();
         v.clear();
-        for (int z = 0; z < perAxis; ++z)
-            for (int y = 0; y < perAxis; ++y)
-                for (int x = 0; x < perAxis; ++x) {
-                    p0.push_back(blockMin + spacing * Vec3(x, y, z) +
+        for (int z = 0; z < per_axis; ++z)
+            for (int y = 0; y < per_axis; ++y)
+                for (int x = 0; x < per_axis; ++x) {
+                    p0.push_back(block_min + spacing * Vec3(x, y, z) +
                                  rng.uniformVec(Vec3::Constant(-0.1 * spacing),
                                                 Vec3::Constant(0.1 * spacing)));
                     v.push_back(Vec3(0, -3, 0));
@@ -101,7 +101,7 @@ HashScene makeClothScene(Rng& rng) {
 
 constexpr Real kSmallestPlate = 2.0;  // m
 
-HashScene makePlatesScene(Rng& rng, Real smallestPlate) {
+HashScene makePlatesScene(Rng& rng, Real smallest_plate) {
     // Fig. 5.1: plates of the same triangle count (512), each twice the size of the one
     // above, "so the triangles spread evenly over the classes"; ~2k triangles, ~1k
     // vertices. A plate of side L has triangles of box edge L/16 (+ 2 epsilon), i.e.
@@ -111,22 +111,22 @@ HashScene makePlatesScene(Rng& rng, Real smallestPlate) {
     HashScene s;
     s.name = "plates";
     for (int k = 0; k < 4; ++k)
-        addGrid(s.mesh, 16, smallestPlate * std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
+        addGrid(s.mesh, 16, smallest_plate * std::ldexp(1.0, k), Vec3(0, 3.0 - k, 0));
     s.reset(rng, Vec3(-0.6, 3.5, -0.6), 0.125, 10);
     return s;
 }
 
 template <class Hash>
-void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& sphSeconds) {
+void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& sph_seconds) {
     NeighbourLists lists;
     std::vector<CandidatePair> pairs;
-    seconds = sphSeconds = 0;
+    seconds = sph_seconds = 0;
     for (int k = 0; k < steps; ++k) {
         scene.advance(k);
         Stopwatch w;
         hash.beginStep();
         Index first = 0;
-        if (!scene.staticMesh)
+        if (!scene.static_mesh)
             first = hash.triangles().add(scene.mesh.x0, scene.mesh.x1, scene.mesh.triangles,
                                          hash.epsilon());
         else if (k == 0)
@@ -143,7 +143,7 @@ void timeScene(HashScene scene, Hash& hash, int steps, double& seconds, double& 
         seconds += w.seconds();
         Stopwatch ws;
         hash.build(scene.p1, scene.radius, lists);
-        sphSeconds += ws.seconds();
+        sph_seconds += ws.seconds();
     }
 }
 
@@ -171,7 +171,7 @@ nlohmann::json runScene(const HashScene& scene, int steps, int repeats,
     j["vertices"] = scene.mesh.x0.size();
     j["particles"] = scene.p0.size();
     j["steps"] = steps;
-    j["static_mesh"] = scene.staticMesh;
+    j["static_mesh"] = scene.static_mesh;
     j["uniform"] = nlohmann::json::array();
     for (int e = -3; e <= 3; ++e) {
         const Real cell = std::ldexp(1.0, e);
@@ -183,12 +183,12 @@ nlohmann::json runScene(const HashScene& scene, int steps, int repeats,
     }
     next(scene.name + " hierarchical");
     double s = 0, p = 0;
-    const HierarchicalHash::Settings settings{.particleRadius = scene.radius};
+    const HierarchicalHash::Settings settings{.particle_radius = scene.radius};
     bestOf(
         repeats, scene, steps, [&] { return std::make_unique<HierarchicalHash>(settings); }, s, p);
     HierarchicalHash probe(settings);  // one step, to report the classes it chose
-    double probeSeconds = 0, probeSph = 0;
-    timeScene(scene, probe, 1, probeSeconds, probeSph);
+    double probe_seconds = 0, probe_sph = 0;
+    timeScene(scene, probe, 1, probe_seconds, probe_sph);
     j["hierarchical"] = {{"seconds", s}, {"sph_seconds", p}, {"classes", probe.classExponents()}};
     return j;
 }
@@ -216,7 +216,7 @@ nlohmann::json runScale(long n, const Vec3Array& points, Real radius) {
     NeighbourLists lists;
     Stopwatch first;
     search.build(points, radius, lists);
-    const double firstSeconds = first.seconds();
+    const double first_seconds = first.seconds();
     Stopwatch again;
     const double cpu0 = threadCpuSeconds();
     search.build(points, radius, lists);
@@ -228,7 +228,7 @@ nlohmann::json runScale(long n, const Vec3Array& points, Real radius) {
         {"n", n},
         {"structure", search.name()},
         {"seconds", seconds},
-        {"first_seconds", firstSeconds},
+        {"first_seconds", first_seconds},
         {"cpu_seconds", cpu},
         {"bytes", bytes},
         {"neighbours_per_particle", double(lists.indices.size()) / double(std::max<long>(n, 1))}};
@@ -244,7 +244,7 @@ bool wanted(const BenchHashOptions& o, const std::string& s) {
 nlohmann::json benchHash(const BenchHashOptions& options) {
     const int steps = options.quick ? 2 : 20;
     const int repeats = options.quick ? 1 : 3;
-    std::vector<long> sizes = options.scaleSizes;
+    std::vector<long> sizes = options.scale_sizes;
     if (sizes.empty())
         sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000, 1000000};
     const std::vector<std::string> all = {"hierarchical", "uniform", "cell_list", "nanoflann"};
@@ -275,7 +275,7 @@ nlohmann::json benchHash(const BenchHashOptions& options) {
         HashScene plates = makePlatesScene(rng, kSmallestPlate);
         // The plates do not move: a simulator gives them once as a static obstacle. The
         // thesis re-inserts them every step (reinsert_plates, for the comparison).
-        plates.staticMesh = !options.reinsert_plates;
+        plates.static_mesh = !options.reinsert_plates;
         out["scenes"].push_back(runScene(plates, steps, repeats, next));
     }
     out["scale"] = nlohmann::json::array();

@@ -29,7 +29,7 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
         "hash", "Fig. 5.6 (hierarchical against uniform hash) and neighbour-list scale");
     hash->callback([&c] { c.what = "hash"; });
     addCommonFlags(hash, c.hash.quick);
-    hash->add_option("--sizes", c.hash.scaleSizes,
+    hash->add_option("--sizes", c.hash.scale_sizes,
                      "scale table particle counts (default 10000 100000 1000000)")
         ->delimiter(',')
         ->check(CLI::PositiveNumber);

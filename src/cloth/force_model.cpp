@@ -59,7 +59,7 @@ bool ForceModel::scatterProjectedFast(const Vec3Array& x, const Vec3Array& v, Ve
     // branch for degenerate springs: the smallest l - 1e-12 L is tracked instead (a minsd),
     // and when a spring has collapsed (or l is NaN) the caller redoes the pass with
     // scatterProjected. For non-degenerate springs both compute the same operations in
-    // the same order, and so does the generic springTotal path: bitwise equal.
+    // the same order, and so does the generic spring_total path: bitwise equal.
     // (Measured on this machine: the degenerate-spring branches, the registers trick for
     // the run's first vertex and four energy partial sums cost ~20 % of the loop; a
     // chunked packet-sqrt variant was slower still, the gathers dominate.)
@@ -128,14 +128,14 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
     const Real air = vertex_terms ? material_.air_friction : 0;
     const Vec3 g = vertex_terms ? gravity_ : Vec3::Zero();
     const bool use_external = vertex_terms && external_used_;  // else all zero: skip the read
-    const auto vertexForce = [&](Index i) {
+    const auto vertex_force = [&](Index i) {
         Vec3 fi = masses_[i] * g;
         if (use_external) fi += external_[i];
         if (point_d != 0) fi -= point_d * v[i];
         if (air != 0) fi += airFriction(air, v[i], material_.wind);
         return fi;
     };
-    const auto springTotal = [&](const Spring& s) -> Vec3 {
+    const auto spring_total = [&](const Spring& s) -> Vec3 {
         if (dm != DampingModel::Projected) {
             Vec3 fs = springForce(x[s.i], x[s.j], s.stiffness, s.rest);
             if (spring_damping) fs += dampingForce(dm, d, x[s.i], x[s.j], v[s.i], v[s.j]);
@@ -153,17 +153,17 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
     };
     const Index ns = static_cast<Index>(springs_.size());
     if (omp_get_max_threads() == 1) {
-        for (Index i = 0; i < n; ++i) f[i] = vertexForce(i);
+        for (Index i = 0; i < n; ++i) f[i] = vertex_force(i);
         if (dm == DampingModel::Projected) {
             // Both record the spring energy when armed.
             if (!scatterProjectedFast(x, v, f)) {
-                for (Index i = 0; i < n; ++i) f[i] = vertexForce(i);
+                for (Index i = 0; i < n; ++i) f[i] = vertex_force(i);
                 scatterProjected(x, v, f);
             }
         } else {
             for (Index s = 0; s < ns; ++s) {
             const Spring& sp = springs_[s];
-            const Vec3 fs = springTotal(sp);
+            const Vec3 fs = spring_total(sp);
             f[sp.i] += fs;
             f[sp.j] -= fs;
             }
@@ -172,10 +172,10 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
 #pragma omp parallel if (n >= kParallelMinimum)
         {
 #pragma omp for schedule(static)
-            for (Index s = 0; s < ns; ++s) spring_force_[s] = springTotal(springs_[s]);
+            for (Index s = 0; s < ns; ++s) spring_force_[s] = spring_total(springs_[s]);
 #pragma omp for schedule(static)
             for (Index i = 0; i < n; ++i) {
-                Vec3 fi = vertexForce(i);
+                Vec3 fi = vertex_force(i);
                 for (Index e = incident_offsets_[i]; e < incident_offsets_[i + 1]; ++e) {
                     const Index code = incident_[e];
                     if (code & 1)

@@ -60,7 +60,7 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s) {
     const auto positive = [&](const char* key, Real v) {
         check(v > 0, key, std::string(key) + " must be > 0, got " + num(v));
     };
-    const auto nonNegative = [&](const char* key, Real v) {
+    const auto non_negative = [&](const char* key, Real v) {
         check(v >= 0, key, std::string(key) + " must be >= 0, got " + num(v));
     };
     const auto unit = [&](const char* key, Real v) {
@@ -71,9 +71,9 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s) {
     check(known, "solver", "unknown solver; use " + solverNames());
     positive("rest_density", s.rest_density);
     positive("stiffness", s.stiffness);
-    nonNegative("near_stiffness", s.near_stiffness);
-    nonNegative("viscosity", s.viscosity);
-    nonNegative("surface_tension", s.surface_tension);
+    non_negative("near_stiffness", s.near_stiffness);
+    non_negative("viscosity", s.viscosity);
+    non_negative("surface_tension", s.surface_tension);
     // Only sph has a surface-tension force: elsewhere the value would be dropped unseen.
     check(!(s.surface_tension > 0) || s.solver == SolverKind::SPH, "surface_tension",
           std::string("surface_tension applies to the sph solver only, this fluid uses ") +
@@ -90,10 +90,10 @@ std::vector<SettingIssue> validateSettings(const FluidSettings& s) {
               "min_dt must be <= dt with cfl stepping, got min_dt " + num(s.min_dt) + " and dt " +
                   num(s.dt));
     unit("xsph", s.xsph);
-    nonNegative("wall_friction", s.wall_friction);
+    non_negative("wall_friction", s.wall_friction);
     positive("density_tolerance", s.density_tolerance);
     positive("divergence_tolerance", s.divergence_tolerance);
-    nonNegative("max_density_tolerance", s.max_density_tolerance);
+    non_negative("max_density_tolerance", s.max_density_tolerance);
     check(s.max_iterations >= 1, "max_iterations",
           "max_iterations must be >= 1, got " + std::to_string(s.max_iterations));
     check(s.reorder_interval >= 0, "reorder_interval",

@@ -166,7 +166,7 @@ void SceneParseContext::endBlock() {
     if (hadSyntaxError()) return;
     // A block that lacks what it needs or mixes shapes is a structural error: like a
     // syntax error, it stops validation (whose findings would repeat it).
-    const auto errorAt = [&](const SourceLocation& where, std::string message) {
+    const auto error_at = [&](const SourceLocation& where, std::string message) {
         ++syntax_errors_;
         if (diagnostics_.size() <= kMaxDiagnostics) diagnostics_.push_back({where, std::move(message)});
     };
@@ -178,22 +178,22 @@ void SceneParseContext::endBlock() {
                 const auto& g = k.at("grid");
                 const auto& m = k.at("mesh");
                 const bool mesh_later = std::tie(m.line, m.column) > std::tie(g.line, g.column);
-                errorAt(mesh_later ? m : g, "a cloth is a grid or a mesh, not both (" +
+                error_at(mesh_later ? m : g, "a cloth is a grid or a mesh, not both (" +
                                                 std::string(mesh_later ? "grid" : "mesh") +
                                                 " at " + shortWhere(mesh_later ? g : m, m) + ")");
             } else if (!has(c.where, "grid") && !has(c.where, "mesh")) {
-                errorAt(c.where.loc, "cloth " + quoteString(c.name) +
+                error_at(c.where.loc, "cloth " + quoteString(c.name) +
                                          " needs a shape: grid NX NY [size SX SY] [center X Y Z], "
                                          "or mesh \"file\"");
             } else if (c.shape == ClothShape::Grid) {
                 for (const char* kw : {"scale", "translate"})
                     if (has(c.where, kw))
-                        errorAt(k.at(kw), std::string("'") + kw +
+                        error_at(k.at(kw), std::string("'") + kw +
                                               "' applies to mesh cloths only, this cloth is a grid");
             } else {
                 for (const char* kw : {"size", "center"})
                     if (has(c.where, kw))
-                        errorAt(k.at(kw), std::string("'") + kw +
+                        error_at(k.at(kw), std::string("'") + kw +
                                               "' applies to grid cloths only, this cloth is a mesh");
             }
             break;
@@ -207,7 +207,7 @@ void SceneParseContext::endBlock() {
                 if (kind == EmitterKind::Nozzle) required = {"at", "radius", "speed", "to"};
                 for (const char* kw : required)
                     if (!has(e.where, kw))
-                        errorAt(e.where.loc,
+                        error_at(e.where.loc,
                                 std::string(emitterWord(kind)) + " emitter needs '" + kw + "'");
             }
             break;
@@ -228,14 +228,14 @@ void SceneParseContext::endBlock() {
                 return std::tie(a.first.line, a.first.column) < std::tie(b.first.line, b.first.column);
             });
             if (given.empty()) {
-                errorAt(o.where.loc, "obstacle " + quoteString(o.name) +
+                error_at(o.where.loc, "obstacle " + quoteString(o.name) +
                                          " needs a shape: mesh \"file\", box min X Y Z max X Y Z, "
                                          "plane point X Y Z normal X Y Z, or sphere center X Y Z "
                                          "radius R");
                 break;
             }
             for (std::size_t i = 1; i < given.size(); ++i)
-                errorAt(given[i].first, std::string("an obstacle has one shape; this one is already a ") +
+                error_at(given[i].first, std::string("an obstacle has one shape; this one is already a ") +
                                             shapeWord(given[0].second) + " (at " +
                                             shortWhere(given[0].first, given[i].first) + ")");
             if (given.size() > 1) break;
@@ -243,7 +243,7 @@ void SceneParseContext::endBlock() {
                 if (shape == o.shape) continue;
                 for (const char* kw : kws)
                     if (has(o.where, kw) && std::string_view(kw) != shapeWord(shape))
-                        errorAt(o.where.keys.at(kw), std::string("'") + kw + "' applies to " +
+                        error_at(o.where.keys.at(kw), std::string("'") + kw + "' applies to " +
                                                          shapeWord(shape) +
                                                          " obstacles only, this one is a " +
                                                          shapeWord(o.shape));

@@ -32,18 +32,18 @@ inline constexpr Real kMaxVoxelCoordinate = 4.0e15;
 // chosen cell size (a scene many orders of magnitude larger than its elements). The
 // floor is a truncation corrected by one below zero: std::floor is a library call on
 // baseline x86-64 (no SSE4.1 round instruction), and this runs for every voxel lookup.
-inline VoxelIndex voxelCoordinate(Real v, Real inverseCell) {
-    const Real q = v * inverseCell;
+inline VoxelIndex voxelCoordinate(Real v, Real inverse_cell) {
+    const Real q = v * inverse_cell;
     if (!(std::abs(q) < kMaxVoxelCoordinate))
         throw InputError("spatial hash: coordinate " + std::to_string(v) +
-                         " is not finite or too large for cell size " + std::to_string(1 / inverseCell));
+                         " is not finite or too large for cell size " + std::to_string(1 / inverse_cell));
     const VoxelIndex t = VoxelIndex(q);  // toward zero
     return t - VoxelIndex(Real(t) > q);
 }
 
-inline Voxel voxelOf(const Vec3& p, Real inverseCell) {
-    return {voxelCoordinate(p.x(), inverseCell), voxelCoordinate(p.y(), inverseCell),
-            voxelCoordinate(p.z(), inverseCell)};
+inline Voxel voxelOf(const Vec3& p, Real inverse_cell) {
+    return {voxelCoordinate(p.x(), inverse_cell), voxelCoordinate(p.y(), inverse_cell),
+            voxelCoordinate(p.z(), inverse_cell)};
 }
 
 // Eq. 5.2 without the final "mod m" (callers reduce, eq. 5.3 sums several of these).
@@ -51,7 +51,7 @@ inline std::uint64_t hashVoxelRaw(const Voxel& v) {
     return kHashAlpha * std::uint64_t(v.x) + kHashBeta * std::uint64_t(v.y) + kHashGamma * std::uint64_t(v.z);
 }
 
-inline std::uint64_t hashVoxel(const Voxel& v, std::uint64_t tableSize) { return hashVoxelRaw(v) % tableSize; }
+inline std::uint64_t hashVoxel(const Voxel& v, std::uint64_t table_size) { return hashVoxelRaw(v) % table_size; }
 // The same, reduced by a precomputed reciprocal (no division): equal results.
 inline std::uint64_t hashVoxel(const Voxel& v, const PrimeModulus& m) { return m.reduce(hashVoxelRaw(v)); }
 

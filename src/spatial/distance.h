@@ -14,8 +14,8 @@ inline Real squaredDistance(Real ax, Real ay, Real az, Real bx, Real by, Real bz
     return dx * dx + dy * dy + dz * dz;
 }
 
-inline bool withinRadius(const Vec3& a, const Vec3& b, Real radiusSquared) {
-    return squaredDistance(a.x(), a.y(), a.z(), b.x(), b.y(), b.z()) <= radiusSquared;
+inline bool withinRadius(const Vec3& a, const Vec3& b, Real radius_squared) {
+    return squaredDistance(a.x(), a.y(), a.z(), b.x(), b.y(), b.z()) <= radius_squared;
 }
 
 }  // namespace tomato::spatial

@@ -22,17 +22,17 @@ std::size_t bytesOf(const std::vector<T>& v) {
 // Eq. 5.1, dim(t) = ceil(ln(max(t)) / ln 2), computed exactly from the bits of the
 // double (no ln(), no library call: it runs for every triangle of every step). For a
 // normal x = 1.f * 2^k: dim = k when f = 0 (x a power of two), k + 1 otherwise.
-int dimOf(Real largestEdge) {
-    if (!(largestEdge > 0) || !std::isfinite(largestEdge))
-        throw InputError("hierarchical hash: an element box has size " + std::to_string(largestEdge) +
+int dimOf(Real largest_edge) {
+    if (!(largest_edge > 0) || !std::isfinite(largest_edge))
+        throw InputError("hierarchical hash: an element box has size " + std::to_string(largest_edge) +
                          " (must be finite and > 0; is epsilon > 0?)");
-    if (largestEdge < std::numeric_limits<Real>::min()) {  // subnormal: the slow exact way
+    if (largest_edge < std::numeric_limits<Real>::min()) {  // subnormal: the slow exact way
         int e = 0;
-        const Real f = std::frexp(largestEdge, &e);  // largestEdge = f * 2^e, f in [0.5, 1)
+        const Real f = std::frexp(largest_edge, &e);  // largest_edge = f * 2^e, f in [0.5, 1)
         return f == Real(0.5) ? e - 1 : e;
     }
     std::uint64_t bits = 0;
-    std::memcpy(&bits, &largestEdge, sizeof bits);
+    std::memcpy(&bits, &largest_edge, sizeof bits);
     const int k = int((bits >> 52) & 0x7ff) - 1023;
     return (bits & ((std::uint64_t(1) << 52) - 1)) == 0 ? k : k + 1;
 }
@@ -61,12 +61,12 @@ void HierarchicalHash::beginStep() {
         // Timestamp wrapped (after 4e9 steps): clear once so no stale cell reads as live.
         for (ClassTable& t : classes_) std::fill(t.cells.begin(), t.cells.end(), Cell{});
         stamp_ = 1;
-        staticValid_ = false;
+        static_valid_ = false;
     }
 }
 
 int HierarchicalHash::classOfBox(const AABB& box) const {
-    return std::max(dimOf(box.size().maxCoeff()), particleExponent_);
+    return std::max(dimOf(box.size().maxCoeff()), particle_exponent_);
 }
 
 int HierarchicalHash::findClass(int exponent) const {
@@ -79,8 +79,8 @@ void HierarchicalHash::addClass(int exponent) {
     // Sized by sizeTables() before anything is inserted.
     ClassTable t;
     t.exponent = exponent;
-    t.inverseCell = std::ldexp(Real(1), -exponent);
-    staticValid_ = false;  // every key below the new class changes (eq. 5.3)
+    t.inverse_cell = std::ldexp(Real(1), -exponent);
+    static_valid_ = false;  // every key below the new class changes (eq. 5.3)
     auto at = std::find_if(classes_.begin(), classes_.end(), [&](const ClassTable& c) { return c.exponent < exponent; });
     classes_.insert(at, std::move(t));
 }
@@ -92,8 +92,8 @@ bool HierarchicalHash::sizeTable(int c, std::uint64_t elements) {
     t.modulus = PrimeModulus(m);
     reserveTable(t.cells, m);
     t.cells.assign(m, Cell{});
-    t.staticCells.clear();  // re-allocated with the static lists, which are now stale
-    staticValid_ = false;   // the keys of this class and of every smaller one change
+    t.static_cells.clear();  // re-allocated with the static lists, which are now stale
+    static_valid_ = false;   // the keys of this class and of every smaller one change
     return true;
 }
 
@@ -103,34 +103,34 @@ void HierarchicalHash::sizeTables() {
     // own elements instead, the tables have fewer cells and the linear hash of eq. 5.2
     // more conflicts: the plates scene walks 20-200 % more list entries, depending on
     // m.)
-    const std::uint64_t total = std::uint64_t(triangles_.count()) + std::uint64_t(particleCountHint_);
+    const std::uint64_t total = std::uint64_t(triangles_.count()) + std::uint64_t(particle_count_hint_);
     for (int c = 0; c < int(classes_.size()); ++c) sizeTable(c, total);
     // C^p's own triangles: with the particles they size it in collect().
     const int p = int(classes_.size()) - 1, smallest = classes_.back().exponent;
-    particleClassTriangles_ = 0;
+    particle_class_triangles_ = 0;
     for (Index t = 0; t < triangles_.count(); ++t)
-        particleClassTriangles_ += classOfExponent_[std::size_t(triangleClass_[t] - smallest)] == p;
+        particle_class_triangles_ += class_of_exponent_[std::size_t(triangle_class_[t] - smallest)] == p;
 }
 
 void HierarchicalHash::rekeyParticleClass() {
     // C^p was resized in the middle of a step (more particles than it was sized for):
     // its triangles go into the new table; no class lies below it, so no other key changes.
     const int p = int(classes_.size()) - 1;
-    const Index nStatic = triangles_.staticCount();
-    if (nStatic > 0) {
-        classes_[std::size_t(p)].staticCells.assign(classes_[std::size_t(p)].cells.size(), StaticCell{});
-        insertRange(0, nStatic, true, p);
+    const Index n_static = triangles_.staticCount();
+    if (n_static > 0) {
+        classes_[std::size_t(p)].static_cells.assign(classes_[std::size_t(p)].cells.size(), StaticCell{});
+        insertRange(0, n_static, true, p);
     }
-    staticValid_ = true;  // the larger classes' static lists did not change
-    insertRange(nStatic, triangles_.count(), false, p);
+    static_valid_ = true;  // the larger classes' static lists did not change
+    insertRange(n_static, triangles_.count(), false, p);
 }
 
 void HierarchicalHash::setUpClasses() {
     // Pre-processing of sec. 5.3.1: the distinct dims of the elements, C^p, a sentinel.
     classes_.clear();
-    staticValid_ = false;
+    static_valid_ = false;
     std::vector<int> exponents;
-    if (settings_.particleRadius > 0) exponents.push_back(particleExponent_);
+    if (settings_.particle_radius > 0) exponents.push_back(particle_exponent_);
     for (const AABB& b : triangles_.boxes()) exponents.push_back(classOfBox(b));
     std::sort(exponents.begin(), exponents.end());
     exponents.erase(std::unique(exponents.begin(), exponents.end()), exponents.end());
@@ -145,41 +145,41 @@ std::uint64_t HierarchicalHash::keyOf(const Voxel& v, int c) const {
     return key;
 }
 
-std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool isStatic) {
+std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool is_static) {
     // The key of voxel a of class c as the ancestor of an inserted triangle voxel: its
     // cell learns it has a child (a static child flag for a static triangle). Memoised,
     // so each ancestor is marked once per run of voxels sharing it (the memo is reset
     // with every insertRange()).
-    KeyMemo& m = insertMemo_[std::size_t(c)];
+    KeyMemo& m = insert_memo_[std::size_t(c)];
     const int w = KeyMemo::way(a);
     if (m.voxel[w] == a) return m.key[w];
-    const std::uint64_t parent = c > 0 ? ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, isStatic) : 0;
+    const std::uint64_t parent = c > 0 ? ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, is_static) : 0;
     const std::uint64_t key = classes_[std::size_t(c)].chain(parent, a);
-    if (isStatic)
-        classes_[std::size_t(c)].staticCells[key].childStamp = staticEpoch_;
+    if (is_static)
+        classes_[std::size_t(c)].static_cells[key].child_stamp = static_epoch_;
     else
-        classes_[std::size_t(c)].cells[key].childStamp = stamp_;
+        classes_[std::size_t(c)].cells[key].child_stamp = stamp_;
     m.voxel[w] = a;
     m.key[w] = key;
     return key;
 }
 
 void HierarchicalHash::insertTriangles() {
-    const Index nTriangles = triangles_.count();
-    if (settings_.particleRadius > 0) {
-        const int pe = dimOf(settings_.particleRadius);
+    const Index n_triangles = triangles_.count();
+    if (settings_.particle_radius > 0) {
+        const int pe = dimOf(settings_.particle_radius);
         if (classes_.empty() || classes_.back().exponent != pe) {
-            particleExponent_ = pe;
+            particle_exponent_ = pe;
             setUpClasses();
         }
     } else if (classes_.empty()) {
         // No particles: C^p is the smallest triangle class of the first step.
-        particleExponent_ = std::numeric_limits<int>::max();
-        for (const AABB& b : triangles_.boxes()) particleExponent_ = std::min(particleExponent_, dimOf(b.size().maxCoeff()));
-        if (nTriangles == 0) particleExponent_ = 0;
+        particle_exponent_ = std::numeric_limits<int>::max();
+        for (const AABB& b : triangles_.boxes()) particle_exponent_ = std::min(particle_exponent_, dimOf(b.size().maxCoeff()));
+        if (n_triangles == 0) particle_exponent_ = 0;
         setUpClasses();
     }
-    if (!classes_.empty()) particleExponent_ = classes_.back().exponent;
+    if (!classes_.empty()) particle_exponent_ = classes_.back().exponent;
     if (classes_.empty()) {
         inserted_ = true;
         return;
@@ -187,81 +187,81 @@ void HierarchicalHash::insertTriangles() {
 
     // Classify every triangle first: a class added now changes every key (eq. 5.3). The
     // static triangles' classes are known unless they are re-inserted.
-    if (triangles_.version() != staticVersion_) staticValid_ = false;
-    const Index nStatic = triangles_.staticCount();
-    triangleClass_.resize(std::size_t(nTriangles));
-    for (Index t = staticValid_ ? nStatic : 0; t < nTriangles; ++t) {
+    if (triangles_.version() != static_version_) static_valid_ = false;
+    const Index n_static = triangles_.staticCount();
+    triangle_class_.resize(std::size_t(n_triangles));
+    for (Index t = static_valid_ ? n_static : 0; t < n_triangles; ++t) {
         const int d = classOfBox(triangles_.boxes()[t]);
-        triangleClass_[t] = d;
+        triangle_class_[t] = d;
         if (d > classes_.front().exponent) {
             // Outgrew the sentinel (sec. 5.3.1): a new largest class and a new sentinel.
             addClass(d);
             addClass(d + 1);
-            addedAtRunTime_ += 1;
+            added_at_run_time_ += 1;
         }
     }
     // Class index of each exponent, so that a triangle finds its table without a search.
     const int smallest = classes_.back().exponent, largest = classes_.front().exponent;
-    classOfExponent_.assign(std::size_t(largest - smallest + 1), -1);
-    for (int e = smallest; e <= largest; ++e) classOfExponent_[std::size_t(e - smallest)] = findClass(e);
+    class_of_exponent_.assign(std::size_t(largest - smallest + 1), -1);
+    for (int e = smallest; e <= largest; ++e) class_of_exponent_[std::size_t(e - smallest)] = findClass(e);
     sizeTables();
-    if (!staticValid_) {
+    if (!static_valid_) {
         // A new epoch makes every old static list and flag stale at once.
-        if (++staticEpoch_ == 0) {
-            for (ClassTable& t : classes_) std::fill(t.staticCells.begin(), t.staticCells.end(), StaticCell{});
-            staticEpoch_ = 1;
+        if (++static_epoch_ == 0) {
+            for (ClassTable& t : classes_) std::fill(t.static_cells.begin(), t.static_cells.end(), StaticCell{});
+            static_epoch_ = 1;
         }
         for (ClassTable& t : classes_) {
-            if (nStatic == 0)
-                t.staticCells.clear();  // queries then skip the static lists
-            else if (t.staticCells.size() != t.cells.size())
-                t.staticCells.assign(t.cells.size(), StaticCell{});
+            if (n_static == 0)
+                t.static_cells.clear();  // queries then skip the static lists
+            else if (t.static_cells.size() != t.cells.size())
+                t.static_cells.assign(t.cells.size(), StaticCell{});
         }
-        staticNodes_.clear();
+        static_nodes_.clear();
         // A box is at most its class's cell size on every axis (eq. 5.1), so it spans at
         // most 2 x 2 x 2 voxels: 8 nodes per triangle is a bound, reserved once.
-        if (staticNodes_.capacity() < 8 * std::size_t(nStatic)) staticNodes_.reserve(8 * std::size_t(nStatic));
-        insertRange(0, nStatic, true);
-        staticValid_ = true;
-        staticVersion_ = triangles_.version();
+        if (static_nodes_.capacity() < 8 * std::size_t(n_static)) static_nodes_.reserve(8 * std::size_t(n_static));
+        insertRange(0, n_static, true);
+        static_valid_ = true;
+        static_version_ = triangles_.version();
     }
     // Headroom so that a count varying from step to step stops reallocating after warm-up.
     // (Reserving the 8-per-triangle bound up front instead measures slower on the cloth
     // scene: fewer page faults, but slower vertex queries afterwards.)
-    if (triangleNodes_.capacity() < triangleNodes_.size() + triangleNodes_.size() / 8)
-        triangleNodes_.reserve(2 * triangleNodes_.size());
-    triangleNodes_.clear();
-    insertRange(nStatic, nTriangles, false);
-    particleNodes_.clear();
+    if (triangle_nodes_.capacity() < triangle_nodes_.size() + triangle_nodes_.size() / 8)
+        triangle_nodes_.reserve(2 * triangle_nodes_.size());
+    triangle_nodes_.clear();
+    insertRange(n_static, n_triangles, false);
+    particle_nodes_.clear();
     inserted_ = true;
 }
 
-void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic, int onlyClass) {
+void HierarchicalHash::insertRange(Index begin, Index end, bool is_static, int only_class) {
     // Triangles [begin, end) into their class tables (eq. 5.3 keys), in the per-step lists
     // or, for static triangles, in the lists kept across steps.
-    insertMemo_.assign(classes_.size(), KeyMemo{});
+    insert_memo_.assign(classes_.size(), KeyMemo{});
     const int smallest = classes_.back().exponent;
     // The parents' keys of the last box inserted in each class: the two triangles of a
     // quad, and neighbouring triangles, mostly have the same parents (eq. 5.3's chain is
     // then not walked again).
-    parentBoxes_.assign(classes_.size(), ParentBox{});
+    parent_boxes_.assign(classes_.size(), ParentBox{});
     for (Index t = begin; t < end; ++t) {
-        const int c = classOfExponent_[std::size_t(triangleClass_[t] - smallest)];
-        if (onlyClass >= 0 && c != onlyClass) continue;
+        const int c = class_of_exponent_[std::size_t(triangle_class_[t] - smallest)];
+        if (only_class >= 0 && c != only_class) continue;
         ClassTable& table = classes_[c];
         const AABB& box = triangles_.boxes()[t];
-        const Voxel lo = voxelOf(box.min, table.inverseCell), hi = voxelOf(box.max, table.inverseCell);
+        const Voxel lo = voxelOf(box.min, table.inverse_cell), hi = voxelOf(box.max, table.inverse_cell);
         const int up = c > 0 ? levels(c - 1, c) : 0;
         // The parents of the box's voxels: usually 1 to 8, their keys computed once here.
         const Voxel plo = parentVoxel(lo, up), phi = parentVoxel(hi, up);
         const VoxelIndex nx = phi.x - plo.x + 1, nxy = nx * (phi.y - plo.y + 1);
-        const bool fewParents = c > 0 && nxy * (phi.z - plo.z + 1) <= 8;
-        ParentBox& pb = parentBoxes_[std::size_t(c)];
-        if (fewParents && !(pb.lo == plo && pb.hi == phi)) {
+        const bool few_parents = c > 0 && nxy * (phi.z - plo.z + 1) <= 8;
+        ParentBox& pb = parent_boxes_[std::size_t(c)];
+        if (few_parents && !(pb.lo == plo && pb.hi == phi)) {
             for (VoxelIndex z = plo.z; z <= phi.z; ++z)
                 for (VoxelIndex y = plo.y; y <= phi.y; ++y)
                     for (VoxelIndex x = plo.x; x <= phi.x; ++x)
-                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1, isStatic);
+                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1, is_static);
             pb.lo = plo;
             pb.hi = phi;
         }
@@ -271,27 +271,27 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool isStatic, int on
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
                     // Eq. 5.3: the parent's key (which marked every ancestor's child flag)
                     // shifts this voxel's own eq. 5.2 hash.
-                    const std::uint64_t parent = fewParents ? pb.key[row + (x >> up)]
-                                                 : c > 0    ? ancestorKey(parentVoxel({x, y, z}, up), c - 1, isStatic)
+                    const std::uint64_t parent = few_parents ? pb.key[row + (x >> up)]
+                                                 : c > 0    ? ancestorKey(parentVoxel({x, y, z}, up), c - 1, is_static)
                                                             : 0;
                     const std::uint64_t key = table.chain(parent, {x, y, z});
-                    if (isStatic) {
-                        StaticCell& cell = table.staticCells[key];
-                        if (cell.stamp != staticEpoch_) {
-                            cell.stamp = staticEpoch_;
+                    if (is_static) {
+                        StaticCell& cell = table.static_cells[key];
+                        if (cell.stamp != static_epoch_) {
+                            cell.stamp = static_epoch_;
                             cell.head = -1;
                         }
-                        staticNodes_.push_back({t, cell.head});
-                        cell.head = Index(staticNodes_.size()) - 1;
+                        static_nodes_.push_back({t, cell.head});
+                        cell.head = Index(static_nodes_.size()) - 1;
                         continue;
                     }
                     Cell& cell = table.cells[key];
                     if (cell.stamp != stamp_) {
                         cell.stamp = stamp_;
-                        cell.triangleHead = cell.particleHead = -1;
+                        cell.triangle_head = cell.particle_head = -1;
                     }
-                    triangleNodes_.push_back({t, cell.triangleHead});
-                    cell.triangleHead = Index(triangleNodes_.size()) - 1;
+                    triangle_nodes_.push_back({t, cell.triangle_head});
+                    cell.triangle_head = Index(triangle_nodes_.size()) - 1;
                 }
             }
     }
@@ -304,15 +304,15 @@ namespace {
 // axes reordered, z before y: a cloth lies across x and z, so its thin y extent rarely
 // rejects and testing it last saves comparisons (the result does not depend on the order).
 inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* boxes, const Vec3& lo, const Vec3& hi,
-                     std::uint32_t* seenBy, std::uint32_t stamp, Index point, const PathFilter& filter,
+                     std::uint32_t* seen_by, std::uint32_t stamp, Index point, const PathFilter& filter,
                      std::vector<CandidatePair>& out) {
     const Real lx = lo.x(), ly = lo.y(), lz = lo.z(), hx = hi.x(), hy = hi.y(), hz = hi.z();
     for (; k >= 0; k = nodes[k].next) {
         const Index tri = nodes[k].item;
         const AABB& b = boxes[tri];
         if (lx <= b.max.x() && b.min.x() <= hx && lz <= b.max.z() && b.min.z() <= hz && ly <= b.max.y() &&
-            b.min.y() <= hy && seenBy[tri] != stamp) {
-            seenBy[tri] = stamp;
+            b.min.y() <= hy && seen_by[tri] != stamp) {
+            seen_by[tri] = stamp;
             if (!filter.isOwn(point, tri)) out.push_back({point, tri});
         }
     }
@@ -325,7 +325,7 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
     // triangle below it, so the smaller classes are skipped.
     const int p = int(classes_.size()) - 1;
     const AABB* boxes = triangles_.boxes().data();
-    std::uint32_t* seenBy = q.seenBy.data();
+    std::uint32_t* seen_by = q.seen_by.data();
     std::uint64_t key = 0;
     int c = 0;
     for (; c <= p; ++c) {
@@ -344,60 +344,60 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
         // Box test first (in walkList): most triangles of a larger cell are far from a
         // short path, and a rejected one needs no "already paired" mark.
         if (cell.stamp == stamp_)
-            walkList(triangleNodes_.data(), cell.triangleHead, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
-        bool child = cell.childStamp == stamp_;
-        if (!table.staticCells.empty()) {
-            const StaticCell& sc = table.staticCells[key];
-            if (sc.stamp == staticEpoch_)
-                walkList(staticNodes_.data(), sc.head, boxes, q.lo, q.hi, seenBy, q.stamp, point, filter, out);
-            child = child || sc.childStamp == staticEpoch_;
+            walkList(triangle_nodes_.data(), cell.triangle_head, boxes, q.lo, q.hi, seen_by, q.stamp, point, filter, out);
+        bool child = cell.child_stamp == stamp_;
+        if (!table.static_cells.empty()) {
+            const StaticCell& sc = table.static_cells[key];
+            if (sc.stamp == static_epoch_)
+                walkList(static_nodes_.data(), sc.head, boxes, q.lo, q.hi, seen_by, q.stamp, point, filter, out);
+            child = child || sc.child_stamp == static_epoch_;
         }
         if (c < p && !child) break;
     }
     q.depth = std::min(c, p);
-    q.depthKey = key;
+    q.depth_key = key;
 }
 
-void HierarchicalHash::queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
+void HierarchicalHash::queryRange(const Vec3Array& x_start, const Vec3Array& x_end, Index begin, Index end, bool insert,
                                   const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out) {
     const int p = int(classes_.size()) - 1;  // C^p, the smallest class
     const Real cell = std::ldexp(Real(1), classes_[p].exponent);
     for (Index i = begin; i < end; ++i) {
         if (++q.stamp == 0) {
-            std::fill(q.seenBy.begin(), q.seenBy.end(), 0);
+            std::fill(q.seen_by.begin(), q.seen_by.end(), 0);
             q.stamp = 1;
         }
-        q.lo = xStart[i].cwiseMin(xEnd[i]);
-        q.hi = xStart[i].cwiseMax(xEnd[i]);
+        q.lo = x_start[i].cwiseMin(x_end[i]);
+        q.hi = x_start[i].cwiseMax(x_end[i]);
         Voxel last;
-        traverseVoxels(xStart[i], xEnd[i], cell, [&](const Voxel& v) {
+        traverseVoxels(x_start[i], x_end[i], cell, [&](const Voxel& v) {
             last = v;
             visitVoxel(v, i, filter, q, out);
         });
         if (insert) {
-            // The last voxel visited is the end voxel, voxelOf(xEnd[i]) (voxel_traversal.h),
+            // The last voxel visited is the end voxel, voxelOf(x_end[i]) (voxel_traversal.h),
             // and its eq. 5.3 key is known down to the class where the visit stopped: only
             // the smaller classes' terms remain to add.
-            std::uint64_t key = q.depthKey;
+            std::uint64_t key = q.depth_key;
             for (int c = q.depth + 1; c <= p; ++c) key = classes_[std::size_t(c)].chain(key, parentVoxel(last, levels(c, p)));
-            endKey_[i] = std::uint32_t(key);
+            end_key_[i] = std::uint32_t(key);
         }
     }
 }
 
-void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert,
+void HierarchicalHash::collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert,
                                const PathFilter& filter, std::vector<CandidatePair>& out) {
-    if (xStart.size() != xEnd.size())
+    if (x_start.size() != x_end.size())
         throw InputError("hierarchical hash: start and end positions differ in size (" +
-                         std::to_string(xStart.size()) + " vs " + std::to_string(xEnd.size()) + ")");
+                         std::to_string(x_start.size()) + " vs " + std::to_string(x_end.size()) + ")");
     if (!inserted_) insertTriangles();
     if (classes_.empty()) return;
-    const Index n = Index(xStart.size());
-    if (insert && endKey_.size() < std::size_t(n)) endKey_.resize(std::size_t(n) + std::size_t(n) / 8);
+    const Index n = Index(x_start.size());
+    if (insert && end_key_.size() < std::size_t(n)) end_key_.resize(std::size_t(n) + std::size_t(n) / 8);
     if (insert) {
         // More particles than C^p was sized for (the first step, or a growing fluid).
         const int p = int(classes_.size()) - 1;
-        if (sizeTable(p, particleClassTriangles_ + std::uint64_t(n))) rekeyParticleClass();
+        if (sizeTable(p, particle_class_triangles_ + std::uint64_t(n))) rekeyParticleClass();
     }
     // Below a few thousand points a parallel region costs more than it saves (and far
     // more on a loaded machine, where a descheduled thread stalls the whole region).
@@ -406,10 +406,10 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     for (int t = 0; t < threads; ++t) {
         QueryScratch& q = scratch_[std::size_t(t)];
         q.memo.assign(classes_.size(), KeyMemo{});  // classes may have changed
-        if (q.seenBy.size() < std::size_t(triangles_.count())) q.seenBy.resize(std::size_t(triangles_.count()), 0);
+        if (q.seen_by.size() < std::size_t(triangles_.count())) q.seen_by.resize(std::size_t(triangles_.count()), 0);
     }
     if (threads == 1) {
-        queryRange(xStart, xEnd, 0, n, insert, filter, scratch_[0], out);
+        queryRange(x_start, x_end, 0, n, insert, filter, scratch_[0], out);
     } else {
         int used = 1;
 #pragma omp parallel num_threads(threads)
@@ -420,7 +420,7 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
             q.pairs.clear();
             // Contiguous ranges, concatenated in order below: the same sequence of pairs
             // as one thread would give.
-            queryRange(xStart, xEnd, Index(std::int64_t(n) * t / nt), Index(std::int64_t(n) * (t + 1) / nt), insert,
+            queryRange(x_start, x_end, Index(std::int64_t(n) * t / nt), Index(std::int64_t(n) * (t + 1) / nt), insert,
                        filter, q, q.pairs);
         }
         for (int t = 0; t < used; ++t) out.insert(out.end(), scratch_[t].pairs.begin(), scratch_[t].pairs.end());
@@ -428,35 +428,35 @@ void HierarchicalHash::collect(const Vec3Array& xStart, const Vec3Array& xEnd, b
     if (insert) {
         // Linked in order, so a cell's list does not depend on the number of threads.
         // Headroom so that a count varying from step to step stops reallocating.
-        if (particleNodes_.capacity() < std::size_t(n)) particleNodes_.reserve(std::size_t(n) + std::size_t(n) / 8);
+        if (particle_nodes_.capacity() < std::size_t(n)) particle_nodes_.reserve(std::size_t(n) + std::size_t(n) / 8);
         ClassTable& t = classes_.back();
         for (Index i = 0; i < n; ++i) {
-            Cell& cell = t.cells[endKey_[i]];
+            Cell& cell = t.cells[end_key_[i]];
             if (cell.stamp != stamp_) {
                 cell.stamp = stamp_;
-                cell.triangleHead = cell.particleHead = -1;
+                cell.triangle_head = cell.particle_head = -1;
             }
-            particleNodes_.push_back({i, cell.particleHead});
-            cell.particleHead = Index(particleNodes_.size() - 1);
+            particle_nodes_.push_back({i, cell.particle_head});
+            cell.particle_head = Index(particle_nodes_.size() - 1);
         }
-        particleCountHint_ = std::max(particleCountHint_, n);
+        particle_count_hint_ = std::max(particle_count_hint_, n);
     }
 }
 
-void HierarchicalHash::collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+void HierarchicalHash::collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
                                                  std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, true, PathFilter{}, out);
+    collect(x_start, x_end, true, PathFilter{}, out);
 }
 
-void HierarchicalHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
+void HierarchicalHash::collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
                                                std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, false, PathFilter{}, out);
+    collect(x_start, x_end, false, PathFilter{}, out);
 }
 
-void HierarchicalHash::collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
-                                               const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+void HierarchicalHash::collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                               const std::vector<TriangleIndices>& mesh, Index first_triangle,
                                                std::vector<CandidatePair>& out) {
-    collect(xStart, xEnd, false, PathFilter{&mesh, firstTriangle}, out);
+    collect(x_start, x_end, false, PathFilter{&mesh, first_triangle}, out);
 }
 
 std::vector<int> HierarchicalHash::classExponents() const {
@@ -466,10 +466,10 @@ std::vector<int> HierarchicalHash::classExponents() const {
 }
 
 std::size_t HierarchicalHash::memoryBytes() const {
-    std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangleClass_) + bytesOf(classOfExponent_) + bytesOf(parentBoxes_) + bytesOf(triangleNodes_) +
-                        bytesOf(staticNodes_) + bytesOf(particleNodes_) + bytesOf(insertMemo_) + bytesOf(endKey_) + grid_.memoryBytes();
-    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seenBy) + bytesOf(q.pairs);
-    for (const ClassTable& t : classes_) bytes += bytesOf(t.cells) + bytesOf(t.staticCells);
+    std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangle_class_) + bytesOf(class_of_exponent_) + bytesOf(parent_boxes_) + bytesOf(triangle_nodes_) +
+                        bytesOf(static_nodes_) + bytesOf(particle_nodes_) + bytesOf(insert_memo_) + bytesOf(end_key_) + grid_.memoryBytes();
+    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seen_by) + bytesOf(q.pairs);
+    for (const ClassTable& t : classes_) bytes += bytesOf(t.cells) + bytesOf(t.static_cells);
     return bytes;
 }
 

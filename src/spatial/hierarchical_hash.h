@@ -28,7 +28,7 @@
 // A step, in this order:
 //   beginStep();                                    new timestamp, no triangle
 //   [addStaticTriangles(x, tris);]                  once per unmoving obstacle
-//   triangles().add(xStart, xEnd, tris, epsilon()); per mesh: swept prism boxes
+//   triangles().add(x_start, x_end, tris, epsilon()); per mesh: swept prism boxes
 //   insertTriangles();                              classify (eq. 5.1) and insert
 //   collectParticleCandidates(p0, p1, pairs);       paths traversed, particles inserted
 //   collectVertexCandidates(v0, v1, mesh, first, pairs);  vertices checked, not inserted
@@ -73,7 +73,7 @@ struct HierarchicalHashNode {
 class HierarchicalHash : public NeighbourSearch {
 public:
     struct Settings {
-        Real particleRadius = 0;  // SPH radius r, defines C^p = dim(r); 0: no particles
+        Real particle_radius = 0;  // SPH radius r, defines C^p = dim(r); 0: no particles
         Real epsilon = 1e-6;      // enlargement of every swept triangle box (sec. 5.3.3.1)
     };
     HierarchicalHash() = default;
@@ -90,7 +90,7 @@ public:
     }
 
     // --- broad phase ---
-    void setParticleRadius(Real r) { settings_.particleRadius = r; }
+    void setParticleRadius(Real r) { settings_.particle_radius = r; }
     Real epsilon() const { return settings_.epsilon; }
     void beginStep();
     SweptTriangles& triangles() { return triangles_; }
@@ -104,17 +104,17 @@ public:
     void clearStaticTriangles() { triangles_.clearStatic(); }
     // Classifies (eq. 5.1) and inserts every triangle added since beginStep().
     void insertTriangles();
-    // Particles: path xStart[i] -> xEnd[i] checked against all triangles, and particle
-    // i inserted in its C^p cell at xEnd. Appends (i, triangle) pairs, each pair once.
-    void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    // Particles: path x_start[i] -> x_end[i] checked against all triangles, and particle
+    // i inserted in its C^p cell at x_end. Appends (i, triangle) pairs, each pair once.
+    void collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
     // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2). `mesh` is the
-    // vertices' triangles as passed to triangles().add(), which returned `firstTriangle`:
+    // vertices' triangles as passed to triangles().add(), which returned `first_triangle`:
     // a vertex is never paired with a triangle it belongs to.
-    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
-                                 const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                 const std::vector<TriangleIndices>& mesh, Index first_triangle,
                                  std::vector<CandidatePair>& out);
     // The same without a mesh: every triangle the path meets, its own included.
-    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
     // Particles inserted this step in the C^p cell containing p (conflicting cells of the
     // same table cell included: the caller tests distances).
     template <class Visit>
@@ -122,8 +122,8 @@ public:
 
     // --- introspection (tests, benchmarks, docs) ---
     std::vector<int> classExponents() const;  // largest first; the last is C^p
-    int particleClassExponent() const { return particleExponent_; }
-    int classesAddedAtRunTime() const { return addedAtRunTime_; }
+    int particleClassExponent() const { return particle_exponent_; }
+    int classesAddedAtRunTime() const { return added_at_run_time_; }
     // Cells of each class table, largest class first (as classExponents()).
     std::vector<std::uint64_t> tableSizes() const;
     std::size_t memoryBytes() const;
@@ -131,31 +131,31 @@ public:
 private:
     // One cell of a class table, 16 bytes (a query touches one cache line per class):
     // its triangle and particle lists, valid when `stamp` is the current step's, and its
-    // child flag, set when `childStamp` is. Every fresh page of a table costs a page fault
+    // child flag, set when `child_stamp` is. Every fresh page of a table costs a page fault
     // (about 14 us on this VM, the price of a whole step of the cloth scene's queries), so
     // the cell is kept small.
     struct Cell {
-        std::uint32_t stamp = 0, childStamp = 0;
-        Index triangleHead = -1, particleHead = -1;
+        std::uint32_t stamp = 0, child_stamp = 0;
+        Index triangle_head = -1, particle_head = -1;
     };
     // The static triangles' list and child flag of a cell, valid while they carry the
     // static epoch (across steps, until the static set or the tables change). In their
     // own array, allocated only when there are static triangles.
     struct StaticCell {
-        std::uint32_t stamp = 0, childStamp = 0;
+        std::uint32_t stamp = 0, child_stamp = 0;
         Index head = -1;
     };
     struct ClassTable {
         int exponent = 0;
-        Real inverseCell = 1;
+        Real inverse_cell = 1;
         PrimeModulus modulus;
         std::vector<Cell> cells;
-        std::vector<StaticCell> staticCells;  // empty without static triangles
+        std::vector<StaticCell> static_cells;  // empty without static triangles
         // This class's key of a voxel whose parent (next larger class) has key
-        // `parentKey`: (parentKey + h~(v)) mod m_c in one reduction (the parent's key may
+        // `parent_key`: (parent_key + h~(v)) mod m_c in one reduction (the parent's key may
         // exceed m_c; the 64-bit sum wraps the same way for every caller).
-        std::uint64_t chain(std::uint64_t parentKey, const Voxel& v) const {
-            return modulus.reduce(parentKey + hashVoxelRaw(v));
+        std::uint64_t chain(std::uint64_t parent_key, const Voxel& v) const {
+            return modulus.reduce(parent_key + hashVoxelRaw(v));
         }
     };
     using Node = HierarchicalHashNode;
@@ -181,55 +181,55 @@ private:
     // What one thread needs to answer path queries.
     struct QueryScratch {
         std::vector<KeyMemo> memo;            // per class
-        std::vector<std::uint32_t> seenBy;    // per triangle: last query point that collected it
+        std::vector<std::uint32_t> seen_by;    // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
         Vec3 lo, hi;                          // the current point's path box
         // The last visited voxel's deepest class reached (the child flags stopped the
         // descent there, or C^p) and its eq. 5.3 key.
         int depth = 0;
-        std::uint64_t depthKey = 0;
+        std::uint64_t depth_key = 0;
         std::vector<CandidatePair> pairs;     // this thread's share of the output
     };
     int classOfBox(const AABB& box) const;
     void setUpClasses();
     void addClass(int exponent);
     void sizeTables();                 // per-class sizes for this step's elements
-    bool sizeTable(int classIndex, std::uint64_t elements);  // true: resized (keys changed)
+    bool sizeTable(int class_index, std::uint64_t elements);  // true: resized (keys changed)
     void rekeyParticleClass();         // C^p resized: its triangles re-inserted
     int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
-    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
+    void collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert, const PathFilter& filter,
                  std::vector<CandidatePair>& out);
-    void queryRange(const Vec3Array& xStart, const Vec3Array& xEnd, Index begin, Index end, bool insert,
+    void queryRange(const Vec3Array& x_start, const Vec3Array& x_end, Index begin, Index end, bool insert,
                     const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out);
     void visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
                     std::vector<CandidatePair>& out) const;
-    std::uint64_t keyOf(const Voxel& v, int classIndex) const;  // eq. 5.3
-    std::uint64_t ancestorKey(const Voxel& a, int classIndex, bool isStatic);
-    // onlyClass >= 0: only the triangles of that class.
-    void insertRange(Index begin, Index end, bool isStatic, int onlyClass = -1);
+    std::uint64_t keyOf(const Voxel& v, int class_index) const;  // eq. 5.3
+    std::uint64_t ancestorKey(const Voxel& a, int class_index, bool is_static);
+    // only_class >= 0: only the triangles of that class.
+    void insertRange(Index begin, Index end, bool is_static, int only_class = -1);
     static constexpr Index kParallelFrom = 4096;  // fewer points: path queries on one thread
     int levels(int from, int to) const { return classes_[from].exponent - classes_[to].exponent; }
 
     Settings settings_;
     SweptTriangles triangles_;
     std::vector<ClassTable> classes_;  // largest exponent first, C^p last
-    int particleExponent_ = 0;
-    int addedAtRunTime_ = 0;
-    std::uint64_t particleClassTriangles_ = 0;  // triangles in C^p this step (sizeTables)
+    int particle_exponent_ = 0;
+    int added_at_run_time_ = 0;
+    std::uint64_t particle_class_triangles_ = 0;  // triangles in C^p this step (sizeTables)
     std::uint32_t stamp_ = 0;
     bool inserted_ = false;
-    Index particleCountHint_ = 0;
-    std::vector<int> triangleClass_;
-    std::vector<int> classOfExponent_;      // exponent - smallest -> class index
-    std::vector<ParentBox> parentBoxes_;    // per class
-    std::vector<Node> triangleNodes_, particleNodes_;
-    std::vector<Node> staticNodes_;         // lists of the static triangles (kept across steps)
-    std::uint32_t staticEpoch_ = 0;         // stamp of the static lists and flags
-    std::uint64_t staticVersion_ = ~std::uint64_t(0);  // triangles_.version() they were built from
-    bool staticValid_ = false;              // false: re-insert the static triangles
-    std::vector<KeyMemo> insertMemo_;       // ancestors of the triangle voxels being inserted
+    Index particle_count_hint_ = 0;
+    std::vector<int> triangle_class_;
+    std::vector<int> class_of_exponent_;      // exponent - smallest -> class index
+    std::vector<ParentBox> parent_boxes_;    // per class
+    std::vector<Node> triangle_nodes_, particle_nodes_;
+    std::vector<Node> static_nodes_;         // lists of the static triangles (kept across steps)
+    std::uint32_t static_epoch_ = 0;         // stamp of the static lists and flags
+    std::uint64_t static_version_ = ~std::uint64_t(0);  // triangles_.version() they were built from
+    bool static_valid_ = false;              // false: re-insert the static triangles
+    std::vector<KeyMemo> insert_memo_;       // ancestors of the triangle voxels being inserted
     std::vector<QueryScratch> scratch_;     // per thread
-    std::vector<std::uint32_t> endKey_;     // per particle: its C^p cell at the end of the step
+    std::vector<std::uint32_t> end_key_;     // per particle: its C^p cell at the end of the step
     ParticleCellGrid grid_;
 };
 
@@ -238,9 +238,9 @@ void HierarchicalHash::forEachParticleInCell(const Vec3& p, Visit&& visit) const
     if (classes_.empty()) return;
     const int c = int(classes_.size()) - 1;
     const ClassTable& t = classes_[c];
-    const std::uint64_t key = keyOf(voxelOf(p, t.inverseCell), c);
+    const std::uint64_t key = keyOf(voxelOf(p, t.inverse_cell), c);
     if (t.cells[key].stamp != stamp_) return;
-    for (Index n = t.cells[key].particleHead; n >= 0; n = particleNodes_[n].next) visit(particleNodes_[n].item);
+    for (Index n = t.cells[key].particle_head; n >= 0; n = particle_nodes_[n].next) visit(particle_nodes_[n].item);
 }
 
 }  // namespace tomato::spatial

@@ -25,7 +25,7 @@ struct ListResultSet {
     std::vector<Index>& out;
     const Vec3Array& points;
     Vec3 query;
-    Real radius2, searchRadius2;
+    Real radius2, search_radius2;
     std::size_t found = 0;
     void init() {}
     std::size_t size() const { return found; }
@@ -37,7 +37,7 @@ struct ListResultSet {
         }
         return true;
     }
-    Real worstDist() const { return searchRadius2; }
+    Real worstDist() const { return search_radius2; }
 };
 }  // namespace
 

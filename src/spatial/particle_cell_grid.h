@@ -47,7 +47,7 @@ public:
     // order()[p] is the caller index of the p-th particle in cell order. An SPH solver
     // that permutes its own arrays by it (new[p] = old[order()[p]]) gets cache-friendly
     // loops, and the next build() of the permuted points is faster still.
-    const std::vector<Index>& order() const { return sortedId_; }
+    const std::vector<Index>& order() const { return sorted_id_; }
 
     // Caller indices of the points within `radius` of the box (distance from the point
     // to the closed box). Samples of one marching-cubes cell share this one list (thesis
@@ -70,7 +70,7 @@ private:
     // A row of cells of the dense grid (a unit) and its non-empty neighbour rows.
     struct DenseUnit {
         DenseRow rows[9];
-        int nRows = 0;
+        int n_rows = 0;
         Real ylo = 0, yhi = 0, zlo = 0, zhi = 0;  // the row's own (y, z) extent
     };
     void denseUnit(Index zy, DenseUnit& u) const;
@@ -94,33 +94,33 @@ private:
         std::size_t capacity = 0, size = 0;
         void reserve(std::size_t needed);
     };
-    // Pass 1 of build() for the units [unitBegin, unitEnd): each particle's list, in
-    // sorted order, into buf; listStart_ and the list lengths (offsets[id + 1]) filled.
-    void listsOfUnits(Index unitBegin, Index unitEnd, Real radius, RadiusKernel kernel, ListBuffer& buf,
+    // Pass 1 of build() for the units [unit_begin, unit_end): each particle's list, in
+    // sorted order, into buf; list_start_ and the list lengths (offsets[id + 1]) filled.
+    void listsOfUnits(Index unit_begin, Index unit_end, Real radius, RadiusKernel kernel, ListBuffer& buf,
                       Index* offsets);
     // Small sets (n < kParallelFrom, one thread): the lists computed in the caller's
     // order, straight into out (no buffer, no copy pass; all of it is in cache anyway).
     void listsInCallerOrder(Real radius, RadiusKernel kernel, NeighbourLists& out);
 
-    Real cell_ = 0, inverseCell_ = 0;
+    Real cell_ = 0, inverse_cell_ = 0;
     Vec3 origin_ = Vec3::Zero();
     VoxelIndex dims_[3] = {0, 0, 0};
     VoxelIndex bins_ = 1;     // dense grid: x bins per cell (S)
-    VoxelIndex rowBins_ = 0;  // dense grid: x bins per row of cells, dims_[0] * bins_
-    Real inverseBin_ = 0;     // bins_ / cell_
+    VoxelIndex row_bins_ = 0;  // dense grid: x bins per row of cells, dims_[0] * bins_
+    Real inverse_bin_ = 0;     // bins_ / cell_
     bool dense_ = true;
     std::uint64_t buckets_ = 0;
     Index n_ = 0;
 
     std::vector<std::uint32_t> keys_;     // per caller index: its bucket
-    std::vector<Index> cellStart_;        // buckets_ + 1: the sorted range of each bucket
+    std::vector<Index> cell_start_;        // buckets_ + 1: the sorted range of each bucket
     std::vector<Real> sx_, sy_, sz_;      // positions in cell order
-    std::vector<Index> sortedId_;         // caller index of each sorted particle
+    std::vector<Index> sorted_id_;         // caller index of each sorted particle
     std::vector<Index> rank_;             // n < kParallelFrom: sorted position of each caller index
     std::vector<ListBuffer> buffers_;  // per thread
-    std::vector<Index> listStart_;     // per sorted particle: where its list starts in its thread's buffer
-    std::vector<Index> firstUnit_;     // per thread + 1: its share of the units
-    double lastPerParticle_ = 0;       // mean list length of the last build (sizes the buffers)
+    std::vector<Index> list_start_;     // per sorted particle: where its list starts in its thread's buffer
+    std::vector<Index> first_unit_;     // per thread + 1: its share of the units
+    double last_per_particle_ = 0;       // mean list length of the last build (sizes the buffers)
 };
 
 }  // namespace tomato::spatial

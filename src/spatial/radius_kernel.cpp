@@ -13,11 +13,11 @@
 namespace tomato::spatial {
 
 Index* appendWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
-                          const Index* ids, const IndexRange* runs, int nRuns, Index* dst) {
+                          const Index* ids, const IndexRange* runs, int n_runs, Index* dst) {
 #if defined(__SSE2__)
     const __m128d vx = _mm_set1_pd(px), vy = _mm_set1_pd(py), vz = _mm_set1_pd(pz), vr = _mm_set1_pd(r2);
 #endif
-    for (int run = 0; run < nRuns; ++run) {
+    for (int run = 0; run < n_runs; ++run) {
         Index j = runs[run].begin;
         const Index end = runs[run].end;
 #if defined(__SSE2__)
@@ -80,12 +80,12 @@ __attribute__((target("avx2"), always_inline)) inline Index* fourWithinRadius(__
 
 __attribute__((target("avx2"))) Index* appendWithinRadiusAvx2(Real px, Real py, Real pz, Real r2, const Real* xs,
                                                               const Real* ys, const Real* zs, const Index* ids,
-                                                              const IndexRange* runs, int nRuns, Index* dst) {
+                                                              const IndexRange* runs, int n_runs, Index* dst) {
     const __m256d vx = _mm256_set1_pd(px), vy = _mm256_set1_pd(py), vz = _mm256_set1_pd(pz),
                   vr = _mm256_set1_pd(r2);
     const __m256i lanes64 = _mm256_setr_epi64x(0, 1, 2, 3);
     const __m128i lanes32 = _mm_setr_epi32(0, 1, 2, 3);
-    for (int run = 0; run < nRuns; ++run) {
+    for (int run = 0; run < n_runs; ++run) {
         Index j = runs[run].begin;
         const Index end = runs[run].end;
         for (; j + 4 <= end; j += 4)
@@ -111,9 +111,9 @@ __attribute__((target("avx2"))) Index* appendWithinRadiusAvx2(Real px, Real py, 
 // multiply-add would round differently from squaredDistance().
 __attribute__((target("avx512f,avx512vl,popcnt"), optimize("fp-contract=off"))) Index* appendWithinRadiusAvx512(
     Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs, const Index* ids,
-    const IndexRange* runs, int nRuns, Index* dst) {
+    const IndexRange* runs, int n_runs, Index* dst) {
     const __m512d vx = _mm512_set1_pd(px), vy = _mm512_set1_pd(py), vz = _mm512_set1_pd(pz), vr = _mm512_set1_pd(r2);
-    for (int run = 0; run < nRuns; ++run) {
+    for (int run = 0; run < n_runs; ++run) {
         Index j = runs[run].begin;
         const Index end = runs[run].end;
         for (; j + 8 <= end; j += 8) {

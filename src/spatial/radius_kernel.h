@@ -23,7 +23,7 @@ struct IndexRange {
 };
 
 using RadiusKernel = Index* (*)(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
-                                const Index* ids, const IndexRange* runs, int nRuns, Index* dst);
+                                const Index* ids, const IndexRange* runs, int n_runs, Index* dst);
 
 // The fastest kernel this processor runs.
 RadiusKernel bestRadiusKernel();
@@ -31,6 +31,6 @@ RadiusKernel bestRadiusKernel();
 std::vector<std::pair<const char*, RadiusKernel>> radiusKernels();
 // The portable one (SSE2 on x86-64, plain C++ elsewhere).
 Index* appendWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
-                          const Index* ids, const IndexRange* runs, int nRuns, Index* dst);
+                          const Index* ids, const IndexRange* runs, int n_runs, Index* dst);
 
 }  // namespace tomato::spatial

@@ -11,13 +11,13 @@
 
 namespace tomato::spatial {
 
-inline Real searchSlack(Real radius, Real maxAbsCoordinate) {
-    return radius * (1 + 1e-9) + 32 * DBL_EPSILON * (maxAbsCoordinate + radius);
+inline Real searchSlack(Real radius, Real max_abs_coordinate) {
+    return radius * (1 + 1e-9) + 32 * DBL_EPSILON * (max_abs_coordinate + radius);
 }
 
-inline void searchVoxels(const Vec3& p, Real slackRadius, Real inverseCell, Voxel& lo, Voxel& hi) {
-    lo = voxelOf(p - Vec3::Constant(slackRadius), inverseCell);
-    hi = voxelOf(p + Vec3::Constant(slackRadius), inverseCell);
+inline void searchVoxels(const Vec3& p, Real slack_radius, Real inverse_cell, Voxel& lo, Voxel& hi) {
+    lo = voxelOf(p - Vec3::Constant(slack_radius), inverse_cell);
+    hi = voxelOf(p + Vec3::Constant(slack_radius), inverse_cell);
 }
 
 inline Real maxAbsCoordinate(const Vec3Array& points) {

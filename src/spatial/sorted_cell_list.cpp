@@ -17,11 +17,11 @@ void SortedCellList::build(const Vec3Array& points, Real radius, NeighbourLists&
     sorted_.resize(std::size_t(n));
     for (Index i = 0; i < n; ++i) sorted_[i] = {std::uint32_t(hashVoxel(voxelOf(points[i], inv), m)), i};
     std::sort(sorted_.begin(), sorted_.end());
-    keyStart_.assign(m + 1, 0);
-    for (const auto& e : sorted_) ++keyStart_[e.first + 1];
-    for (std::uint64_t k = 0; k < m; ++k) keyStart_[k + 1] += keyStart_[k];
-    if (visitStamp_.size() != m) {
-        visitStamp_.assign(m, 0);
+    key_start_.assign(m + 1, 0);
+    for (const auto& e : sorted_) ++key_start_[e.first + 1];
+    for (std::uint64_t k = 0; k < m; ++k) key_start_[k + 1] += key_start_[k];
+    if (visit_stamp_.size() != m) {
+        visit_stamp_.assign(m, 0);
         visit_ = 0;
     }
     const Real r2 = radius * radius;
@@ -31,7 +31,7 @@ void SortedCellList::build(const Vec3Array& points, Real radius, NeighbourLists&
     out.offsets[0] = 0;
     for (Index i = 0; i < n; ++i) {
         if (++visit_ == 0) {
-            std::fill(visitStamp_.begin(), visitStamp_.end(), 0);
+            std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0);
             visit_ = 1;
         }
         const Vec3& p = points[i];
@@ -41,9 +41,9 @@ void SortedCellList::build(const Vec3Array& points, Real radius, NeighbourLists&
             for (VoxelIndex y = lo.y; y <= hi.y; ++y)
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
                     const std::uint64_t k = hashVoxel({x, y, z}, m);
-                    if (visitStamp_[k] == visit_) continue;
-                    visitStamp_[k] = visit_;
-                    for (Index s = keyStart_[k]; s < keyStart_[k + 1]; ++s) {
+                    if (visit_stamp_[k] == visit_) continue;
+                    visit_stamp_[k] = visit_;
+                    for (Index s = key_start_[k]; s < key_start_[k + 1]; ++s) {
                         const Index j = sorted_[s].second;
                         if (withinRadius(p, points[j], r2)) out.indices.push_back(j);
                     }
@@ -53,8 +53,8 @@ void SortedCellList::build(const Vec3Array& points, Real radius, NeighbourLists&
 }
 
 std::size_t SortedCellList::memoryBytes() const {
-    return sorted_.capacity() * sizeof(sorted_[0]) + keyStart_.capacity() * sizeof(Index) +
-           visitStamp_.capacity() * sizeof(std::uint32_t);
+    return sorted_.capacity() * sizeof(sorted_[0]) + key_start_.capacity() * sizeof(Index) +
+           visit_stamp_.capacity() * sizeof(std::uint32_t);
 }
 
 }  // namespace tomato::spatial

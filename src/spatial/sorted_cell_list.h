@@ -21,8 +21,8 @@ public:
 
 private:
     std::vector<std::pair<std::uint32_t, Index>> sorted_;  // (key, caller index)
-    std::vector<Index> keyStart_;                         // m + 1
-    std::vector<std::uint32_t> visitStamp_;
+    std::vector<Index> key_start_;                         // m + 1
+    std::vector<std::uint32_t> visit_stamp_;
     std::uint32_t visit_ = 0;
 };
 

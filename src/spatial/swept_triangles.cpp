@@ -4,13 +4,13 @@
 
 namespace tomato::spatial {
 
-Index SweptTriangles::add(const Vec3Array& xStart, const Vec3Array& xEnd,
+Index SweptTriangles::add(const Vec3Array& x_start, const Vec3Array& x_end,
                           const std::vector<TriangleIndices>& triangles, Real epsilon) {
-    if (xStart.size() != xEnd.size())
+    if (x_start.size() != x_end.size())
         throw InputError("swept triangles: start and end positions differ in size (" +
-                         std::to_string(xStart.size()) + " vs " + std::to_string(xEnd.size()) + ")");
+                         std::to_string(x_start.size()) + " vs " + std::to_string(x_end.size()) + ")");
     const Index first = count();
-    const Index n = Index(xStart.size());
+    const Index n = Index(x_start.size());
     // One exact allocation instead of doubling from empty: the copies of a growing vector
     // touch twice the pages, and on the first step every fresh page is a page fault.
     boxes_.reserve(boxes_.size() + triangles.size());
@@ -20,8 +20,8 @@ Index SweptTriangles::add(const Vec3Array& xStart, const Vec3Array& xEnd,
             if (v < 0 || v >= n)
                 throw InputError("swept triangles: vertex index " + std::to_string(v) + " out of range [0, " +
                                  std::to_string(n) + ")");
-            box.expand(xStart[v]);
-            box.expand(xEnd[v]);
+            box.expand(x_start[v]);
+            box.expand(x_end[v]);
         }
         box.inflate(epsilon);
         boxes_.push_back(box);
@@ -30,10 +30,10 @@ Index SweptTriangles::add(const Vec3Array& xStart, const Vec3Array& xEnd,
 }
 
 Index SweptTriangles::addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles, Real epsilon) {
-    if (count() != staticCount_)
+    if (count() != static_count_)
         throw InputError("swept triangles: static triangles must be added before the step's moving ones");
     const Index first = add(x, x, triangles, epsilon);
-    staticCount_ = count();
+    static_count_ = count();
     ++version_;
     return first;
 }

@@ -32,11 +32,11 @@ struct CandidatePair {
 //    triangles move with it; self-contact of a triangle with its corner is meaningless).
 struct PathFilter {
     const std::vector<TriangleIndices>* own = nullptr;  // the vertices' mesh, or none
-    Index firstOwn = 0;                                 // global id of own->front()
+    Index first_own = 0;                                 // global id of own->front()
 
     bool isOwn(Index point, Index triangle) const {
         if (own == nullptr) return false;
-        const Index k = triangle - firstOwn;
+        const Index k = triangle - first_own;
         if (k < 0 || k >= Index(own->size())) return false;
         const TriangleIndices& t = (*own)[std::size_t(k)];
         return t[0] == point || t[1] == point || t[2] == point;
@@ -56,22 +56,22 @@ inline bool pathMeetsBox(const Vec3& lo, const Vec3& hi, const AABB& box) {
 class SweptTriangles {
 public:
     // The per-step reset: drops the moving triangles, keeps the static ones.
-    void clear() { boxes_.resize(std::size_t(staticCount_)); }
+    void clear() { boxes_.resize(std::size_t(static_count_)); }
     // Appends one unmoving mesh (positions x) as static triangles, before any moving
     // triangle of the step (throws otherwise); returns the global id of its first triangle.
     Index addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles, Real epsilon);
     // Removes every triangle, static ones included.
     void clearStatic() {
         boxes_.clear();
-        staticCount_ = 0;
+        static_count_ = 0;
         ++version_;
     }
-    Index staticCount() const { return staticCount_; }
+    Index staticCount() const { return static_count_; }
     // Changes whenever the static set changes.
     std::uint64_t version() const { return version_; }
     // Appends one mesh's triangles; returns the global id of its first triangle (ids of
-    // several meshes follow one another). xStart/xEnd: vertex positions at t and t + dt.
-    Index add(const Vec3Array& xStart, const Vec3Array& xEnd, const std::vector<TriangleIndices>& triangles,
+    // several meshes follow one another). x_start/x_end: vertex positions at t and t + dt.
+    Index add(const Vec3Array& x_start, const Vec3Array& x_end, const std::vector<TriangleIndices>& triangles,
               Real epsilon);
     // Appends one box directly (an element other than a triangle, or a precomputed box).
     Index addBox(const AABB& box);
@@ -81,7 +81,7 @@ public:
 
 private:
     std::vector<AABB> boxes_;
-    Index staticCount_ = 0;
+    Index static_count_ = 0;
     std::uint64_t version_ = 0;
 };
 

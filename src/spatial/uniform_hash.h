@@ -19,8 +19,8 @@ namespace tomato::spatial {
 
 class UniformHash : public NeighbourSearch {
 public:
-    // cellSize 0: neighbour lists use cells of the search radius (Teschner's choice).
-    explicit UniformHash(Real cellSize = 0, Real epsilon = 1e-6) : cell_(cellSize), epsilon_(epsilon) {}
+    // cell_size 0: neighbour lists use cells of the search radius (Teschner's choice).
+    explicit UniformHash(Real cell_size = 0, Real epsilon = 1e-6) : cell_(cell_size), epsilon_(epsilon) {}
 
     void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
     const char* name() const override { return "uniform"; }
@@ -34,11 +34,11 @@ public:
     }
     void clearStaticTriangles() { triangles_.clearStatic(); }
     void insertTriangles();
-    void collectParticleCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
-    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd, std::vector<CandidatePair>& out);
+    void collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
+    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
     // As HierarchicalHash's: a vertex is never paired with a triangle of `mesh` it belongs to.
-    void collectVertexCandidates(const Vec3Array& xStart, const Vec3Array& xEnd,
-                                 const std::vector<TriangleIndices>& mesh, Index firstTriangle,
+    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                 const std::vector<TriangleIndices>& mesh, Index first_triangle,
                                  std::vector<CandidatePair>& out);
 
     Real cellSize() const { return cell_; }
@@ -52,32 +52,32 @@ private:
     // that bench hash compares the algorithms, not their implementations.
     // The static triangles' list carries the static epoch (kept across steps), as there.
     struct Cell {
-        std::uint32_t triangleStamp = 0, particleStamp = 0, staticStamp = 0;
-        Index triangleHead = -1, particleHead = -1, staticHead = -1;
+        std::uint32_t triangle_stamp = 0, particle_stamp = 0, static_stamp = 0;
+        Index triangle_head = -1, particle_head = -1, static_head = -1;
     };
-    void insertRange(Index begin, Index end, bool isStatic);
-    void collect(const Vec3Array& xStart, const Vec3Array& xEnd, bool insert, const PathFilter& filter,
+    void insertRange(Index begin, Index end, bool is_static);
+    void collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert, const PathFilter& filter,
                  std::vector<CandidatePair>& out);
 
     Real cell_, epsilon_;
     // neighbour lists
-    std::vector<std::uint32_t> keys_, visitStamp_;
-    std::vector<Index> bucketStart_, bucketItems_;
+    std::vector<std::uint32_t> keys_, visit_stamp_;
+    std::vector<Index> bucket_start_, bucket_items_;
     std::uint32_t visit_ = 0;
     // broad phase
     SweptTriangles triangles_;
-    std::uint64_t tableSize_ = 0;
+    std::uint64_t table_size_ = 0;
     std::uint32_t stamp_ = 0;
     bool inserted_ = false;
-    Index particleCountHint_ = 0;
+    Index particle_count_hint_ = 0;
     PrimeModulus modulus_;
     std::vector<Cell> cells_;
-    std::vector<std::uint32_t> seenBy_;
-    std::vector<Node> triangleNodes_, particleNodes_, staticNodes_;
-    std::uint32_t staticEpoch_ = 0;
-    std::uint64_t staticVersion_ = ~std::uint64_t(0);
-    bool staticValid_ = false;
-    std::uint32_t queryStamp_ = 0;
+    std::vector<std::uint32_t> seen_by_;
+    std::vector<Node> triangle_nodes_, particle_nodes_, static_nodes_;
+    std::uint32_t static_epoch_ = 0;
+    std::uint64_t static_version_ = ~std::uint64_t(0);
+    bool static_valid_ = false;
+    std::uint32_t query_stamp_ = 0;
 };
 
 }  // namespace tomato::spatial

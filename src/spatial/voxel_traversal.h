@@ -24,29 +24,29 @@ void traverseVoxels(const Vec3& from, const Vec3& to, Real cell, Visit&& visit) 
     const VoxelIndex end[3] = {last.x, last.y, last.z};
     VoxelIndex remaining[3];
     int step[3];
-    Real tMax[3], tDelta[3];
+    Real t_max[3], t_delta[3];
     const Real inf = std::numeric_limits<Real>::infinity();
     for (int a = 0; a < 3; ++a) {
         const Real d = to[a] - from[a];
         remaining[a] = end[a] > cur[a] ? end[a] - cur[a] : cur[a] - end[a];
         step[a] = end[a] > cur[a] ? 1 : -1;
         if (remaining[a] == 0 || d == 0) {
-            tMax[a] = inf;
-            tDelta[a] = inf;
+            t_max[a] = inf;
+            t_delta[a] = inf;
             continue;
         }
         const Real boundary = Real(step[a] > 0 ? cur[a] + 1 : cur[a]) * cell;
-        tMax[a] = (boundary - from[a]) / d;
-        tDelta[a] = cell / std::abs(d);
+        t_max[a] = (boundary - from[a]) / d;
+        t_delta[a] = cell / std::abs(d);
     }
     visit(Voxel{cur[0], cur[1], cur[2]});
     while (remaining[0] + remaining[1] + remaining[2] > 0) {
         int a = -1;
         for (int k = 0; k < 3; ++k)
-            if (remaining[k] > 0 && (a < 0 || tMax[k] < tMax[a])) a = k;
+            if (remaining[k] > 0 && (a < 0 || t_max[k] < t_max[a])) a = k;
         cur[a] += step[a];
         --remaining[a];
-        tMax[a] += tDelta[a];
+        t_max[a] += t_delta[a];
         visit(Voxel{cur[0], cur[1], cur[2]});
     }
 }
