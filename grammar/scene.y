@@ -94,6 +94,8 @@ using tomato::Vec3;
 %token <std::string> INTEGRATOR "integrator"
 %token <std::string> DT "dt"
 %token <std::string> FILTER "filter"
+%token <std::string> CONSISTENT "consistent"
+%token <std::string> THESIS "thesis"
 %token <std::string> SOLVER "solver"
 %token <std::string> TOL "tol"
 %token <std::string> MAX_ITER "max_iter"
@@ -151,7 +153,7 @@ using tomato::Vec3;
 %type <double> num
 %type <int> int
 %type <tomato::Vec3> vec3
-%type <std::string> word kw
+%type <std::string> word kw filter_form
 %type <std::vector<int>> pins
 
 %%
@@ -226,6 +228,7 @@ cloth_stmt:
   | "integrator" word           { if (KEY(C, "integrator", @1)) ctx.setIntegrator($2, @2); }
   | "dt" num                    { if (KEY(C, "dt", @1)) C.integrator.dt = $2; }
   | "filter" num                { if (KEY(C, "filter", @1)) C.integrator.filter = $2; }
+  | "filter" num filter_form    { if (KEY(C, "filter", @1)) { C.integrator.filter = $2; ctx.setFilterForm($3, @3); } }
   | "solver" word               { if (KEY(C, "solver", @1)) ctx.setClothSolver($2, @2); }
   | "tol" num                   { if (KEY(C, "tol", @1)) C.integrator.cg_tolerance = $2; }
   | "max_iter" int              { if (KEY(C, "max_iter", @1)) C.integrator.cg_max_iterations = $2; }
@@ -233,6 +236,9 @@ cloth_stmt:
   | unknown
   | error
   ;
+// The forms are tokens, not NAMEs: after `filter L` a NAME may start the next
+// (unknown) statement.
+filter_form: "consistent" { $$ = std::move($1); } | "thesis" { $$ = std::move($1); } ;
 pins:
     int                         { $$.push_back($1); }
   | pins int                    { $$ = std::move($1); $$.push_back($2); }
@@ -395,6 +401,8 @@ kw:
   | "integrator" { $$ = std::move($1); }
   | "dt" { $$ = std::move($1); }
   | "filter" { $$ = std::move($1); }
+  | "consistent" { $$ = std::move($1); }
+  | "thesis" { $$ = std::move($1); }
   | "solver" { $$ = std::move($1); }
   | "tol" { $$ = std::move($1); }
   | "max_iter" { $$ = std::move($1); }
@@ -483,6 +491,8 @@ int keywordToken(std::string_view word) {
         {"integrator", SceneParser::token::TOK_INTEGRATOR},
         {"dt", SceneParser::token::TOK_DT},
         {"filter", SceneParser::token::TOK_FILTER},
+        {"consistent", SceneParser::token::TOK_CONSISTENT},
+        {"thesis", SceneParser::token::TOK_THESIS},
         {"solver", SceneParser::token::TOK_SOLVER},
         {"tol", SceneParser::token::TOK_TOL},
         {"max_iter", SceneParser::token::TOK_MAX_ITER},

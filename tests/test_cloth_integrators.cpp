@@ -257,3 +257,102 @@ TEST(Threads, OneAndTwoThreadsGiveEqualResults) {
     }
     omp_set_num_threads(saved);
 }
+
+// ---- the dt-consistent velocity filter (filter_schedule.h) -----------------------------
+
+namespace {
+
+// A 12 x 12 hanging sheet (two corners pinned, projected damping), the filter at lambda 1.
+struct FilterSheet {
+    ClothMesh mesh = makeGrid(12, 12, 0.4, 0.4, Vec3(0, 1, 0));
+    Material mat;
+    std::vector<Index> pins{0, 11};
+    FilterSheet() {
+        mat.mass = 0.1, mat.stretch = 1000, mat.shear = 100, mat.bend = 10;
+        mat.damping_model = DampingModel::Projected, mat.damping = 0.02;
+    }
+    IntegratorSettings settings(IntegratorKind kind, Real dt, Real lambda, FilterForm form) const {
+        IntegratorSettings s;
+        s.kind = kind, s.dt = dt, s.filter = lambda, s.filter_form = form;
+        return s;
+    }
+    // Final positions after `duration` (empty when a step failed).
+    Vec3Array run(const IntegratorSettings& s, Real duration) const {
+        Cloth c(mesh, mat, pins, s);
+        const long long n = std::max(1LL, std::llround(duration / s.dt));
+        const Real h = duration / Real(n);  // every run ends at the same time
+        for (long long k = 0; k < n; ++k)
+            if (!c.step(h, Vec3(0, -9.81, 0))) return {};
+        return c.positions();
+    }
+};
+
+Real rms(const Vec3Array& a, const Vec3Array& b) {
+    Real sum = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]).squaredNorm();
+    return std::sqrt(sum / Real(a.size()));
+}
+
+}  // namespace
+
+// The filtered run's distance to the unfiltered reference (RK4 at a small dt) falls at
+// least first order over 4 halvings of dt, from a dt past the unfiltered limit (where
+// the filter must act) down; the thesis' form, at full strength every step, does not
+// converge (its distance grows as dt falls).
+TEST(ConsistentFilter, ConvergesToTheUnfilteredRunAtFirstOrder) {
+    FilterSheet sheet;
+    const Real T = 0.2;
+    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::ForwardEuler}) {
+        SCOPED_TRACE(std::string(toString(kind)));
+        const Real free = empiricalMaxDt(sheet.mesh, sheet.mat, sheet.pins,
+                                         sheet.settings(kind, 1e-4, 0, FilterForm::Consistent));
+        ASSERT_GT(free, 0);
+        const Vec3Array ref = sheet.run(sheet.settings(IntegratorKind::RK4, 2e-5, 0, FilterForm::Consistent), T);
+        ASSERT_FALSE(ref.empty());
+        const Real top = 1.2 * free;  // past the unfiltered limit
+        ASSERT_TRUE(sheet.run(sheet.settings(kind, top, 0, FilterForm::Consistent), T).empty())
+            << "the unfiltered run at 1.2x its dt_max should fail";
+        std::vector<Real> consistent, thesis;
+        for (int k = 0; k <= 4; ++k) {
+            const Real dt = top * std::ldexp(1.0, -k);
+            const Vec3Array a = sheet.run(sheet.settings(kind, dt, 1, FilterForm::Consistent), T);
+            const Vec3Array b = sheet.run(sheet.settings(kind, dt, 1, FilterForm::Thesis), T);
+            ASSERT_FALSE(a.empty()) << dt;
+            ASSERT_FALSE(b.empty()) << dt;
+            consistent.push_back(rms(a, ref));
+            thesis.push_back(rms(b, ref));
+        }
+        for (int k = 1; k <= 4; ++k)
+            EXPECT_GE(consistent[k - 1] / consistent[k], 1.8) << "halving " << k << ": " << consistent[k - 1]
+                                                            << " -> " << consistent[k];
+        // At the smallest dt the consistent run is as close as the unfiltered one.
+        const Vec3Array plain = sheet.run(sheet.settings(kind, top / 16, 0, FilterForm::Consistent), T);
+        ASSERT_FALSE(plain.empty());
+        EXPECT_NEAR(consistent[4], rms(plain, ref), 0.01 * rms(plain, ref));
+        EXPECT_GT(thesis[4], thesis[1]) << "the thesis' form was expected not to converge";
+        EXPECT_GT(thesis[4], 100 * consistent[4]);
+    }
+}
+
+// Past the unfiltered limit the consistent form still buys >= 1.25x dt (bisection).
+TEST(ConsistentFilter, BuysAQuarterMoreDtThanUnfiltered) {
+    FilterSheet sheet;
+    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::ForwardEuler}) {
+        const Real free = empiricalMaxDt(sheet.mesh, sheet.mat, sheet.pins,
+                                         sheet.settings(kind, 1e-4, 0, FilterForm::Consistent));
+        const Real filtered = empiricalMaxDt(sheet.mesh, sheet.mat, sheet.pins,
+                                             sheet.settings(kind, 1e-4, 1, FilterForm::Consistent));
+        EXPECT_GE(filtered, 1.25 * free) << toString(kind) << ": " << filtered << " against " << free;
+    }
+}
+
+// Below the unfiltered limit the consistent form does nothing (strength 0), so the run
+// is the unfiltered one bit for bit.
+TEST(ConsistentFilter, IdleWhereTheUnfilteredStepIsStable) {
+    FilterSheet sheet;
+    const Real dt = 2e-4;  // ~0.35x the symplectic dt_max of the sheet
+    const Vec3Array a = sheet.run(sheet.settings(IntegratorKind::SymplecticEuler, dt, 1, FilterForm::Consistent), 0.05);
+    const Vec3Array b = sheet.run(sheet.settings(IntegratorKind::SymplecticEuler, dt, 0, FilterForm::Consistent), 0.05);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+}

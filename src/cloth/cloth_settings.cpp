@@ -42,6 +42,14 @@ std::string_view toString(OnInstability o) {
     return "?";
 }
 
+std::string_view toString(FilterForm f) {
+    switch (f) {
+        case FilterForm::Consistent: return "consistent";
+        case FilterForm::Thesis: return "thesis";
+    }
+    return "?";
+}
+
 bool isImplicit(IntegratorKind k) {
     return k == IntegratorKind::BackwardEuler || k == IntegratorKind::BDF2;
 }

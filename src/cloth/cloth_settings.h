@@ -33,6 +33,14 @@ enum class LinearSolverKind { CG, Cholmod, Multigrid };
 
 enum class OnInstability { Stop, HalveDt, Implicit };
 
+// How the velocity filter's strength depends on dt (cloth/filter_schedule.h).
+//   Consistent: each step applies the least fraction of the filter that keeps the step's
+//     modal amplification <= 1 at that dt, so below the unfiltered stability limit the
+//     filter does nothing and the filtered run converges to the unfiltered one.
+//   Thesis: Algorithm 1 at full strength after every step (sec. 4.4.2), whatever dt; it
+//     smooths more often as dt shrinks and converges to no physical solution.
+enum class FilterForm { Consistent, Thesis };
+
 struct Material {
     Real mass = 0.2;     // total mass, kg, spread over vertices by lumped area
     Real stretch = 2000; // structural spring stiffness, N/m
@@ -49,6 +57,7 @@ struct IntegratorSettings {
     IntegratorKind kind = IntegratorKind::SymplecticEuler;
     Real dt = 0.0005;   // s
     Real filter = 0.0;  // velocity-filter lambda (sec. 4.4.2); 0 = no filter
+    FilterForm filter_form = FilterForm::Consistent;
     LinearSolverKind solver = LinearSolverKind::CG;
     Real cg_tolerance = 1e-6;  // relative residual
     int cg_max_iterations = 200;
@@ -61,6 +70,7 @@ std::string_view toString(DampingModel m);
 std::string_view toString(IntegratorKind k);
 std::string_view toString(LinearSolverKind s);
 std::string_view toString(OnInstability o);
+std::string_view toString(FilterForm f);
 bool isImplicit(IntegratorKind k);
 
 }  // namespace tomato::cloth

@@ -1,4 +1,5 @@
 #include "cloth/explicit_integrators.h"
+#include "cloth/filter_schedule.h"
 #include "cloth/parallel.h"
 
 #include <algorithm>
@@ -12,7 +13,8 @@ namespace {
 // Shared workspace and the optional filter.
 class ExplicitIntegrator : public Integrator {
 public:
-    ExplicitIntegrator(const ForceModel& forces, Real lambda, FilterNeighbours neighbours) {
+    ExplicitIntegrator(const ForceModel& forces, Real lambda, FilterNeighbours neighbours, FilterForm form)
+        : form_(form) {
         if (lambda > 0) filter_ = std::make_unique<VelocityFilter>(forces, lambda, neighbours);
         const std::size_t n = forces.vertexCount();
         for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_, &filter_dv_}) b->assign(n, Vec3::Zero());
@@ -87,10 +89,30 @@ protected:
     }
     std::vector<StepSums> partial_;
 
+    // The consistent form's strength for this h (filter_schedule.h): the top mode is
+    // measured at the first step's positions, the strength recomputed when h changes.
+    // Returns whether the filter acts in this step (false: the unfiltered step, bit for bit).
+    bool prepareFilter(const Vec3Array& x, const ForceModel& f, Real h) {
+        if (!filter_) return false;
+        if (form_ == FilterForm::Thesis) return true;
+        if (!modes_ready_) {
+            modes_ = analyseFilterModes(f, x, *filter_);
+            modes_ready_ = true;
+        }
+        if (h != strength_dt_) {
+            filter_->setStrength(consistentStrength(kind(), h, modes_));
+            strength_dt_ = h;
+        }
+        return filter_->strength() > 0;
+    }
     void filter(Vec3Array& v) const {
-        if (filter_) filter_->apply(v);
+        if (filter_ && filter_->strength() > 0) filter_->apply(v);
     }
     std::unique_ptr<VelocityFilter> filter_;
+    FilterForm form_;
+    FilterModes modes_;
+    bool modes_ready_ = false;
+    Real strength_dt_ = -1;
     Vec3Array a_, a2_, x2_, v2_, dx_, dv_;
     Vec3Array filter_dv_;  // VelocityFilter::filteredInOrder's workspace: zero between sweeps
 };
@@ -102,6 +124,7 @@ public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::ForwardEuler; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
+        prepareFilter(s.x, f, h);
         f.computeAccelerations(s.x, s.v, a_);  // eq. 4.9: everything from time t
         const Index n = count(s.x);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
@@ -119,7 +142,7 @@ public:
     IntegratorKind kind() const override { return IntegratorKind::SymplecticEuler; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
         const Index n = count(s.x);
-        if (!filter_) {
+        if (!prepareFilter(s.x, f, h)) {
             // Forces, then a = f m^-1 inside the update loop (one pass less than
             // computeAccelerations; the same products in the same order).
             f.computeForces(s.x, s.v, a_);
@@ -162,7 +185,7 @@ public:
     bool stepInto(const ClothState& in, ClothState& out, const ForceModel& f, Real h, StepSums& sums) override {
         const Index n = count(in.x);
         out.x.resize(n), out.v.resize(n);  // no-ops once warm
-        if (!filter_) {
+        if (!prepareFilter(in.x, f, h)) {
             f.computeForces(in.x, in.v, a_);
             const auto& inv_m = f.inverseMasses();
             updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3& v0, Vec3& x1, Vec3& v1) {
@@ -200,6 +223,7 @@ public:
         // Kick-drift-kick; the second kick evaluates the forces at the new positions with
         // the half-step velocity (velocity-dependent forces make a cached value inexact).
         const Index n = count(s.x);
+        prepareFilter(s.x, f, h);
         f.computeAccelerations(s.x, s.v, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
@@ -223,6 +247,7 @@ public:
         const Index n = count(s.x);
         const Real stage_step[3] = {0.5 * h, 0.5 * h, h};
         const Real weight[4] = {1, 2, 2, 1};
+        prepareFilter(s.x, f, h);
         f.computeAccelerations(s.x, s.v, a_);
         for (int k = 0; k < 4; ++k) {
             // Slope k is (v2, a) where v2 is the stage velocity (s.v for k = 0).
@@ -254,12 +279,13 @@ public:
 }  // namespace
 
 std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces, Real lambda,
-                                                   FilterNeighbours neighbours) {
+                                                   FilterNeighbours neighbours, FilterForm form) {
     switch (kind) {
-        case IntegratorKind::ForwardEuler: return std::make_unique<ForwardEuler>(forces, lambda, neighbours);
-        case IntegratorKind::SymplecticEuler: return std::make_unique<SymplecticEuler>(forces, lambda, neighbours);
-        case IntegratorKind::Verlet: return std::make_unique<VelocityVerlet>(forces, lambda, neighbours);
-        case IntegratorKind::RK4: return std::make_unique<RungeKutta4>(forces, lambda, neighbours);
+        case IntegratorKind::ForwardEuler: return std::make_unique<ForwardEuler>(forces, lambda, neighbours, form);
+        case IntegratorKind::SymplecticEuler:
+            return std::make_unique<SymplecticEuler>(forces, lambda, neighbours, form);
+        case IntegratorKind::Verlet: return std::make_unique<VelocityVerlet>(forces, lambda, neighbours, form);
+        case IntegratorKind::RK4: return std::make_unique<RungeKutta4>(forces, lambda, neighbours, form);
         default: throw InputError("not an explicit integrator: " + std::string(toString(kind)));
     }
 }

@@ -84,7 +84,10 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda, FilterNeig
     scratch_.resize(n);
     // Largest eigenvalue of G = I - F (self-adjoint in the mass inner product) by power
     // iteration from a fixed random start; Rayleigh quotient in the M norm.
-    if (springs.empty() || n == 0) return;
+    if (springs.empty() || n == 0) {
+        full_weight_ = weight_;
+        return;
+    }
     std::mt19937 rng(7);
     std::uniform_real_distribution<Real> u(-1, 1);
     Vec3Array q(n), fq(n);
@@ -112,6 +115,14 @@ VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda, FilterNeig
         cap_scale_ = kMaxRemoval / rho;
         for (Real& c : weight_) c *= cap_scale_;
     }
+    full_weight_ = weight_;
+}
+
+void VelocityFilter::setStrength(Real s) {
+    s = std::clamp<Real>(s, 0, 1);
+    if (s == strength_) return;
+    strength_ = s;
+    for (std::size_t e = 0; e < weight_.size(); ++e) weight_[e] = s * full_weight_[e];
 }
 
 bool VelocityFilter::sequential(Index n) { return omp_get_max_threads() == 1 || n < kParallelMinimum; }

@@ -54,6 +54,11 @@ public:
     Real lambda() const { return lambda_; }
     Real restSpacing() const { return spacing_; }  // h, m: the unit of d in the kernel
     Real capScale() const { return cap_scale_; }    // 1 unless the sign cap engaged
+    // Fraction s in [0, 1] of every exchange that apply() and the fused passes perform:
+    // the filter becomes I - s G (G as above). 1 (the default) is Algorithm 1; the
+    // dt-consistent form (filter_schedule.h) sets the least s that its step needs.
+    void setStrength(Real s);
+    Real strength() const { return strength_; }
     // Filters v in place (positions do not enter: the kernel uses rest distances).
     void apply(Vec3Array& v) const;
     // True when filteredInOrder may be used by a loop over the vertices (one thread).
@@ -105,11 +110,12 @@ private:
 
     const ForceModel& forces_;
     Real lambda_;
-    Real spacing_ = 1, cap_scale_ = 1;
+    Real spacing_ = 1, cap_scale_ = 1, strength_ = 1;
     // Exchanges (structure of arrays, sorted by first end): ends and c_e. own_offsets_:
     // vertex -> its exchanges as first end. incident_: vertex -> codes 2e + (is second end).
     std::vector<Index> first_, second_, own_offsets_, incident_offsets_, incident_;
-    std::vector<Real> weight_;
+    std::vector<Real> weight_;       // c_e times strength_
+    std::vector<Real> full_weight_;  // c_e (after the sign cap)
     const std::vector<Real>& inv_m_;
     mutable Vec3Array scratch_;
     mutable Vec3Array dv_;  // filteredInOrder's workspace for apply()

@@ -354,6 +354,13 @@ void SceneParseContext::setOnInstability(const std::string& word, const Span& s)
     choose(*this, "on_instability reaction", word, s, c, cloth().integrator.on_instability);
 }
 
+void SceneParseContext::setFilterForm(const std::string& word, const Span& s) {
+    using cloth::FilterForm;
+    static const std::pair<const char*, FilterForm> c[] = {{"consistent", FilterForm::Consistent},
+                                                           {"thesis", FilterForm::Thesis}};
+    choose(*this, "velocity filter form", word, s, c, cloth().integrator.filter_form);
+}
+
 void SceneParseContext::setFluidSolver(const std::string& word, const Span& s) {
     // The fluid module's list, so the language offers exactly the solvers that exist.
     if (!fluid::solverByName(word, fluid().settings.solver))

@@ -80,6 +80,7 @@ public:
     void setIntegrator(const std::string& word, const Span& s);
     void setClothSolver(const std::string& word, const Span& s);
     void setOnInstability(const std::string& word, const Span& s);
+    void setFilterForm(const std::string& word, const Span& s);
     void setFluidSolver(const std::string& word, const Span& s);
     void setPinWord(const std::string& word, const Span& s);
     void setVisibility(const std::string& word, const Span& s);

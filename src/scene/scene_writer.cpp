@@ -59,7 +59,7 @@ void writeCloth(std::ostringstream& o, const ClothDesc& c) {
     }
     const auto& i = c.integrator;
     o << "    integrator " << cloth::toString(i.kind) << " dt " << num(i.dt) << " filter "
-      << num(i.filter) << "\n";
+      << num(i.filter) << " " << cloth::toString(i.filter_form) << "\n";
     o << "    solver " << cloth::toString(i.solver) << " tol " << num(i.cg_tolerance)
       << " max_iter " << i.cg_max_iterations << "\n";
     o << "    on_instability " << cloth::toString(i.on_instability) << "\n";
