@@ -1,7 +1,11 @@
 // `tomato study SCENE --json [--plot FILE]`: error against run time for every cloth
-// integrator, with and without the velocity filter (issue 3, item 6; thesis figs. 4.12,
-// 4.13 ask the same question: which method gives a given accuracy fastest).
+// integrator, with and without the velocity filter (thesis figs. 4.12, 4.13 ask the same
+// question: which method gives a given accuracy fastest). See study.h for the reference
+// and the solver tolerance.
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -28,11 +32,83 @@ Real rmsDistance(const Vec3Array& a, const Vec3Array& b) {
     return std::sqrt(sum / Real(a.size()));
 }
 
-// The number of runs studyCloth makes, for the progress line: the reference, then per
-// dt of the ladder 4 explicit integrators with and without the filter and 2 implicit.
+// The number of ladder runs, for the progress line: per dt 4 explicit integrators with
+// and without the filter and 2 implicit (the reference runs come after, one at a time).
 int studyRunCount(const StudyOptions& opt) {
-    return 1 + 10 * (opt.ladder_high - opt.ladder_low + 1);
+    return 10 * (opt.ladder_high - opt.ladder_low + 1);
 }
+
+// Richardson's divisor 2^p - 1 for RK4.
+constexpr Real kRichardsonRk4 = 15;
+// Errors below kRoundOff times the cloth's size are round-off: ~1e3 ulps of a coordinate
+// after thousands of steps.
+constexpr Real kRoundOff = 1e-12;
+
+Real extent(const Vec3Array& x) {
+    Real e = 0;
+    for (const Vec3& p : x) e = std::max(e, p.cwiseAbs().maxCoeff());
+    return std::max<Real>(e, 1e-3);
+}
+
+void describeCurve(StudyCurve& c, const std::vector<const StudyRun*>& runs, Real round_off) {
+    // runs: this curve's runs, smallest dt first.
+    std::vector<const StudyRun*> fit;
+    int unstable = 0, below = 0;
+    Real unstable_from = 0;
+    for (const StudyRun* r : runs) {
+        if (!r->stable) {
+            if (unstable++ == 0) unstable_from = r->dt;
+            continue;
+        }
+        if (!(r->error > round_off)) {
+            ++below;
+            continue;
+        }
+        fit.push_back(r);
+    }
+    c.fitted_points = int(fit.size());
+    c.slope = std::numeric_limits<Real>::quiet_NaN();
+    if (fit.size() >= 2) {
+        Real sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (const StudyRun* r : fit) {
+            const Real x = std::log(r->dt), y = std::log(r->error);
+            sx += x, sy += y, sxx += x * x, sxy += x * y;
+        }
+        const Real n = Real(fit.size());
+        c.slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    }
+    for (std::size_t i = 1; i < fit.size(); ++i)
+        if (!(fit[i]->error > fit[i - 1]->error)) c.monotone = false;
+    std::ostringstream why;
+    if (unstable) why << unstable << " run(s) unstable from dt " << unstable_from << "; ";
+    if (below) why << below << " run(s) at round-off; ";
+    if (!c.monotone) {
+        why << "error not falling with dt: "
+            << (cloth::isImplicit(c.kind) ? "linear-solver floor" : "the runs near the stability limit") << "; ";
+    } else if (fit.size() < 2) {
+        why << "fewer than 2 runs above round-off: no slope; ";
+    } else if (std::abs(c.slope - c.expected_order) > 0.2) {
+        why << "slope " << c.slope << " is not the order " << c.expected_order;
+        if (c.lambda > 0) why << " (the filter acts at the larger dts)";
+        why << "; ";
+    }
+    c.reason = why.str();
+    if (c.reason.size() >= 2) c.reason.resize(c.reason.size() - 2);
+}
+
+}  // namespace
+
+int expectedOrder(cloth::IntegratorKind kind) {
+    using cloth::IntegratorKind;
+    switch (kind) {
+        case IntegratorKind::Verlet:
+        case IntegratorKind::BDF2: return 2;
+        case IntegratorKind::RK4: return 4;
+        default: return 1;
+    }
+}
+
+namespace {
 
 }  // namespace
 
@@ -77,14 +153,7 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
     std::vector<Real> ladder;
     for (int k = opt.ladder_low; k <= opt.ladder_high; ++k) ladder.push_back(dt0 * std::ldexp(1.0, k));
 
-    // Job 0 is the reference, the longest run, so it starts first; the others are the
-    // ladder in report order.
     std::vector<cloth::IntegratorSettings> settings;
-    cloth::IntegratorSettings ref = desc.integrator;
-    ref.kind = cloth::IntegratorKind::RK4;
-    ref.filter = 0;
-    ref.dt = ladder.front() / opt.reference_divisor;
-    settings.push_back(ref);
     using cloth::IntegratorKind;
     const IntegratorKind kinds[] = {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
                                     IntegratorKind::Verlet,       IntegratorKind::RK4,
@@ -99,7 +168,15 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
                 cloth::IntegratorSettings s = desc.integrator;
                 s.kind = kind;
                 s.filter = lambda;
+                s.filter_form = cloth::FilterForm::Consistent;
                 s.dt = dt;
+                if (cloth::isImplicit(kind)) {
+                    // study.h: tau = 0.01 (dt / T)^p, CHOLMOD (a direct solve below its
+                    // reuse tolerance; CG would need thousands of iterations at 1e-12).
+                    s.solver = cloth::LinearSolverKind::Cholmod;
+                    s.cg_tolerance = std::max<Real>(
+                        1e-15, 0.01 * std::pow(dt / result.duration, Real(expectedOrder(kind))));
+                }
                 settings.push_back(s);
             }
     }
@@ -109,28 +186,68 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
         opt.jobs, int(settings.size()),
         [&](int i) {
             runs[i] = simulateCloth(scene, desc, mesh, settings[i], result.duration);
-            if (i == 0 && !runs[0].stable)
-                throw InstabilityError("the RK4 reference run of cloth \"" + desc.name +
-                                       "\" went unstable at dt = " + std::to_string(ref.dt) +
-                                       " s; the scene is too stiff to study");
+            runs[i].tolerance = cloth::isImplicit(settings[i].kind) ? settings[i].cg_tolerance : 0;
         },
         [&](int i) {
             if (!progress) return;
             const auto& s = settings[i];
             std::ostringstream label;
             label.precision(3);
-            label << (i == 0 ? "reference " : "") << cloth::toString(s.kind);
+            label << cloth::toString(s.kind);
             if (s.filter > 0) label << " lambda " << s.filter;
             label << " dt " << s.dt;
             progress->done(label.str());
         });
 
-    result.reference = std::move(runs[0]);
-    for (std::size_t i = 1; i < runs.size(); ++i) {
-        StudyRun& run = runs[i];
+    // The reference (study.h): RK4 halvings below the ladder's smallest dt until its
+    // Richardson error is below 1 % of the smallest error above round-off.
+    const StudyRun* rk4_coarse = nullptr;
+    for (const StudyRun& r : runs)
+        if (r.settings.kind == IntegratorKind::RK4 && r.settings.filter == 0 && r.dt == runs.front().dt) rk4_coarse = &r;
+    for (const StudyRun& r : runs)
+        if (r.settings.kind == IntegratorKind::RK4 && r.settings.filter == 0 && (!rk4_coarse || r.dt < rk4_coarse->dt))
+            rk4_coarse = &r;
+    if (!rk4_coarse || !rk4_coarse->stable)
+        throw InstabilityError("RK4 at the smallest dt of the ladder went unstable on cloth \"" + desc.name +
+                               "\"; the scene is too stiff to study");
+    StudyRun coarse = *rk4_coarse;
+    cloth::IntegratorSettings ref = coarse.settings;
+    for (int halving = 1;; ++halving) {
+        ref.dt = coarse.dt / 2;
+        StudyRun fine = simulateCloth(scene, desc, mesh, ref, result.duration);
+        if (!fine.stable)
+            throw InstabilityError("the RK4 reference run of cloth \"" + desc.name + "\" went unstable at dt = " +
+                                   std::to_string(ref.dt) + " s");
+        result.round_off = kRoundOff * extent(fine.positions);
+        result.reference_error = rmsDistance(coarse.positions, fine.positions) / kRichardsonRk4;
+        Real smallest = std::numeric_limits<Real>::infinity();
+        for (const StudyRun& r : runs) {
+            if (!r.stable) continue;
+            const Real e = rmsDistance(r.positions, fine.positions);
+            if (e > result.round_off) smallest = std::min(smallest, e);
+        }
+        result.reference = std::move(fine);
+        if (result.reference_error <= result.round_off || result.reference_error <= 0.01 * smallest ||
+            halving >= opt.max_reference_halvings)
+            break;
+        coarse = result.reference;
+    }
+
+    for (StudyRun& run : runs) {
         if (run.stable) run.error = rmsDistance(run.positions, result.reference.positions);
         run.positions.clear();
-        result.runs.push_back(std::move(run));
+    }
+    result.runs = std::move(runs);
+    std::map<std::pair<int, Real>, std::vector<const StudyRun*>> by_curve;
+    for (const StudyRun& r : result.runs) by_curve[{int(r.settings.kind), r.settings.filter}].push_back(&r);
+    for (auto& [key, curve_runs] : by_curve) {
+        std::sort(curve_runs.begin(), curve_runs.end(), [](auto* a, auto* b) { return a->dt < b->dt; });
+        StudyCurve c;
+        c.kind = IntegratorKind(key.first);
+        c.lambda = key.second;
+        c.expected_order = expectedOrder(c.kind);
+        describeCurve(c, curve_runs, result.round_off);
+        result.curves.push_back(c);
     }
     return result;
 }
@@ -144,7 +261,18 @@ nlohmann::json toJson(const StudyResult& r) {
     j["reference"] = {{"integrator", std::string(cloth::toString(r.reference.settings.kind))},
                       {"lambda", r.reference.settings.filter},
                       {"dt", r.reference.dt},
-                      {"seconds", r.reference.seconds}};
+                      {"seconds", r.reference.seconds},
+                      {"richardson_error", num(r.reference_error)}};
+    j["round_off"] = num(r.round_off);
+    j["curves"] = nlohmann::json::array();
+    for (const StudyCurve& c : r.curves)
+        j["curves"].push_back({{"integrator", std::string(cloth::toString(c.kind))},
+                               {"lambda", c.lambda},
+                               {"expected_order", c.expected_order},
+                               {"slope", num(c.slope)},
+                               {"fitted_points", c.fitted_points},
+                               {"monotone", c.monotone},
+                               {"reason", c.reason}});
     j["runs"] = nlohmann::json::array();
     for (const StudyRun& run : r.runs)
         j["runs"].push_back({{"integrator", std::string(cloth::toString(run.settings.kind))},
@@ -152,7 +280,8 @@ nlohmann::json toJson(const StudyResult& r) {
                              {"dt", run.dt},
                              {"error", run.stable ? num(run.error) : nlohmann::json(nullptr)},
                              {"seconds", run.seconds},
-                             {"stable", run.stable}});
+                             {"stable", run.stable},
+                             {"tolerance", run.tolerance}});
     return j;
 }
 

@@ -1,8 +1,19 @@
 #pragma once
-// Error against run time for the cloth integrators (issue 3, item 6): every integrator,
-// with and without the velocity filter, over a ladder of dt values, compared with an
-// RK4 reference run at a dt far below the ladder. The error is the RMS vertex distance
-// to the reference at the end of the run.
+// Error against run time for the cloth integrators: every integrator, with and without
+// the velocity filter, over a ladder of dt values, compared with an RK4 reference. The
+// error is the RMS vertex distance to the reference at the end of the run.
+//
+// Reference: RK4 at dt_min / 2, dt_min / 4, ... (dt_min the smallest rung), the first
+// whose own error, estimated by Richardson extrapolation from it and the run at twice
+// its dt (|x_2h - x_h| / (2^4 - 1)), is below 1 % of the smallest error measured above
+// round-off (or is itself at round-off).
+//
+// Implicit runs use CHOLMOD at a tolerance tied to the step's error: a residual tau |b|
+// per step (b ~ h m a) leaves a velocity error that adds up coherently to ~tau |a| t,
+// a position error ~tau |a| T^2 / 2, while an order-p method's error is ~C |a| T^2
+// (dt / T)^p (omega T)^p with omega T >= 1 for any motion worth simulating. So
+// tau = 0.01 (dt / T)^p keeps the solver below 1 % of the integrator's error: the curve
+// shows the method, not the solver (a fixed 1e-6 gave backward Euler a floor).
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -18,7 +29,7 @@ struct StudyOptions {
     Real duration = 0;         // simulated seconds; 0 = the scene's duration
     int ladder_low = -4;       // dt = anchor * 2^k for k in [low, high], anchor = predicted
     int ladder_high = 2;       //   largest stable dt of symplectic Euler
-    Real reference_divisor = 16;  // reference dt = smallest ladder dt / divisor
+    int max_reference_halvings = 6;  // reference dt >= smallest ladder dt / 2^this
     Real lambda = 1;           // filter strength of the filtered runs
     int jobs = 1;              // runs side by side, each on one thread (same numbers for any N)
 };
@@ -29,7 +40,19 @@ struct StudyRun {
     Real error = 0;
     double seconds = 0;
     bool stable = true;
+    Real tolerance = 0;   // linear-solver tolerance (implicit runs)
     Vec3Array positions;  // final positions (reference; cleared for ladder runs)
+};
+
+// One method's curve: error against dt over its stable runs.
+struct StudyCurve {
+    cloth::IntegratorKind kind{};
+    Real lambda = 0;
+    int expected_order = 0;
+    Real slope = 0;         // least-squares slope of log error against log dt (NaN: < 2 points)
+    int fitted_points = 0;  // stable runs with the error above round-off
+    bool monotone = true;   // the error falls with dt over those runs
+    std::string reason;     // why not monotone or not at its order; empty when it is
 };
 
 struct StudyResult {
@@ -37,8 +60,13 @@ struct StudyResult {
     Real duration = 0;
     Real dt_anchor = 0;
     StudyRun reference;
+    Real reference_error = 0;  // Richardson estimate of the reference's own error
+    Real round_off = 0;        // errors below this are round-off (excluded from fits)
     std::vector<StudyRun> runs;
+    std::vector<StudyCurve> curves;
 };
+
+int expectedOrder(cloth::IntegratorKind kind);
 
 class Progress;
 
