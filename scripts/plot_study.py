@@ -27,10 +27,16 @@ def main() -> int:
             curves[key]["points"].append((run["seconds"], run["error"], run["dt"]))
         else:
             curves[key]["unstable"] += 1
+    slopes = {(c["integrator"], c["lambda"]): c for c in study.get("curves", [])}
     fig, ax = plt.subplots(figsize=(8, 5.5), dpi=110)
     for (name, lam), c in sorted(curves.items()):
         pts = sorted(c["points"], key=lambda p: p[2])
         label = name + (f" + filter λ={lam:g}" if lam else "")
+        fit = slopes.get((name, lam))
+        if fit:  # the method's order: fitted slope of error against dt, expected order
+            slope = fit["slope"]
+            label += f", slope {slope:.2f}" if slope is not None else ", no slope"
+            label += f" (order {fit['expected_order']})"
         if c["unstable"]:
             label += f" ({c['unstable']} unstable)"
         if pts:
