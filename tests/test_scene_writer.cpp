@@ -236,3 +236,16 @@ TEST(SceneWriter, RoundTripsEveryLinearSolver) {
         EXPECT_EQ(back.cloths[0].integrator.solver, kind);
     }
 }
+
+// Both filter forms survive write -> parse; `filter L` alone is the consistent form.
+TEST(SceneWriter, FilterFormRoundTrips) {
+    for (const char* form : {"", " consistent", " thesis"}) {
+        const std::string text = std::string("scene \"f\" { cloth \"c\" { grid 4 4 integrator symplectic_euler filter 1.5") +
+                                 form + " } }";
+        const SceneDesc s = parseSceneString(text);
+        EXPECT_EQ(s.cloths[0].integrator.filter_form,
+                  std::string(form) == " thesis" ? cloth::FilterForm::Thesis : cloth::FilterForm::Consistent);
+        const SceneDesc back = parseSceneString(writeScene(s));
+        EXPECT_EQ(back.cloths[0].integrator, s.cloths[0].integrator) << form;
+    }
+}
