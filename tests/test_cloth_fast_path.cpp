@@ -166,6 +166,7 @@ TEST(DoubleBufferedStep, FilteredStepEqualsTheBareStepAndKeepsMomentum) {
         const auto c = gridCorners(9, 9);
         IntegratorSettings s;
         s.filter = 1.0;
+        s.filter_form = FilterForm::Thesis;  // as makeExplicitIntegrator's bare step below
         std::vector<Index> pins;
         if (pinned) pins = {c[0], c[1]};
         const Vec3 gravity = pinned ? kGravity : Vec3::Zero();
