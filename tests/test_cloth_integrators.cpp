@@ -111,6 +111,39 @@ TEST(Oscillator, SecondAndFourthOrderMethodsMatchTheAnalyticSolution) {
     }
 }
 
+// The damped oscillator m x'' = -k x - d x' (point damping, eq. 9.9): x(t) = A e^(-c t)
+// (cos(wd t) + (c / wd) sin(wd t)), c = d / 2m, wd = sqrt(w^2 - c^2). The damping force
+// depends on the velocity, so the order of each method shows in its error over halvings.
+TEST(DampedOscillator, EachMethodConvergesAtItsOrder) {
+    struct Case {
+        IntegratorKind kind;
+        Real order;
+    };
+    const Real k = 100, m = 1, L = 1, A = 0.1, d = 2, t_end = 0.5;
+    const Real c = d / (2 * m), wd = std::sqrt(k / m - c * c);
+    const Real exact = L + A * std::exp(-c * t_end) * (std::cos(wd * t_end) + c / wd * std::sin(wd * t_end));
+    Material mat;
+    mat.damping_model = DampingModel::Point;
+    mat.damping = d;
+    const ForceModel f({Spring{0, 1, L, k, SpringKind::Structural}}, {1.0, m}, {1, 0}, mat);
+    for (Case cs : {Case{IntegratorKind::SymplecticEuler, 1}, Case{IntegratorKind::Verlet, 2},
+                    Case{IntegratorKind::RK4, 4}}) {
+        Real err[3];
+        for (int r = 0; r < 3; ++r) {
+            const int steps = 250 << r;
+            const Real h = t_end / steps;
+            auto integ = make(cs.kind, f);
+            ClothState s;
+            s.x = {Vec3::Zero(), Vec3(L + A, 0, 0)};
+            s.v = {Vec3::Zero(), Vec3::Zero()};
+            for (int n = 0; n < steps; ++n) integ->step(s, f, h);
+            err[r] = std::abs(s.x[1].x() - exact);
+        }
+        for (int r = 0; r < 2; ++r)
+            EXPECT_NEAR(std::log2(err[r] / err[r + 1]), cs.order, 0.2) << toString(cs.kind) << " halving " << r;
+    }
+}
+
 TEST(Oscillator, Bdf2IsSecondOrderAndDissipative) {
     Oscillator o;
     const ForceModel f = o.forces();

@@ -220,17 +220,21 @@ public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::Verlet; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
-        // Kick-drift-kick; the second kick evaluates the forces at the new positions with
-        // the half-step velocity (velocity-dependent forces make a cached value inexact).
+        // Kick-drift-kick. The second kick needs a(x1, v1), and the damping forces depend
+        // on v1, which is not known yet: they are evaluated at the Euler prediction
+        // v0 + h a0, which is O(h^2) from v1, so the step stays second order on a damped
+        // cloth (the half-step velocity, O(h) off, made it first order). Without damping
+        // the forces ignore the velocity and the step is the plain velocity Verlet.
         const Index n = count(s.x);
         prepareFilter(s.x, f, h);
         f.computeAccelerations(s.x, s.v, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
+            v2_[i] = s.v[i] + h * a_[i];
             s.v[i] += 0.5 * h * a_[i];
             s.x[i] += h * s.v[i];
         }
-        f.computeAccelerations(s.x, s.v, a_);
+        f.computeAccelerations(s.x, v2_, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.v[i] += 0.5 * h * a_[i];
         filter(s.v);
