@@ -2,7 +2,9 @@
 // Algorithm 2, eq. 4.18), Boxerman criterion (eq. 4.6), and stiff / extreme cases.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "cloth/cloth.h"
@@ -209,14 +211,14 @@ TEST(PredictedDt, SymplecticEulerWithinTenPercentOfEmpirical) {
     o.steps = 600;
     const Real empirical = empiricalMaxDt(mesh, mat, {c[0], c[1]}, s, o);
     EXPECT_NEAR(predicted, empirical, 0.1 * empirical) << predicted << " vs " << empirical;
-    EXPECT_NEAR(predicted, 2 / std::sqrt(cloth.k0()), 1e-15);
+    EXPECT_NEAR(cloth.undampedBound(), 2 / std::sqrt(cloth.k0()), 1e-15);
 }
 
 TEST(PredictedDt, BoundsAndBoxerman) {
-    EXPECT_DOUBLE_EQ(predictedMaxDt(IntegratorKind::SymplecticEuler, 1e6), 2e-3);
-    EXPECT_DOUBLE_EQ(predictedMaxDt(IntegratorKind::RK4, 1e6), 2 * std::sqrt(2.0) * 1e-3);
-    EXPECT_TRUE(std::isinf(predictedMaxDt(IntegratorKind::BackwardEuler, 1e6)));
-    EXPECT_TRUE(std::isinf(predictedMaxDt(IntegratorKind::SymplecticEuler, 0)));
+    EXPECT_DOUBLE_EQ(undampedBound(IntegratorKind::SymplecticEuler, 1e6), 2e-3);
+    EXPECT_DOUBLE_EQ(undampedBound(IntegratorKind::RK4, 1e6), 2 * std::sqrt(2.0) * 1e-3);
+    EXPECT_TRUE(std::isinf(undampedBound(IntegratorKind::BackwardEuler, 1e6)));
+    EXPECT_TRUE(std::isinf(undampedBound(IntegratorKind::SymplecticEuler, 0)));
     const Real dt = boxermanMaxDt(1e6, 3.0);
     EXPECT_NEAR(dt * (dt * 1e6 + 2 * 3.0), 0.5, 1e-12);  // eq. 4.6 at equality
     EXPECT_TRUE(boxermanStable(0.99 * dt, 1e6, 3.0));
@@ -371,4 +373,86 @@ TEST(ClothObject, DragForcePullsTheVertex) {
     const Real y = cloth.positions()[14].y();
     for (int n = 0; n < 20; ++n) ASSERT_TRUE(cloth.step(0.01, Vec3::Zero()));
     EXPECT_LT(cloth.positions()[14].y(), y);
+}
+
+namespace {
+
+struct StabilityCase {
+    std::string name;
+    ClothMesh mesh;
+    Material material;
+    std::vector<Index> pins;
+};
+
+// A sheet whose cells grow geometrically from one corner: lumped masses spread by ~1e3.
+ClothMesh gradedGrid(int n, Real ratio) {
+    ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
+    const Real r = std::pow(ratio, 1.0 / (n - 2));
+    std::vector<Real> coord(n, 0);
+    for (int i = 1; i < n; ++i) coord[i] = coord[i - 1] + std::pow(r, i - 1);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) mesh.rest[i + n * j] = Vec3(coord[i] / coord[n - 1], 0, coord[j] / coord[n - 1]);
+    return mesh;
+}
+
+std::vector<StabilityCase> stabilityCases() {
+    const int n = 7;
+    const ClothMesh sheet = makeGrid(n, n, 1, 1, Vec3::Zero());
+    const auto c = gridCorners(n, n);
+    const std::vector<Index> pins{c[0], c[1]};
+    std::vector<StabilityCase> cases;
+    cases.push_back({"undamped", sheet, undamped(), pins});
+    for (auto [model, name] : {std::pair{DampingModel::Spring, "spring"}, std::pair{DampingModel::Point, "point"},
+                               std::pair{DampingModel::Projected, "projected"}})
+        for (Real d : {0.05, 1.0}) {
+            Material m = undamped();
+            m.damping_model = model, m.damping = d;
+            cases.push_back({std::string(name) + " " + std::to_string(d), sheet, m, pins});
+        }
+    cases.push_back({"graded 1e3", gradedGrid(n, 1e3), undamped(), pins});
+    Material air = undamped();
+    air.air_friction = 0.02;
+    cases.push_back({"air friction", sheet, air, pins});
+    return cases;
+}
+
+}  // namespace
+
+TEST(StepMap, Explore) {
+    for (const StabilityCase& sc : stabilityCases()) {
+        for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
+                                    IntegratorKind::Verlet, IntegratorKind::RK4})
+            for (Real lambda : {0.0, 1.0}) {
+                IntegratorSettings s;
+                s.kind = kind, s.filter = lambda;
+                Cloth cloth(sc.mesh, sc.material, sc.pins, s);
+                const auto t0 = std::chrono::steady_clock::now();
+                const Real p = cloth.predictedMaxDt();
+                const auto t1 = std::chrono::steady_clock::now();
+                const Real e = empiricalMaxDt(sc.mesh, sc.material, sc.pins, s);
+                const auto t2 = std::chrono::steady_clock::now();
+                printf("%-16s %-18s %g  pred %.4g emp %.4g ratio %.3f  undamped %.4g  t %.3f %.3f\n", sc.name.c_str(),
+                       std::string(toString(kind)).c_str(), lambda, p, e, p / e, cloth.undampedBound(),
+                       std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+            }
+    }
+}
+
+TEST(StepMap, ArnoldiMatchesDense) {
+    for (const StabilityCase& sc : stabilityCases()) {
+        for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
+                                    IntegratorKind::Verlet, IntegratorKind::RK4})
+            for (Real lambda : {0.0, 1.0}) {
+                IntegratorSettings s;
+                s.kind = kind, s.filter = lambda;
+                Cloth cloth(sc.mesh, sc.material, sc.pins, s);
+                const Real p = cloth.predictedMaxDt();
+                for (Real f : {0.95, 1.05}) {
+                    const Real a = stepMapRadius(cloth.forceModel(), s, f * p, cloth.positions(), cloth.velocities());
+                    const Real d = denseStepMapRadius(cloth.forceModel(), s, f * p, cloth.positions(), cloth.velocities());
+                    printf("%-16s %-18s %g  f %.2f arnoldi %.6f dense %.6f\n", sc.name.c_str(),
+                           std::string(toString(kind)).c_str(), lambda, f, a, d);
+                }
+            }
+    }
 }

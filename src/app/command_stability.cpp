@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <ostream>
 #include <sstream>
@@ -46,7 +47,10 @@ nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
     struct Case {
         IntegratorKind kind;
         Real lambda;
-        Real k = 0, empirical = 0;
+        Real k = 0, g = 1, empirical = 0, predicted = 0;
+        Real prediction_seconds = 0, empirical_seconds = 0;
+        int radius_evaluations = 0;
+        long long prediction_steps = 0;
     };
     std::vector<Case> cases;
     for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
@@ -57,24 +61,39 @@ nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
     // The filtered spectrum depends on lambda only; each is computed once, on one thread
     // like the jobs, so that it too is the same for any --jobs. Each job has a cloth of
     // its own: a ForceModel keeps scratch buffers and cannot be shared across threads.
-    std::vector<Real> k_of(lambdas.size(), k0);
+    std::vector<Real> k_of(lambdas.size(), k0), g_of(lambdas.size(), 1);
     runJobs(opt.jobs, int(lambdas.size()), [&](int i) {
         if (lambdas[i] > 0) {
             const cloth::Cloth own = buildCloth(desc, mesh);
-            k_of[i] = cloth::largestEigenvalue(own.forceModel(), own.positions(), lambdas[i]);
+            const cloth::FilteredSpectrum sp = cloth::filteredSpectrum(own.forceModel(), own.positions(), lambdas[i]);
+            k_of[i] = sp.k0, g_of[i] = sp.filter_factor;
         }
     });
+    using Clock = std::chrono::steady_clock;
+    const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double>(b - a).count();
+    };
     runJobs(
         opt.jobs, int(cases.size()),
         [&](int i) {
             Case& e = cases[i];
             e.k = k_of[std::size_t(i) % lambdas.size()];
+            e.g = g_of[std::size_t(i) % lambdas.size()];
             cloth::IntegratorSettings s = desc.integrator;
             s.kind = e.kind;
             s.filter = e.lambda;
+            // The prediction at the cloth's rest state, where the empirical trials start;
+            // timed alone (the cloth's construction is not part of it).
+            const cloth::Cloth own = buildCloth(desc, mesh);
+            const auto t0 = Clock::now();
+            const cloth::StepMapPrediction p =
+                cloth::predictMaxDt(own.forceModel(), s, own.positions(), own.velocities());
+            const auto t1 = Clock::now();
+            e.predicted = p.dt_max, e.radius_evaluations = p.radius_evaluations, e.prediction_steps = p.steps;
             cloth::EmpiricalOptions eo;
             eo.steps = opt.steps;
             e.empirical = cloth::empiricalMaxDt(mesh, desc.material, pins, s, eo);
+            e.prediction_seconds = seconds(t0, t1), e.empirical_seconds = seconds(t1, Clock::now());
         },
         [&](int i) {
             if (!progress) return;
@@ -86,8 +105,13 @@ nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
         j["results"].push_back({{"integrator", std::string(cloth::toString(e.kind))},
                                 {"lambda", e.lambda},
                                 {"k0", e.k},
-                                {"predicted_dt_max", num(cloth::predictedMaxDt(e.kind, e.k))},
-                                {"empirical_dt_max", num(e.empirical)}});
+                                {"predicted_dt_max", num(e.predicted)},
+                                {"undamped_bound", num(cloth::undampedBound(e.kind, e.k, e.g))},
+                                {"empirical_dt_max", num(e.empirical)},
+                                {"prediction_seconds", e.prediction_seconds},
+                                {"empirical_seconds", e.empirical_seconds},
+                                {"prediction_steps", e.prediction_steps},
+                                {"radius_evaluations", e.radius_evaluations}});
     return j;
 }
 

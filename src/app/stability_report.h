@@ -1,8 +1,9 @@
 #pragma once
-// `tomato stability SCENE --json` (issue 3, item 4; thesis sec. 4.4.3): for one cloth of
-// a scene, k0 of M^-1 K, and per explicit integrator and filter lambda the largest stable
-// dt predicted from k0 (eq. 4.18, the RK4 bound; Algorithm 2 with the filter) beside the
-// empirical one found by bisection.
+// `tomato stability SCENE --json` (thesis sec. 4.4.3): for one cloth of a scene, k0 of
+// M^-1 K, the Boxerman bound (eq. 4.6), and per explicit integrator and filter lambda the
+// largest stable dt predicted from the linearised step map (cloth/stability.h:
+// predictMaxDt) beside the undamped bound from k0 (eq. 4.18, the RK4 bound; Algorithm 2
+// with the filter) and the empirical one found by bisection, with the seconds each took.
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,7 +17,7 @@ struct StabilityOptions {
     std::string scene;
     std::string cloth;                  // empty: the first cloth
     std::vector<Real> lambdas{0, 1};    // filter strengths to analyse (0 = no filter)
-    int steps = 400;                    // steps per bisection trial
+    int steps = 1000;                   // steps per bisection trial (cloth::EmpiricalOptions)
     int jobs = 1;                       // bisections side by side, each on one thread
     bool progress = false;              // a live progress line on `err` (only on a terminal)
 };

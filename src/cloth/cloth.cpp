@@ -65,6 +65,7 @@ Cloth& Cloth::operator=(Cloth&&) noexcept = default;
 void Cloth::setSettings(const IntegratorSettings& settings) {
     validate(settings);
     settings_ = settings;
+    predicted_dt_ = -1;
     integrator_ = makeIntegrator(settings_, *forces_);
     estimator_.reset();
     state_.has_history = false;
@@ -229,18 +230,25 @@ Real Cloth::k0() const {
 
 Real Cloth::predictedMaxDt() const {
     if (isImplicit(settings_.kind)) return std::numeric_limits<Real>::infinity();
-    Real k = 0;
+    if (predicted_dt_ < 0) {
+        // The analysis steps a separate integrator on the cloth's own force model; the
+        // cloth's state and integrator workspace are untouched.
+        predicted_dt_ = predictMaxDt(*forces_, settings_, state_.x, state_.v).dt_max;
+    }
+    return predicted_dt_;
+}
+
+Real Cloth::undampedBound() const {
+    if (isImplicit(settings_.kind)) return std::numeric_limits<Real>::infinity();
     if (settings_.filter > 0) {
         if (k0_filter_lambda_ != settings_.filter) {
             const FilteredSpectrum sp = filteredSpectrum(*forces_, state_.x, settings_.filter);
             k0_filtered_ = sp.k0, filter_factor_ = sp.filter_factor;
             k0_filter_lambda_ = settings_.filter;
         }
-        return cloth::predictedMaxDt(settings_.kind, k0_filtered_, filter_factor_);
-    } else {
-        k = k0();
+        return cloth::undampedBound(settings_.kind, k0_filtered_, filter_factor_);
     }
-    return cloth::predictedMaxDt(settings_.kind, k);
+    return cloth::undampedBound(settings_.kind, k0());
 }
 
 Cloth::State Cloth::saveState() const {

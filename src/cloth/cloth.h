@@ -55,9 +55,15 @@ public:
 
     const IntegratorSettings& settings() const { return settings_; }
     void setSettings(const IntegratorSettings& settings);
-    // From k0 of this cloth (current positions) for its current integrator and filter
-    // (stability.h); +infinity for implicit integrators. Cached until the filter changes.
+    // The largest stable dt of the current integrator and filter predicted from the
+    // linearised step map (stability.h: predictMaxDt) at the state of the first call;
+    // +infinity for implicit integrators. Computed on demand (a few hundred steps' worth of
+    // work), never by step(); cached until setSettings.
     Real predictedMaxDt() const;
+    // Eq. 4.18 (the RK4 bound) from k0, filtered k0 with the filter (Algorithm 2): the
+    // bound of the undamped oscillation, blind to the damping and to forward Euler's own
+    // growth. Cached until the filter changes.
+    Real undampedBound() const;
     Real k0() const;  // unfiltered largest eigenvalue of M^-1 K (cached)
     int lastSolverIterations() const { return integrator_->lastIterations(); }
 
@@ -85,6 +91,7 @@ private:
     mutable std::unique_ptr<Integrator> estimator_;  // separate workspace for errorEstimate
     mutable ClothState estimate_one_, estimate_two_;
     mutable Real k0_ = -1, k0_filtered_ = -1, k0_filter_lambda_ = -1, filter_factor_ = 1;
+    mutable Real predicted_dt_ = -1;  // < 0: not computed for the current settings
     // Cumulative energy balance of Cloth::step: free energy of the reference state (< 0:
     // the next step's start), work and absolute work put in since. Reset by
     // restoreState and setSettings.

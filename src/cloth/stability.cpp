@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cloth/cloth.h"
+#include "cloth/integrator.h"
 #include "cloth/jacobian_assembly.h"
 #include "cloth/velocity_filter.h"
 #include "core/error.h"
@@ -100,11 +101,234 @@ Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x) {
     return es.eigenvalues().maxCoeff();
 }
 
-Real predictedMaxDt(IntegratorKind kind, Real k0, Real g) {
+Real undampedBound(IntegratorKind kind, Real k0, Real g) {
     if (isImplicit(kind) || !(k0 > 0)) return kInfinity;
     if (kind == IntegratorKind::RK4) return 2 * std::sqrt(2.0) / std::sqrt(k0);
     if (kind == IntegratorKind::SymplecticEuler && g < 1) return std::sqrt(2 * (1 + g) / k0);
     return 2 / std::sqrt(k0);  // eq. 4.18
+}
+
+Real gershgorinK0(const ForceModel& f) {
+    // Row sums of |M^-1/2 K M^-1/2| over free vertices: a spring (i, j) puts a block of
+    // norm <= k on the diagonal of i and of j and on the off-diagonal between them.
+    const auto& m = f.masses();
+    std::vector<Real> row(f.vertexCount(), 0);
+    for (const Spring& s : f.springs()) {
+        const Real k = std::abs(s.stiffness), cross = k / std::sqrt(m[s.i] * m[s.j]);
+        row[s.i] += k / m[s.i] + cross;
+        row[s.j] += k / m[s.j] + cross;
+    }
+    for (const DragForce& d : f.drags()) row[d.vertex] += std::abs(d.stiffness) / m[d.vertex];
+    Real k0 = 0;
+    for (Index i = 0; i < f.vertexCount(); ++i)
+        if (!f.isPinned(i)) k0 = std::max(k0, row[i]);
+    return k0;
+}
+
+namespace {
+
+// J of one step of `settings` at (x, v) and dt, applied in the coordinates
+// z = sqrt(m) (x, dt v) (stability.h): z = [x of every vertex, then v], pinned entries 0.
+class StepMap {
+public:
+    StepMap(const ForceModel& f, const IntegratorSettings& settings, Real dt, const Vec3Array& x, const Vec3Array& v)
+        : f_(f), dt_(dt), x0_(x), v0_(v), n_(f.vertexCount()) {
+        if (isImplicit(settings.kind)) throw InputError("the step-map radius is for explicit integrators");
+        integrator_ = makeIntegrator(settings, f);
+        ClothState base{x, v, {}, {}, false};
+        integrator_->step(base, f, dt);
+        base_x_ = std::move(base.x), base_v_ = std::move(base.v);
+        sqrt_m_.resize(n_);
+        for (Index i = 0; i < n_; ++i) sqrt_m_[i] = std::sqrt(f.masses()[i]);
+        // Perturbation size: 1e-6 of the mean rest length. Rounding then costs ~1e-16/1e-6
+        // relative and the springs' curvature ~1e-6: both far below the tolerances on the
+        // radius (1e-3).
+        Real rest = 0;
+        std::size_t count = 0;
+        for (const Spring& s : f.springs())
+            if (s.rest > 0) rest += s.rest, ++count;
+        delta_ = 1e-6 * (count ? rest / Real(count) : 1);
+        state_.x.resize(n_), state_.v.resize(n_);
+    }
+    Index size() const { return 6 * n_; }
+    bool free(Index dof) const { return !f_.isPinned((dof % (3 * n_)) / 3); }
+
+    void apply(const VectorX& z, VectorX& out) {
+        Real largest = 0;  // largest displacement the perturbation z makes, in metres
+        for (Index i = 0; i < n_; ++i) {
+            const Real inv = 1 / sqrt_m_[i];
+            largest = std::max(largest, inv * z.segment<3>(3 * i).cwiseAbs().maxCoeff());
+            largest = std::max(largest, inv * z.segment<3>(3 * (n_ + i)).cwiseAbs().maxCoeff());
+        }
+        out.setZero(z.size());
+        if (!(largest > 0)) return;
+        const Real eps = delta_ / largest;
+        for (Index i = 0; i < n_; ++i) {
+            const bool pinned = f_.isPinned(i);
+            const Real inv = pinned ? 0 : eps / sqrt_m_[i];
+            state_.x[i] = x0_[i] + inv * Vec3(z.segment<3>(3 * i));
+            state_.v[i] = v0_[i] + (inv / dt_) * Vec3(z.segment<3>(3 * (n_ + i)));
+        }
+        state_.has_history = false;
+        integrator_->step(state_, f_, dt_);
+        for (Index i = 0; i < n_; ++i) {
+            if (f_.isPinned(i)) continue;
+            const Real s = sqrt_m_[i] / eps;
+            out.segment<3>(3 * i) = s * (state_.x[i] - base_x_[i]);
+            out.segment<3>(3 * (n_ + i)) = (s * dt_) * (state_.v[i] - base_v_[i]);
+        }
+    }
+
+private:
+    const ForceModel& f_;
+    Real dt_;
+    const Vec3Array &x0_, &v0_;
+    Index n_;
+    std::unique_ptr<Integrator> integrator_;
+    Vec3Array base_x_, base_v_;
+    std::vector<Real> sqrt_m_;
+    Real delta_ = 1e-6;
+    ClothState state_;
+};
+
+Real largestModulus(const Eigen::MatrixXd& H, Index& which, Eigen::VectorXcd* vector) {
+    Eigen::EigenSolver<Eigen::MatrixXd> es(H, vector != nullptr);
+    const Eigen::VectorXcd ev = es.eigenvalues();
+    Real radius = 0;
+    which = 0;
+    for (Index i = 0; i < ev.size(); ++i)
+        if (std::abs(ev[i]) > radius) radius = std::abs(ev[i]), which = i;
+    if (vector) *vector = es.eigenvectors().col(which);
+    return radius;
+}
+
+// The largest modulus among the converged Ritz values of an Arnoldi factorisation
+// S V_k = V_k H + beta v_{k+1} e_k^T: the pair (theta, V_k u) has residual
+// beta |u_k| (|u| = 1). Unconverged Ritz values are not eigenvalues: with a non-normal
+// S (a step map is: the free drift of a mode with no stiffness is a Jordan block at 1,
+// and a low-frequency mode of symplectic Euler is nearly one in any simple norm) they lie
+// anywhere in its field of values, which reaches outside the unit circle when no
+// eigenvalue does. `restart` gets the Ritz vector (coefficients) of the value returned.
+Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_tolerance, Eigen::VectorXd& restart) {
+    Eigen::EigenSolver<Eigen::MatrixXd> es(H, true);
+    const Eigen::VectorXcd ev = es.eigenvalues();
+    const Index k = H.rows();
+    Real radius = 0;
+    Index best = -1, top = 0;
+    for (Index i = 0; i < ev.size(); ++i) {
+        if (std::abs(ev[i]) > std::abs(ev[top])) top = i;
+        const Real residual = beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
+        if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])) && std::abs(ev[i]) > radius)
+            radius = std::abs(ev[i]), best = i;
+    }
+    // Restart towards the dominant Ritz value, converged or not: where it is an outlier
+    // still converging, the next cycle finishes it; its real and imaginary parts span the
+    // pair's plane and their sum lies in it.
+    const Eigen::VectorXcd u = es.eigenvectors().col(top);
+    restart = u.real() + u.imag();
+    (void)best;
+    return radius;
+}
+
+}  // namespace
+
+Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+                   const Vec3Array& v, const StepMapOptions& o) {
+    if (!anyFree(forces)) return 0;
+    StepMap J(forces, settings, dt, x, v);
+    const Index N = J.size();
+    std::mt19937 rng(o.seed);
+    std::uniform_real_distribution<Real> uni(-1, 1);
+    VectorX q(N);
+    for (Index i = 0; i < N; ++i) q[i] = J.free(i) ? uni(rng) : 0;
+    q.normalize();
+    const int m = std::max(2, std::min<int>(o.krylov_dimension, int(N)));
+    Eigen::MatrixXd V(N, m + 1), H;
+    VectorX w(N);
+    Real radius = 0;
+    for (int cycle = 0; cycle < std::max(1, o.cycles); ++cycle) {
+        V.col(0) = q;
+        H.setZero(m + 1, m);
+        int k = m;
+        for (int j = 0; j < m; ++j) {
+            J.apply(V.col(j), w);
+            // Modified Gram-Schmidt, twice (the basis must stay orthogonal to the last bit).
+            for (int pass = 0; pass < 2; ++pass)
+                for (int i = 0; i <= j; ++i) {
+                    const Real h = V.col(i).dot(w);
+                    H(i, j) += h;
+                    w -= h * V.col(i);
+                }
+            const Real norm = w.norm();
+            H(j + 1, j) = norm;
+            if (!(norm > 1e-12 * H.col(j).norm())) {  // invariant subspace: its Ritz values are exact
+                k = j + 1;
+                break;
+            }
+            V.col(j + 1) = w / norm;
+        }
+        Eigen::VectorXd u;
+        const Real beta = k < m ? 0 : H(m, m - 1);
+        radius = std::max(radius, convergedRadius(H.topLeftCorner(k, k), beta, o.residual_tolerance, u));
+        if (!std::isfinite(radius)) return kInfinity;
+        if (k < m) break;  // exact: an invariant subspace
+        q = V.leftCols(k) * u;
+        if (!(q.norm() > 0)) break;
+        q.normalize();
+    }
+    return radius;
+}
+
+Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+                        const Vec3Array& v) {
+    if (forces.vertexCount() > 400) throw InputError("dense step map is for small meshes (<= 400 vertices)");
+    if (!anyFree(forces)) return 0;
+    StepMap J(forces, settings, dt, x, v);
+    const Index N = J.size();
+    std::vector<Index> free;
+    for (Index i = 0; i < N; ++i)
+        if (J.free(i)) free.push_back(i);
+    const Index nf = Index(free.size());
+    Eigen::MatrixXd A(nf, nf);
+    VectorX e = VectorX::Zero(N), col(N);
+    for (Index b = 0; b < nf; ++b) {
+        e[free[b]] = 1;
+        J.apply(e, col);
+        e[free[b]] = 0;
+        for (Index a = 0; a < nf; ++a) A(a, b) = col[free[a]];
+    }
+    Index which = 0;
+    return largestModulus(A, which, nullptr);
+}
+
+StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSettings& settings, const Vec3Array& x,
+                               const Vec3Array& v, const StepMapOptions& o) {
+    StepMapPrediction p;
+    if (isImplicit(settings.kind) || !anyFree(forces)) return p;
+    const int per_radius = std::max(1, o.cycles) * std::max(2, o.krylov_dimension) + 1;  // + the base step
+    const auto stable = [&](Real dt) {
+        ++p.radius_evaluations;
+        p.steps += per_radius;
+        return stepMapRadius(forces, settings, dt, x, v, o) <= 1 + o.growth_tolerance;
+    };
+    const Real kg = gershgorinK0(forces);
+    const Real dt0 = kg > 0 ? 2 / std::sqrt(kg) : 1;
+    Real lo = dt0, hi = dt0;
+    if (stable(dt0)) {
+        // Stable up to 2^40 dt0: no limit the analysis can see (nothing stiff, nothing growing).
+        for (int k = 0; k < 40 && stable(hi *= 2); ++k) lo = hi;
+        if (lo == hi) return p;
+    } else {
+        while (!stable(lo /= 2))
+            if (lo < 1e-12 * dt0) return p.dt_max = 0, p;
+        hi = 2 * lo;
+    }
+    while (hi > (1 + o.relative_tolerance) * lo) {
+        const Real mid = std::sqrt(lo * hi);
+        (stable(mid) ? lo : hi) = mid;
+    }
+    p.dt_max = lo;
+    return p;
 }
 
 bool boxermanStable(Real dt, Real k0, Real damping_per_mass) {
@@ -121,6 +345,7 @@ namespace {
 
 bool trialStable(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
                  IntegratorSettings settings, Real dt, const EmpiricalOptions& o) {
+    if (!(dt > 0) || !std::isfinite(dt)) return false;
     settings.dt = dt;
     Cloth cloth(mesh, material, pinned, settings);
     // Perturb the free vertices from rest so every mode carries some energy.
@@ -145,13 +370,18 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
 
 }  // namespace
 
+bool empiricallyStable(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
+                       const IntegratorSettings& settings, Real dt, const EmpiricalOptions& o) {
+    return trialStable(mesh, material, pinned, settings, dt, o);
+}
+
 Real empiricalMaxDt(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
                     const IntegratorSettings& settings, const EmpiricalOptions& o) {
     Real lo = o.dt_low, hi = o.dt_high;
     if (lo <= 0 || hi <= 0) {
         Cloth probe(mesh, material, pinned, settings);
-        Real guess = predictedMaxDt(settings.kind, probe.k0());
-        if (!std::isfinite(guess)) guess = 1.0;
+        const Real kg = gershgorinK0(probe.forceModel());
+        Real guess = kg > 0 ? 2 / std::sqrt(kg) : 1.0;
         if (lo <= 0) lo = guess / 8;
         if (hi <= 0) hi = guess * 8;
     }

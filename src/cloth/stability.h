@@ -1,10 +1,18 @@
 #pragma once
-// Stability analysis of explicit cloth integration (thesis sec. 4.4.3): the largest
-// eigenvalue k0 of M^-1 K (K = -df/dx, the stiffness matrix) by the power method, with
-// the velocity filter inside the iteration (Algorithm 2); the largest stable time step it
-// predicts (eq. 4.18 for forward/symplectic Euler and Verlet, the RK4 bound); the
-// Boxerman criterion (eq. 4.6); and an empirical largest stable dt found by bisection,
-// used by `tomato stability`.
+// Stability analysis of explicit cloth integration (thesis sec. 4.4.3):
+//   - the largest eigenvalue k0 of M^-1 K (K = -df/dx, the stiffness matrix) by the power
+//     method, with the velocity filter inside the iteration (Algorithm 2), and the
+//     undamped bound it gives (eq. 4.18 for forward/symplectic Euler and Verlet, the RK4
+//     bound);
+//   - the Boxerman criterion (eq. 4.6);
+//   - the predicted largest stable dt: the spectral radius of the linearised one-step map
+//     (x, v) -> (x', v') of the integrator itself, filter included, by Arnoldi iteration
+//     on Jacobian-vector products of the actual step, and a bisection on dt for
+//     radius <= 1 + tolerance. It sees everything the step does (damping model and
+//     coefficient, air friction, pins, drags, the filter, the integrator's own
+//     amplification), where eq. 4.18 sees k0 only;
+//   - an empirical largest stable dt found by bisection over simulated runs.
+// All of it is used by `tomato stability`; the run-time guard uses the prediction.
 #include <limits>
 #include <vector>
 
@@ -40,7 +48,7 @@ FilteredSpectrum filteredSpectrum(const ForceModel& forces, const Vec3Array& x, 
 // Reference: dense symmetric eigen-solve of M^-1/2 K M^-1/2 (small meshes only).
 Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x);
 
-// Largest stable dt predicted from k0: 2/sqrt(k0) (eq. 4.18) for forward Euler,
+// The undamped bound: the largest stable dt from k0 alone: 2/sqrt(k0) (eq. 4.18) for forward Euler,
 // symplectic Euler and Verlet; 2 sqrt(2)/sqrt(k0) for RK4 (the reach of its stability
 // region along the imaginary axis; the thesis quotes Shinya's sqrt(8.75)/sqrt(k0) for
 // damped systems); +infinity for the implicit methods and for k0 = 0. Note: undamped
@@ -54,26 +62,91 @@ Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x);
 // k0 = g w^2 that is dt <= sqrt(2 (1 + g) / k0), eq. 4.18 again at g = 1 (eq. 4.18
 // applied to the filtered k0 alone over-predicts by up to sqrt(2 / (1 + g))). The other
 // explicit methods filter after the step: eq. 4.18 / the RK4 bound on the filtered k0.
-Real predictedMaxDt(IntegratorKind kind, Real k0, Real filter_factor = 1);
+Real undampedBound(IntegratorKind kind, Real k0, Real filter_factor = 1);
+
+// The linearised one-step map. The explicit step is affine in (x, v) up to the springs'
+// nonlinearity: gravity, the wind and the external buffer add a constant and do not
+// change its Jacobian J = d(x', v')/d(x, v), so the growth of a small perturbation is
+// governed by J alone, and the step is stable at dt when the spectral radius of J is at
+// most 1 (a Jordan block at 1, the free drift of modes with no stiffness, grows only
+// linearly). J is applied without being formed: J d = (step(s + eps d) - step(s)) / eps
+// with the integrator's own step function at the state s, one step per product. The
+// velocity filter is linear in v (fixed weights at rest distances), so it is in J
+// exactly. The products are taken in the mass-weighted, dt-scaled coordinates
+// z = sqrt(m) (x, dt v): a similarity transform (the eigenvalues do not change) under
+// which the blocks of J are O(1) and the masses' spread (1e3 and more) does not skew
+// the Arnoldi basis.
+struct StepMapOptions {
+    int krylov_dimension = 40;  // Arnoldi steps per cycle (one step of the cloth each)
+    int cycles = 2;             // Arnoldi cycles; each restarts from the last dominant Ritz vector
+    // Stable when radius <= 1 + growth_tolerance. The default is the per-step growth that
+    // multiplies a mode's energy by 10 over 1000 steps, (1 + tol)^2000 = 10: the growth
+    // the empirical side (EmpiricalOptions, same threshold and horizon) can just see.
+    Real growth_tolerance = 1.1519e-3;
+    Real relative_tolerance = 0.005;  // the dt bisection stops when hi / lo < 1 + tol
+    unsigned seed = 12345;            // Arnoldi start vector (fixed: reproducible)
+    // A Ritz value counts when its residual is below this, relative to max(1, |value|).
+    Real residual_tolerance = 1e-4;
+};
+
+// Spectral radius of J at state (x, v) for the explicit integrator (and filter) of
+// `settings`, at step dt: the largest modulus among the converged Ritz values of the
+// Arnoldi cycles (the Hessenberg matrix's eigenvalues, by Eigen's dense real
+// eigen-solver: the dominant eigenvalues of a step map are complex pairs, which plain
+// power iteration cannot converge to). Only converged ones count: see stability.cpp.
+// 0 when every vertex is pinned or nothing converged (no mode seen growing).
+Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+                   const Vec3Array& v, const StepMapOptions& options = {});
+// The same radius from J formed column by column (6n products) and a dense eigen-solve:
+// the reference for tests, small meshes only.
+Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+                        const Vec3Array& v);
+
+struct StepMapPrediction {
+    Real dt_max = std::numeric_limits<Real>::infinity();  // +inf: implicit, or nothing free
+    int radius_evaluations = 0;                           // dts tried by the bisection
+    long long steps = 0;                                  // steps of the cloth taken in all
+};
+// The predicted largest stable dt: bisection on dt (geometric) for
+// stepMapRadius <= 1 + growth_tolerance, from a bracket around the Gershgorin bound of
+// k0 (no power method needed). Implicit integrators: +infinity. 0 when even 1e-12 of the
+// Gershgorin bound is unstable.
+StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSettings& settings, const Vec3Array& x,
+                               const Vec3Array& v, const StepMapOptions& options = {});
+
+// An upper bound of k0 (Gershgorin on M^-1/2 K M^-1/2 with |K_s| <= k_s per spring, and
+// the drags' stiffness): 2/sqrt of it is a cheap lower estimate of eq. 4.18.
+Real gershgorinK0(const ForceModel& forces);
 
 // Boxerman criterion (eq. 4.6): (dt/m)(dt k + 2 d) <= 0.5, written with k/m = k0 and
 // d/m = damping_per_mass (s^-1). boxermanMaxDt is its largest dt.
 bool boxermanStable(Real dt, Real k0, Real damping_per_mass);
 Real boxermanMaxDt(Real k0, Real damping_per_mass);
 
+// The empirical side. A trial is unstable when its energy grows 10x (Cloth::step's own
+// check, and the final energy against the start). An unstable mode of amplification rho
+// per step holding a share f of the initial energy reaches that in n steps when
+// f rho^(2n) >= 10: with the default 1000 steps, rho = 1.01 is seen as unstable for any
+// share f >= 2.3e-8 (1.01^2000 = 4.4e8), and rho = 1 + StepMapOptions::growth_tolerance
+// for f = 1. Shorter runs flatter the integrator: at 400 steps rho = 1.01 needs f >= 3.5e-3.
 struct EmpiricalOptions {
-    int steps = 400;               // steps per trial run
+    int steps = 1000;              // steps per trial run
     Real perturbation = 1e-3;      // random initial displacement, fraction of the mean rest length
     Real relative_tolerance = 0.01;  // bisection stops when (hi - lo) < tol * lo
     Real dt_low = 0, dt_high = 0;  // bracket; 0 = derived from the predicted dt
     unsigned seed = 1;
 };
 
+// One trial of the bisection below: true when the run stays stable at dt.
+bool empiricallyStable(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
+                       const IntegratorSettings& settings, Real dt, const EmpiricalOptions& options = {});
+
 // Empirical largest stable dt of `settings` (kind, filter, solver) by bisection. Each
 // trial starts from the rest shape with a small random displacement of the free
 // vertices, no gravity and no external forces, and runs options.steps steps with
 // Cloth::step; a trial is unstable when a step fails (non-finite value, or energy more
-// than 10x up with no external work) or the total energy ends above 10x its start.
+// than 10x up with no external work) or the total energy ends above 10x its start. The
+// bracket starts around 2/sqrt(gershgorinK0): it does not depend on the prediction.
 Real empiricalMaxDt(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
                     const IntegratorSettings& settings, const EmpiricalOptions& options = {});
 
