@@ -209,14 +209,23 @@ Real largestModulus(const Eigen::MatrixXd& H, Index& which, Eigen::VectorXcd* ve
 // and a low-frequency mode of symplectic Euler is nearly one in any simple norm) they lie
 // anywhere in its field of values, which reaches outside the unit circle when no
 // eigenvalue does. `restart` gets the Ritz vector (coefficients) of the value returned.
-Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_tolerance, Eigen::VectorXd& restart) {
+//
+// Ritz values within `slow` of 1 are not counted either. They belong to the slow modes,
+// where a consistent integrator is accurate: theta ~ e^(dt lambda) with Re lambda <= 0, so
+// |theta| <= 1 + O(|theta - 1|^2) (about 4.5e-4 at 0.03, below the growth tolerance). They
+// are also where the drift's Jordan blocks sit, and near a defective eigenvalue a Ritz
+// value with residual r can be off by sqrt(r): counting them would report growth that is
+// not there.
+Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_tolerance, Real slow,
+                     Eigen::VectorXd& restart) {
     Eigen::EigenSolver<Eigen::MatrixXd> es(H, true);
     const Eigen::VectorXcd ev = es.eigenvalues();
     const Index k = H.rows();
     Real radius = 0;
-    Index best = -1, top = 0;
+    Index best = -1, top = -1;
     for (Index i = 0; i < ev.size(); ++i) {
-        if (std::abs(ev[i]) > std::abs(ev[top])) top = i;
+        if (std::abs(ev[i] - 1.0) < slow) continue;
+        if (top < 0 || std::abs(ev[i]) > std::abs(ev[top])) top = i;
         const Real residual = beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
         if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])) && std::abs(ev[i]) > radius)
             radius = std::abs(ev[i]), best = i;
@@ -224,6 +233,7 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     // Restart towards the dominant Ritz value, converged or not: where it is an outlier
     // still converging, the next cycle finishes it; its real and imaginary parts span the
     // pair's plane and their sum lies in it.
+    if (top < 0) return restart.resize(0), radius;
     const Eigen::VectorXcd u = es.eigenvectors().col(top);
     restart = u.real() + u.imag();
     (void)best;
@@ -269,9 +279,11 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
         }
         Eigen::VectorXd u;
         const Real beta = k < m ? 0 : H(m, m - 1);
-        radius = std::max(radius, convergedRadius(H.topLeftCorner(k, k), beta, o.residual_tolerance, u));
+        radius = std::max(radius,
+                          convergedRadius(H.topLeftCorner(k, k), beta, o.residual_tolerance, o.slow_mode_distance, u));
         if (!std::isfinite(radius)) return kInfinity;
-        if (k < m) break;  // exact: an invariant subspace
+        if (k < m || u.size() == 0) break;  // exact (an invariant subspace), or nothing to refine
+        if (radius > o.stop_above) break;   // the caller's question is answered
         q = V.leftCols(k) * u;
         if (!(q.norm() > 0)) break;
         q.normalize();
@@ -305,11 +317,13 @@ StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSetting
                                const Vec3Array& v, const StepMapOptions& o) {
     StepMapPrediction p;
     if (isImplicit(settings.kind) || !anyFree(forces)) return p;
-    const int per_radius = std::max(1, o.cycles) * std::max(2, o.krylov_dimension) + 1;  // + the base step
+    const int per_radius = std::max(1, o.cycles) * std::max(2, o.krylov_dimension) + 1;  // at most; + the base step
+    StepMapOptions quick = o;
+    quick.stop_above = 1 + o.growth_tolerance;  // a first cycle that sees growth settles it
     const auto stable = [&](Real dt) {
         ++p.radius_evaluations;
         p.steps += per_radius;
-        return stepMapRadius(forces, settings, dt, x, v, o) <= 1 + o.growth_tolerance;
+        return stepMapRadius(forces, settings, dt, x, v, quick) <= 1 + o.growth_tolerance;
     };
     const Real kg = gershgorinK0(forces);
     const Real dt0 = kg > 0 ? 2 / std::sqrt(kg) : 1;
@@ -348,17 +362,22 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     if (!(dt > 0) || !std::isfinite(dt)) return false;
     settings.dt = dt;
     Cloth cloth(mesh, material, pinned, settings);
-    // Perturb the free vertices from rest so every mode carries some energy.
+    // Perturb the free vertices from rest so every mode carries some energy, each by a
+    // fraction of its own shortest spring: on a graded mesh a fraction of the mean length
+    // would fold the small cells (a nonlinear start, not a small perturbation).
     Real mean_rest = 0;
     for (const Spring& s : cloth.springs()) mean_rest += s.rest;
     mean_rest /= std::max<std::size_t>(cloth.springs().size(), 1);
+    std::vector<Real> local(cloth.vertexCount(), mean_rest);
+    for (const Spring& s : cloth.springs())
+        if (s.rest > 0) local[s.i] = std::min(local[s.i], s.rest), local[s.j] = std::min(local[s.j], s.rest);
     auto st = cloth.saveState();
     std::mt19937 rng(o.seed);
     std::uniform_real_distribution<Real> uni(-1, 1);
     std::vector<char> is_pinned(cloth.vertexCount(), 0);
     for (Index p : pinned) is_pinned[p] = 1;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
-        if (!is_pinned[i]) st.x[i] += o.perturbation * mean_rest * Vec3(uni(rng), uni(rng), uni(rng));
+        if (!is_pinned[i]) st.x[i] += o.perturbation * local[i] * Vec3(uni(rng), uni(rng), uni(rng));
     cloth.restoreState(st);
     const Vec3 g = Vec3::Zero();
     const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(g);

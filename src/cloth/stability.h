@@ -77,16 +77,18 @@ Real undampedBound(IntegratorKind kind, Real k0, Real filter_factor = 1);
 // which the blocks of J are O(1) and the masses' spread (1e3 and more) does not skew
 // the Arnoldi basis.
 struct StepMapOptions {
-    int krylov_dimension = 40;  // Arnoldi steps per cycle (one step of the cloth each)
+    int krylov_dimension = 80;  // Arnoldi steps per cycle (one step of the cloth each)
     int cycles = 2;             // Arnoldi cycles; each restarts from the last dominant Ritz vector
     // Stable when radius <= 1 + growth_tolerance. The default is the per-step growth that
     // multiplies a mode's energy by 10 over 1000 steps, (1 + tol)^2000 = 10: the growth
     // the empirical side (EmpiricalOptions, same threshold and horizon) can just see.
     Real growth_tolerance = 1.1519e-3;
-    Real relative_tolerance = 0.005;  // the dt bisection stops when hi / lo < 1 + tol
+    Real relative_tolerance = 0.01;  // the dt bisection stops when hi / lo < 1 + tol
     unsigned seed = 12345;            // Arnoldi start vector (fixed: reproducible)
     // A Ritz value counts when its residual is below this, relative to max(1, |value|).
     Real residual_tolerance = 1e-4;
+    Real slow_mode_distance = 0.03;  // Ritz values this close to 1 are not counted (stability.cpp)
+    Real stop_above = std::numeric_limits<Real>::infinity();  // stop the cycles once the radius exceeds this
 };
 
 // Spectral radius of J at state (x, v) for the explicit integrator (and filter) of
@@ -105,7 +107,7 @@ Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& sett
 struct StepMapPrediction {
     Real dt_max = std::numeric_limits<Real>::infinity();  // +inf: implicit, or nothing free
     int radius_evaluations = 0;                           // dts tried by the bisection
-    long long steps = 0;                                  // steps of the cloth taken in all
+    long long steps = 0;                                  // steps of the cloth, at most (cycles cut short count in full)
 };
 // The predicted largest stable dt: bisection on dt (geometric) for
 // stepMapRadius <= 1 + growth_tolerance, from a bracket around the Gershgorin bound of
@@ -131,7 +133,7 @@ Real boxermanMaxDt(Real k0, Real damping_per_mass);
 // for f = 1. Shorter runs flatter the integrator: at 400 steps rho = 1.01 needs f >= 3.5e-3.
 struct EmpiricalOptions {
     int steps = 1000;              // steps per trial run
-    Real perturbation = 1e-3;      // random initial displacement, fraction of the mean rest length
+    Real perturbation = 1e-3;      // random initial displacement, fraction of the vertex's shortest spring
     Real relative_tolerance = 0.01;  // bisection stops when (hi - lo) < tol * lo
     Real dt_low = 0, dt_high = 0;  // bracket; 0 = derived from the predicted dt
     unsigned seed = 1;
