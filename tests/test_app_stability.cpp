@@ -52,5 +52,10 @@ TEST(Stability, JobsDoNotChangeTheNumbersAndNoProgressOffATerminal) {
     const auto a = stabilityJson(1, err1), b = stabilityJson(2, err2);
     EXPECT_EQ(err1, "");
     EXPECT_EQ(err2, "");
-    EXPECT_EQ(a, b);  // the report holds no timings: all of it must match
+    // Everything but the measured seconds must match.
+    auto strip = [](nlohmann::json j) {
+        for (auto& r : j["results"]) r.erase("prediction_seconds"), r.erase("empirical_seconds");
+        return j;
+    };
+    EXPECT_EQ(strip(a), strip(b));
 }
