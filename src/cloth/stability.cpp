@@ -30,8 +30,28 @@ Real largestEigenvalue(const ForceModel& forces, const Vec3Array& x, Real filter
     return filteredSpectrum(forces, x, filter_lambda, options).k0;
 }
 
+namespace {
+FilteredSpectrum powerMethod(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
+                             const PowerMethodOptions& options, VectorX* mode);
+}
+
 FilteredSpectrum filteredSpectrum(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
                                   const PowerMethodOptions& options) {
+    return powerMethod(forces, x, filter_lambda, options, nullptr);
+}
+
+Vec3Array stiffestMode(const ForceModel& forces, const Vec3Array& x) {
+    VectorX v;
+    powerMethod(forces, x, 0, {}, &v);
+    Vec3Array mode(forces.vertexCount(), Vec3::Zero());
+    if (v.size() == 3 * forces.vertexCount())
+        for (Index i = 0; i < forces.vertexCount(); ++i) mode[i] = v.segment<3>(3 * i);
+    return mode;
+}
+
+namespace {
+FilteredSpectrum powerMethod(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
+                             const PowerMethodOptions& options, VectorX* mode) {
     if (!anyFree(forces) || forces.springs().empty()) return {};
     const Index n = forces.vertexCount();
     JacobianAssembly assembly(forces);
@@ -79,8 +99,10 @@ FilteredSpectrum filteredSpectrum(const ForceModel& forces, const Vec3Array& x, 
         if (it > 10 && std::abs(estimate - previous) <= options.tolerance * estimate) break;
         previous = estimate;
     }
+    if (mode) *mode = v;
     return {estimate, filter ? factor : 1};
 }
+}  // namespace
 
 Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x) {
     const Index n = forces.vertexCount();
@@ -217,18 +239,21 @@ Real largestModulus(const Eigen::MatrixXd& H, Index& which, Eigen::VectorXcd* ve
 // value with residual r can be off by sqrt(r): counting them would report growth that is
 // not there.
 Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_tolerance, Real slow,
-                     Eigen::VectorXd& restart) {
+                     Eigen::VectorXd& restart, Real& unconverged) {
     Eigen::EigenSolver<Eigen::MatrixXd> es(H, true);
     const Eigen::VectorXcd ev = es.eigenvalues();
     const Index k = H.rows();
     Real radius = 0;
-    Index best = -1, top = -1;
+    unconverged = 0;
+    Index top = -1;
     for (Index i = 0; i < ev.size(); ++i) {
         if (std::abs(ev[i] - 1.0) < slow) continue;
         if (top < 0 || std::abs(ev[i]) > std::abs(ev[top])) top = i;
         const Real residual = beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
-        if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])) && std::abs(ev[i]) > radius)
-            radius = std::abs(ev[i]), best = i;
+        if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])))
+            radius = std::max(radius, std::abs(ev[i]));
+        else
+            unconverged = std::max(unconverged, std::abs(ev[i]));
     }
     // Restart towards the dominant Ritz value, converged or not: where it is an outlier
     // still converging, the next cycle finishes it; its real and imaginary parts span the
@@ -236,16 +261,16 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     if (top < 0) return restart.resize(0), radius;
     const Eigen::VectorXcd u = es.eigenvectors().col(top);
     restart = u.real() + u.imag();
-    (void)best;
     return radius;
 }
 
 }  // namespace
 
 Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
-                   const Vec3Array& v, const StepMapOptions& o) {
+                   const Vec3Array& v, const StepMapOptions& o, long long* steps) {
     if (!anyFree(forces)) return 0;
     StepMap J(forces, settings, dt, x, v);
+    if (steps) ++*steps;  // the base step
     const Index N = J.size();
     std::mt19937 rng(o.seed);
     std::uniform_real_distribution<Real> uni(-1, 1);
@@ -255,13 +280,19 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
     const int m = std::max(2, std::min<int>(o.krylov_dimension, int(N)));
     Eigen::MatrixXd V(N, m + 1), H;
     VectorX w(N);
-    Real radius = 0;
-    for (int cycle = 0; cycle < std::max(1, o.cycles); ++cycle) {
+    Real radius = 0, pending = 0;
+    const Real outside = 1 + o.growth_tolerance;
+    const int cycles = std::max(1, o.cycles), max_cycles = std::max(cycles, o.max_cycles);
+    for (int cycle = 0; cycle < max_cycles; ++cycle) {
         V.col(0) = q;
         H.setZero(m + 1, m);
         int k = m;
         for (int j = 0; j < m; ++j) {
             J.apply(V.col(j), w);
+            if (steps) ++*steps;
+            // A step that overflows is as unstable as it gets (and NaN must not read as
+            // "nothing grew").
+            if (!w.allFinite()) return kInfinity;
             // Modified Gram-Schmidt, twice (the basis must stay orthogonal to the last bit).
             for (int pass = 0; pass < 2; ++pass)
                 for (int i = 0; i <= j; ++i) {
@@ -279,15 +310,25 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
         }
         Eigen::VectorXd u;
         const Real beta = k < m ? 0 : H(m, m - 1);
-        radius = std::max(radius,
-                          convergedRadius(H.topLeftCorner(k, k), beta, o.residual_tolerance, o.slow_mode_distance, u));
-        if (!std::isfinite(radius)) return kInfinity;
+        radius = std::max(radius, convergedRadius(H.topLeftCorner(k, k), beta, o.residual_tolerance,
+                                                  o.slow_mode_distance, u, pending));
+        if (!std::isfinite(radius) || !std::isfinite(pending)) return kInfinity;
         if (k < m || u.size() == 0) break;  // exact (an invariant subspace), or nothing to refine
         if (radius > o.stop_above) break;   // the caller's question is answered
+        // Past the planned cycles, go on only while an unconverged Ritz value lies outside
+        // the stability limit: it is either growth not yet resolved (a dense cluster of
+        // stiff modes on a large mesh: nothing converges near the limit) or a non-normal
+        // artefact that further restarts dissolve.
+        if (cycle + 1 >= cycles && !(pending > std::max(outside, radius))) break;
         q = V.leftCols(k) * u;
         if (!(q.norm() > 0)) break;
         q.normalize();
     }
+    // Never call a dt stable because nothing converged: an unconverged Ritz value still
+    // outside the limit after every restart counts (the safe side). Ritz values lie in
+    // the field of values of J, so this can over-estimate the radius of a non-normal map,
+    // never hide growth the Krylov space has seen.
+    if (pending > outside) radius = std::max(radius, pending);
     return radius;
 }
 
@@ -317,13 +358,11 @@ StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSetting
                                const Vec3Array& v, const StepMapOptions& o) {
     StepMapPrediction p;
     if (isImplicit(settings.kind) || !anyFree(forces)) return p;
-    const int per_radius = std::max(1, o.cycles) * std::max(2, o.krylov_dimension) + 1;  // at most; + the base step
     StepMapOptions quick = o;
     quick.stop_above = 1 + o.growth_tolerance;  // a first cycle that sees growth settles it
     const auto stable = [&](Real dt) {
         ++p.radius_evaluations;
-        p.steps += per_radius;
-        return stepMapRadius(forces, settings, dt, x, v, quick) <= 1 + o.growth_tolerance;
+        return stepMapRadius(forces, settings, dt, x, v, quick, &p.steps) <= 1 + o.growth_tolerance;
     };
     const Real kg = gershgorinK0(forces);
     const Real dt0 = kg > 0 ? 2 / std::sqrt(kg) : 1;
@@ -376,15 +415,42 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     std::uniform_real_distribution<Real> uni(-1, 1);
     std::vector<char> is_pinned(cloth.vertexCount(), 0);
     for (Index p : pinned) is_pinned[p] = 1;
+    // Half the displacement along the stiffest mode of M^-1 K (power method, no step of
+    // the cloth): the mode whose growth sets the limit of every explicit integrator here
+    // (forward Euler's rho^2 = (1 - dt c)^2 + dt^2 w^2 grows with w at a given damping).
+    // From a random start alone it holds a share f << 1 of the energy, and the trial then
+    // needs f rho^(2 steps) >= 10, more growth than the prediction's (1 + tol)^(2 steps) =
+    // 10: where forward Euler's growth rises slowly with dt (weak damping) the bisection
+    // landed up to 2.5x above the dt at which that mode grows by 10x in energy.
+    Vec3Array mode = stiffestMode(cloth.forceModel(), st.x);
+    Real largest = 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
-        if (!is_pinned[i]) st.x[i] += o.perturbation * local[i] * Vec3(uni(rng), uni(rng), uni(rng));
+        if (!is_pinned[i]) largest = std::max(largest, mode[i].cwiseAbs().maxCoeff() / local[i]);
+    const Real along = o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation / largest : 0;
+    for (Index i = 0; i < cloth.vertexCount(); ++i)
+        if (!is_pinned[i])
+            st.x[i] += (1 - o.mode_share) * o.perturbation * local[i] * Vec3(uni(rng), uni(rng), uni(rng)) +
+                       along * mode[i];
     cloth.restoreState(st);
     const Vec3 g = Vec3::Zero();
     const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(g);
-    for (int k = 0; k < o.steps; ++k)
+    // Unstable when the energy rises 10x above the least it has been (sampled every few
+    // steps), not only above its start: damping takes energy out of every stable mode, so
+    // a stable run's energy never climbs 10x, while a growing mode that held a tiny share
+    // at the start is hidden under the decaying ones for most of the run (forward Euler
+    // with strong spring damping at radius 1.01: the energy falls 1e7 in 300 steps, then
+    // the growing mode lifts it 1e5 by step 1000 and still ends below the start). The
+    // floor 1e-16 e0 keeps rounding noise (~1e-25 e0 at these perturbations) out.
+    constexpr int kSample = 10;
+    Real least = e0;
+    for (int k = 0; k < o.steps; ++k) {
         if (!cloth.step(dt, g)) return false;
-    const Real e1 = cloth.kineticEnergy() + cloth.potentialEnergy(g);
-    return std::isfinite(e1) && e1 <= 10 * e0;
+        if ((k + 1) % kSample && k + 1 < o.steps) continue;
+        const Real e = cloth.kineticEnergy() + cloth.potentialEnergy(g);
+        if (!std::isfinite(e) || e > 10 * std::max(least, 1e-16 * e0)) return false;
+        least = std::min(least, e);
+    }
+    return true;
 }
 
 }  // namespace

@@ -45,6 +45,10 @@ struct FilteredSpectrum {
 FilteredSpectrum filteredSpectrum(const ForceModel& forces, const Vec3Array& x, Real filter_lambda,
                                   const PowerMethodOptions& options = {});
 
+// The iterate of the power method above (no filter): the stiffest mode of M^-1 K at x,
+// per vertex, max-norm 1 (zero on pinned vertices and when nothing is free).
+Vec3Array stiffestMode(const ForceModel& forces, const Vec3Array& x);
+
 // Reference: dense symmetric eigen-solve of M^-1/2 K M^-1/2 (small meshes only).
 Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x);
 
@@ -79,6 +83,9 @@ Real undampedBound(IntegratorKind kind, Real k0, Real filter_factor = 1);
 struct StepMapOptions {
     int krylov_dimension = 80;  // Arnoldi steps per cycle (one step of the cloth each)
     int cycles = 2;             // Arnoldi cycles; each restarts from the last dominant Ritz vector
+    // More cycles, up to this many, while an unconverged Ritz value lies outside
+    // 1 + growth_tolerance; one still there at the end counts in the radius (stability.cpp).
+    int max_cycles = 6;
     // Stable when radius <= 1 + growth_tolerance. The default is the per-step growth that
     // multiplies a mode's energy by 10 over 1000 steps, (1 + tol)^2000 = 10: the growth
     // the empirical side (EmpiricalOptions, same threshold and horizon) can just see.
@@ -95,10 +102,12 @@ struct StepMapOptions {
 // `settings`, at step dt: the largest modulus among the converged Ritz values of the
 // Arnoldi cycles (the Hessenberg matrix's eigenvalues, by Eigen's dense real
 // eigen-solver: the dominant eigenvalues of a step map are complex pairs, which plain
-// power iteration cannot converge to). Only converged ones count: see stability.cpp.
-// 0 when every vertex is pinned or nothing converged (no mode seen growing).
+// power iteration cannot converge to). Converged ones count; an unconverged one counts
+// when it is still outside 1 + growth_tolerance after max_cycles cycles (nothing is called
+// stable because nothing converged): see stability.cpp. +inf when a step overflows; 0 when
+// every vertex is pinned.
 Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
-                   const Vec3Array& v, const StepMapOptions& options = {});
+                   const Vec3Array& v, const StepMapOptions& options = {}, long long* steps = nullptr);
 // The same radius from J formed column by column (6n products) and a dense eigen-solve:
 // the reference for tests, small meshes only.
 Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
@@ -107,7 +116,7 @@ Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& sett
 struct StepMapPrediction {
     Real dt_max = std::numeric_limits<Real>::infinity();  // +inf: implicit, or nothing free
     int radius_evaluations = 0;                           // dts tried by the bisection
-    long long steps = 0;                                  // steps of the cloth, at most (cycles cut short count in full)
+    long long steps = 0;                                  // steps of the cloth taken (one per product, one base step per dt)
 };
 // The predicted largest stable dt: bisection on dt (geometric) for
 // stepMapRadius <= 1 + growth_tolerance, from a bracket around the Gershgorin bound of
@@ -125,15 +134,17 @@ Real gershgorinK0(const ForceModel& forces);
 bool boxermanStable(Real dt, Real k0, Real damping_per_mass);
 Real boxermanMaxDt(Real k0, Real damping_per_mass);
 
-// The empirical side. A trial is unstable when its energy grows 10x (Cloth::step's own
-// check, and the final energy against the start). An unstable mode of amplification rho
-// per step holding a share f of the initial energy reaches that in n steps when
-// f rho^(2n) >= 10: with the default 1000 steps, rho = 1.01 is seen as unstable for any
-// share f >= 2.3e-8 (1.01^2000 = 4.4e8), and rho = 1 + StepMapOptions::growth_tolerance
-// for f = 1. Shorter runs flatter the integrator: at 400 steps rho = 1.01 needs f >= 3.5e-3.
+// The empirical side. A trial is unstable when a step fails (Cloth::step's own check) or
+// the energy rises 10x above the least it has been so far (stability.cpp: with damping a
+// growing mode can sit under decaying ones for most of the run). A mode of amplification
+// rho per step seen from its own level grows 10x in energy in n steps when rho^(2n) >= 10:
+// over the default 1000 steps that is rho = 1 + StepMapOptions::growth_tolerance, and
+// rho = 1.01 is seen within 116 steps of the energy's low point. Shorter runs flatter the
+// integrator: at 100 steps rho = 1.01 gives 1.01^200 = 7.3, below the threshold.
 struct EmpiricalOptions {
     int steps = 1000;              // steps per trial run
-    Real perturbation = 1e-3;      // random initial displacement, fraction of the vertex's shortest spring
+    Real perturbation = 1e-3;      // initial displacement, fraction of the vertex's shortest spring
+    Real mode_share = 0.5;         // of it, along the stiffest mode (stiffestMode); the rest random
     Real relative_tolerance = 0.01;  // bisection stops when (hi - lo) < tol * lo
     Real dt_low = 0, dt_high = 0;  // bracket; 0 = derived from the predicted dt
     unsigned seed = 1;
