@@ -396,7 +396,9 @@ ClothMesh gradedGrid(int n, Real ratio) {
 }
 
 std::vector<StabilityCase> stabilityCases() {
-    const int n = 7;
+    // 5 x 5: the cases differ in what the step does, not in size (size is the tablecloth's
+    // part, docs/cloth.md); 7 x 7 took 50 s of the 2-core CI for the same verdicts.
+    const int n = 5;
     const ClothMesh sheet = makeGrid(n, n, 1, 1, Vec3::Zero());
     const auto c = gridCorners(n, n);
     const std::vector<Index> pins{c[0], c[1]};

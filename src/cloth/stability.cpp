@@ -252,8 +252,8 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
         const Real residual = beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
         if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])))
             radius = std::max(radius, std::abs(ev[i]));
-        else
-            unconverged = std::max(unconverged, std::abs(ev[i]));
+        else  // (theta, r): an eigenvalue of J + E with |E| = r lies at theta, so |theta| - r
+            unconverged = std::max(unconverged, std::abs(ev[i]) - residual);
     }
     // Restart towards the dominant Ritz value, converged or not: where it is an outlier
     // still converging, the next cycle finishes it; its real and imaginary parts span the
@@ -324,10 +324,13 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
         if (!(q.norm() > 0)) break;
         q.normalize();
     }
-    // Never call a dt stable because nothing converged: an unconverged Ritz value still
-    // outside the limit after every restart counts (the safe side). Ritz values lie in
-    // the field of values of J, so this can over-estimate the radius of a non-normal map,
-    // never hide growth the Krylov space has seen.
+    // Never call a dt stable because nothing converged: an unconverged Ritz value theta
+    // with residual r still outside the limit after every restart counts as |theta| - r,
+    // the least modulus an eigenvalue within r of it has. Far past the limit on a large
+    // mesh (a dense cluster of stiff modes, nothing converges to 1e-4) that is the growth
+    // itself; near the limit it is below |theta|, which keeps the non-normal artefacts
+    // out (Ritz values lie in the field of values of J, which reaches outside the unit
+    // circle where no eigenvalue does: undamped symplectic Euler and Verlet).
     if (pending > outside) radius = std::max(radius, pending);
     return radius;
 }
@@ -434,21 +437,26 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     cloth.restoreState(st);
     const Vec3 g = Vec3::Zero();
     const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(g);
-    // Unstable when the energy rises 10x above the least it has been (sampled every few
-    // steps), not only above its start: damping takes energy out of every stable mode, so
-    // a stable run's energy never climbs 10x, while a growing mode that held a tiny share
-    // at the start is hidden under the decaying ones for most of the run (forward Euler
-    // with strong spring damping at radius 1.01: the energy falls 1e7 in 300 steps, then
-    // the growing mode lifts it 1e5 by step 1000 and still ends below the start). The
-    // floor 1e-16 e0 keeps rounding noise (~1e-25 e0 at these perturbations) out.
-    constexpr int kSample = 10;
-    Real least = e0;
+    // Unstable when the energy's envelope rises 10x above the least it has been, not only
+    // above its start: damping takes energy out of every stable mode, while a growing mode
+    // that held a tiny share at the start is hidden under the decaying ones for most of the
+    // run (forward Euler with strong spring damping at radius 1.01: the energy falls 1e7 in
+    // 300 steps, then the growing mode lifts it 1e5 by step 1000 and still ends below the
+    // start). The envelope is the largest energy of each tenth of the run: a stable mode's
+    // energy is not constant over its orbit (symplectic Euler near its limit conserves a
+    // modified energy; the true one swings by large factors within a few steps), but its
+    // maximum over a block is. The floor 1e-16 e0 keeps rounding noise (~1e-25 e0) out.
+    const int block = std::max(1, o.steps / 10);
+    Real least = kInfinity, envelope = 0;
     for (int k = 0; k < o.steps; ++k) {
         if (!cloth.step(dt, g)) return false;
-        if ((k + 1) % kSample && k + 1 < o.steps) continue;
         const Real e = cloth.kineticEnergy() + cloth.potentialEnergy(g);
-        if (!std::isfinite(e) || e > 10 * std::max(least, 1e-16 * e0)) return false;
-        least = std::min(least, e);
+        if (!std::isfinite(e)) return false;
+        envelope = std::max(envelope, e);
+        if ((k + 1) % block && k + 1 < o.steps) continue;
+        if (envelope > 10 * std::max(std::min(least, e0), 1e-16 * e0)) return false;
+        least = std::min(least, envelope);
+        envelope = 0;
     }
     return true;
 }
