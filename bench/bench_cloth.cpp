@@ -248,7 +248,7 @@ void BM_StepAtK0(benchmark::State& state) {
     IntegratorSettings s;
     s.kind = kind;
     Cloth cloth = makeSheet(n, mat, s);
-    const Real dt = isImplicit(kind) ? 0.01 : std::min(0.01, 0.9 * predictedMaxDt(kind, 1e6));
+    const Real dt = isImplicit(kind) ? 0.01 : std::min(0.01, 0.9 * undampedBound(kind, 1e6));
     cloth.step(dt, kGravity);
     for (auto _ : state) benchmark::DoNotOptimize(cloth.step(dt, kGravity));
     state.counters["dt"] = dt;
