@@ -19,6 +19,8 @@ foreach(src ${test_sources})
   endif()
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE TOMATO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Where scripts/test.sh builds Pixie, which renders the RIB files (test_io_rib).
+  target_compile_definitions(${name} PRIVATE TOMATO_PIXIE_DIR="${PROJECT_BINARY_DIR}/pixie")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 

@@ -1,6 +1,6 @@
 // Scene validation (scene/scene_validation.h) of fluids and of statements this build
 // cannot honour: the fluid module's own checks (fluid::validateFluid) put at the
-// keyword that set the value, the solvers the language offers, and png/rib/surface
+// keyword that set the value, the solvers the language offers, and png/surface
 // output, obstacle maps, height maps and friction rejected at their keyword.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -166,7 +166,6 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
     const std::vector<Case> cases = {
         {output + "png } }", 26, "png output"},
         {output + "png 320 240 } }", 26, "png output"},
-        {output + "rib } }", 26, "rib output"},
         {output + "surface } }", 26, "surface output"},
         {output + "resolution 0.01 } }", 26, "'resolution'"},
         {output + "visibility on } }", 26, "'visibility'"},
@@ -186,6 +185,12 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
         // An editor keeps them.
         EXPECT_TRUE(errorsOf(c.text, true).empty()) << dump(errorsOf(c.text, true));
     }
+}
+
+// RIB export exists (io/rib_writer.h): `rib` is accepted like obj and ply.
+TEST(SceneValidationUnavailable, RibIsAvailable) {
+    const auto ds = errorsOf("scene \"u\" { output { obj rib } }");
+    EXPECT_TRUE(ds.empty()) << dump(ds);
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {

@@ -28,6 +28,7 @@ int runCommandLine(int argc, char** argv) {
     run->add_option("--out", run_opt.out_dir, "output folder (created if missing)")->required();
     auto* frames_opt = run->add_option("--frames", frames, "stop after N frames");
     auto* threads_opt = run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
+    run->add_flag("--rib", run_opt.rib, "also write frame_<frame>.rib for a RenderMan renderer (as output { rib })");
     run->add_flag("--quiet", run_opt.quiet, "print nothing but errors");
 
     StudyCommandOptions study_opt;

@@ -12,6 +12,8 @@
 #include "io/obj_writer.h"
 #include "io/ply_writer.h"
 #include "io/report_writer.h"
+#include "io/rib_writer.h"
+#include "io/report_writer.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
 
@@ -25,8 +27,29 @@ std::string frameName(const std::string& prefix, int frame, const std::string& e
     return s.str();
 }
 
-void writeFrame(const World& world, const std::filesystem::path& dir, int frame) {
+// What the RIB files of a run share: their view is fixed at the first frame written
+// (the scene's camera, or one that frames the scene's bounds then), so that a scene
+// without a camera block does not get a camera that follows it around.
+struct RibOutput {
+    bool on = false;
+    std::optional<CameraDesc> camera;
+};
+
+void writeFrame(const World& world, const std::filesystem::path& dir, int frame, RibOutput& rib) {
     const SceneDesc& scene = world.scene();
+    if (rib.on) {
+        io::RibSettings s;
+        s.width = scene.output.png_width;
+        s.height = scene.output.png_height;
+        if (!rib.camera) rib.camera = io::ribCamera(scene, io::sceneBounds(world), s.width, s.height);
+        s.camera = *rib.camera;
+        // The renderer's image is named after its RIB file, apart from OpenGL's frame_<frame>.png.
+        s.image = frameName("frame_", frame, "_rib.png");
+        std::ostringstream title;
+        title << "Tomato scene \"" << scene.name << "\", frame " << frame << ", t = " << world.time() << " s";
+        s.title = title.str();
+        io::writeRibFile((dir / frameName("frame_", frame, ".rib")).string(), world, frame, s);
+    }
     if (scene.output.obj)
         for (const auto& c : world.cloths())
             io::writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(), c.cloth().positions(),
@@ -111,13 +134,15 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     report.threads = omp_get_max_threads();
     Stopwatch wall;
     const std::size_t output_stage = world->stages().slot("output");
+    RibOutput rib;
+    rib.on = opt.rib || scene.output.rib;
     int status = kOk;
     try {
         for (int f = 1; f <= frames; ++f) {
             report.frames.push_back(world->advanceFrame());
             {
                 ScopedStage stage(world->stages(), output_stage);
-                writeFrame(*world, dir, f);
+                writeFrame(*world, dir, f, rib);
             }
             if (opt.progress && !opt.quiet) {
                 err << "\r" << scene.name << ": frame " << f << "/" << frames << "  t = " << std::fixed

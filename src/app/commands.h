@@ -18,6 +18,7 @@ struct RunOptions {
     std::string out_dir;
     std::optional<int> frames;   // stop after this many frames
     std::optional<int> threads;  // OpenMP threads; default: all cores
+    bool rib = false;            // also write frame_<frame>.rib, as `output { rib }` does
     bool quiet = false;
     bool progress = false;       // a live progress line (only on a terminal)
 };

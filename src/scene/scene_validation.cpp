@@ -241,7 +241,6 @@ void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
     };
     if (given("png", o.png))
         f.error("png", "png output is" + not_yet + " (frames are not rendered); remove 'png'");
-    if (given("rib", o.rib)) f.error("rib", "rib output is" + not_yet + "; remove 'rib'");
     if (given("surface", o.surface))
         f.error("surface", "surface output (marching cubes) is" + not_yet + "; remove 'surface'");
     if (given("resolution", !(o.surface_resolution == defaults.surface_resolution)))
