@@ -27,17 +27,17 @@ namespace rib {
 
 struct Token {
     enum Kind { Name, Number, String, Array } kind = Name;
-    std::string text;                 // Name, String
-    double number = 0;                // Number
-    std::vector<double> numbers;      // Array of numbers
-    std::vector<std::string> strings; // Array of strings
+    std::string text;                  // Name, String
+    double number = 0;                 // Number
+    std::vector<double> numbers;       // Array of numbers
+    std::vector<std::string> strings;  // Array of strings
     bool string_array = false;
     int line = 0;
     std::size_t size() const { return string_array ? strings.size() : numbers.size(); }
 };
 
 struct Report {
-    std::vector<std::string> errors;  // "line N: ..."
+    std::vector<std::string> errors;      // "line N: ..."
     std::map<std::string, int> requests;  // how often each request appears
     std::vector<std::string> displays;    // Display file names
     int width = 0, height = 0;            // Format
@@ -111,9 +111,9 @@ inline const std::map<std::string, RequestSpec>& requests() {
 // Declared parameter types: class and type of the standard names and of those the
 // standard shaders take.
 struct Decl {
-    std::string cls;  // constant, uniform, varying, vertex, facevarying
-    std::string type; // float, point, normal, vector, color, string, matrix, integer
-    int array = 1;    // float[n]
+    std::string cls;   // constant, uniform, varying, vertex, facevarying
+    std::string type;  // float, point, normal, vector, color, string, matrix, integer
+    int array = 1;     // float[n]
     int size() const {
         int base = 1;
         if (type == "point" || type == "normal" || type == "vector" || type == "color") base = 3;
@@ -125,17 +125,27 @@ struct Decl {
 
 inline const std::map<std::string, Decl>& standardDecls() {
     static const std::map<std::string, Decl> d = {
-        {"P", {"vertex", "point"}},          {"N", {"varying", "normal"}},
-        {"Cs", {"varying", "color"}},        {"Os", {"varying", "color"}},
-        {"st", {"varying", "float", 2}},     {"s", {"varying", "float"}},
-        {"t", {"varying", "float"}},         {"width", {"varying", "float"}},
+        {"P", {"vertex", "point"}},
+        {"N", {"varying", "normal"}},
+        {"Cs", {"varying", "color"}},
+        {"Os", {"varying", "color"}},
+        {"st", {"varying", "float", 2}},
+        {"s", {"varying", "float"}},
+        {"t", {"varying", "float"}},
+        {"width", {"varying", "float"}},
         {"constantwidth", {"constant", "float"}},
-        {"fov", {"uniform", "float"}},       {"intensity", {"uniform", "float"}},
-        {"lightcolor", {"uniform", "color"}}, {"from", {"uniform", "point"}},
-        {"to", {"uniform", "point"}},        {"Ka", {"uniform", "float"}},
-        {"Kd", {"uniform", "float"}},        {"Ks", {"uniform", "float"}},
-        {"roughness", {"uniform", "float"}}, {"specularcolor", {"uniform", "color"}},
-        {"coneangle", {"uniform", "float"}}, {"conedeltaangle", {"uniform", "float"}},
+        {"fov", {"uniform", "float"}},
+        {"intensity", {"uniform", "float"}},
+        {"lightcolor", {"uniform", "color"}},
+        {"from", {"uniform", "point"}},
+        {"to", {"uniform", "point"}},
+        {"Ka", {"uniform", "float"}},
+        {"Kd", {"uniform", "float"}},
+        {"Ks", {"uniform", "float"}},
+        {"roughness", {"uniform", "float"}},
+        {"specularcolor", {"uniform", "color"}},
+        {"coneangle", {"uniform", "float"}},
+        {"conedeltaangle", {"uniform", "float"}},
         {"beamdistribution", {"uniform", "float"}},
     };
     return d;
@@ -152,8 +162,10 @@ inline std::optional<std::pair<std::string, Decl>> declaration(const std::string
         return std::make_pair(w[0], it->second);
     }
     if (w.size() != 3) return std::nullopt;
-    static const std::vector<std::string> classes = {"constant", "uniform", "varying", "vertex", "facevarying"};
-    static const std::vector<std::string> types = {"float", "point", "normal", "vector", "color", "string", "matrix", "integer"};
+    static const std::vector<std::string> classes = {"constant", "uniform", "varying", "vertex",
+                                                     "facevarying"};
+    static const std::vector<std::string> types = {"float", "point",  "normal", "vector",
+                                                   "color", "string", "matrix", "integer"};
     Decl d;
     d.cls = w[0];
     std::string type = w[1];
@@ -170,7 +182,7 @@ inline std::optional<std::pair<std::string, Decl>> declaration(const std::string
 }
 
 class Lexer {
-public:
+  public:
     Lexer(const std::string& text, Report& report) : s_(text), r_(report) {}
 
     std::vector<Token> all() {
@@ -200,7 +212,8 @@ public:
                 Token t;
                 t.kind = Token::Name;
                 t.line = line_;
-                while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
+                while (i_ < s_.size() &&
+                       (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
                     t.text += s_[i_++];
                 out.push_back(t);
             } else {
@@ -211,9 +224,13 @@ public:
         return out;
     }
 
-private:
-    void error(const std::string& m) { r_.errors.push_back("line " + std::to_string(line_) + ": " + m); }
-    static bool startsNumber(char c) { return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.'; }
+  private:
+    void error(const std::string& m) {
+        r_.errors.push_back("line " + std::to_string(line_) + ": " + m);
+    }
+    static bool startsNumber(char c) {
+        return std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.';
+    }
 
     void skip() {
         while (i_ < s_.size()) {
@@ -254,23 +271,28 @@ private:
         const std::size_t start = i_;
         if (s_[i_] == '-' || s_[i_] == '+') ++i_;
         bool digits = false;
-        while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_, digits = true;
+        while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_])))
+            ++i_, digits = true;
         if (i_ < s_.size() && s_[i_] == '.') {
             ++i_;
-            while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_, digits = true;
+            while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_])))
+                ++i_, digits = true;
         }
         if (digits && i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
             ++i_;
             if (i_ < s_.size() && (s_[i_] == '-' || s_[i_] == '+')) ++i_;
             bool exp = false;
-            while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_, exp = true;
+            while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_])))
+                ++i_, exp = true;
             if (!exp) digits = false;
         }
-        const bool ends = i_ >= s_.size() || std::isspace(static_cast<unsigned char>(s_[i_])) || s_[i_] == ']' ||
-                          s_[i_] == '[' || s_[i_] == '"' || s_[i_] == '#';
+        const bool ends = i_ >= s_.size() || std::isspace(static_cast<unsigned char>(s_[i_])) ||
+                          s_[i_] == ']' || s_[i_] == '[' || s_[i_] == '"' || s_[i_] == '#';
         if (!digits || !ends) {
             std::size_t e = i_;
-            while (e < s_.size() && !std::isspace(static_cast<unsigned char>(s_[e])) && s_[e] != ']') ++e;
+            while (e < s_.size() && !std::isspace(static_cast<unsigned char>(s_[e])) &&
+                   s_[e] != ']')
+                ++e;
             error("malformed number '" + s_.substr(start, e - start) + "'");
             i_ = e;
             return false;
@@ -285,7 +307,7 @@ private:
 
     Token array() {
         Token t;
-                t.kind = Token::Array;
+        t.kind = Token::Array;
         t.line = line_;
         ++i_;
         bool nums = false, strs = false;
@@ -337,7 +359,9 @@ inline Report check(const std::string& text) {
     using namespace detail;
     Report r;
     std::vector<Token> tokens = Lexer(text, r).all();
-    auto err = [&](int line, const std::string& m) { r.errors.push_back("line " + std::to_string(line) + ": " + m); };
+    auto err = [&](int line, const std::string& m) {
+        r.errors.push_back("line " + std::to_string(line) + ": " + m);
+    };
 
     std::vector<std::string> blocks;  // open Frame, World, Attribute, Transform
     bool in_world = false;
@@ -347,7 +371,9 @@ inline Report check(const std::string& text) {
         const Token& req = tokens[i++];
         if (req.kind != Token::Name) {
             err(req.line, "expected a request name, got a " +
-                              std::string(req.kind == Token::String ? "string" : req.kind == Token::Number ? "number" : "array"));
+                              std::string(req.kind == Token::String   ? "string"
+                                          : req.kind == Token::Number ? "number"
+                                                                      : "array"));
             continue;
         }
         const auto spec_it = requests().find(req.text);
@@ -363,7 +389,8 @@ inline Report check(const std::string& text) {
         // Positional arguments: everything up to the next name, or the first string of
         // a parameter list.
         std::vector<const Token*> args;
-        while (i < tokens.size() && tokens[i].kind != Token::Name && args.size() < spec.args.size()) {
+        while (i < tokens.size() && tokens[i].kind != Token::Name &&
+               args.size() < spec.args.size()) {
             // Color and Opacity also take their three numbers bare.
             if ((name == "Color" || name == "Opacity") && tokens[i].kind == Token::Number) break;
             args.push_back(&tokens[i++]);
@@ -371,32 +398,45 @@ inline Report check(const std::string& text) {
         if (name == "Color" || name == "Opacity") {
             if (args.empty()) {
                 std::vector<double> bare;
-                while (i < tokens.size() && tokens[i].kind == Token::Number) bare.push_back(tokens[i++].number);
-                if (bare.size() != 3) err(req.line, name + " takes 3 numbers, got " + std::to_string(bare.size()));
+                while (i < tokens.size() && tokens[i].kind == Token::Number)
+                    bare.push_back(tokens[i++].number);
+                if (bare.size() != 3)
+                    err(req.line, name + " takes 3 numbers, got " + std::to_string(bare.size()));
                 continue;
             }
         }
         if (args.size() != spec.args.size()) {
-            err(req.line, name + " takes " + std::to_string(spec.args.size()) + " argument(s), got " +
-                              std::to_string(args.size()));
+            err(req.line, name + " takes " + std::to_string(spec.args.size()) +
+                              " argument(s), got " + std::to_string(args.size()));
         }
         bool args_ok = args.size() == spec.args.size();
         for (std::size_t a = 0; a < args.size(); ++a) {
             const Token& t = *args[a];
             bool ok = false;
             switch (spec.args[a]) {
-                case Num: ok = t.kind == Token::Number; break;
-                case Str: ok = t.kind == Token::String; break;
-                case NumOrStr: ok = t.kind == Token::Number || t.kind == Token::String; break;
-                case NumArr: ok = t.kind == Token::Array && !t.string_array; break;
-                case StrArr: ok = t.kind == Token::Array && (t.string_array || t.size() == 0); break;
+                case Num:
+                    ok = t.kind == Token::Number;
+                    break;
+                case Str:
+                    ok = t.kind == Token::String;
+                    break;
+                case NumOrStr:
+                    ok = t.kind == Token::Number || t.kind == Token::String;
+                    break;
+                case NumArr:
+                    ok = t.kind == Token::Array && !t.string_array;
+                    break;
+                case StrArr:
+                    ok = t.kind == Token::Array && (t.string_array || t.size() == 0);
+                    break;
             }
             if (!ok) {
                 err(t.line, name + ": argument " + std::to_string(a + 1) + " has the wrong type");
                 args_ok = false;
-            } else if (spec.args[a] == NumArr && spec.array_len >= 0 && static_cast<int>(t.size()) != spec.array_len) {
-                err(t.line, name + " takes an array of " + std::to_string(spec.array_len) + " numbers, got " +
-                                std::to_string(t.size()));
+            } else if (spec.args[a] == NumArr && spec.array_len >= 0 &&
+                       static_cast<int>(t.size()) != spec.array_len) {
+                err(t.line, name + " takes an array of " + std::to_string(spec.array_len) +
+                                " numbers, got " + std::to_string(t.size()));
                 args_ok = false;
             }
         }
@@ -427,20 +467,25 @@ inline Report check(const std::string& text) {
             // only the geometry's and the standard ones are checked by type.
             auto d = declaration(key.text);
             if (!d) {
-                if (spec.geometry) err(key.line, name + ": undeclared parameter \"" + key.text + "\"");
-                else if (name != "Display" && name != "Option" && name != "Attribute" && name != "Hider" &&
-                         name != "Surface" && name != "LightSource" && name != "Projection")
+                if (spec.geometry)
+                    err(key.line, name + ": undeclared parameter \"" + key.text + "\"");
+                else if (name != "Display" && name != "Option" && name != "Attribute" &&
+                         name != "Hider" && name != "Surface" && name != "LightSource" &&
+                         name != "Projection")
                     err(key.line, name + ": undeclared parameter \"" + key.text + "\"");
                 continue;
             }
-            const bool is_string = value.kind == Token::String || (value.kind == Token::Array && value.string_array);
+            const bool is_string =
+                value.kind == Token::String || (value.kind == Token::Array && value.string_array);
             if (is_string != d->second.isString()) {
                 err(value.line, name + ": parameter \"" + key.text + "\" has the wrong type");
                 continue;
             }
             params.push_back({d->first, d->second, &value});
         }
-        auto count = [](const Param& p) { return p.value->kind == Token::Array ? p.value->size() : std::size_t(1); };
+        auto count = [](const Param& p) {
+            return p.value->kind == Token::Array ? p.value->size() : std::size_t(1);
+        };
         auto find = [&](const std::string& n) -> const Param* {
             for (const Param& p : params)
                 if (p.name == n) return &p;
@@ -448,7 +493,8 @@ inline Report check(const std::string& text) {
         };
 
         // Where the request may appear, and the blocks.
-        if (spec.where == RequestSpec::Options && in_world) err(req.line, name + " inside WorldBegin/WorldEnd");
+        if (spec.where == RequestSpec::Options && in_world)
+            err(req.line, name + " inside WorldBegin/WorldEnd");
         if (spec.where == RequestSpec::World && !in_world && name != "WorldEnd")
             err(req.line, name + " outside WorldBegin/WorldEnd");
         auto open = [&](const std::string& b) { blocks.push_back(b); };
@@ -460,7 +506,8 @@ inline Report check(const std::string& text) {
                 blocks.pop_back();
         };
         if (name == "FrameBegin") {
-            if (std::find(blocks.begin(), blocks.end(), "Frame") != blocks.end()) err(req.line, "nested FrameBegin");
+            if (std::find(blocks.begin(), blocks.end(), "Frame") != blocks.end())
+                err(req.line, "nested FrameBegin");
             open("Frame");
         } else if (name == "FrameEnd") {
             close("Frame");
@@ -495,8 +542,9 @@ inline Report check(const std::string& text) {
         if (!spec.geometry) {
             for (const Param& p : params)
                 if (count(p) != static_cast<std::size_t>(p.decl.size()))
-                    err(req.line, name + ": parameter \"" + p.name + "\" needs " + std::to_string(p.decl.size()) +
-                                      " value(s), got " + std::to_string(count(p)));
+                    err(req.line, name + ": parameter \"" + p.name + "\" needs " +
+                                      std::to_string(p.decl.size()) + " value(s), got " +
+                                      std::to_string(count(p)));
             continue;
         }
         const Param* P = find("P");
@@ -507,7 +555,8 @@ inline Report check(const std::string& text) {
         std::size_t vertices = 0, faces = 1, corners = 0;
         if (P) {
             if (count(*P) % 3 != 0 || count(*P) == 0) {
-                err(req.line, name + ": \"P\" needs 3 floats per vertex, got " + std::to_string(count(*P)));
+                err(req.line,
+                    name + ": \"P\" needs 3 floats per vertex, got " + std::to_string(count(*P)));
                 continue;
             }
             vertices = count(*P) / 3;
@@ -526,8 +575,9 @@ inline Report check(const std::string& text) {
                 }
                 if (!ok) err(req.line, name + ": nloops must be whole numbers >= 1");
                 if (loops != nverts.size()) {
-                    err(req.line, name + ": nloops add up to " + std::to_string(static_cast<long>(loops)) + " loops but nverts has " +
-                                      std::to_string(nverts.size()));
+                    err(req.line, name + ": nloops add up to " +
+                                      std::to_string(static_cast<long>(loops)) +
+                                      " loops but nverts has " + std::to_string(nverts.size()));
                     ok = false;
                 }
                 faces = nloops.size();
@@ -544,7 +594,8 @@ inline Report check(const std::string& text) {
                 total += n;
             }
             if (ok && total != verts.size()) {
-                err(req.line, name + ": nverts add up to " + std::to_string(static_cast<long>(total)) + " but vertices has " +
+                err(req.line, name + ": nverts add up to " +
+                                  std::to_string(static_cast<long>(total)) + " but vertices has " +
                                   std::to_string(verts.size()));
                 ok = false;
             }
@@ -558,7 +609,8 @@ inline Report check(const std::string& text) {
                 largest = std::max(largest, v);
             }
             if (ok && largest + 1 != static_cast<double>(vertices)) {
-                err(req.line, name + ": the vertices use " + std::to_string(static_cast<long>(largest + 1)) +
+                err(req.line, name + ": the vertices use " +
+                                  std::to_string(static_cast<long>(largest + 1)) +
                                   " points but \"P\" holds " + std::to_string(vertices));
             }
             corners = verts.size();
@@ -569,14 +621,19 @@ inline Report check(const std::string& text) {
         for (const Param& p : params) {
             std::size_t n = 1;
             const std::string& cls = p.decl.cls;
-            if (cls == "vertex" || cls == "varying") n = vertices;
-            else if (cls == "uniform") n = faces;
-            else if (cls == "facevarying") n = corners;
+            if (cls == "vertex" || cls == "varying")
+                n = vertices;
+            else if (cls == "uniform")
+                n = faces;
+            else if (cls == "facevarying")
+                n = corners;
             const std::size_t want = n * p.decl.size();
             if (count(p) != want)
-                err(req.line, name + ": \"" + p.name + "\" needs " + std::to_string(want) + " values (" + cls + " " +
-                                  p.decl.type + (p.decl.array > 1 ? "[" + std::to_string(p.decl.array) + "]" : "") +
-                                  "), got " + std::to_string(count(p)));
+                err(req.line,
+                    name + ": \"" + p.name + "\" needs " + std::to_string(want) + " values (" +
+                        cls + " " + p.decl.type +
+                        (p.decl.array > 1 ? "[" + std::to_string(p.decl.array) + "]" : "") +
+                        "), got " + std::to_string(count(p)));
         }
     }
     for (auto b = blocks.rbegin(); b != blocks.rend(); ++b)

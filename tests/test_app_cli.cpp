@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rib_checker.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -268,6 +270,65 @@ TEST_F(Cli, RunFluidSceneWritesPlyAndFluidStage) {
     EXPECT_LE(f[0]["dt_max"].get<double>(), 0.0005 + 1e-12);
     // The block starts at rest and falls: the first frame already has kinetic energy.
     EXPECT_GT(j["frames"][0]["kinetic_energy"].get<double>(), 0.0);
+}
+
+// RIB export (io/rib_writer.h): `output { rib }` and `--rib` write frame_<frame>.rib,
+// one per frame, that the strict checker accepts, all seen through the same camera.
+namespace {
+std::string lineWith(const std::string& text, const std::string& start) {
+    const auto at = text.find(start);
+    return at == std::string::npos ? "" : text.substr(at, text.find('\n', at) - at);
+}
+}  // namespace
+
+TEST_F(Cli, RunWritesRibFrames) {
+    const std::string scene =
+        writeScene("rib.tomato",
+                   "scene \"rib\" {\n  duration 0.1 fps 20\n"
+                   "  cloth \"c\" { grid 4 4 size 0.2 0.2 center 0.15 0.25 0.06 pin 0 3 }\n"
+                   "  fluid \"w\" {\n    block min 0.02 0.02 0.02 max 0.1 0.1 0.1 spacing 0.01\n"
+                   "    solver sph rest_density 1000 stiffness 1000 viscosity 0.01 radius 0.02 dt "
+                   "0.0005\n  }\n"
+                   "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.12 inside }\n"
+                   "  output { rib }\n}\n");
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::string camera;
+    for (int f = 1; f <= 2; ++f) {
+        const std::string name = f == 1 ? "frame_0001" : "frame_0002";
+        ASSERT_TRUE(fs::exists(out / (name + ".rib")));
+        std::ifstream in(out / (name + ".rib"));
+        const std::string text((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
+        const rib::Report rep = rib::check(text);
+        EXPECT_TRUE(rep.ok()) << rep.str();
+        ASSERT_EQ(rep.displays.size(), 1u);
+        EXPECT_EQ(rep.displays[0], name + "_rib.png");  // apart from OpenGL's frame_<frame>.png
+        EXPECT_EQ(rep.count("PointsPolygons"), 2);      // the cloth, the tank
+        EXPECT_EQ(rep.count("Points"), 1);              // the water
+        const std::string view = lineWith(text, "ConcatTransform");
+        if (f == 1) camera = view;
+        EXPECT_EQ(view, camera) << "the view moved between frames";
+    }
+    EXPECT_FALSE(fs::exists(out / "frame_0003.rib"));
+    EXPECT_FALSE(fs::exists(out / "cloth_c_0001.obj"));  // the output block lists what is on
+}
+
+TEST_F(Cli, RunRibFlagAddsRibToTheSceneOutputs) {
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + source("scenes/handkerchief.tomato") + " --out " +
+                            out.string() + " --frames 1 --rib --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(out / "cloth_hanky_0001.obj"));
+    ASSERT_TRUE(fs::exists(out / "frame_0001.rib"));
+    std::ifstream in(out / "frame_0001.rib");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const rib::Report rep = rib::check(text);
+    EXPECT_TRUE(rep.ok()) << rep.str();
+    EXPECT_EQ(rep.width, 640);  // the scene's png size, 640 x 480 by default
+    EXPECT_EQ(rep.height, 480);
+    EXPECT_FALSE(fs::exists(out / "frame_0002.rib"));
 }
 
 TEST_F(Cli, FluidStartingOutsideItsTankIsBadInput) {

@@ -62,8 +62,10 @@ std::string rib(const World& w, int frame, const io::RibSettings& s) {
 // Every point the image should show: cloth vertices, particles, bounded obstacles' vertices.
 Vec3Array visiblePoints(const World& w) {
     Vec3Array v;
-    for (const auto& c : w.cloths()) v.insert(v.end(), c.cloth().positions().begin(), c.cloth().positions().end());
-    for (const auto& f : w.fluids()) v.insert(v.end(), f.fluid->positions().begin(), f.fluid->positions().end());
+    for (const auto& c : w.cloths())
+        v.insert(v.end(), c.cloth().positions().begin(), c.cloth().positions().end());
+    for (const auto& f : w.fluids())
+        v.insert(v.end(), f.fluid->positions().begin(), f.fluid->positions().end());
     for (const auto& o : w.obstacles()) v.insert(v.end(), o.vertices.begin(), o.vertices.end());
     return v;
 }
@@ -131,36 +133,66 @@ TEST(RibChecker, RejectsEachKindOfBrokenFile) {
         const char* message;
     };
     const std::vector<Case> cases = {
-        {"token: stray character", replaced("Surface \"plastic\"", "Surface \"plastic\" @"), "unexpected character '@'"},
+        {"token: stray character", replaced("Surface \"plastic\"", "Surface \"plastic\" @"),
+         "unexpected character '@'"},
         {"token: unterminated string", replaced("\"a.png\"", "\"a.png"), "unterminated string"},
-        {"token: malformed number", replaced("Format 64 48 1", "Format 64 4x8 1"), "malformed number"},
-        {"token: nan is no number", replaced("\"fov\" [40]", "\"fov\" [nan]"), "unexpected 'n' in an array"},
-        {"token: unterminated array", replaced("\"constantwidth\" [0.1]", "\"constantwidth\" [0.1"), "unterminated array"},
+        {"token: malformed number", replaced("Format 64 48 1", "Format 64 4x8 1"),
+         "malformed number"},
+        {"token: nan is no number", replaced("\"fov\" [40]", "\"fov\" [nan]"),
+         "unexpected 'n' in an array"},
+        {"token: unterminated array", replaced("\"constantwidth\" [0.1]", "\"constantwidth\" [0.1"),
+         "unterminated array"},
         {"token: nested array", replaced("\"fov\" [40]", "\"fov\" [[40]]"), "nested array"},
-        {"request name", replaced("Surface \"plastic\"", "Surfase \"plastic\""), "unknown request 'Surfase'"},
-        {"argument count", replaced("Format 64 48 1", "Format 64 48"), "Format takes 3 argument(s), got 2"},
-        {"argument type", replaced("Format 64 48 1", "Format \"64\" 48 1"), "argument 1 has the wrong type"},
-        {"array length of an argument", replaced("Color [1 0 0]", "Color [1 0]"), "takes an array of 3 numbers"},
-        {"parameter without a value", replaced("\"constantwidth\" [0.1]", "\"constantwidth\""), "has no value"},
+        {"request name", replaced("Surface \"plastic\"", "Surfase \"plastic\""),
+         "unknown request 'Surfase'"},
+        {"argument count", replaced("Format 64 48 1", "Format 64 48"),
+         "Format takes 3 argument(s), got 2"},
+        {"argument type", replaced("Format 64 48 1", "Format \"64\" 48 1"),
+         "argument 1 has the wrong type"},
+        {"array length of an argument", replaced("Color [1 0 0]", "Color [1 0]"),
+         "takes an array of 3 numbers"},
+        {"parameter without a value", replaced("\"constantwidth\" [0.1]", "\"constantwidth\""),
+         "has no value"},
         {"undeclared parameter", replaced("\"st\" [", "\"uv\" ["), "undeclared parameter \"uv\""},
-        {"parameter type", replaced("\"constantwidth\" [0.1]", "\"constantwidth\" \"wide\""), "has the wrong type"},
-        {"P: 3 floats per vertex", replaced("1 1 0 0 1 0] \"N\"", "1 1 0 0 1] \"N\""), "\"P\" needs 3 floats per vertex"},
-        {"P: indices inside P", replaced("[0 1 2 0 2 3]", "[0 1 2 0 2 4]"), "the vertices use 5 points but \"P\" holds 4"},
-        {"N: one normal per vertex", replaced("\"N\" [0 0 1 0 0 1 0 0 1 0 0 1]", "\"N\" [0 0 1 0 0 1 0 0 1]"), "\"N\" needs 12 values"},
-        {"st: two floats per vertex", replaced("\"st\" [0 0 1 0 1 1 0 1]", "\"st\" [0 0 1 0 1 1]"), "\"st\" needs 8 values"},
-        {"nverts against vertices", replaced("PointsPolygons [3 3]", "PointsPolygons [3 4]"), "nverts add up to 7 but vertices has 6"},
-        {"polygons of 3 vertices or more", replaced("PointsPolygons [3 3] [0 1 2 0 2 3]", "PointsPolygons [2 4] [0 1 2 0 2 3]"), "whole number >= 3"},
-        {"constant parameter length", replaced("\"constantwidth\" [0.1]", "\"constantwidth\" [0.1 0.2]"), "\"constantwidth\" needs 1 values"},
-        {"uniform parameter length", replaced("\"fov\" [40]", "\"fov\" [40 41]"), "\"fov\" needs 1 value(s)"},
-        {"geometry needs P", replaced("Points \"P\" [0 0 0 1 1 1]", "Points \"N\" [0 0 1]"), "Points without \"P\""},
-        {"AttributeBegin/End balanced", replaced("    AttributeEnd\n  WorldEnd", "  WorldEnd"), "WorldEnd without a matching WorldBegin"},
-        {"TransformEnd without TransformBegin", replaced("      TransformBegin\n", ""), "TransformEnd without a matching TransformBegin"},
-        {"WorldBegin without WorldEnd", replaced("  WorldEnd\n", ""), "FrameEnd without a matching FrameBegin"},
-        {"FrameBegin without FrameEnd", replaced("FrameEnd\n", ""), "end of file: FrameBegin without FrameEnd"},
+        {"parameter type", replaced("\"constantwidth\" [0.1]", "\"constantwidth\" \"wide\""),
+         "has the wrong type"},
+        {"P: 3 floats per vertex", replaced("1 1 0 0 1 0] \"N\"", "1 1 0 0 1] \"N\""),
+         "\"P\" needs 3 floats per vertex"},
+        {"P: indices inside P", replaced("[0 1 2 0 2 3]", "[0 1 2 0 2 4]"),
+         "the vertices use 5 points but \"P\" holds 4"},
+        {"N: one normal per vertex",
+         replaced("\"N\" [0 0 1 0 0 1 0 0 1 0 0 1]", "\"N\" [0 0 1 0 0 1 0 0 1]"),
+         "\"N\" needs 12 values"},
+        {"st: two floats per vertex", replaced("\"st\" [0 0 1 0 1 1 0 1]", "\"st\" [0 0 1 0 1 1]"),
+         "\"st\" needs 8 values"},
+        {"nverts against vertices", replaced("PointsPolygons [3 3]", "PointsPolygons [3 4]"),
+         "nverts add up to 7 but vertices has 6"},
+        {"polygons of 3 vertices or more",
+         replaced("PointsPolygons [3 3] [0 1 2 0 2 3]", "PointsPolygons [2 4] [0 1 2 0 2 3]"),
+         "whole number >= 3"},
+        {"constant parameter length",
+         replaced("\"constantwidth\" [0.1]", "\"constantwidth\" [0.1 0.2]"),
+         "\"constantwidth\" needs 1 values"},
+        {"uniform parameter length", replaced("\"fov\" [40]", "\"fov\" [40 41]"),
+         "\"fov\" needs 1 value(s)"},
+        {"geometry needs P", replaced("Points \"P\" [0 0 0 1 1 1]", "Points \"N\" [0 0 1]"),
+         "Points without \"P\""},
+        {"AttributeBegin/End balanced", replaced("    AttributeEnd\n  WorldEnd", "  WorldEnd"),
+         "WorldEnd without a matching WorldBegin"},
+        {"TransformEnd without TransformBegin", replaced("      TransformBegin\n", ""),
+         "TransformEnd without a matching TransformBegin"},
+        {"WorldBegin without WorldEnd", replaced("  WorldEnd\n", ""),
+         "FrameEnd without a matching FrameBegin"},
+        {"FrameBegin without FrameEnd", replaced("FrameEnd\n", ""),
+         "end of file: FrameBegin without FrameEnd"},
         {"no world at all", "FrameBegin 1\nFrameEnd\n", "no WorldBegin"},
-        {"options before WorldBegin", replaced("      Surface \"plastic\"", "      Format 10 10 1"), "Format inside WorldBegin/WorldEnd"},
-        {"geometry inside the world", replaced("  WorldBegin\n", "  Points \"P\" [0 0 0]\n  WorldBegin\n"), "Points outside WorldBegin/WorldEnd"},
-        {"a parameter list where none is taken", replaced("Format 64 48 1", "Format 64 48 1 \"x\" [1]"), "takes no parameter list"},
+        {"options before WorldBegin", replaced("      Surface \"plastic\"", "      Format 10 10 1"),
+         "Format inside WorldBegin/WorldEnd"},
+        {"geometry inside the world",
+         replaced("  WorldBegin\n", "  Points \"P\" [0 0 0]\n  WorldBegin\n"),
+         "Points outside WorldBegin/WorldEnd"},
+        {"a parameter list where none is taken",
+         replaced("Format 64 48 1", "Format 64 48 1 \"x\" [1]"), "takes no parameter list"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.rule);
@@ -206,7 +238,8 @@ TEST(RibWriter, EveryRibOfEverySampleScenePassesTheChecker) {
             const std::string text = rib(w, f, s);
             const rib::Report r = rib::check(text);
             EXPECT_TRUE(r.ok()) << r.str();
-            const int objects = static_cast<int>(w.cloths().size() + w.fluids().size() + w.obstacles().size());
+            const int objects =
+                static_cast<int>(w.cloths().size() + w.fluids().size() + w.obstacles().size());
             EXPECT_EQ(r.count("PointsPolygons") + r.count("Points"), objects);
             EXPECT_EQ(r.count("FrameBegin"), 1);
             EXPECT_EQ(text.find("nan"), std::string::npos);
@@ -219,14 +252,16 @@ TEST(RibWriter, WithoutACameraTheViewFramesTheScene) {
     for (const fs::path& scene : sampleScenes()) {
         SCOPED_TRACE(scene.filename().string());
         World w(parseSceneFile(scene.string()));
-        ASSERT_FALSE(w.scene().camera) << "a sample scene has a camera: this test needs one without";
+        ASSERT_FALSE(w.scene().camera)
+            << "a sample scene has a camera: this test needs one without";
         w.advanceFrame();
         for (const auto& size : {std::pair{640, 480}, std::pair{200, 400}}) {
             const io::RibSettings s = settingsFor(w, size.first, size.second, "x.png");
             for (const Vec3& p : visiblePoints(w)) {
                 const Vec3 px = io::ribProject(s.camera, size.first, size.second, p);
                 EXPECT_GT(px.z(), 0);
-                EXPECT_TRUE(px.x() >= 0 && px.x() <= size.first && px.y() >= 0 && px.y() <= size.second)
+                EXPECT_TRUE(px.x() >= 0 && px.x() <= size.first && px.y() >= 0 &&
+                            px.y() <= size.second)
                     << p.transpose() << " -> " << px.transpose();
             }
         }
@@ -269,7 +304,9 @@ fs::path pixie() {
 struct Image {
     int width = 0, height = 0;
     std::vector<unsigned char> rgba;  // 4 bytes per pixel, top row first
-    unsigned char alpha(int x, int y) const { return rgba[4 * (static_cast<std::size_t>(y) * width + x) + 3]; }
+    unsigned char alpha(int x, int y) const {
+        return rgba[4 * (static_cast<std::size_t>(y) * width + x) + 3];
+    }
 };
 
 Image readPng(const fs::path& path) {
@@ -292,7 +329,8 @@ struct Render {
 
 Render rndr(const fs::path& dir, const std::string& rib_name) {
     const fs::path bin = pixie() / "bin" / "rndr";
-    const std::string cmd = "cd '" + dir.string() + "' && '" + bin.string() + "' " + rib_name + " >rndr.out 2>rndr.err";
+    const std::string cmd =
+        "cd '" + dir.string() + "' && '" + bin.string() + "' " + rib_name + " >rndr.out 2>rndr.err";
     Render r;
     const int raw = std::system(cmd.c_str());
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -302,13 +340,14 @@ Render rndr(const fs::path& dir, const std::string& rib_name) {
 }
 
 class Pixie : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         if (!fs::exists(pixie() / "bin" / "rndr"))
             GTEST_SKIP() << "Pixie is not built in " << pixie()
                          << " (scripts/test.sh builds it there when ../shared/tools/pixie exists)";
         dir_ = fs::temp_directory_path() /
-               ("tomato_pixie_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+               ("tomato_pixie_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -334,7 +373,8 @@ Coverage coverage(const Image& img, const CameraDesc& cam, const Vec3Array& poin
     long hit = 0;
     for (const Vec3& p : points) {
         const Vec3 px = io::ribProject(cam, img.width, img.height, p);
-        const int x = static_cast<int>(std::floor(px.x())), y = static_cast<int>(std::floor(px.y()));
+        const int x = static_cast<int>(std::floor(px.x())),
+                  y = static_cast<int>(std::floor(px.y()));
         if (x < 0 || y < 0 || x >= img.width || y >= img.height || px.z() <= 0) continue;
         ++c.points_in_image;
         // A vertex on the silhouette may fall on a pixel the edge covers by less than a
@@ -342,7 +382,8 @@ Coverage coverage(const Image& img, const CameraDesc& cam, const Vec3Array& poin
         bool any = false;
         for (int dy = -1; dy <= 1 && !any; ++dy)
             for (int dx = -1; dx <= 1 && !any; ++dx) {
-                const int xx = std::clamp(x + dx, 0, img.width - 1), yy = std::clamp(y + dy, 0, img.height - 1);
+                const int xx = std::clamp(x + dx, 0, img.width - 1),
+                          yy = std::clamp(y + dy, 0, img.height - 1);
                 any = img.alpha(xx, yy) > 0;
             }
         hit += any;
@@ -379,8 +420,10 @@ TEST_F(Pixie, RendersEverySampleSceneWithoutAWarning) {
             // Copies for a person to look at (TOMATO_RIB_IMAGES=folder).
             if (const char* keep = std::getenv("TOMATO_RIB_IMAGES")) {
                 fs::create_directories(keep);
-                fs::copy_file(dir_ / image, fs::path(keep) / image, fs::copy_options::overwrite_existing);
-                fs::copy_file(dir_ / rib_name, fs::path(keep) / rib_name, fs::copy_options::overwrite_existing);
+                fs::copy_file(dir_ / image, fs::path(keep) / image,
+                              fs::copy_options::overwrite_existing);
+                fs::copy_file(dir_ / rib_name, fs::path(keep) / rib_name,
+                              fs::copy_options::overwrite_existing);
             }
         }
     }
@@ -406,7 +449,8 @@ TEST_F(Pixie, TheWorldIsNotMirrored) {
     long top_right = 0, elsewhere = 0;
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x)
-            if (img.alpha(x, y) > 0) (x >= img.width / 2 && y < img.height / 2 ? top_right : elsewhere)++;
+            if (img.alpha(x, y) > 0)
+                (x >= img.width / 2 && y < img.height / 2 ? top_right : elsewhere)++;
     EXPECT_GT(top_right, 50);
     EXPECT_EQ(elsewhere, 0);
 }

@@ -71,7 +71,8 @@ struct Material {
 // Cloths warm, obstacles grey-brown, fluids blue; the n-th object of a kind takes the
 // n-th colour of its palette, so that neighbouring objects stay apart.
 Material clothMaterial(std::size_t i) {
-    static const Vec3 palette[] = {{0.80, 0.22, 0.18}, {0.90, 0.70, 0.20}, {0.30, 0.60, 0.30}, {0.55, 0.30, 0.65}};
+    static const Vec3 palette[] = {
+        {0.80, 0.22, 0.18}, {0.90, 0.70, 0.20}, {0.30, 0.60, 0.30}, {0.55, 0.30, 0.65}};
     return {palette[i % 4], 0.15};
 }
 Material obstacleMaterial(std::size_t i) {
@@ -83,7 +84,8 @@ Material fluidMaterial(std::size_t i) {
     return {palette[i % 2], 0.5};
 }
 
-void beginObject(std::ostream& out, const std::string& kind, const std::string& name, const Material& m) {
+void beginObject(std::ostream& out, const std::string& kind, const std::string& name,
+                 const Material& m) {
     out << "AttributeBegin\n";
     out << "  # " << kind << " \"" << name << "\"\n";
     out << "  Color [";
@@ -96,8 +98,9 @@ void beginObject(std::ostream& out, const std::string& kind, const std::string& 
 }
 
 // PointsPolygons of n-gons sharing one vertex list; `st` may be empty.
-void pointsPolygons(std::ostream& out, int sides, const std::vector<Index>& indices, const Vec3Array& x,
-                    const Vec3Array& n, const std::vector<std::array<Real, 2>>& st) {
+void pointsPolygons(std::ostream& out, int sides, const std::vector<Index>& indices,
+                    const Vec3Array& x, const Vec3Array& n,
+                    const std::vector<std::array<Real, 2>>& st) {
     const std::size_t loops = indices.size() / sides;
     out << "  PointsPolygons [";
     for (std::size_t i = 0; i < loops; ++i) out << (i ? " " : "") << sides;
@@ -164,7 +167,8 @@ void writeCloth(std::ostream& out, const ClothObject& c, std::size_t i) {
         st.resize(x.size());
         for (int j = 0; j < mesh.grid_ny; ++j)
             for (int k = 0; k < mesh.grid_nx; ++k)
-                st[k + mesh.grid_nx * j] = {Real(k) / (mesh.grid_nx - 1), Real(j) / (mesh.grid_ny - 1)};
+                st[k + mesh.grid_nx * j] = {Real(k) / (mesh.grid_nx - 1),
+                                            Real(j) / (mesh.grid_ny - 1)};
     } else {
         st = planarSt(mesh.rest);
     }
@@ -217,26 +221,32 @@ void writePlane(std::ostream& out, const Obstacle& o, const AABB& bounds) {
     const Real half = 100 * extent;
     const Vec3 helper = std::abs(nrm.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
     const Vec3 e1 = nrm.cross(helper).normalized(), e2 = nrm.cross(e1);
-    const Vec3Array x = {c - half * e1 - half * e2, c + half * e1 - half * e2, c + half * e1 + half * e2,
-                         c - half * e1 + half * e2};
+    const Vec3Array x = {c - half * e1 - half * e2, c + half * e1 - half * e2,
+                         c + half * e1 + half * e2, c - half * e1 + half * e2};
     pointsPolygons(out, 4, {0, 1, 2, 3}, x, Vec3Array(4, nrm), {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
 }
 
-void writeObstacle(std::ostream& out, const Obstacle& o, std::size_t i, const Vec3& eye, const AABB& bounds) {
+void writeObstacle(std::ostream& out, const Obstacle& o, std::size_t i, const Vec3& eye,
+                   const AABB& bounds) {
     requireFinite(o.vertices, "obstacle \"" + o.name + "\"");
     beginObject(out, "obstacle", o.name, obstacleMaterial(i));
     switch (o.shape) {
-        case ObstacleShape::Box: writeBox(out, o, eye); break;
-        case ObstacleShape::Plane: writePlane(out, o, bounds); break;
+        case ObstacleShape::Box:
+            writeBox(out, o, eye);
+            break;
+        case ObstacleShape::Plane:
+            writePlane(out, o, bounds);
+            break;
         case ObstacleShape::Sphere: {
             Vec3Array n(o.vertices.size());
-            for (std::size_t k = 0; k < n.size(); ++k) n[k] = (o.vertices[k] - o.center).normalized();
+            for (std::size_t k = 0; k < n.size(); ++k)
+                n[k] = (o.vertices[k] - o.center).normalized();
             pointsPolygons(out, 3, flatten(o.triangles), o.vertices, n, planarSt(o.vertices));
             break;
         }
         case ObstacleShape::Mesh:
-            pointsPolygons(out, 3, flatten(o.triangles), o.vertices, vertexNormals(o.vertices, o.triangles),
-                           planarSt(o.vertices));
+            pointsPolygons(out, 3, flatten(o.triangles), o.vertices,
+                           vertexNormals(o.vertices, o.triangles), planarSt(o.vertices));
             break;
     }
     out << "AttributeEnd\n";
@@ -248,7 +258,8 @@ Real fluidSpacing(const SceneDesc& scene, const std::string& name) {
     return 0.01;
 }
 
-void writeFluid(std::ostream& out, const World::FluidObject& f, std::size_t i, const SceneDesc& scene) {
+void writeFluid(std::ostream& out, const World::FluidObject& f, std::size_t i,
+                const SceneDesc& scene) {
     const Vec3Array& x = f.fluid->positions();
     requireFinite(x, "fluid \"" + f.name + "\"");
     if (x.empty()) return;  // nothing emitted yet: Points needs at least one point
@@ -311,7 +322,8 @@ CameraDesc ribCamera(const SceneDesc& scene, const AABB& bounds, int width, int 
     // From the front (+z), a little to the right and 25 degrees up: horizontal cloths
     // are seen as surfaces rather than edges, and boxes show three faces.
     const Real elevation = 25 * kDegrees, azimuth = 20 * kDegrees;
-    const Vec3 dir(std::sin(azimuth) * std::cos(elevation), std::sin(elevation), std::cos(azimuth) * std::cos(elevation));
+    const Vec3 dir(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                   std::cos(azimuth) * std::cos(elevation));
     const Real radius = std::max<Real>(Real(0.5) * bounds.size().norm(), 0.05);
     const Real half_v = c.fov * kDegrees / 2;
     const Real half_h = std::atan(std::tan(half_v) * width / height);
@@ -329,7 +341,8 @@ Mat4 ribWorldToCamera(const CameraDesc& camera) {
 }
 
 Vec3 ribProject(const CameraDesc& camera, int width, int height, const Vec3& p) {
-    const Eigen::Matrix<Real, 4, 1> q = ribWorldToCamera(camera) * Eigen::Matrix<Real, 4, 1>(p.x(), p.y(), p.z(), 1);
+    const Eigen::Matrix<Real, 4, 1> q =
+        ribWorldToCamera(camera) * Eigen::Matrix<Real, 4, 1>(p.x(), p.y(), p.z(), 1);
     const Real t = std::tan(ribFov(camera, width, height) * kDegrees / 2);
     const Real xs = q.x() / (q.z() * t), ys = q.y() / (q.z() * t);
     // The screen window spans [-1, 1] along the smaller image side.
@@ -358,7 +371,8 @@ void writeRib(std::ostream& out, const World& world, int frame, const RibSetting
     out << "]\n";
     // Near and far planes around the scene, the ground planes' far edges included.
     const Real extent = bounds.empty() ? 1 : std::max<Real>(bounds.size().norm(), 0.1);
-    const Real reach = (cam.eye - (bounds.empty() ? cam.target : bounds.center())).norm() + 200 * extent;
+    const Real reach =
+        (cam.eye - (bounds.empty() ? cam.target : bounds.center())).norm() + 200 * extent;
     out << "  Clipping ";
     put(out, std::max<Real>(1e-3 * extent, 1e-4));
     out << ' ';
@@ -405,12 +419,14 @@ void writeRib(std::ostream& out, const World& world, int frame, const RibSetting
     for (std::size_t i = 0; i < world.cloths().size(); ++i) writeCloth(out, world.cloths()[i], i);
     for (std::size_t i = 0; i < world.obstacles().size(); ++i)
         writeObstacle(out, world.obstacles()[i], i, cam.eye, bounds);
-    for (std::size_t i = 0; i < world.fluids().size(); ++i) writeFluid(out, world.fluids()[i], i, scene);
+    for (std::size_t i = 0; i < world.fluids().size(); ++i)
+        writeFluid(out, world.fluids()[i], i, scene);
     out << "  WorldEnd\n";
     out << "FrameEnd\n";
 }
 
-void writeRibFile(const std::string& path, const World& world, int frame, const RibSettings& settings) {
+void writeRibFile(const std::string& path, const World& world, int frame,
+                  const RibSettings& settings) {
     writeFileAtomically(path, [&](std::ostream& out) { writeRib(out, world, frame, settings); });
 }
 

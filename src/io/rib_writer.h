@@ -3,9 +3,9 @@
 // RenderMan-compatible renderer (Pixie, Aqsis, 3Delight, RenderMan) turns into an image,
 // as the thesis rendered its figures with Pixie (fig. 9.6, 9.7). Each file holds the
 // Display, Format and perspective Projection, the camera transform, the scene's lights
-// (or one key light when it has none) plus an ambient light, and one attribute block per object with its own plastic
-// material: cloths and bounded obstacles as PointsPolygons with per-vertex "P", "N" and
-// "st", planes as a large finite quad, fluids as Points with a "constantwidth" of one
+// (or one key light when it has none) plus an ambient light, and one attribute block per object
+// with its own plastic material: cloths and bounded obstacles as PointsPolygons with per-vertex
+// "P", "N" and "st", planes as a large finite quad, fluids as Points with a "constantwidth" of one
 // particle spacing. Nothing here touches OpenGL; docs/rendering.md "RIB" says how to
 // render the files.
 #include <array>
@@ -50,6 +50,7 @@ Vec3 ribProject(const CameraDesc& camera, int width, int height, const Vec3& p);
 void writeRib(std::ostream& out, const World& world, int frame, const RibSettings& settings);
 
 // writeRib into `path`, atomically (io/atomic_file.h): nothing is left on failure.
-void writeRibFile(const std::string& path, const World& world, int frame, const RibSettings& settings);
+void writeRibFile(const std::string& path, const World& world, int frame,
+                  const RibSettings& settings);
 
 }  // namespace tomato::io
