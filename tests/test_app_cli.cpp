@@ -331,6 +331,21 @@ TEST_F(Cli, RunRibFlagAddsRibToTheSceneOutputs) {
     EXPECT_FALSE(fs::exists(out / "frame_0002.rib"));
 }
 
+TEST_F(Cli, RunRibCausticsWritesTwoPassesAndTheShader) {
+    const fs::path out = dir_ / "out";
+    const Result r = tomato("run " + source("scenes/hydrostatic.tomato") + " --out " +
+                            out.string() + " --frames 1 --rib-caustics --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_TRUE(fs::exists(out / "causticlight.sl"));
+    std::ifstream in(out / "frame_0001.rib");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const rib::Report rep = rib::check(text);
+    EXPECT_TRUE(rep.ok()) << rep.str();
+    EXPECT_EQ(rep.count("FrameBegin"), 2);  // the photon pass, then the beauty pass
+    EXPECT_NE(text.find("\"causticmap\" \"frame_0001.cpm\""), std::string::npos);
+    EXPECT_NE(text.find("LightSource \"causticlight\""), std::string::npos);
+}
+
 TEST_F(Cli, FluidStartingOutsideItsTankIsBadInput) {
     const std::string scene = writeScene("outside.tomato",
         "scene \"outside\" {\n  fluid \"w\" {\n    block min 0.5 0.5 0.5 max 0.6 0.6 0.6 spacing 0.02\n"

@@ -455,4 +455,59 @@ TEST_F(Pixie, TheWorldIsNotMirrored) {
     EXPECT_EQ(elsewhere, 0);
 }
 
+// The thesis' two-pass caustics: the photon pass writes the caustic map, the beauty pass
+// reads it through the causticlight shader; the water's caustics brighten the tank.
+TEST_F(Pixie, TwoPassCausticsRender) {
+    { std::ofstream(dir_ / "causticlight.sl") << io::causticlightShader(); }
+    const std::string sdrc = "cd '" + dir_.string() + "' && '" +
+                             (pixie() / "bin" / "sdrc").string() +
+                             "' causticlight.sl >sdrc.out 2>&1";
+    ASSERT_EQ(std::system(sdrc.c_str()), 0) << readFile(dir_ / "sdrc.out");
+    World w(parseSceneFile(source("scenes/dam_break.tomato")));
+    w.advanceFrame();
+    io::RibSettings s = settingsFor(w, 160, 120, "plain.png");
+    const rib::Report plain_check = rib::check(rib(w, 1, s));
+    io::writeRibFile((dir_ / "plain.rib").string(), w, 1, s);
+    s.image = "caustics.png";
+    s.caustics = true;
+    s.photons = 200000;
+    s.caustic_map = "caustics.cpm";
+    const std::string text = rib(w, 1, s);
+    const rib::Report r = rib::check(text);
+    EXPECT_TRUE(r.ok()) << r.str();
+    EXPECT_EQ(r.count("FrameBegin"), 2);  // the photon pass, then the beauty pass
+    EXPECT_EQ(r.count("Hider"), 1);
+    EXPECT_EQ(r.count("LightSource"), plain_check.count("LightSource") * 2);  // + caustic light
+    io::writeRibFile((dir_ / "caustics.rib").string(), w, 1, s);
+    for (const char* name : {"plain", "caustics"}) {
+        SCOPED_TRACE(name);
+        const Render out = rndr(dir_, std::string(name) + ".rib");
+        EXPECT_EQ(out.status, 0) << out.stderr_text;
+        EXPECT_EQ(out.stderr_text, "");
+    }
+    EXPECT_TRUE(fs::exists(dir_ / "caustics.cpm"));
+    const Image plain = readPng(dir_ / "plain.png"), caustics = readPng(dir_ / "caustics.png");
+    ASSERT_EQ(plain.width, 160);
+    ASSERT_EQ(caustics.width, 160);
+    // The same coverage (up to a few edge pixels); lighter where photons landed.
+    long lighter = 0, darker = 0, coverage_differs = 0;
+    for (std::size_t k = 0; k < plain.rgba.size(); k += 4) {
+        coverage_differs += (plain.rgba[k + 3] > 0) != (caustics.rgba[k + 3] > 0);
+        const int a = plain.rgba[k] + plain.rgba[k + 1] + plain.rgba[k + 2];
+        const int b = caustics.rgba[k] + caustics.rgba[k + 1] + caustics.rgba[k + 2];
+        lighter += b > a + 6;
+        darker += b + 6 < a;
+    }
+    EXPECT_LE(coverage_differs, long(plain.rgba.size() / 4 / 500));  // edge samples: < 0.2%
+    EXPECT_GT(lighter, 100) << "no caustics";
+    // The photons are random from run to run, and a few pixels at the particles' edges
+    // come out a shade darker; the caustics are light added, overall.
+    EXPECT_LT(10 * darker, lighter);
+    if (const char* keep = std::getenv("TOMATO_RIB_IMAGES")) {
+        fs::create_directories(keep);
+        for (const char* f : {"plain.png", "caustics.png", "caustics.rib"})
+            fs::copy_file(dir_ / f, fs::path(keep) / f, fs::copy_options::overwrite_existing);
+    }
+}
+
 }  // namespace

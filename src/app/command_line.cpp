@@ -29,6 +29,8 @@ int runCommandLine(int argc, char** argv) {
     auto* frames_opt = run->add_option("--frames", frames, "stop after N frames");
     auto* threads_opt = run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
     run->add_flag("--rib", run_opt.rib, "also write frame_<frame>.rib for a RenderMan renderer (as output { rib })");
+    run->add_flag("--rib-caustics", run_opt.rib_caustics,
+                  "write the RIB files with the thesis' two-pass caustics (a photon pass, then the beauty pass)");
     run->add_flag("--quiet", run_opt.quiet, "print nothing but errors");
 
     StudyCommandOptions study_opt;

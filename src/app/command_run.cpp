@@ -9,11 +9,11 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/timer.h"
+#include "io/atomic_file.h"
 #include "io/obj_writer.h"
 #include "io/ply_writer.h"
 #include "io/report_writer.h"
 #include "io/rib_writer.h"
-#include "io/report_writer.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
 
@@ -32,6 +32,7 @@ std::string frameName(const std::string& prefix, int frame, const std::string& e
 // without a camera block does not get a camera that follows it around.
 struct RibOutput {
     bool on = false;
+    bool caustics = false;
     std::optional<CameraDesc> camera;
 };
 
@@ -48,6 +49,14 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
         std::ostringstream title;
         title << "Tomato scene \"" << scene.name << "\", frame " << frame << ", t = " << world.time() << " s";
         s.title = title.str();
+        if (rib.caustics) {
+            s.caustics = true;
+            s.caustic_map = frameName("frame_", frame, ".cpm");
+            // The light shader the beauty pass names, next to the files that use it.
+            if (frame == 1)
+                io::writeFileAtomically((dir / "causticlight.sl").string(),
+                                        [](std::ostream& out) { out << io::causticlightShader(); });
+        }
         io::writeRibFile((dir / frameName("frame_", frame, ".rib")).string(), world, frame, s);
     }
     if (scene.output.obj)
@@ -135,7 +144,8 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     Stopwatch wall;
     const std::size_t output_stage = world->stages().slot("output");
     RibOutput rib;
-    rib.on = opt.rib || scene.output.rib;
+    rib.on = opt.rib || opt.rib_caustics || scene.output.rib;
+    rib.caustics = opt.rib_caustics;
     int status = kOk;
     try {
         for (int f = 1; f <= frames; ++f) {

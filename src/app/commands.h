@@ -19,6 +19,7 @@ struct RunOptions {
     std::optional<int> frames;   // stop after this many frames
     std::optional<int> threads;  // OpenMP threads; default: all cores
     bool rib = false;            // also write frame_<frame>.rib, as `output { rib }` does
+    bool rib_caustics = false;   // the RIB files in two passes, photons then beauty (implies rib)
     bool quiet = false;
     bool progress = false;       // a live progress line (only on a terminal)
 };

@@ -84,10 +84,13 @@ Material fluidMaterial(std::size_t i) {
     return {palette[i % 2], 0.5};
 }
 
+// `photon`: the photon pass's shading model of the object ("matte" receives caustics,
+// "water" refracts them); none in the beauty pass.
 void beginObject(std::ostream& out, const std::string& kind, const std::string& name,
-                 const Material& m) {
+                 const Material& m, const char* photon = nullptr) {
     out << "AttributeBegin\n";
     out << "  # " << kind << " \"" << name << "\"\n";
+    if (photon) out << "  Attribute \"photon\" \"shadingmodel\" \"" << photon << "\"\n";
     out << "  Color [";
     putVec(out, m.color);
     out << "]\n  Surface \"plastic\" \"Ka\" [1] \"Kd\" [0.8] \"Ks\" [";
@@ -156,7 +159,7 @@ std::vector<std::array<Real, 2>> planarSt(const Vec3Array& x) {
     return st;
 }
 
-void writeCloth(std::ostream& out, const ClothObject& c, std::size_t i) {
+void writeCloth(std::ostream& out, const ClothObject& c, std::size_t i, const char* photon) {
     const cloth::Cloth& cl = c.cloth();
     const Vec3Array& x = cl.positions();
     requireFinite(x, "cloth \"" + c.name() + "\"");
@@ -172,7 +175,7 @@ void writeCloth(std::ostream& out, const ClothObject& c, std::size_t i) {
     } else {
         st = planarSt(mesh.rest);
     }
-    beginObject(out, "cloth", c.name(), clothMaterial(i));
+    beginObject(out, "cloth", c.name(), clothMaterial(i), photon);
     pointsPolygons(out, 3, flatten(cl.triangles()), x, vertexNormals(x, cl.triangles()), st);
     out << "AttributeEnd\n";
 }
@@ -227,9 +230,9 @@ void writePlane(std::ostream& out, const Obstacle& o, const AABB& bounds) {
 }
 
 void writeObstacle(std::ostream& out, const Obstacle& o, std::size_t i, const Vec3& eye,
-                   const AABB& bounds) {
+                   const AABB& bounds, const char* photon) {
     requireFinite(o.vertices, "obstacle \"" + o.name + "\"");
-    beginObject(out, "obstacle", o.name, obstacleMaterial(i));
+    beginObject(out, "obstacle", o.name, obstacleMaterial(i), photon);
     switch (o.shape) {
         case ObstacleShape::Box:
             writeBox(out, o, eye);
@@ -259,10 +262,29 @@ Real fluidSpacing(const SceneDesc& scene, const std::string& name) {
 }
 
 void writeFluid(std::ostream& out, const World::FluidObject& f, std::size_t i,
-                const SceneDesc& scene) {
+                const SceneDesc& scene, bool spheres) {
     const Vec3Array& x = f.fluid->positions();
     requireFinite(x, "fluid \"" + f.name + "\"");
     if (x.empty()) return;  // nothing emitted yet: Points needs at least one point
+    const Real spacing = fluidSpacing(scene, f.name);
+    if (spheres) {
+        // Photons pass through points untouched (Pixie traces no Points): in the photon
+        // pass each particle is a water sphere of one spacing across.
+        beginObject(out, "fluid", f.name, fluidMaterial(i), "water");
+        for (const Vec3& p : x) {
+            out << "  TransformBegin Translate ";
+            putVec(out, p);
+            out << " Sphere ";
+            put(out, spacing / 2);
+            out << ' ';
+            put(out, -spacing / 2);
+            out << ' ';
+            put(out, spacing / 2);
+            out << " 360 TransformEnd\n";
+        }
+        out << "AttributeEnd\n";
+        return;
+    }
     beginObject(out, "fluid", f.name, fluidMaterial(i));
     out << "  Points \"P\" [";
     for (std::size_t k = 0; k < x.size(); ++k) {
@@ -270,11 +292,65 @@ void writeFluid(std::ostream& out, const World::FluidObject& f, std::size_t i,
         putVec(out, x[k]);
     }
     out << "]\n    \"constantwidth\" [";
-    put(out, fluidSpacing(scene, f.name));
+    put(out, spacing);
     out << "]\nAttributeEnd\n";
 }
 
+std::vector<LightDesc> sceneLights(const SceneDesc& scene, const CameraDesc& cam,
+                                   const AABB& bounds) {
+    std::vector<LightDesc> lights = scene.lights;
+    const Vec3 centre = bounds.empty() ? cam.target : bounds.center();
+    if (lights.empty()) {
+        // No light in the scene: a key light above, to the right of and in front of the
+        // scene, at the camera's distance, so that horizontal and vertical faces are lit.
+        LightDesc key;
+        key.position = centre + (cam.eye - centre).norm() * Vec3(1, 2, 1.5).normalized();
+        lights.push_back(key);
+    }
+    return lights;
+}
+
+void writeLights(std::ostream& out, const std::vector<LightDesc>& lights, const Vec3& centre,
+                 int handle) {
+    for (const LightDesc& l : lights) {
+        // A pointlight falls off with the squared distance; scaled so that `intensity`
+        // is the light that reaches the centre of the scene.
+        const Real d2 = std::max<Real>((l.position - centre).squaredNorm(), 1e-6);
+        out << "    LightSource \"pointlight\" " << handle++ << " \"from\" [";
+        putVec(out, l.position);
+        out << "] \"intensity\" [";
+        put(out, l.intensity * d2);
+        out << "] \"lightcolor\" [";
+        putVec(out, l.color);
+        out << "]\n";
+    }
+}
+
+void writeObjects(std::ostream& out, const World& world, const Vec3& eye, const AABB& bounds,
+                  bool photon_pass) {
+    const char* receiver = photon_pass ? "matte" : nullptr;
+    for (std::size_t i = 0; i < world.cloths().size(); ++i)
+        writeCloth(out, world.cloths()[i], i, receiver);
+    for (std::size_t i = 0; i < world.obstacles().size(); ++i)
+        writeObstacle(out, world.obstacles()[i], i, eye, bounds, receiver);
+    for (std::size_t i = 0; i < world.fluids().size(); ++i)
+        writeFluid(out, world.fluids()[i], i, world.scene(), photon_pass);
+}
+
 }  // namespace
+
+const char* causticlightShader() {
+    return R"(/* The caustics of a RIB written with caustics on (Tomato, io/rib_writer.h): the
+   light the photon pass stored in the caustic map, looked up where the beauty pass shades. */
+light causticlight(string map = ""; float estimator = 50; output float __nonspecular = 1;)
+{
+    normal Ns = faceforward(normalize(N), I);
+    illuminate(P + Ns) {
+        Cl = photonmap(map, Ps, Ns, "estimator", estimator);
+    }
+}
+)";
+}
 
 AABB sceneBounds(const World& world) {
     AABB b;
@@ -361,6 +437,21 @@ void writeRib(std::ostream& out, const World& world, int frame, const RibSetting
     out << "##RenderMan RIB\n";
     if (!s.title.empty()) out << "# " << s.title << "\n";
     out << "version 3.04\n";
+    const std::vector<LightDesc> lights = sceneLights(scene, cam, bounds);
+    const Vec3 centre = bounds.empty() ? cam.target : bounds.center();
+    if (s.caustics) {
+        // The thesis' first pass: photons from the lights, refracted by the water, stored
+        // where they land in the caustic map the beauty pass reads.
+        out << "FrameBegin " << frame << "\n";
+        out << "  Hider \"photon\" \"emit\" [" << s.photons << "]\n";
+        out << "  WorldBegin\n";
+        writeLights(out, lights, centre, 1);
+        out << "    Attribute \"photon\" \"causticmap\" \"" << s.caustic_map << "\"\n";
+        out << "    Attribute \"trace\" \"maxspeculardepth\" [5]\n";
+        writeObjects(out, world, cam.eye, bounds, true);
+        out << "  WorldEnd\n";
+        out << "FrameEnd\n";
+    }
     out << "FrameBegin " << frame << "\n";
     out << "  Display \"" << s.image << "\" \"file\" \"rgba\"\n";
     out << "  Format " << s.width << ' ' << s.height << " 1\n";
@@ -393,34 +484,14 @@ void writeRib(std::ostream& out, const World& world, int frame, const RibSetting
     out << "]\n";
     out << "  WorldBegin\n";
     out << "    LightSource \"ambientlight\" 1 \"intensity\" [0.15]\n";
-    std::vector<LightDesc> lights = scene.lights;
-    const Vec3 centre = bounds.empty() ? cam.target : bounds.center();
-    if (lights.empty()) {
-        // No light in the scene: a key light above, to the right of and in front of the
-        // scene, at the camera's distance, so that horizontal and vertical faces are lit.
-        LightDesc key;
-        key.position = centre + (cam.eye - centre).norm() * Vec3(1, 2, 1.5).normalized();
-        lights.push_back(key);
+    writeLights(out, lights, centre, 2);
+    if (s.caustics) {
+        // The second pass: the caustics as a light (causticlightShader()) that looks the
+        // first pass's photons up.
+        out << "    LightSource \"causticlight\" " << lights.size() + 2 << " \"map\" \""
+            << s.caustic_map << "\"\n";
     }
-    int handle = 2;
-    for (const LightDesc& l : lights) {
-        // A pointlight falls off with the squared distance; scaled so that `intensity`
-        // is the light that reaches the centre of the scene.
-        const Real d2 = std::max<Real>((l.position - centre).squaredNorm(), 1e-6);
-        out << "    LightSource \"pointlight\" " << handle++ << " \"from\" [";
-        putVec(out, l.position);
-        out << "] \"intensity\" [";
-        put(out, l.intensity * d2);
-        out << "] \"lightcolor\" [";
-        putVec(out, l.color);
-        out << "]\n";
-    }
-
-    for (std::size_t i = 0; i < world.cloths().size(); ++i) writeCloth(out, world.cloths()[i], i);
-    for (std::size_t i = 0; i < world.obstacles().size(); ++i)
-        writeObstacle(out, world.obstacles()[i], i, cam.eye, bounds);
-    for (std::size_t i = 0; i < world.fluids().size(); ++i)
-        writeFluid(out, world.fluids()[i], i, scene);
+    writeObjects(out, world, cam.eye, bounds, false);
     out << "  WorldEnd\n";
     out << "FrameEnd\n";
 }

@@ -25,7 +25,18 @@ struct RibSettings {
     CameraDesc camera;                // the view (the scene's camera, or ribCamera())
     int pixel_samples = 4;            // PixelSamples N N: antialiasing
     std::string title;                // a comment line at the top (scene, frame, time)
+    // The thesis' two-pass caustics: a photon pass (Pixie's "photon" hider, the particles
+    // as water spheres) writes `caustic_map`, then the beauty pass adds the light the
+    // shader causticlightShader() reads from it. The shader must be compiled where the
+    // renderer finds it (Pixie: sdrc causticlight.sl).
+    bool caustics = false;
+    int photons = 300000;
+    std::string caustic_map = "frame.cpm";
 };
+
+// The RenderMan Shading Language source of the "causticlight" light shader that a RIB
+// written with caustics on names (causticlight.sl).
+const char* causticlightShader();
 
 // Where the scene is: cloths (with room below each one to hang or sag by its own
 // largest extent, down to the lowest bounded obstacle), fluid particles and bounded
