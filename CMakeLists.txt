@@ -44,6 +44,7 @@ add_subdirectory(src/surface)
 add_subdirectory(grammar)
 add_subdirectory(src/scene)
 add_subdirectory(src/io)
+add_subdirectory(src/render)
 # bench/: the harness library tomato_bench (`tomato bench`) always; its Google Benchmark
 # programs only with TOMATO_BUILD_BENCH.
 add_subdirectory(bench)

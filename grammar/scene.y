@@ -144,6 +144,7 @@ using tomato::Vec3;
 %token <std::string> PLY "ply"
 %token <std::string> PNG "png"
 %token <std::string> RIB "rib"
+%token <std::string> PARTICLES "particles"
 %token <std::string> SURFACE "surface"
 %token <std::string> RESOLUTION "resolution"
 %token <std::string> VISIBILITY "visibility"
@@ -347,6 +348,8 @@ output_stmt:
   | "surface"                   { if (KEY(OUT, "surface", @1)) OUT.surface = true; }
   | "resolution" num            { if (KEY(OUT, "resolution", @1)) OUT.surface_resolution = $2; }
   | "visibility" word           { if (KEY(OUT, "visibility", @1)) ctx.setVisibility($2, @2); }
+  | "color" word                { if (KEY(OUT, "color", @1)) ctx.setClothColor($2, @2); }
+  | "particles" word            { if (KEY(OUT, "particles", @1)) ctx.setParticleColor($2, @2); }
   | unknown
   | error
   ;
@@ -445,6 +448,7 @@ kw:
   | "ply" { $$ = std::move($1); }
   | "png" { $$ = std::move($1); }
   | "rib" { $$ = std::move($1); }
+  | "particles" { $$ = std::move($1); }
   | "surface" { $$ = std::move($1); }
   | "resolution" { $$ = std::move($1); }
   | "visibility" { $$ = std::move($1); }
@@ -533,6 +537,7 @@ int keywordToken(std::string_view word) {
         {"ply", SceneParser::token::TOK_PLY},
         {"png", SceneParser::token::TOK_PNG},
         {"rib", SceneParser::token::TOK_RIB},
+        {"particles", SceneParser::token::TOK_PARTICLES},
         {"surface", SceneParser::token::TOK_SURFACE},
         {"resolution", SceneParser::token::TOK_RESOLUTION},
         {"visibility", SceneParser::token::TOK_VISIBILITY}

@@ -8,6 +8,7 @@ packages=(
   flex bison
   libeigen3-dev libsuitesparse-dev libopenblas-dev
   libassimp-dev libpng-dev
+  libepoxy-dev libegl-dev libosmesa6-dev libgl-dev libegl-mesa0
   libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   clang libclang-rt-14-dev clang-format

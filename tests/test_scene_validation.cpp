@@ -164,8 +164,6 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
     const std::string obstacle = "scene \"u\" { obstacle \"o\" { plane ";  // 33 characters
     const std::string output = "scene \"u\" { output { obj ";              // 25 characters
     const std::vector<Case> cases = {
-        {output + "png } }", 26, "png output"},
-        {output + "png 320 240 } }", 26, "png output"},
         {output + "rib } }", 26, "rib output"},
         {output + "surface } }", 26, "surface output"},
         {output + "resolution 0.01 } }", 26, "'resolution'"},
@@ -186,6 +184,18 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
         // An editor keeps them.
         EXPECT_TRUE(errorsOf(c.text, true).empty()) << dump(errorsOf(c.text, true));
     }
+}
+
+// PNG frames are rendered (src/render), so png and its colour modes are plain input.
+TEST(SceneValidationOutput, PngAndItsColourModesAreAccepted) {
+    for (const char* text : {"scene \"p\" { output { png } }", "scene \"p\" { output { png 320 240 } }",
+                             "scene \"p\" { output { png color velocity particles density } }",
+                             "scene \"p\" { output { obj color plain particles pressure } }"})
+        EXPECT_TRUE(errorsOf(text).empty()) << text << dump(errorsOf(text));
+    const auto ds = errorsOf("scene \"p\" { output { png color speedy } }");
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("speedy"));
+    EXPECT_THAT(ds[0].message, HasSubstr("velocity"));
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {

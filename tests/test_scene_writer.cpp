@@ -152,6 +152,8 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
     s.output.png = true;
     s.output.png_width = 1;
     s.output.png_height = 16384;
+    s.output.cloth_color = ClothColor::Velocity;
+    s.output.particle_color = ParticleColor::Pressure;
     s.output.visibility = false;
 
     const SceneDesc back = roundTrip(s);
@@ -208,6 +210,20 @@ TEST(SceneWriter, WritesNoUnavailableStatementsUnlessSet) {
         EXPECT_EQ(text.find(std::string(" ") + kw + " "), std::string::npos) << kw << " written:\n"
                                                                              << text;
     EXPECT_TRUE(parseSceneString(text) == s) << text;
+}
+
+// Every colour mode of PNG frames survives the writer.
+TEST(SceneWriter, RoundTripsEveryColourMode) {
+    for (ClothColor c : {ClothColor::Plain, ClothColor::Velocity})
+        for (ParticleColor p : {ParticleColor::Speed, ParticleColor::Density, ParticleColor::Pressure}) {
+            SceneDesc s = parseSceneString("scene \"c\" { output { png 64 48 } }");
+            s.output.cloth_color = c;
+            s.output.particle_color = p;
+            const SceneDesc back = parseSceneString(writeScene(s));
+            EXPECT_TRUE(back == s) << writeScene(s);
+            EXPECT_EQ(back.output.cloth_color, c);
+            EXPECT_EQ(back.output.particle_color, p);
+        }
 }
 
 TEST(SceneWriter, FormatsNumbersShortestAndExact) {

@@ -29,6 +29,9 @@ int runCommandLine(int argc, char** argv) {
     auto* frames_opt = run->add_option("--frames", frames, "stop after N frames");
     auto* threads_opt = run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
     run->add_flag("--quiet", run_opt.quiet, "print nothing but errors");
+    run->add_flag("--png", run_opt.png, "also write frame_<frame>.png (at the scene's png size, default 640x480)");
+    run->add_option("--gl", run_opt.gl, "off-screen OpenGL for PNG frames: auto (EGL, then OSMesa), egl, osmesa")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
 
     StudyCommandOptions study_opt;
     bool study_json = false;

@@ -11,7 +11,9 @@
 #include "core/timer.h"
 #include "io/obj_writer.h"
 #include "io/ply_writer.h"
+#include "io/atomic_file.h"
 #include "io/report_writer.h"
+#include "render/renderer.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
 
@@ -35,6 +37,22 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame)
         for (const auto& f : world.fluids())
             io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(), f.fluid->positions(),
                               f.fluid->velocities(), f.fluid->densities(), f.fluid->pressures());
+}
+
+// Draws the frame and writes frame_<frame>.png; returns the seconds it took.
+double renderFrame(render::Renderer& renderer, const World& world, const std::filesystem::path& dir, int frame) {
+    Stopwatch watch;
+    const OutputDesc& o = world.scene().output;
+    render::RenderSettings rs;
+    rs.width = o.png_width;
+    rs.height = o.png_height;
+    rs.cloth_color = o.cloth_color;
+    rs.particle_color = o.particle_color;
+    const std::vector<std::uint8_t> png = render::encodePng(renderer.render(world, rs));
+    io::writeFileAtomically((dir / frameName("frame_", frame, ".png")).string(), [&](std::ostream& out) {
+        out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    }, true);
+    return watch.seconds();
 }
 
 void fillReport(RunReport& report, const World& world, double wall) {
@@ -101,6 +119,22 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
         return kBadInput;
     }
     const SceneDesc& scene = world->scene();
+    // The OpenGL context too is made before anything is written: without one, --png
+    // cannot be honoured, which is an input error (exit 2) with nothing on disk.
+    std::unique_ptr<render::Renderer> renderer;
+    if (opt.png || scene.output.png) {
+        render::GlBackend backend = render::GlBackend::Auto;
+        if (!render::glBackendByName(opt.gl, backend)) {
+            err << "error: --gl must be auto, egl or osmesa, got '" << opt.gl << "'\n";
+            return kBadInput;
+        }
+        try {
+            renderer = std::make_unique<render::Renderer>(backend);
+        } catch (const InputError& e) {
+            err << e.what() << '\n';
+            return kBadInput;
+        }
+    }
     const int frames = opt.frames ? std::min(*opt.frames, scene.frameCount()) : scene.frameCount();
 
     const fs::path dir(opt.out_dir);
@@ -111,6 +145,8 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     report.threads = omp_get_max_threads();
     Stopwatch wall;
     const std::size_t output_stage = world->stages().slot("output");
+    // The render stage exists only when frames are drawn, so report.json lists it only then.
+    const std::size_t render_stage = renderer ? world->stages().slot("render") : 0;
     int status = kOk;
     try {
         for (int f = 1; f <= frames; ++f) {
@@ -118,6 +154,10 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
             {
                 ScopedStage stage(world->stages(), output_stage);
                 writeFrame(*world, dir, f);
+            }
+            if (renderer) {
+                ScopedStage stage(world->stages(), render_stage);
+                report.frames.back().render_seconds = renderFrame(*renderer, *world, dir, f);
             }
             if (opt.progress && !opt.quiet) {
                 err << "\r" << scene.name << ": frame " << f << "/" << frames << "  t = " << std::fixed

@@ -20,6 +20,8 @@ struct RunOptions {
     std::optional<int> threads;  // OpenMP threads; default: all cores
     bool quiet = false;
     bool progress = false;       // a live progress line (only on a terminal)
+    bool png = false;            // --png: PNG frames even when the scene's output omits png
+    std::string gl = "auto";     // --gl auto|egl|osmesa: the off-screen OpenGL backend
 };
 
 // `tomato run SCENE --out DIR`: simulate and write per-frame files and report.json.

@@ -49,6 +49,8 @@ nlohmann::json toJson(const RunReport& r) {
                                {"wall_seconds", number(f.wall_seconds)},
                                {"cloths", cloths},
                                {"fluids", fluids}});
+        // Only when the frame was rendered (PNG), so reports without frames keep their shape.
+        if (f.render_seconds) j["frames"].back()["render_seconds"] = number(*f.render_seconds);
     }
     j["events"] = r.events;
     return j;

@@ -1,6 +1,7 @@
 #pragma once
 // What a run measured, as plain values: filled by the World and the runner, written as
 // report.json by io/report_writer.h (format: docs/user-guide.md, `tomato run`).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,8 @@ struct FrameRecord {
     Real max_strain = 0;      // max |l - L| / L over every spring of every cloth
     int coupling_steps = 0;   // coupling steps of the World in this frame
     Real wall_seconds = 0;    // wall time spent on this frame
+    // Drawing the frame and encoding its PNG; absent when no PNG frames were written.
+    std::optional<Real> render_seconds;
     std::vector<ClothFrameRecord> cloths;
     std::vector<FluidFrameRecord> fluids;
 };

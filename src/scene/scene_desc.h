@@ -124,11 +124,19 @@ struct LightDesc {
     bool operator==(const LightDesc&) const = default;
 };
 
+// How PNG frames colour cloths: their material colour, or each vertex's speed (the
+// thesis shows a cloth's velocities as colours, fig. 4.4 and 4.5).
+enum class ClothColor { Plain, Velocity };
+// How PNG frames colour fluid particles.
+enum class ParticleColor { Speed, Density, Pressure };
+
 struct OutputDesc {
     bool obj = true;   // cloth_<name>_<frame>.obj
     bool ply = false;  // fluid_<name>_<frame>.ply
     bool png = false;  // frame_<frame>.png
     int png_width = 640, png_height = 480;
+    ClothColor cloth_color = ClothColor::Plain;           // `color plain|velocity`
+    ParticleColor particle_color = ParticleColor::Speed;  // `particles speed|density|pressure`
     bool rib = false;      // frame_<frame>.rib
     bool surface = false;  // surface_<frame>.obj (marching cubes)
     Real surface_resolution = 0.005;  // voxel size, m

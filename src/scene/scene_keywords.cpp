@@ -27,7 +27,7 @@ const std::vector<KeywordBlock>& sceneKeywordBlocks() {
           "normal", "sphere", "center", "radius", "maps", "height_map", "friction"}},
         {"camera", {"eye", "target", "up", "fov"}},
         {"light", {"position", "intensity", "color"}},
-        {"output", {"obj", "ply", "png", "rib", "surface", "resolution", "visibility"}},
+        {"output", {"obj", "ply", "png", "rib", "surface", "resolution", "visibility", "color", "particles"}},
     };
     return blocks;
 }

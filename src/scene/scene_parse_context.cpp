@@ -373,6 +373,19 @@ void SceneParseContext::setVisibility(const std::string& word, const Span& s) {
     choose(*this, "visibility setting", word, s, c, output().visibility);
 }
 
+void SceneParseContext::setClothColor(const std::string& word, const Span& s) {
+    static const std::pair<const char*, ClothColor> c[] = {{"plain", ClothColor::Plain},
+                                                           {"velocity", ClothColor::Velocity}};
+    choose(*this, "cloth colour", word, s, c, output().cloth_color);
+}
+
+void SceneParseContext::setParticleColor(const std::string& word, const Span& s) {
+    static const std::pair<const char*, ParticleColor> c[] = {{"speed", ParticleColor::Speed},
+                                                              {"density", ParticleColor::Density},
+                                                              {"pressure", ParticleColor::Pressure}};
+    choose(*this, "particle colour", word, s, c, output().particle_color);
+}
+
 void SceneParseContext::quoteNameError(const std::string& name, const Span& s) {
     error(s, "object names are strings in quotes: write \"" + name + "\"");
 }

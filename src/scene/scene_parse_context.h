@@ -83,6 +83,8 @@ public:
     void setFluidSolver(const std::string& word, const Span& s);
     void setPinWord(const std::string& word, const Span& s);
     void setVisibility(const std::string& word, const Span& s);
+    void setClothColor(const std::string& word, const Span& s);
+    void setParticleColor(const std::string& word, const Span& s);
     void quoteNameError(const std::string& name, const Span& s);
     void missingNameError(const char* block, const Span& brace);
 

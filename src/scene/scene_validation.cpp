@@ -239,8 +239,6 @@ void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
     const auto given = [&](const char* key, bool set) {
         return set || o.where.keys.count(key) > 0;
     };
-    if (given("png", o.png))
-        f.error("png", "png output is" + not_yet + " (frames are not rendered); remove 'png'");
     if (given("rib", o.rib)) f.error("rib", "rib output is" + not_yet + "; remove 'rib'");
     if (given("surface", o.surface))
         f.error("surface", "surface output (marching cubes) is" + not_yet + "; remove 'surface'");

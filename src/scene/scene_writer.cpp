@@ -157,6 +157,15 @@ std::string writeScene(const SceneDesc& s) {
     if (out.obj) o << " obj";
     if (out.ply) o << " ply";
     if (out.png) o << " png " << out.png_width << " " << out.png_height;
+    // The colour modes only when they differ from the defaults, so scenes without PNG
+    // frames read as before.
+    if (out.cloth_color != OutputDesc{}.cloth_color)
+        o << " color " << (out.cloth_color == ClothColor::Velocity ? "velocity" : "plain");
+    if (out.particle_color != OutputDesc{}.particle_color)
+        o << " particles "
+          << (out.particle_color == ParticleColor::Density    ? "density"
+              : out.particle_color == ParticleColor::Pressure ? "pressure"
+                                                              : "speed");
     if (out.rib) o << " rib";
     if (out.surface) o << " surface";
     // The surface's settings only when they are in use or differ from the defaults: a
