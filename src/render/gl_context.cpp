@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "render/gl_functions.h"
+
 namespace tomato::render {
 
 bool glBackendByName(const std::string& word, GlBackend& out) {
@@ -108,23 +110,53 @@ std::unique_ptr<GlContext> createEgl(std::string& why) {
 // OSMesa is opened with dlopen so that the binary runs where it is not installed. Its
 // own GL entry points are then the ones the renderer must call; libepoxy resolves GL
 // functions through the current EGL or GLX context, which OSMesa is neither of, so this
-// backend checks that libepoxy's calls reach it (glGetString answers) before it is used.
+// backend points libepoxy's dispatch at OSMesa's functions (gl_functions.h) while its
+// context lives.
 using OSMesaContext = void*;
 using CreateAttribsFn = OSMesaContext (*)(const int*, OSMesaContext);
 using MakeCurrentFn = unsigned char (*)(OSMesaContext, void*, unsigned, int, int);
 using DestroyFn = void (*)(OSMesaContext);
-constexpr int kOsmesaFormat = 0x20, kOsmesaRgba = 0x1908, kOsmesaProfile = 0x33,
+using GetProcFn = void* (*)(const char*);
+
+// libepoxy's dispatch pointers for the functions the renderer uses, as they were
+// before OSMesa took them over; put back when the OSMesa context goes.
+struct SavedDispatch {
+#define TOMATO_SAVE(f) decltype(epoxy_##f) s_##f = nullptr;
+    TOMATO_GL_FUNCTIONS(TOMATO_SAVE)
+#undef TOMATO_SAVE
+};
+
+bool pointDispatchAt(GetProcFn get, SavedDispatch& saved) {
+    bool ok = true;
+#define TOMATO_POINT(f)                                                        \
+    saved.s_##f = epoxy_##f;                                                     \
+    if (void* p = get(#f)) epoxy_##f = reinterpret_cast<decltype(epoxy_##f)>(p); \
+    else ok = false;
+    TOMATO_GL_FUNCTIONS(TOMATO_POINT)
+#undef TOMATO_POINT
+    return ok;
+}
+
+void restoreDispatch(const SavedDispatch& saved) {
+#define TOMATO_RESTORE(f) if (saved.s_##f) epoxy_##f = saved.s_##f;
+    TOMATO_GL_FUNCTIONS(TOMATO_RESTORE)
+#undef TOMATO_RESTORE
+}
+// The values of GL/osmesa.h (not included: it includes GL/gl.h, which clashes with libepoxy).
+constexpr int kOsmesaFormat = 0x22, kOsmesaRgba = 0x1908, kOsmesaProfile = 0x33,
               kOsmesaCoreProfile = 0x34, kOsmesaMajor = 0x36, kOsmesaMinor = 0x37, kGlUnsignedByte = 0x1401;
 
 class OsMesaContextHolder final : public GlContext {
 public:
     OsMesaContextHolder(void* lib, OSMesaContext c, DestroyFn destroy) : lib_(lib), ctx_(c), destroy_(destroy) {}
     ~OsMesaContextHolder() override {
+        restoreDispatch(saved);
         destroy_(ctx_);
         dlclose(lib_);
     }
     GlBackend backend() const override { return GlBackend::OsMesa; }
-    std::vector<unsigned char> buffer;  // the 1x1 colour buffer OSMesa insists on
+    std::vector<unsigned char> buffer;  // the small colour buffer OSMesa insists on
+    SavedDispatch saved;
 
 private:
     void* lib_;
@@ -146,7 +178,8 @@ std::unique_ptr<GlContext> createOsMesa(std::string& why) {
     auto create = reinterpret_cast<CreateAttribsFn>(dlsym(lib, "OSMesaCreateContextAttribs"));
     auto make_current = reinterpret_cast<MakeCurrentFn>(dlsym(lib, "OSMesaMakeCurrent"));
     auto destroy = reinterpret_cast<DestroyFn>(dlsym(lib, "OSMesaDestroyContext"));
-    if (!create || !make_current || !destroy) {
+    auto get_proc = reinterpret_cast<GetProcFn>(dlsym(lib, "OSMesaGetProcAddress"));
+    if (!create || !make_current || !destroy || !get_proc) {
         dlclose(lib);
         why = "libOSMesa lacks OSMesaCreateContextAttribs (needs Mesa 12 or later)";
         return nullptr;
@@ -165,8 +198,8 @@ std::unique_ptr<GlContext> createOsMesa(std::string& why) {
         why = "OSMesaMakeCurrent failed";
         return nullptr;
     }
-    if (!glGetString(GL_VERSION)) {
-        why = "libepoxy cannot reach OSMesa's GL functions in this process";
+    if (!pointDispatchAt(get_proc, holder->saved) || !glGetString(GL_VERSION)) {
+        why = "OSMesa lacks an OpenGL 3.3 function the renderer needs";
         return nullptr;
     }
     return holder;
