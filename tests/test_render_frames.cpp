@@ -1,0 +1,262 @@
+// The off-screen renderer (src/render, docs/rendering.md): images that show the scene
+// where its geometry projects, identical from run to run and between backends, the
+// velocity colour mode (thesis fig. 4.4), the default view, and the error when no
+// OpenGL backend is available. Small images and few frames: cheap on two cores.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "render/renderer.h"
+#include "scene/scene_parser.h"
+#include "scene/world.h"
+
+using namespace tomato;
+using namespace tomato::render;
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::string kRoot = TOMATO_SOURCE_DIR;
+constexpr int kW = 160, kH = 120;
+
+// The background is the colour of the corner pixel of a frame whose corner is empty.
+bool isBackground(const Image& img, int x, int y, const std::uint8_t* bg) {
+    const std::uint8_t* p = img.pixel(x, y);
+    return p[0] == bg[0] && p[1] == bg[1] && p[2] == bg[2];
+}
+
+std::unique_ptr<World> handkerchief(int frames) {
+    auto w = std::make_unique<World>(parseSceneFile(kRoot + "/scenes/handkerchief.tomato"));
+    for (int f = 0; f < frames; ++f) w->advanceFrame();
+    return w;
+}
+
+RenderSettings small(ClothColor c = ClothColor::Plain) {
+    RenderSettings s;
+    s.width = kW;
+    s.height = kH;
+    s.cloth_color = c;
+    return s;
+}
+
+
+
+// TOMATO_TEST_IMAGES=folder keeps the images a test looked at, to view them.
+void keep(const Image& img, const std::string& name) {
+    if (const char* dir = std::getenv("TOMATO_TEST_IMAGES")) {
+        const auto png = encodePng(img);
+        std::ofstream(std::string(dir) + "/" + name + ".png", std::ios::binary)
+            .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    }
+}
+
+int covered(const Image& img) {
+    const std::uint8_t* bg = img.pixel(0, 0);
+    int n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) n += !isBackground(img, x, y, bg);
+    return n;
+}
+
+}  // namespace
+
+TEST(RenderFrames, HandkerchiefOffScreenIsNotBlank) {
+    auto w = handkerchief(3);
+    Renderer fresh;  // a view of its own: the shared renderer remembers bounds
+    const Image img = fresh.render(*w, small());
+    ASSERT_EQ(img.width, kW);
+    ASSERT_EQ(img.height, kH);
+    ASSERT_EQ(img.rgb.size(), std::size_t(kW * kH * 3));
+    const int n = covered(img);
+    EXPECT_GT(n, kW * kH / 20) << "the cloth covers almost nothing";
+    EXPECT_LT(n, kW * kH * 9 / 10) << "the cloth fills the frame: the default view does not frame it";
+    EXPECT_FALSE(fresh.rendererName().empty());
+}
+
+TEST(RenderFrames, ClothCoversThePixelsItsVerticesProjectTo) {
+    auto w = handkerchief(5);
+    Renderer fresh;
+    const Image img = fresh.render(*w, small());
+    keep(img, "cover");
+    const View& v = fresh.lastView();
+    const std::uint8_t* bg = img.pixel(0, 0);
+    int inside = 0, missed = 0;
+    double xmin = kW, xmax = 0, ymin = kH, ymax = 0;
+    for (const Vec3& p : w->cloths()[0].cloth().positions()) {
+        double px = 0, py = 0;
+        ASSERT_TRUE(v.project(p, kW, kH, px, py));
+        const int x = static_cast<int>(px), y = static_cast<int>(py);
+        ASSERT_TRUE(x >= 0 && x < kW && y >= 0 && y < kH) << px << " " << py;
+        ++inside;
+        // The vertex's pixel or one next to it: a vertex on the border may fall on a
+        // pixel whose samples the edge just misses.
+        bool any = false;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int xx = std::clamp(x + dx, 0, kW - 1), yy = std::clamp(y + dy, 0, kH - 1);
+                any = any || !isBackground(img, xx, yy, bg);
+            }
+        missed += !any;
+        xmin = std::min(xmin, px);
+        xmax = std::max(xmax, px);
+        ymin = std::min(ymin, py);
+        ymax = std::max(ymax, py);
+    }
+    EXPECT_EQ(missed, 0) << missed << " of " << inside << " vertices land on background";
+    // And nothing is drawn far from the projected cloth (pins reach a few pixels out).
+    const int margin = 6;
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x)
+            if (x < xmin - margin || x > xmax + margin || y < ymin - margin || y > ymax + margin) {
+                ASSERT_TRUE(isBackground(img, x, y, bg)) << "drawn at " << x << "," << y;
+            }
+}
+
+TEST(RenderFrames, TwoRunsGiveIdenticalImages) {
+    auto a = handkerchief(4);
+    auto b = handkerchief(4);
+    Renderer ra, rb;
+    const Image ia = ra.render(*a, small(ClothColor::Velocity));
+    const Image ib = rb.render(*b, small(ClothColor::Velocity));
+    EXPECT_TRUE(ia == ib);
+    EXPECT_EQ(encodePng(ia), encodePng(ib));
+    // PNG bytes start with the signature and hold the size asked for.
+    const auto png = encodePng(ia);
+    ASSERT_GT(png.size(), 24u);
+    EXPECT_EQ(png[1], 'P');
+    EXPECT_EQ((png[16] << 24) | (png[17] << 16) | (png[18] << 8) | png[19], kW);
+    EXPECT_EQ((png[20] << 24) | (png[21] << 16) | (png[22] << 8) | png[23], kH);
+}
+
+TEST(RenderFrames, OsMesaGivesTheSameImageAsEgl) {
+    auto w = handkerchief(2);
+    Image egl, osmesa;
+    {
+        Renderer r(GlBackend::Egl);
+        EXPECT_EQ(r.backend(), GlBackend::Egl);
+        egl = r.render(*w, small());
+    }
+    {
+        Renderer r(GlBackend::OsMesa);
+        EXPECT_EQ(r.backend(), GlBackend::OsMesa);
+        osmesa = r.render(*w, small());
+    }
+    // Both are Mesa's llvmpipe here; another driver may differ by rounding, so compare
+    // coverage first and the exact bytes only on the same renderer.
+    EXPECT_NEAR(covered(egl), covered(osmesa), kW * kH / 200);
+    EXPECT_TRUE(egl == osmesa);
+}
+
+TEST(RenderFrames, VelocityModeDiffersFromPlainWhereTheClothMoves) {
+    auto w = handkerchief(6);
+    Renderer fresh;
+    const Image plain = fresh.render(*w, small(ClothColor::Plain));
+    const Image vel = fresh.render(*w, small(ClothColor::Velocity));
+    keep(plain, "plain");
+    keep(vel, "velocity");
+    const View& v = fresh.lastView();
+    const auto& c = w->cloths()[0].cloth();
+    Real vmax = 0;
+    for (const auto& u : c.velocities()) vmax = std::max(vmax, u.norm());
+    ASSERT_GT(vmax, 0.1);
+    int moving = 0, differ = 0;
+    for (std::size_t i = 0; i < c.positions().size(); ++i) {
+        if (c.velocities()[i].norm() < 0.5 * vmax) continue;
+        double px = 0, py = 0;
+        v.project(c.positions()[i], kW, kH, px, py);
+        const std::uint8_t* a = plain.pixel(int(px), int(py));
+        const std::uint8_t* b = vel.pixel(int(px), int(py));
+        ++moving;
+        differ += (std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2])) > 30;
+    }
+    ASSERT_GT(moving, 10);
+    EXPECT_GE(differ, moving * 9 / 10) << differ << " of " << moving;
+}
+
+TEST(RenderFrames, AnUnavailableBackendGivesTheClearError) {
+    setenv("TOMATO_GL_DISABLE", "egl", 1);
+    try {
+        Renderer r(GlBackend::Egl);
+        ADD_FAILURE() << "no error";
+    } catch (const GlUnavailableError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("no off-screen OpenGL 3.3 context for --gl egl"));
+        EXPECT_THAT(e.what(), HasSubstr("egl: disabled"));
+        EXPECT_THAT(e.what(), HasSubstr("try another --gl"));
+    }
+    // auto falls back to OSMesa.
+    {
+        Renderer r(GlBackend::Auto);
+        EXPECT_EQ(r.backend(), GlBackend::OsMesa);
+    }
+    setenv("TOMATO_GL_DISABLE", "all", 1);
+    try {
+        Renderer r(GlBackend::Auto);
+        ADD_FAILURE() << "no error";
+    } catch (const GlUnavailableError& e) {
+        EXPECT_THAT(e.what(), HasSubstr("egl: disabled"));
+        EXPECT_THAT(e.what(), HasSubstr("osmesa: disabled"));
+    }
+    unsetenv("TOMATO_GL_DISABLE");
+    GlBackend b;
+    EXPECT_FALSE(glBackendByName("glx", b));
+}
+
+// A scene without a camera block: every vertex and particle of every object projects
+// inside the image, and the image's border is background (nothing is cut).
+TEST(RenderFrames, WithoutACameraTheViewFramesTheBounds) {
+    const SceneDesc s = parseSceneString(
+        "scene \"frame\" { duration 0.1 fps 30\n"
+        "  cloth \"c\" { grid 8 8 size 0.5 0.5 center 0.6 0.9 0 integrator symplectic_euler dt 0.0005 }\n"
+        "  fluid \"f\" { block min -0.5 0.3 -0.05 max -0.4 0.4 0.05 spacing 0.02 radius 0.04 dt 0.002 }\n"
+        "  obstacle \"ball\" { sphere center 0 0.2 0.3 radius 0.15 }\n"
+        "  obstacle \"crate\" { box min 0.2 -0.1 -0.6 max 0.4 0.1 -0.4 }\n"
+        "  output { png 160 120 }\n}\n");
+    ASSERT_FALSE(s.camera);
+    World w(s);
+    w.advanceFrame();
+    Renderer fresh;
+    for (int aspect = 0; aspect < 2; ++aspect) {
+        RenderSettings rs = small();
+        if (aspect) std::swap(rs.width, rs.height);  // portrait: the horizontal field is the smaller
+        rs.legend = false;
+        const Image img = fresh.render(w, rs);
+        keep(img, aspect ? "frame_portrait" : "frame_landscape");
+        const View& v = fresh.lastView();
+        auto inside = [&](const Vec3& p) {
+            double px = 0, py = 0;
+            return v.project(p, rs.width, rs.height, px, py) && px >= 0 && px < rs.width && py >= 0 && py < rs.height;
+        };
+        for (const auto& p : w.cloths()[0].cloth().positions()) EXPECT_TRUE(inside(p));
+        for (const auto& p : w.fluids()[0].fluid->positions()) EXPECT_TRUE(inside(p));
+        for (const auto& o : w.obstacles())
+            for (const auto& p : o.vertices) EXPECT_TRUE(inside(p)) << o.name;
+        const std::uint8_t* bg = img.pixel(0, 0);
+        for (int x = 0; x < rs.width; ++x) {
+            EXPECT_TRUE(isBackground(img, x, 0, bg));
+            EXPECT_TRUE(isBackground(img, x, rs.height - 1, bg));
+        }
+        for (int y = 0; y < rs.height; ++y) {
+            EXPECT_TRUE(isBackground(img, 0, y, bg));
+            EXPECT_TRUE(isBackground(img, rs.width - 1, y, bg));
+        }
+        EXPECT_GT(covered(img), rs.width * rs.height / 50);
+    }
+}
+
+// A scene camera is used as written.
+TEST(RenderFrames, TheSceneCameraIsUsed) {
+    SceneDesc s = parseSceneFile(kRoot + "/scenes/handkerchief.tomato");
+    s.camera = CameraDesc{};
+    s.camera->eye = Vec3(0, 1, 3);
+    s.camera->target = Vec3(0, 1, 0);
+    World w(s);
+    Renderer fresh;
+    fresh.render(w, small());
+    double px = 0, py = 0;
+    ASSERT_TRUE(fresh.lastView().project(Vec3(0, 1, 0), kW, kH, px, py));
+    EXPECT_NEAR(px, kW / 2.0, 1e-3);
+    EXPECT_NEAR(py, kH / 2.0, 1e-3);
+    EXPECT_EQ(fresh.lastView().eye, Vec3(0, 1, 3));
+}
