@@ -244,10 +244,11 @@ struct Renderer::Impl {
             // scene, and a dimmer fill from the left, so no side is black.
             const Vec3 c = b.empty() ? Vec3::Zero() : b.center();
             const Real r = std::max<Real>(b.empty() ? 1.0 : 0.5 * b.size().norm(), 0.1);
-            pos.push_back(toF(c + r * Vec3(2.0, 4.0, 3.0)));
-            col.push_back(Eigen::Vector3f(0.85f, 0.85f, 0.85f));
-            pos.push_back(toF(c + r * Vec3(-3.0, 1.0, 2.0)));
-            col.push_back(Eigen::Vector3f(0.30f, 0.30f, 0.32f));
+            // Grazing enough that folds show as shading, dim enough not to saturate.
+            pos.push_back(toF(c + r * Vec3(4.0, 5.0, 1.5)));
+            col.push_back(Eigen::Vector3f(0.72f, 0.72f, 0.70f));
+            pos.push_back(toF(c + r * Vec3(-4.0, 1.0, 2.5)));
+            col.push_back(Eigen::Vector3f(0.28f, 0.28f, 0.32f));
         }
         const int n = std::min<int>(8, static_cast<int>(pos.size()));
         glUniform1i(glGetUniformLocation(prog, "u_light_count"), n);
