@@ -337,8 +337,17 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             continue;
         }
         vertexNormals(o.vertices, o.triangles, m.normals);
-        for (const auto& t : o.triangles)
-            for (Index i : t) tris.add(toF(o.vertices[i]), m.normals[i], kObstacleColor);
+        const Vec3 box_center = 0.5 * (o.min + o.max);
+        for (const auto& t : o.triangles) {
+            const Vec3 fc = (o.vertices[t[0]] + o.vertices[t[1]] + o.vertices[t[2]]) / 3.0;
+            // A tank (`box ... inside`) holds what the picture is about: its walls that
+            // face the camera are left out, so one looks into it (cutaway).
+            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0) continue;
+            // Flat faces on a box (its corner normals would round it); smooth elsewhere.
+            const Vec3 fn = (o.vertices[t[1]] - o.vertices[t[0]]).cross(o.vertices[t[2]] - o.vertices[t[0]]).normalized();
+            for (Index i : t)
+                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i], kObstacleColor);
+        }
     }
     float max_cloth_speed = 0;
     for (const auto& c : world.cloths())
