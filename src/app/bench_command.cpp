@@ -111,6 +111,16 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
     cloth->add_option("--threads", c.cloth.threads, "OpenMP threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
     cloth->add_flag("!--no-stiff", c.cloth.stiff, "leave out the stiff 128^2 backward-Euler rows");
+
+    auto* render = bench->add_subcommand(
+        "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
+    render->callback([&c] { c.what = "render"; });
+    addCommonFlags(render, c.render.quick);
+    render->add_option("--threads", c.render.threads, "llvmpipe threads (default 1 2)")
+        ->delimiter(',')
+        ->check(CLI::Range(1, 256));
+    render->add_option("--frames", c.render.frames, "timed frames per run")->capture_default_str()->check(CLI::PositiveNumber);
+    render->add_option("--gl", c.render.gl, "auto, egl or osmesa")->capture_default_str();
     return bench;
 }
 
@@ -131,8 +141,11 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
         } else if (c.what == "cloth") {
             c.cloth.progress = hook;
             report = bench::benchCloth(c.cloth);
+        } else if (c.what == "render") {
+            c.render.progress = hook;
+            report = bench::benchRender(c.render);
         } else {
-            err << "error: bench: give hash, sph or cloth\n";
+            err << "error: bench: give hash, sph, cloth or render\n";
             return kBadInput;
         }
         if (line) line->finish();

@@ -1,11 +1,12 @@
 #pragma once
-// `tomato bench hash|sph|cloth`: the wiring of the benchmark harness (bench/harness, the
+// `tomato bench hash|sph|cloth|render`: the wiring of the benchmark harness (bench/harness, the
 // tomato_bench library) into the tool. The flags are documented in bench/README.md.
 #include <iosfwd>
 #include <string>
 
 #include "harness/bench_cloth.h"
 #include "harness/bench_hash.h"
+#include "harness/bench_render.h"
 #include "harness/bench_sph.h"
 
 namespace CLI {
@@ -19,6 +20,7 @@ struct BenchCommand {
     bench::BenchHashOptions hash;
     bench::BenchSphOptions sph;
     bench::BenchClothOptions cloth;
+    bench::BenchRenderOptions render;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.
