@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "harness/bench_render.h"
 #include "app/bench_command.h"
+#include "harness/bench_render.h"
 
 TEST(BenchRender, QuickReportHasEveryRunAndField) {
     tomato::bench::BenchRenderOptions o;
@@ -15,9 +15,9 @@ TEST(BenchRender, QuickReportHasEveryRunAndField) {
     ASSERT_TRUE(j.contains("renderer"));
     ASSERT_EQ(j["runs"].size(), 2u);  // two scenes, one size, one thread count
     for (const auto& r : j["runs"]) {
-        for (const char* k : {"scene", "width", "height", "llvmpipe_threads", "backend", "particles", "cloth_vertices",
-                              "frames", "render_seconds", "png_seconds", "frame_seconds", "frame_seconds_min",
-                              "png_bytes"})
+        for (const char* k : {"scene", "width", "height", "llvmpipe_threads", "backend",
+                              "particles", "cloth_vertices", "frames", "render_seconds",
+                              "png_seconds", "frame_seconds", "frame_seconds_min", "png_bytes"})
             EXPECT_TRUE(r.contains(k)) << k;
         EXPECT_GT(r["render_seconds"].get<double>(), 0.0);
         EXPECT_GT(r["png_bytes"].get<int>(), 0);

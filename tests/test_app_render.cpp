@@ -33,10 +33,11 @@ Result tomato(const std::string& args, const std::string& env = "") {
 }
 
 class RunPng : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
-               ("tomato_png_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+               ("tomato_png_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         scene_ = (dir_ / "tiny.tomato").string();
@@ -60,7 +61,8 @@ std::pair<int, int> pngSize(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     unsigned char h[24] = {};
     in.read(reinterpret_cast<char*>(h), 24);
-    return {(h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19], (h[20] << 24) | (h[21] << 16) | (h[22] << 8) | h[23]};
+    return {(h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19],
+            (h[20] << 24) | (h[21] << 16) | (h[22] << 8) | h[23]};
 }
 
 }  // namespace
@@ -86,33 +88,40 @@ TEST_F(RunPng, WritesOneFramePerFrameAtTheScenesSize) {
 
 TEST_F(RunPng, NoRenderStageWithoutPng) {
     const auto out = dir_ / "out";
-    const Result r = tomato("run " + std::string(TOMATO_SOURCE_DIR) + "/scenes/handkerchief.tomato --frames 1 --out " +
-                            out.string() + " --quiet");
+    const Result r =
+        tomato("run " + std::string(TOMATO_SOURCE_DIR) +
+               "/scenes/handkerchief.tomato --frames 1 --out " + out.string() + " --quiet");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto j = readJson(out / "report.json");
     for (const auto& s : j["stages"]) EXPECT_NE(s["name"], "render");
     for (const auto& f : j["frames"]) EXPECT_FALSE(f.contains("render_seconds"));
-    for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".png") << e.path();
+    for (const auto& e : fs::directory_iterator(out))
+        EXPECT_NE(e.path().extension(), ".png") << e.path();
 }
 
 TEST_F(RunPng, PngFlagRendersASceneWithoutPngAndBothBackendsAgree) {
     const std::string hanky = std::string(TOMATO_SOURCE_DIR) + "/scenes/handkerchief.tomato";
-    const Result a = tomato("run " + hanky + " --frames 2 --png --gl egl --out " + (dir_ / "egl").string() + " --quiet");
+    const Result a = tomato("run " + hanky + " --frames 2 --png --gl egl --out " +
+                            (dir_ / "egl").string() + " --quiet");
     ASSERT_EQ(a.status, 0) << a.output;
-    const Result b =
-        tomato("run " + hanky + " --frames 2 --png --gl osmesa --out " + (dir_ / "osmesa").string() + " --quiet");
+    const Result b = tomato("run " + hanky + " --frames 2 --png --gl osmesa --out " +
+                            (dir_ / "osmesa").string() + " --quiet");
     ASSERT_EQ(b.status, 0) << b.output;
     EXPECT_EQ(pngSize(dir_ / "egl" / "frame_0002.png"), std::make_pair(640, 480));
-    std::ifstream ea(dir_ / "egl" / "frame_0002.png", std::ios::binary), eb(dir_ / "osmesa" / "frame_0002.png", std::ios::binary);
-    const std::string sa((std::istreambuf_iterator<char>(ea)), {}), sb((std::istreambuf_iterator<char>(eb)), {});
+    std::ifstream ea(dir_ / "egl" / "frame_0002.png", std::ios::binary),
+        eb(dir_ / "osmesa" / "frame_0002.png", std::ios::binary);
+    const std::string sa((std::istreambuf_iterator<char>(ea)), {}),
+        sb((std::istreambuf_iterator<char>(eb)), {});
     EXPECT_EQ(sa, sb) << "both backends are llvmpipe here";
 }
 
 TEST_F(RunPng, AnUnavailableBackendExitsTwoAndWritesNothing) {
     const auto out = dir_ / "out";
-    const Result r = tomato("run " + scene_ + " --gl egl --out " + out.string(), "TOMATO_GL_DISABLE=egl");
+    const Result r =
+        tomato("run " + scene_ + " --gl egl --out " + out.string(), "TOMATO_GL_DISABLE=egl");
     EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_NE(r.output.find("no off-screen OpenGL 3.3 context for --gl egl"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("no off-screen OpenGL 3.3 context for --gl egl"), std::string::npos)
+        << r.output;
     EXPECT_FALSE(fs::exists(out)) << "the output folder was created";
     const Result bad = tomato("run " + scene_ + " --gl glx --out " + out.string());
     EXPECT_EQ(bad.status, 2) << bad.output;

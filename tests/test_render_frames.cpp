@@ -41,14 +41,13 @@ RenderSettings small(ClothColor c = ClothColor::Plain) {
     return s;
 }
 
-
-
 // TOMATO_TEST_IMAGES=folder keeps the images a test looked at, to view them.
 void keep(const Image& img, const std::string& name) {
     if (const char* dir = std::getenv("TOMATO_TEST_IMAGES")) {
         const auto png = encodePng(img);
         std::ofstream(std::string(dir) + "/" + name + ".png", std::ios::binary)
-            .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+            .write(reinterpret_cast<const char*>(png.data()),
+                   static_cast<std::streamsize>(png.size()));
     }
 }
 
@@ -71,7 +70,8 @@ TEST(RenderFrames, HandkerchiefOffScreenIsNotBlank) {
     ASSERT_EQ(img.rgb.size(), std::size_t(kW * kH * 3));
     const int n = covered(img);
     EXPECT_GT(n, kW * kH / 20) << "the cloth covers almost nothing";
-    EXPECT_LT(n, kW * kH * 9 / 10) << "the cloth fills the frame: the default view does not frame it";
+    EXPECT_LT(n, kW * kH * 9 / 10)
+        << "the cloth fills the frame: the default view does not frame it";
     EXPECT_FALSE(fresh.rendererName().empty());
 }
 
@@ -208,8 +208,10 @@ TEST(RenderFrames, AnUnavailableBackendGivesTheClearError) {
 TEST(RenderFrames, WithoutACameraTheViewFramesTheBounds) {
     const SceneDesc s = parseSceneString(
         "scene \"frame\" { duration 0.1 fps 30\n"
-        "  cloth \"c\" { grid 8 8 size 0.5 0.5 center 0.6 0.9 0 integrator symplectic_euler dt 0.0005 }\n"
-        "  fluid \"f\" { block min -0.5 0.3 -0.05 max -0.4 0.4 0.05 spacing 0.02 radius 0.04 dt 0.002 }\n"
+        "  cloth \"c\" { grid 8 8 size 0.5 0.5 center 0.6 0.9 0 integrator symplectic_euler dt "
+        "0.0005 }\n"
+        "  fluid \"f\" { block min -0.5 0.3 -0.05 max -0.4 0.4 0.05 spacing 0.02 radius 0.04 dt "
+        "0.002 }\n"
         "  obstacle \"ball\" { sphere center 0 0.2 0.3 radius 0.15 }\n"
         "  obstacle \"crate\" { box min 0.2 -0.1 -0.6 max 0.4 0.1 -0.4 }\n"
         "  output { png 160 120 }\n}\n");
@@ -219,14 +221,16 @@ TEST(RenderFrames, WithoutACameraTheViewFramesTheBounds) {
     Renderer fresh;
     for (int aspect = 0; aspect < 2; ++aspect) {
         RenderSettings rs = small();
-        if (aspect) std::swap(rs.width, rs.height);  // portrait: the horizontal field is the smaller
+        if (aspect)
+            std::swap(rs.width, rs.height);  // portrait: the horizontal field is the smaller
         rs.legend = false;
         const Image img = fresh.render(w, rs);
         keep(img, aspect ? "frame_portrait" : "frame_landscape");
         const View& v = fresh.lastView();
         auto inside = [&](const Vec3& p) {
             double px = 0, py = 0;
-            return v.project(p, rs.width, rs.height, px, py) && px >= 0 && px < rs.width && py >= 0 && py < rs.height;
+            return v.project(p, rs.width, rs.height, px, py) && px >= 0 && px < rs.width &&
+                   py >= 0 && py < rs.height;
         };
         for (const auto& p : w.cloths()[0].cloth().positions()) EXPECT_TRUE(inside(p));
         for (const auto& p : w.fluids()[0].fluid->positions()) EXPECT_TRUE(inside(p));

@@ -34,15 +34,18 @@ std::string damScene(double spacing, int cloth_n) {
            std::to_string(spacing) + " radius " + std::to_string(2 * spacing) +
            " solver dfsph }\n"
            "  obstacle \"tank\" { box min 0 0 0 max 1.6 1.0 0.4 inside }\n"
-           "  cloth \"sheet\" { grid " + std::to_string(cloth_n) + " " + std::to_string(cloth_n) +
-           " size 0.8 0.4 center 1.1 1.2 0.2 pin corners integrator symplectic_euler dt 0.0002 }\n}\n";
+           "  cloth \"sheet\" { grid " +
+           std::to_string(cloth_n) + " " + std::to_string(cloth_n) +
+           " size 0.8 0.4 center 1.1 1.2 0.2 pin corners integrator symplectic_euler dt 0.0002 "
+           "}\n}\n";
 }
 
 }  // namespace
 
 nlohmann::json benchRender(const BenchRenderOptions& o) {
     render::GlBackend backend;
-    if (!render::glBackendByName(o.gl, backend)) throw InputError("--gl must be auto, egl or osmesa, got '" + o.gl + "'");
+    if (!render::glBackendByName(o.gl, backend))
+        throw InputError("--gl must be auto, egl or osmesa, got '" + o.gl + "'");
     if (o.frames < 1) throw InputError("--frames must be >= 1, got " + std::to_string(o.frames));
     std::vector<int> threads = o.threads.empty() ? std::vector<int>{1, 2} : o.threads;
     if (o.quick && o.threads.empty()) threads = {1};
@@ -58,7 +61,8 @@ nlohmann::json benchRender(const BenchRenderOptions& o) {
     cases.push_back({"handkerchief", std::make_unique<World>(parseSceneString(kHandkerchief))});
     for (int f = 0; f < (o.quick ? 2 : 10); ++f) cases.back().world->advanceFrame();
     cases.push_back({o.quick ? "dam_cloth_quick" : "dam_cloth_1e5",
-                     std::make_unique<World>(parseSceneString(o.quick ? damScene(0.03, 16) : damScene(0.0108, 128)))});
+                     std::make_unique<World>(
+                         parseSceneString(o.quick ? damScene(0.03, 16) : damScene(0.0108, 128)))});
 
     nlohmann::json report;
     report["runs"] = nlohmann::json::array();
@@ -74,8 +78,8 @@ nlohmann::json benchRender(const BenchRenderOptions& o) {
         for (const Case& c : cases)
             for (const auto& [w, h] : sizes) {
                 if (o.progress)
-                    o.progress(c.name + " " + std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(t) +
-                                   " thread" + (t == 1 ? "" : "s"),
+                    o.progress(c.name + " " + std::to_string(w) + "x" + std::to_string(h) + ", " +
+                                   std::to_string(t) + " thread" + (t == 1 ? "" : "s"),
                                total);
                 render::RenderSettings rs;
                 rs.width = w;
@@ -109,14 +113,20 @@ nlohmann::json benchRender(const BenchRenderOptions& o) {
                                           {"frame_seconds", (render_s + png_s) / frames},
                                           {"frame_seconds_min", best},
                                           {"png_bytes", bytes}});
-                if (&c == &cases.back() && w == 1920 && (best_target < 0 || best < best_target)) best_target = best;
+                if (&c == &cases.back() && w == 1920 && (best_target < 0 || best < best_target))
+                    best_target = best;
             }
     }
-    if (old_env) setenv("LP_NUM_THREADS", saved.c_str(), 1);
-    else unsetenv("LP_NUM_THREADS");
+    if (old_env)
+        setenv("LP_NUM_THREADS", saved.c_str(), 1);
+    else
+        unsetenv("LP_NUM_THREADS");
     if (!o.quick)
-        report["target"] = {{"scene", cases.back().name}, {"width", 1920},          {"height", 1080},
-                            {"seconds", 0.3},             {"best_frame_seconds", best_target},
+        report["target"] = {{"scene", cases.back().name},
+                            {"width", 1920},
+                            {"height", 1080},
+                            {"seconds", 0.3},
+                            {"best_frame_seconds", best_target},
                             {"met", best_target >= 0 && best_target < 0.3}};
     return report;
 }

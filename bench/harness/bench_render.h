@@ -23,10 +23,10 @@
 namespace tomato::bench {
 
 struct BenchRenderOptions {
-    bool quick = false;         // 160x120, a 4e3-particle dam and a 16x16 cloth, 2 frames: for tests
-    std::vector<int> threads;   // llvmpipe threads; empty: 1 and 2
-    int frames = 5;             // timed frames per run
-    std::string gl = "auto";    // auto | egl | osmesa
+    bool quick = false;        // 160x120, a 4e3-particle dam and a 16x16 cloth, 2 frames: for tests
+    std::vector<int> threads;  // llvmpipe threads; empty: 1 and 2
+    int frames = 5;            // timed frames per run
+    std::string gl = "auto";   // auto | egl | osmesa
     ProgressHook progress;
 };
 

@@ -11,18 +11,25 @@
 namespace tomato::render {
 
 bool glBackendByName(const std::string& word, GlBackend& out) {
-    if (word == "auto") out = GlBackend::Auto;
-    else if (word == "egl") out = GlBackend::Egl;
-    else if (word == "osmesa") out = GlBackend::OsMesa;
-    else return false;
+    if (word == "auto")
+        out = GlBackend::Auto;
+    else if (word == "egl")
+        out = GlBackend::Egl;
+    else if (word == "osmesa")
+        out = GlBackend::OsMesa;
+    else
+        return false;
     return true;
 }
 
 const char* glBackendName(GlBackend b) {
     switch (b) {
-        case GlBackend::Egl: return "egl";
-        case GlBackend::OsMesa: return "osmesa";
-        default: return "auto";
+        case GlBackend::Egl:
+            return "egl";
+        case GlBackend::OsMesa:
+            return "osmesa";
+        default:
+            return "auto";
     }
 }
 
@@ -43,7 +50,7 @@ bool disabledByEnvironment(const char* name) {
 }
 
 class EglContext final : public GlContext {
-public:
+  public:
     EglContext(EGLDisplay d, EGLContext c) : display_(d), context_(c) {}
     ~EglContext() override {
         eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -52,7 +59,7 @@ public:
     }
     GlBackend backend() const override { return GlBackend::Egl; }
 
-private:
+  private:
     EGLDisplay display_;
     EGLContext context_;
 };
@@ -75,7 +82,8 @@ std::unique_ptr<GlContext> createEgl(std::string& why) {
         why = "EGL has no EGL_MESA_platform_surfaceless (install Mesa's EGL: libegl-mesa0)";
         return nullptr;
     }
-    EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay d =
+        eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
     if (d == EGL_NO_DISPLAY || !eglInitialize(d, &major, &minor)) {
         why = "eglInitialize on the surfaceless platform failed";
@@ -86,13 +94,21 @@ std::unique_ptr<GlContext> createEgl(std::string& why) {
         why = "this EGL cannot bind desktop OpenGL";
         return nullptr;
     }
-    const EGLint config_attr[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint config_attr[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                  EGL_NONE};
     EGLConfig config = nullptr;
     EGLint n = 0;
-    if (!eglChooseConfig(d, config_attr, &config, 1, &n) || n < 1) config = nullptr;  // EGL_KHR_no_config_context
-    const EGLint ctx_attr[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    EGLContext c = eglCreateContext(d, config ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, ctx_attr);
+    if (!eglChooseConfig(d, config_attr, &config, 1, &n) || n < 1)
+        config = nullptr;  // EGL_KHR_no_config_context
+    const EGLint ctx_attr[] = {EGL_CONTEXT_MAJOR_VERSION,
+                               3,
+                               EGL_CONTEXT_MINOR_VERSION,
+                               3,
+                               EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                               EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                               EGL_NONE};
+    EGLContext c =
+        eglCreateContext(d, config ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, ctx_attr);
     if (c == EGL_NO_CONTEXT) {
         eglTerminate(d);
         why = "eglCreateContext gave no OpenGL 3.3 core context";
@@ -128,27 +144,32 @@ struct SavedDispatch {
 
 bool pointDispatchAt(GetProcFn get, SavedDispatch& saved) {
     bool ok = true;
-#define TOMATO_POINT(f)                                                        \
-    saved.s_##f = epoxy_##f;                                                     \
-    if (void* p = get(#f)) epoxy_##f = reinterpret_cast<decltype(epoxy_##f)>(p); \
-    else ok = false;
+#define TOMATO_POINT(f)                                       \
+    saved.s_##f = epoxy_##f;                                  \
+    if (void* p = get(#f))                                    \
+        epoxy_##f = reinterpret_cast<decltype(epoxy_##f)>(p); \
+    else                                                      \
+        ok = false;
     TOMATO_GL_FUNCTIONS(TOMATO_POINT)
 #undef TOMATO_POINT
     return ok;
 }
 
 void restoreDispatch(const SavedDispatch& saved) {
-#define TOMATO_RESTORE(f) if (saved.s_##f) epoxy_##f = saved.s_##f;
+#define TOMATO_RESTORE(f) \
+    if (saved.s_##f) epoxy_##f = saved.s_##f;
     TOMATO_GL_FUNCTIONS(TOMATO_RESTORE)
 #undef TOMATO_RESTORE
 }
 // The values of GL/osmesa.h (not included: it includes GL/gl.h, which clashes with libepoxy).
 constexpr int kOsmesaFormat = 0x22, kOsmesaRgba = 0x1908, kOsmesaProfile = 0x33,
-              kOsmesaCoreProfile = 0x34, kOsmesaMajor = 0x36, kOsmesaMinor = 0x37, kGlUnsignedByte = 0x1401;
+              kOsmesaCoreProfile = 0x34, kOsmesaMajor = 0x36, kOsmesaMinor = 0x37,
+              kGlUnsignedByte = 0x1401;
 
 class OsMesaContextHolder final : public GlContext {
-public:
-    OsMesaContextHolder(void* lib, OSMesaContext c, DestroyFn destroy) : lib_(lib), ctx_(c), destroy_(destroy) {}
+  public:
+    OsMesaContextHolder(void* lib, OSMesaContext c, DestroyFn destroy)
+        : lib_(lib), ctx_(c), destroy_(destroy) {}
     ~OsMesaContextHolder() override {
         restoreDispatch(saved);
         destroy_(ctx_);
@@ -158,7 +179,7 @@ public:
     std::vector<unsigned char> buffer;  // the small colour buffer OSMesa insists on
     SavedDispatch saved;
 
-private:
+  private:
     void* lib_;
     OSMesaContext ctx_;
     DestroyFn destroy_;
@@ -184,8 +205,15 @@ std::unique_ptr<GlContext> createOsMesa(std::string& why) {
         why = "libOSMesa lacks OSMesaCreateContextAttribs (needs Mesa 12 or later)";
         return nullptr;
     }
-    const int attr[] = {kOsmesaFormat, kOsmesaRgba, kOsmesaProfile, kOsmesaCoreProfile,
-                        kOsmesaMajor, 3, kOsmesaMinor, 3, 0};
+    const int attr[] = {kOsmesaFormat,
+                        kOsmesaRgba,
+                        kOsmesaProfile,
+                        kOsmesaCoreProfile,
+                        kOsmesaMajor,
+                        3,
+                        kOsmesaMinor,
+                        3,
+                        0};
     OSMesaContext c = create(attr, nullptr);
     if (!c) {
         dlclose(lib);

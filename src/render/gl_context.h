@@ -19,12 +19,12 @@ const char* glBackendName(GlBackend b);
 // line exits 2 before it writes anything: the fix is in the environment or on the
 // command line (another --gl), not in the run.
 class GlUnavailableError : public InputError {
-public:
+  public:
     using InputError::InputError;
 };
 
 class GlContext {
-public:
+  public:
     virtual ~GlContext() = default;
     virtual GlBackend backend() const = 0;
     // The GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").

@@ -17,7 +17,7 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 const Eigen::Vector3f kBackground(0.92f, 0.93f, 0.95f);
-const Eigen::Vector3f kClothColor(0.80f, 0.22f, 0.16f);   // a tomato red
+const Eigen::Vector3f kClothColor(0.80f, 0.22f, 0.16f);  // a tomato red
 const Eigen::Vector3f kObstacleColor(0.62f, 0.63f, 0.66f);
 const Eigen::Vector3f kPlaneColor(0.74f, 0.75f, 0.77f);
 const Eigen::Vector3f kPinColor(0.10f, 0.35f, 0.95f);
@@ -27,8 +27,11 @@ Eigen::Vector3f toF(const Vec3& v) { return v.cast<float>(); }
 // A perceptually ordered blue -> cyan -> green -> yellow -> red ramp for t in [0, 1].
 Eigen::Vector3f ramp(float t) {
     t = std::clamp(t, 0.0f, 1.0f);
-    static const Eigen::Vector3f stops[] = {{0.15f, 0.25f, 0.85f}, {0.10f, 0.75f, 0.90f}, {0.20f, 0.80f, 0.30f},
-                                            {0.95f, 0.85f, 0.15f}, {0.90f, 0.15f, 0.10f}};
+    static const Eigen::Vector3f stops[] = {{0.15f, 0.25f, 0.85f},
+                                            {0.10f, 0.75f, 0.90f},
+                                            {0.20f, 0.80f, 0.30f},
+                                            {0.95f, 0.85f, 0.15f},
+                                            {0.90f, 0.15f, 0.10f}};
     const float s = t * 4.0f;
     const int i = std::min(3, static_cast<int>(s));
     const float f = s - static_cast<float>(i);
@@ -38,7 +41,8 @@ Eigen::Vector3f ramp(float t) {
 Eigen::Matrix4f lookAt(const Vec3& eye, const Vec3& target, const Vec3& up_hint) {
     const Eigen::Vector3f e = toF(eye), f = (toF(target) - e).normalized();
     Eigen::Vector3f up = toF(up_hint);
-    if (std::abs(f.dot(up.normalized())) > 0.999f) up = std::abs(f.y()) < 0.9f ? Eigen::Vector3f(0, 1, 0) : Eigen::Vector3f(0, 0, 1);
+    if (std::abs(f.dot(up.normalized())) > 0.999f)
+        up = std::abs(f.y()) < 0.9f ? Eigen::Vector3f(0, 1, 0) : Eigen::Vector3f(0, 0, 1);
     const Eigen::Vector3f s = f.cross(up).normalized(), u = s.cross(f);
     Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
     m.block<1, 3>(0, 0) = s.transpose();
@@ -63,7 +67,8 @@ Eigen::Matrix4f perspective(Real fov_degrees, Real aspect, Real n, Real f) {
 
 GLuint compile(GLenum type, const char* name) {
     const char* src = shaderSource(name);
-    if (!src) throw std::runtime_error(std::string("shader ") + name + " is not built into this binary");
+    if (!src)
+        throw std::runtime_error(std::string("shader ") + name + " is not built into this binary");
     GLuint s = glCreateShader(type);
     glShaderSource(s, 1, &src, nullptr);
     glCompileShader(s);
@@ -90,7 +95,8 @@ GLuint program(const char* vs, const char* fs) {
     if (!ok) {
         char log[2048];
         glGetProgramInfoLog(p, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("shaders ") + vs + " + " + fs + " do not link: " + log);
+        throw std::runtime_error(std::string("shaders ") + vs + " + " + fs +
+                                 " do not link: " + log);
     }
     return p;
 }
@@ -106,7 +112,8 @@ struct Batch {
 
 // Per-vertex normals: the area-weighted sum of the adjacent faces' normals (the cross
 // product's length is twice the area).
-void vertexNormals(const Vec3Array& x, const std::vector<std::array<Index, 3>>& tris, std::vector<Eigen::Vector3f>& n) {
+void vertexNormals(const Vec3Array& x, const std::vector<std::array<Index, 3>>& tris,
+                   std::vector<Eigen::Vector3f>& n) {
     n.assign(x.size(), Eigen::Vector3f::Zero());
     for (const auto& t : tris) {
         const Eigen::Vector3f fn = toF((x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]));
@@ -121,7 +128,8 @@ void vertexNormals(const Vec3Array& x, const std::vector<std::array<Index, 3>>& 
 }  // namespace
 
 bool View::project(const Vec3& p, int width, int height, double& px, double& py) const {
-    const Eigen::Vector4f c = projection * view * Eigen::Vector4f(float(p.x()), float(p.y()), float(p.z()), 1.0f);
+    const Eigen::Vector4f c =
+        projection * view * Eigen::Vector4f(float(p.x()), float(p.y()), float(p.z()), 1.0f);
     if (c.w() <= 0) return false;
     px = (0.5 * (c.x() / c.w()) + 0.5) * width;
     py = (0.5 - 0.5 * (c.y() / c.w())) * height;
@@ -216,7 +224,8 @@ struct Renderer::Impl {
 
     void upload(const std::vector<float>& data) {
         glBindBuffer(GL_ARRAY_BUFFER, vbo);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STREAM_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
+                     data.data(), GL_STREAM_DRAW);
     }
     void attributes(std::initializer_list<int> sizes) {
         int stride = 0;
@@ -225,8 +234,9 @@ struct Renderer::Impl {
         for (int l = 0; l < 3; ++l) glDisableVertexAttribArray(l);
         for (int s : sizes) {
             glEnableVertexAttribArray(loc);
-            glVertexAttribPointer(loc, s, GL_FLOAT, GL_FALSE, stride * sizeof(float),
-                                  reinterpret_cast<void*>(static_cast<std::size_t>(offset) * sizeof(float)));
+            glVertexAttribPointer(
+                loc, s, GL_FLOAT, GL_FALSE, stride * sizeof(float),
+                reinterpret_cast<void*>(static_cast<std::size_t>(offset) * sizeof(float)));
             offset += s;
             ++loc;
         }
@@ -257,15 +267,19 @@ struct Renderer::Impl {
         glUniform1f(glGetUniformLocation(prog, "u_ambient"), 0.22f);
     }
 
-    void drawSpheres(const std::vector<float>& data, float radius, const View& v, const SceneDesc& scene,
-                     const AABB& b, int w, int h) {
+    void drawSpheres(const std::vector<float>& data, float radius, const View& v,
+                     const SceneDesc& scene, const AABB& b, int w, int h) {
         if (data.empty()) return;
         glUseProgram(sphere_program);
-        glUniformMatrix4fv(glGetUniformLocation(sphere_program, "u_view"), 1, GL_FALSE, v.view.data());
-        glUniformMatrix4fv(glGetUniformLocation(sphere_program, "u_projection"), 1, GL_FALSE, v.projection.data());
+        glUniformMatrix4fv(glGetUniformLocation(sphere_program, "u_view"), 1, GL_FALSE,
+                           v.view.data());
+        glUniformMatrix4fv(glGetUniformLocation(sphere_program, "u_projection"), 1, GL_FALSE,
+                           v.projection.data());
         glUniform1f(glGetUniformLocation(sphere_program, "u_radius"), radius);
-        glUniform1f(glGetUniformLocation(sphere_program, "u_viewport_height"), static_cast<float>(h));
-        glUniform2f(glGetUniformLocation(sphere_program, "u_viewport"), static_cast<float>(w), static_cast<float>(h));
+        glUniform1f(glGetUniformLocation(sphere_program, "u_viewport_height"),
+                    static_cast<float>(h));
+        glUniform2f(glGetUniformLocation(sphere_program, "u_viewport"), static_cast<float>(w),
+                    static_cast<float>(h));
         lights(sphere_program, scene, b, true);
         upload(data);
         attributes({3, 3});
@@ -299,10 +313,14 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     const AABB bounds = drawnBounds(world);
     m.seen.expand(bounds);
     const AABB& frame_bounds = m.seen.empty() ? bounds : m.seen;
-    const Real radius = std::max<Real>(frame_bounds.empty() ? 1.0 : 0.5 * frame_bounds.size().norm(), 0.05);
+    const Real radius =
+        std::max<Real>(frame_bounds.empty() ? 1.0 : 0.5 * frame_bounds.size().norm(), 0.05);
     if (scene.camera) {
-        const Real d = (frame_bounds.empty() ? Vec3(Vec3::Zero()) : Vec3(frame_bounds.center() - scene.camera->eye)).norm();
-        m.last = cameraView(*scene.camera, aspect, std::max<Real>(1e-3, 0.01 * (d + radius)), 10 * (d + radius) + 10);
+        const Real d = (frame_bounds.empty() ? Vec3(Vec3::Zero())
+                                             : Vec3(frame_bounds.center() - scene.camera->eye))
+                           .norm();
+        m.last = cameraView(*scene.camera, aspect, std::max<Real>(1e-3, 0.01 * (d + radius)),
+                            10 * (d + radius) + 10);
     } else {
         m.last = defaultView(frame_bounds, aspect);
     }
@@ -329,10 +347,12 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 n = o.normal.normalized();
             const Vec3 c0 = frame_bounds.empty() ? o.point : frame_bounds.center();
             const Vec3 c = c0 - (c0 - o.point).dot(n) * n;
-            const Vec3 a = (std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)).cross(n).normalized();
+            const Vec3 a =
+                (std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)).cross(n).normalized();
             const Vec3 bb = n.cross(a);
             const Real e = 2 * radius;
-            const Vec3 q[4] = {c - e * a - e * bb, c + e * a - e * bb, c + e * a + e * bb, c - e * a + e * bb};
+            const Vec3 q[4] = {c - e * a - e * bb, c + e * a - e * bb, c + e * a + e * bb,
+                               c - e * a + e * bb};
             for (int i : {0, 1, 2, 0, 2, 3}) tris.add(toF(q[i]), toF(n), kPlaneColor);
             continue;
         }
@@ -342,16 +362,21 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 fc = (o.vertices[t[0]] + o.vertices[t[1]] + o.vertices[t[2]]) / 3.0;
             // A tank (`box ... inside`) holds what the picture is about: its walls that
             // face the camera are left out, so one looks into it (cutaway).
-            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0) continue;
+            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0)
+                continue;
             // Flat faces on a box (its corner normals would round it); smooth elsewhere.
-            const Vec3 fn = (o.vertices[t[1]] - o.vertices[t[0]]).cross(o.vertices[t[2]] - o.vertices[t[0]]).normalized();
+            const Vec3 fn = (o.vertices[t[1]] - o.vertices[t[0]])
+                                .cross(o.vertices[t[2]] - o.vertices[t[0]])
+                                .normalized();
             for (Index i : t)
-                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i], kObstacleColor);
+                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i],
+                         kObstacleColor);
         }
     }
     float max_cloth_speed = 0;
     for (const auto& c : world.cloths())
-        for (const auto& u : c.cloth().velocities()) max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
+        for (const auto& u : c.cloth().velocities())
+            max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
     const bool velocity = s.cloth_color == ClothColor::Velocity && !world.cloths().empty();
     Batch pins;
     float pin_radius = 0;
@@ -362,7 +387,9 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         for (const auto& t : c.cloth().triangles())
             for (Index i : t) {
                 const Eigen::Vector3f col =
-                    velocity ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f) : kClothColor;
+                    velocity
+                        ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
+                        : kClothColor;
                 tris.add(toF(x[i]), m.normals[i], col);
             }
         // Pinned vertices: spheres of a little more than half the mean edge.
@@ -372,12 +399,14 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         pin_radius = std::max(pin_radius, static_cast<float>(std::max(0.6 * edge, 0.004 * radius)));
         for (Index p : c.cloth().pinned()) {
             const Eigen::Vector3f q = toF(x[p]);
-            pins.data.insert(pins.data.end(), {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
+            pins.data.insert(pins.data.end(),
+                             {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
         }
     }
     if (!tris.data.empty()) {
         glUseProgram(m.mesh_program);
-        glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE, vp.data());
+        glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE,
+                           vp.data());
         const Eigen::Vector3f eye = toF(v.eye);
         glUniform3fv(glGetUniformLocation(m.mesh_program, "u_eye"), 1, eye.data());
         glUniform1f(glGetUniformLocation(m.mesh_program, "u_shininess"), 24.0f);
@@ -398,9 +427,15 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         std::vector<float> value(n);
         for (Index i = 0; i < n; ++i) {
             switch (s.particle_color) {
-                case ParticleColor::Speed: value[i] = float(fl.velocities()[i].norm()); break;
-                case ParticleColor::Density: value[i] = float(fl.densities()[i]); break;
-                case ParticleColor::Pressure: value[i] = float(fl.pressures()[i]); break;
+                case ParticleColor::Speed:
+                    value[i] = float(fl.velocities()[i].norm());
+                    break;
+                case ParticleColor::Density:
+                    value[i] = float(fl.densities()[i]);
+                    break;
+                case ParticleColor::Pressure:
+                    value[i] = float(fl.pressures()[i]);
+                    break;
             }
         }
         const auto [mn, mx] = std::minmax_element(value.begin(), value.end());
@@ -421,9 +456,15 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         for (Index i = 0; i < n; ++i) {
             float val = 0;
             switch (s.particle_color) {
-                case ParticleColor::Speed: val = float(fl.velocities()[i].norm()); break;
-                case ParticleColor::Density: val = float(fl.densities()[i]); break;
-                case ParticleColor::Pressure: val = float(fl.pressures()[i]); break;
+                case ParticleColor::Speed:
+                    val = float(fl.velocities()[i].norm());
+                    break;
+                case ParticleColor::Density:
+                    val = float(fl.densities()[i]);
+                    break;
+                case ParticleColor::Pressure:
+                    val = float(fl.pressures()[i]);
+                    break;
             }
             const Eigen::Vector3f col = ramp(hi > lo ? (val - lo) / (hi - lo) : 0.0f);
             const Eigen::Vector3f q = toF(fl.positions()[i]);
@@ -438,10 +479,11 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     // ---- legend: a colour bar with its range, for the modes that colour by value
     const bool legend_particles = any_particles;
     if (s.legend && (velocity || legend_particles)) {
-        const char* what = legend_particles ? (s.particle_color == ParticleColor::Speed     ? "speed m/s"
-                                               : s.particle_color == ParticleColor::Density ? "density kg/m3"
-                                                                                            : "pressure Pa")
-                                            : "cloth speed m/s";
+        const char* what = legend_particles
+                               ? (s.particle_color == ParticleColor::Speed     ? "speed m/s"
+                                  : s.particle_color == ParticleColor::Density ? "density kg/m3"
+                                                                               : "pressure Pa")
+                               : "cloth speed m/s";
         const float a = legend_particles ? lo : 0.0f, b = legend_particles ? hi : max_cloth_speed;
         std::vector<float> quads;
         drawLegend(quads, w, h, what, a, b, [](float t) { return ramp(t); });
@@ -471,7 +513,8 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
             for (int k = 0; k < 3; ++k)
-                img.rgb[3 * (static_cast<std::size_t>(y) * w + x) + k] = rgba[4 * (static_cast<std::size_t>(h - 1 - y) * w + x) + k];
+                img.rgb[3 * (static_cast<std::size_t>(y) * w + x) + k] =
+                    rgba[4 * (static_cast<std::size_t>(h - 1 - y) * w + x) + k];
     return img;
 }
 

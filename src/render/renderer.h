@@ -31,7 +31,9 @@ namespace tomato::render {
 struct Image {
     int width = 0, height = 0;
     std::vector<std::uint8_t> rgb;  // width * height * 3
-    const std::uint8_t* pixel(int x, int y) const { return &rgb[3 * (static_cast<std::size_t>(y) * width + x)]; }
+    const std::uint8_t* pixel(int x, int y) const {
+        return &rgb[3 * (static_cast<std::size_t>(y) * width + x)];
+    }
     bool operator==(const Image&) const = default;
 };
 
@@ -62,7 +64,7 @@ struct RenderSettings {
 };
 
 class Renderer {
-public:
+  public:
     // Creates the off-screen context and compiles the shaders; throws GlUnavailableError.
     explicit Renderer(GlBackend backend = GlBackend::Auto);
     ~Renderer();
@@ -77,7 +79,7 @@ public:
     GlBackend backend() const;
     std::string rendererName() const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
