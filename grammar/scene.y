@@ -145,6 +145,7 @@ using tomato::Vec3;
 %token <std::string> PNG "png"
 %token <std::string> RIB "rib"
 %token <std::string> PARTICLES "particles"
+%token <std::string> TEXTURE "texture"
 %token <std::string> SURFACE "surface"
 %token <std::string> RESOLUTION "resolution"
 %token <std::string> VISIBILITY "visibility"
@@ -211,6 +212,7 @@ cloth_stmt:
   | "size" num num              { if (KEY(C, "size", @1)) { C.size_x = $2; C.size_y = $3; } }
   | "center" vec3               { if (KEY(C, "center", @1)) C.center = $2; }
   | "mesh" STRING               { if (KEY(C, "mesh", @1)) { C.shape = tomato::ClothShape::Mesh; C.mesh = $2; } }
+  | "texture" STRING            { if (KEY(C, "texture", @1)) C.texture = $2; }
   | "scale" num                 { if (KEY(C, "scale", @1)) C.scale = $2; }
   | "translate" vec3            { if (KEY(C, "translate", @1)) C.translate = $2; }
   | "mass" num                  { if (KEY(C, "mass", @1)) C.material.mass = $2; }
@@ -313,6 +315,7 @@ obstacle_stmt:
   | "center" vec3               { if (KEY(O, "center", @1)) O.center = $2; }
   | "radius" num                { if (KEY(O, "radius", @1)) O.radius = $2; }
   | "maps" STRING               { if (KEY(O, "maps", @1)) O.friction_map = $2; }
+  | "texture" STRING            { if (KEY(O, "texture", @1)) O.texture = $2; }
   | "height_map" STRING         { if (KEY(O, "height_map", @1)) O.height_map = $2; }
   | "friction" num              { if (KEY(O, "friction", @1)) { O.static_friction = $2; O.dynamic_friction = $2; } }
   | "friction" num num          { if (KEY(O, "friction", @1)) { O.static_friction = $2; O.dynamic_friction = $3; } }
@@ -449,6 +452,7 @@ kw:
   | "png" { $$ = std::move($1); }
   | "rib" { $$ = std::move($1); }
   | "particles" { $$ = std::move($1); }
+  | "texture" { $$ = std::move($1); }
   | "surface" { $$ = std::move($1); }
   | "resolution" { $$ = std::move($1); }
   | "visibility" { $$ = std::move($1); }
@@ -538,6 +542,7 @@ int keywordToken(std::string_view word) {
         {"png", SceneParser::token::TOK_PNG},
         {"rib", SceneParser::token::TOK_RIB},
         {"particles", SceneParser::token::TOK_PARTICLES},
+        {"texture", SceneParser::token::TOK_TEXTURE},
         {"surface", SceneParser::token::TOK_SURFACE},
         {"resolution", SceneParser::token::TOK_RESOLUTION},
         {"visibility", SceneParser::token::TOK_VISIBILITY}

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <set>
 
 #include "render/renderer.h"
 #include "scene/scene_parser.h"
@@ -263,4 +264,55 @@ TEST(RenderFrames, TheSceneCameraIsUsed) {
     EXPECT_NEAR(px, kW / 2.0, 1e-3);
     EXPECT_NEAR(py, kH / 2.0, 1e-3);
     EXPECT_EQ(fresh.lastView().eye, Vec3(0, 1, 3));
+}
+
+// `texture "file.png"` on a grid cloth: the image is drawn over the grid, so a checker
+// gives many more colours than the plain cloth, and a texture libpng cannot read is an
+// InputError.
+TEST(RenderFrames, ATextureIsDrawnOnTheCloth) {
+    const std::string dir = ::testing::TempDir();
+    Image checker;
+    checker.width = checker.height = 8;
+    checker.rgb.resize(8 * 8 * 3);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x)
+            for (int k = 0; k < 3; ++k) checker.rgb[3 * (y * 8 + x) + k] = ((x + y) % 2) ? 240 : (k == 2 ? 200 : 20);
+    const std::string tex = dir + "/tomato_checker.png";
+    {
+        const auto png = encodePng(checker);
+        std::ofstream(tex, std::ios::binary)
+            .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    }
+    const std::string text = "scene \"t\" { camera { eye 0 1 2 target 0 1 0 }\n"
+                             "  cloth \"c\" { grid 8 8 size 0.8 0.8 center 0 1 0 TEX }\n}\n";
+    auto sceneWith = [&](const std::string& tex_stmt) {
+        std::string t = text;
+        t.replace(t.find("TEX"), 3, tex_stmt);
+        return parseSceneString(t);
+    };
+    // Face the camera: the grid lies in XZ, the camera looks along -z.
+    SceneDesc plain_desc = sceneWith(""), tex_desc = sceneWith("texture \"" + tex + "\"");
+    plain_desc.camera->eye = tex_desc.camera->eye = Vec3(0, 2.5, 0.001);
+    World plain(plain_desc), textured(tex_desc);
+    Renderer r;
+    const Image a = r.render(plain, small());
+    const Image b = r.render(textured, small());
+    keep(b, "texture");
+    auto colours = [](const Image& img) {
+        std::set<int> c;
+        for (int i = 0; i < img.width * img.height; ++i)
+            c.insert((img.rgb[3 * i] / 32) * 64 + (img.rgb[3 * i + 1] / 32) * 8 + img.rgb[3 * i + 2] / 32);
+        return c.size();
+    };
+    EXPECT_FALSE(a == b);
+    EXPECT_GT(colours(b), colours(a) + 2);
+    // The blue-ish dark squares show: some pixel is much bluer than red.
+    bool blue = false;
+    for (int i = 0; i < b.width * b.height; ++i) blue = blue || (b.rgb[3 * i + 2] > b.rgb[3 * i] + 60);
+    EXPECT_TRUE(blue);
+
+    std::ofstream(dir + "/tomato_not_a.png") << "not a png";
+    const SceneDesc bad = sceneWith("texture \"" + dir + "/tomato_not_a.png\"");
+    Renderer r2;
+    EXPECT_THROW(r2.loadTextures(bad), InputError);
 }

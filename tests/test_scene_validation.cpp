@@ -198,6 +198,17 @@ TEST(SceneValidationOutput, PngAndItsColourModesAreAccepted) {
     EXPECT_THAT(ds[0].message, HasSubstr("velocity"));
 }
 
+TEST(SceneValidationFiles, AMissingTextureNamesTheObjectAndTheKeyword) {
+    const auto ds = errorsOf("scene \"t\" {\n  cloth \"hanky\" { grid 4 4 texture \"nothere.png\" }\n"
+                             "  obstacle \"floor\" { plane texture \"nothere.png\" }\n}\n");
+    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    EXPECT_EQ(ds[0].where.line, 2);
+    EXPECT_THAT(ds[0].message, HasSubstr("cloth \"hanky\": texture file 'nothere.png' not found"));
+    EXPECT_EQ(ds[1].where.line, 3);
+    EXPECT_THAT(ds[1].message, HasSubstr("obstacle \"floor\": texture file 'nothere.png' not found"));
+    EXPECT_TRUE(errorsOf("scene \"t\" { cloth \"c\" { grid 4 4 texture \"" + kMap + "\" } }").empty());
+}
+
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
     const auto ds =
         errorsOf("scene \"u\" {\n  output { ply surface resolution 0.01 visibility off }\n}\n");

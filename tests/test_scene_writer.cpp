@@ -152,6 +152,8 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
     s.output.png = true;
     s.output.png_width = 1;
     s.output.png_height = 16384;
+    s.cloths[0].texture = kRoot + "/tests/data/scenes/maps/friction.png";
+    s.obstacles[0].texture = kRoot + "/tests/data/scenes/maps/friction.png";
     s.output.cloth_color = ClothColor::Velocity;
     s.output.particle_color = ParticleColor::Pressure;
     s.output.visibility = false;

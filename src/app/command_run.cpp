@@ -130,6 +130,7 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
         }
         try {
             renderer = std::make_unique<render::Renderer>(backend);
+            renderer->loadTextures(scene);
         } catch (const InputError& e) {
             err << e.what() << '\n';
             return kBadInput;

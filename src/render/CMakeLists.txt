@@ -8,6 +8,7 @@ find_package(PNG REQUIRED)
 file(GLOB shader_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert
      ${PROJECT_SOURCE_DIR}/shaders/*.frag)
 list(SORT shader_files)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${shader_files})
 set(shader_cpp "// Generated from shaders/ by src/render/CMakeLists.txt; do not edit.\n")
 string(APPEND shader_cpp "#include \"render/shader_sources.h\"\nnamespace tomato::render {\n")
 string(APPEND shader_cpp "const char* shaderSource(std::string_view name) {\n")

@@ -5,7 +5,13 @@
 // call added to src/render must be added here too, or it fails under --gl osmesa
 // (tests/test_render_frames.cpp renders through both backends).
 #define TOMATO_GL_FUNCTIONS(X)          \
+    X(glActiveTexture)                  \
     X(glAttachShader)                   \
+    X(glBindTexture)                    \
+    X(glGenTextures)                    \
+    X(glGenerateMipmap)                 \
+    X(glTexImage2D)                     \
+    X(glTexParameteri)                  \
     X(glBindBuffer)                     \
     X(glBindFramebuffer)                \
     X(glBindRenderbuffer)               \

@@ -4,6 +4,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <stdexcept>
 
@@ -101,14 +102,25 @@ GLuint program(const char* vs, const char* fs) {
     return p;
 }
 
-// Interleaved vertex data of one draw: position, normal, colour (9 floats), or for
-// points and overlays a prefix of that.
+// Interleaved vertex data of one draw of triangles: position, normal, colour, uv
+// (11 floats), and the texture it samples (0: none).
 struct Batch {
     std::vector<float> data;
-    void add(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
-        data.insert(data.end(), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z()});
+    GLuint texture = 0;
+    void add(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+             const Eigen::Vector2f& uv = Eigen::Vector2f::Zero()) {
+        data.insert(data.end(), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z(), uv.x(), uv.y()});
     }
 };
+
+// Texture coordinates where a surface has none of its own: the two world axes across
+// the face's dominant normal axis, one image per metre.
+Eigen::Vector2f planarUv(const Vec3& p, const Vec3& n) {
+    const Vec3 a = n.cwiseAbs();
+    if (a.x() >= a.y() && a.x() >= a.z()) return Eigen::Vector2f(float(p.z()), float(p.y()));
+    if (a.y() >= a.z()) return Eigen::Vector2f(float(p.x()), float(p.z()));
+    return Eigen::Vector2f(float(p.x()), float(p.y()));
+}
 
 // Per-vertex normals: the area-weighted sum of the adjacent faces' normals (the cross
 // product's length is twice the area).
@@ -183,6 +195,36 @@ struct Renderer::Impl {
     GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, fbo = 0, color = 0;
     int fbo_w = 0, fbo_h = 0, fbo_samples = -1;
     AABB seen;  // the union of the drawn bounds so far (default view)
+    std::map<std::string, GLuint> textures;  // by resolved path, loaded once
+
+    // The scene's `texture` file as a mipmapped, repeating GL texture. The validation
+    // checked that the file exists; one libpng cannot read is an InputError.
+    GLuint texture(const std::string& path) {
+        if (auto it = textures.find(path); it != textures.end()) return it->second;
+        png_image img{};
+        img.version = PNG_IMAGE_VERSION;
+        if (!png_image_begin_read_from_file(&img, path.c_str()))
+            throw InputError("texture '" + path + "' is not a PNG libpng can read (" + img.message + ")");
+        img.format = PNG_FORMAT_RGBA;
+        std::vector<std::uint8_t> px(PNG_IMAGE_SIZE(img));
+        if (!png_image_finish_read(&img, nullptr, px.data(), 0, nullptr)) {
+            png_image_free(&img);
+            throw InputError("texture '" + path + "' could not be decoded (" + img.message + ")");
+        }
+        GLuint t = 0;
+        glGenTextures(1, &t);
+        glBindTexture(GL_TEXTURE_2D, t);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(img.width), static_cast<GLsizei>(img.height), 0,
+                     GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+        glGenerateMipmap(GL_TEXTURE_2D);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        textures.emplace(path, t);
+        return t;
+    }
     View last;
     std::vector<Eigen::Vector3f> normals;
 
@@ -231,7 +273,7 @@ struct Renderer::Impl {
         int stride = 0;
         for (int s : sizes) stride += s;
         int offset = 0, loc = 0;
-        for (int l = 0; l < 3; ++l) glDisableVertexAttribArray(l);
+        for (int l = 0; l < 4; ++l) glDisableVertexAttribArray(l);
         for (int s : sizes) {
             glEnableVertexAttribArray(loc);
             glVertexAttribPointer(
@@ -300,6 +342,13 @@ Renderer::Renderer(GlBackend backend) : impl_(std::make_unique<Impl>()) {
 Renderer::~Renderer() = default;  // the context's destruction frees every GL object
 
 const View& Renderer::lastView() const { return impl_->last; }
+
+void Renderer::loadTextures(const SceneDesc& scene) {
+    for (const auto& c : scene.cloths)
+        if (!c.texture.empty()) impl_->texture(resolveScenePath(scene, c.texture));
+    for (const auto& o : scene.obstacles)
+        if (!o.texture.empty()) impl_->texture(resolveScenePath(scene, o.texture));
+}
 GlBackend Renderer::backend() const { return impl_->context->backend(); }
 std::string Renderer::rendererName() const { return impl_->context->rendererName(); }
 
@@ -338,22 +387,29 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     glDisable(GL_CULL_FACE);  // cloths are seen from both sides
     glBindVertexArray(m.vao);
 
-    // ---- triangles: obstacles, planes, cloths
-    Batch tris;
+    // ---- triangles: obstacles, planes, cloths; one draw per object (its texture)
+    std::vector<Batch> draws;
+    auto textureOf = [&](const std::string& file) -> GLuint {
+        return file.empty() ? 0 : m.texture(resolveScenePath(scene, file));
+    };
     for (const auto& o : world.obstacles()) {
+        draws.emplace_back();
+        Batch& tris = draws.back();
+        for (const auto& d : scene.obstacles)
+            if (d.name == o.name) tris.texture = textureOf(d.texture);
+        const Eigen::Vector3f tint = tris.texture ? Eigen::Vector3f(1, 1, 1) : kObstacleColor;
         if (o.shape == ObstacleShape::Plane) {
             // A plane is unbounded: a square of twice the scene's size about the point
             // of the plane nearest the scene's centre.
             const Vec3 n = o.normal.normalized();
             const Vec3 c0 = frame_bounds.empty() ? o.point : frame_bounds.center();
             const Vec3 c = c0 - (c0 - o.point).dot(n) * n;
-            const Vec3 a =
-                (std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)).cross(n).normalized();
+            const Vec3 a = (std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)).cross(n).normalized();
             const Vec3 bb = n.cross(a);
             const Real e = 2 * radius;
-            const Vec3 q[4] = {c - e * a - e * bb, c + e * a - e * bb, c + e * a + e * bb,
-                               c - e * a + e * bb};
-            for (int i : {0, 1, 2, 0, 2, 3}) tris.add(toF(q[i]), toF(n), kPlaneColor);
+            const Vec3 q[4] = {c - e * a - e * bb, c + e * a - e * bb, c + e * a + e * bb, c - e * a + e * bb};
+            for (int i : {0, 1, 2, 0, 2, 3})
+                tris.add(toF(q[i]), toF(n), tris.texture ? tint : kPlaneColor, planarUv(q[i], n));
             continue;
         }
         vertexNormals(o.vertices, o.triangles, m.normals);
@@ -362,36 +418,46 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 fc = (o.vertices[t[0]] + o.vertices[t[1]] + o.vertices[t[2]]) / 3.0;
             // A tank (`box ... inside`) holds what the picture is about: its walls that
             // face the camera are left out, so one looks into it (cutaway).
-            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0)
-                continue;
+            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0) continue;
             // Flat faces on a box (its corner normals would round it); smooth elsewhere.
-            const Vec3 fn = (o.vertices[t[1]] - o.vertices[t[0]])
-                                .cross(o.vertices[t[2]] - o.vertices[t[0]])
-                                .normalized();
+            const Vec3 fn =
+                (o.vertices[t[1]] - o.vertices[t[0]]).cross(o.vertices[t[2]] - o.vertices[t[0]]).normalized();
             for (Index i : t)
-                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i],
-                         kObstacleColor);
+                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i], tint,
+                         planarUv(o.vertices[i], fn));
         }
     }
     float max_cloth_speed = 0;
     for (const auto& c : world.cloths())
-        for (const auto& u : c.cloth().velocities())
-            max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
+        for (const auto& u : c.cloth().velocities()) max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
     const bool velocity = s.cloth_color == ClothColor::Velocity && !world.cloths().empty();
     Batch pins;
     float pin_radius = 0;
     for (const auto& c : world.cloths()) {
+        draws.emplace_back();
+        Batch& tris = draws.back();
+        // The velocity mode shows data: it replaces the texture.
+        if (!velocity)
+            for (const auto& d : scene.cloths)
+                if (d.name == c.name()) tris.texture = textureOf(d.texture);
         const auto& x = c.cloth().positions();
         const auto& u = c.cloth().velocities();
+        const auto& mesh = c.cloth().mesh();
         vertexNormals(x, c.cloth().triangles(), m.normals);
-        for (const auto& t : c.cloth().triangles())
+        for (const auto& t : c.cloth().triangles()) {
+            const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
             for (Index i : t) {
                 const Eigen::Vector3f col =
-                    velocity
-                        ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
-                        : kClothColor;
-                tris.add(toF(x[i]), m.normals[i], col);
+                    velocity ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
+                             : (tris.texture ? Eigen::Vector3f(1, 1, 1) : kClothColor);
+                // A grid carries the whole image once, from its first vertex to its last.
+                const Eigen::Vector2f uv =
+                    mesh.isGrid() ? Eigen::Vector2f(float(i % mesh.grid_nx) / float(mesh.grid_nx - 1),
+                                                    float(i / mesh.grid_nx) / float(mesh.grid_ny - 1))
+                                  : planarUv(mesh.rest[i], fn);
+                tris.add(toF(x[i]), m.normals[i], col, uv);
             }
+        }
         // Pinned vertices: spheres of a little more than half the mean edge.
         double edge = 0;
         for (const auto& t : c.cloth().triangles()) edge += (x[t[1]] - x[t[0]]).norm();
@@ -399,21 +465,24 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         pin_radius = std::max(pin_radius, static_cast<float>(std::max(0.6 * edge, 0.004 * radius)));
         for (Index p : c.cloth().pinned()) {
             const Eigen::Vector3f q = toF(x[p]);
-            pins.data.insert(pins.data.end(),
-                             {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
+            pins.data.insert(pins.data.end(), {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
         }
     }
-    if (!tris.data.empty()) {
-        glUseProgram(m.mesh_program);
-        glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE,
-                           vp.data());
-        const Eigen::Vector3f eye = toF(v.eye);
-        glUniform3fv(glGetUniformLocation(m.mesh_program, "u_eye"), 1, eye.data());
-        glUniform1f(glGetUniformLocation(m.mesh_program, "u_shininess"), 24.0f);
-        m.lights(m.mesh_program, scene, frame_bounds, false);
+    glUseProgram(m.mesh_program);
+    glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE, vp.data());
+    const Eigen::Vector3f eye = toF(v.eye);
+    glUniform3fv(glGetUniformLocation(m.mesh_program, "u_eye"), 1, eye.data());
+    glUniform1f(glGetUniformLocation(m.mesh_program, "u_shininess"), 24.0f);
+    glUniform1i(glGetUniformLocation(m.mesh_program, "u_texture"), 0);
+    m.lights(m.mesh_program, scene, frame_bounds, false);
+    glActiveTexture(GL_TEXTURE0);
+    for (const Batch& tris : draws) {
+        if (tris.data.empty()) continue;
+        glUniform1i(glGetUniformLocation(m.mesh_program, "u_textured"), tris.texture ? 1 : 0);
+        glBindTexture(GL_TEXTURE_2D, tris.texture);
         m.upload(tris.data);
-        m.attributes({3, 3, 3});
-        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(tris.data.size() / 9));
+        m.attributes({3, 3, 3, 2});
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(tris.data.size() / 11));
     }
     m.drawSpheres(pins.data, pin_radius, v, scene, frame_bounds, w, h);
 

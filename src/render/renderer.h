@@ -75,6 +75,9 @@ class Renderer {
     // the union of the bounds of every frame this renderer drew so far: it widens when
     // something leaves the picture and never narrows, so a video does not pump.
     Image render(const World& world, const RenderSettings& settings);
+    // Loads every texture the scene names, so that a file libpng cannot read is an
+    // InputError before a run writes anything (render() loads them too, lazily).
+    void loadTextures(const SceneDesc& scene);
     const View& lastView() const;
     GlBackend backend() const;
     std::string rendererName() const;

@@ -51,6 +51,9 @@ struct ClothDesc {
     PinMode pin_mode = PinMode::None;
     std::vector<int> pins;  // vertex indices when pin_mode == Indices
     cloth::IntegratorSettings integrator;
+    // A PNG drawn on the cloth in PNG frames (grid UVs: the whole image over the grid),
+    // resolved like `mesh`; empty: the plain colour.
+    std::string texture;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;
@@ -101,6 +104,7 @@ struct ObstacleDesc {
     std::string friction_map;  // "maps": PNG of per-texel friction (thesis 6.4)
     std::string height_map;    // PNG height map (thesis 6.5)
     Real static_friction = 0, dynamic_friction = 0;
+    std::string texture;  // PNG drawn in PNG frames, one image per metre (planar mapping)
     Provenance where;
     bool operator==(const ObstacleDesc&) const = default;
 };

@@ -72,6 +72,7 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
         f.positive("scale", "scale", c.scale);
         f.finite("translate", "translate", c.translate);
     }
+    if (!c.texture.empty()) f.fileExists(scene, "cloth \"" + c.name + "\"", "texture", "texture", c.texture);
     const auto& m = c.material;
     f.positive("mass", "mass", m.mass);
     f.positive("stretch", "stretch", m.stretch);
@@ -179,6 +180,7 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
             break;
     }
     if (!o.friction_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "maps", "friction map", o.friction_map);
+    if (!o.texture.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "texture", "texture", o.texture);
     if (!o.height_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "height_map", "height map", o.height_map);
     f.nonNegative("friction", "static friction", o.static_friction);
     f.nonNegative("friction", "dynamic friction", o.dynamic_friction);

@@ -45,6 +45,7 @@ void writeCloth(std::ostringstream& o, const ClothDesc& c) {
         o << "    mesh " << quoteString(c.mesh) << " scale " << num(c.scale) << " translate "
           << vec(c.translate) << "\n";
     }
+    if (!c.texture.empty()) o << "    texture " << quoteString(c.texture) << "\n";
     const auto& m = c.material;
     o << "    mass " << num(m.mass) << " stretch " << num(m.stretch) << " shear " << num(m.shear)
       << " bend " << num(m.bend) << "\n";
@@ -124,6 +125,7 @@ void writeObstacle(std::ostringstream& o, const ObstacleDesc& b) {
     }
     o << "\n";
     if (!b.friction_map.empty()) o << "    maps " << quoteString(b.friction_map) << "\n";
+    if (!b.texture.empty()) o << "    texture " << quoteString(b.texture) << "\n";
     if (!b.height_map.empty()) o << "    height_map " << quoteString(b.height_map) << "\n";
     // Friction, maps and height maps are not honoured by this build (scene_validation.h):
     // written only when set, so a scene without them stays valid once written.
