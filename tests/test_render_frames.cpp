@@ -276,15 +276,18 @@ TEST(RenderFrames, ATextureIsDrawnOnTheCloth) {
     checker.rgb.resize(8 * 8 * 3);
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x)
-            for (int k = 0; k < 3; ++k) checker.rgb[3 * (y * 8 + x) + k] = ((x + y) % 2) ? 240 : (k == 2 ? 200 : 20);
+            for (int k = 0; k < 3; ++k)
+                checker.rgb[3 * (y * 8 + x) + k] = ((x + y) % 2) ? 240 : (k == 2 ? 200 : 20);
     const std::string tex = dir + "/tomato_checker.png";
     {
         const auto png = encodePng(checker);
         std::ofstream(tex, std::ios::binary)
-            .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+            .write(reinterpret_cast<const char*>(png.data()),
+                   static_cast<std::streamsize>(png.size()));
     }
-    const std::string text = "scene \"t\" { camera { eye 0 1 2 target 0 1 0 }\n"
-                             "  cloth \"c\" { grid 8 8 size 0.8 0.8 center 0 1 0 TEX }\n}\n";
+    const std::string text =
+        "scene \"t\" { camera { eye 0 1 2 target 0 1 0 }\n"
+        "  cloth \"c\" { grid 8 8 size 0.8 0.8 center 0 1 0 TEX }\n}\n";
     auto sceneWith = [&](const std::string& tex_stmt) {
         std::string t = text;
         t.replace(t.find("TEX"), 3, tex_stmt);
@@ -301,14 +304,16 @@ TEST(RenderFrames, ATextureIsDrawnOnTheCloth) {
     auto colours = [](const Image& img) {
         std::set<int> c;
         for (int i = 0; i < img.width * img.height; ++i)
-            c.insert((img.rgb[3 * i] / 32) * 64 + (img.rgb[3 * i + 1] / 32) * 8 + img.rgb[3 * i + 2] / 32);
+            c.insert((img.rgb[3 * i] / 32) * 64 + (img.rgb[3 * i + 1] / 32) * 8 +
+                     img.rgb[3 * i + 2] / 32);
         return c.size();
     };
     EXPECT_FALSE(a == b);
     EXPECT_GT(colours(b), colours(a) + 2);
     // The blue-ish dark squares show: some pixel is much bluer than red.
     bool blue = false;
-    for (int i = 0; i < b.width * b.height; ++i) blue = blue || (b.rgb[3 * i + 2] > b.rgb[3 * i] + 60);
+    for (int i = 0; i < b.width * b.height; ++i)
+        blue = blue || (b.rgb[3 * i + 2] > b.rgb[3 * i] + 60);
     EXPECT_TRUE(blue);
 
     std::ofstream(dir + "/tomato_not_a.png") << "not a png";

@@ -58,6 +58,9 @@ class EglContext final : public GlContext {
         eglTerminate(display_);
     }
     GlBackend backend() const override { return GlBackend::Egl; }
+    void makeCurrent() override {
+        eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);
+    }
 
   private:
     EGLDisplay display_;
@@ -176,6 +179,8 @@ class OsMesaContextHolder final : public GlContext {
         dlclose(lib_);
     }
     GlBackend backend() const override { return GlBackend::OsMesa; }
+    void makeCurrent() override { make_current(ctx_, buffer.data(), kGlUnsignedByte, 16, 16); }
+    MakeCurrentFn make_current = nullptr;
     std::vector<unsigned char> buffer;  // the small colour buffer OSMesa insists on
     SavedDispatch saved;
 
@@ -222,6 +227,7 @@ std::unique_ptr<GlContext> createOsMesa(std::string& why) {
     }
     auto holder = std::make_unique<OsMesaContextHolder>(lib, c, destroy);
     holder->buffer.assign(4 * 16 * 16, 0);
+    holder->make_current = make_current;
     if (!make_current(c, holder->buffer.data(), kGlUnsignedByte, 16, 16)) {
         why = "OSMesaMakeCurrent failed";
         return nullptr;

@@ -27,6 +27,10 @@ class GlContext {
   public:
     virtual ~GlContext() = default;
     virtual GlBackend backend() const = 0;
+    // Makes this context current on the calling thread again (another renderer's may
+    // have been made current since). While an OSMesa context lives, libepoxy's dispatch
+    // points at OSMesa, so an EGL and an OSMesa renderer must not be used side by side.
+    virtual void makeCurrent() = 0;
     // The GL_RENDERER string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
     std::string rendererName() const;
 

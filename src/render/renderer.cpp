@@ -4,8 +4,8 @@
 #include <png.h>
 
 #include <algorithm>
-#include <map>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "render/legend_font.h"
@@ -109,7 +109,8 @@ struct Batch {
     GLuint texture = 0;
     void add(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
              const Eigen::Vector2f& uv = Eigen::Vector2f::Zero()) {
-        data.insert(data.end(), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z(), uv.x(), uv.y()});
+        data.insert(data.end(), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z(),
+                                 uv.x(), uv.y()});
     }
 };
 
@@ -194,7 +195,7 @@ struct Renderer::Impl {
     GLuint vao = 0, vbo = 0;
     GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, fbo = 0, color = 0;
     int fbo_w = 0, fbo_h = 0, fbo_samples = -1;
-    AABB seen;  // the union of the drawn bounds so far (default view)
+    AABB seen;                               // the union of the drawn bounds so far (default view)
     std::map<std::string, GLuint> textures;  // by resolved path, loaded once
 
     // The scene's `texture` file as a mipmapped, repeating GL texture. The validation
@@ -204,7 +205,8 @@ struct Renderer::Impl {
         png_image img{};
         img.version = PNG_IMAGE_VERSION;
         if (!png_image_begin_read_from_file(&img, path.c_str()))
-            throw InputError("texture '" + path + "' is not a PNG libpng can read (" + img.message + ")");
+            throw InputError("texture '" + path + "' is not a PNG libpng can read (" + img.message +
+                             ")");
         img.format = PNG_FORMAT_RGBA;
         std::vector<std::uint8_t> px(PNG_IMAGE_SIZE(img));
         if (!png_image_finish_read(&img, nullptr, px.data(), 0, nullptr)) {
@@ -215,8 +217,8 @@ struct Renderer::Impl {
         glGenTextures(1, &t);
         glBindTexture(GL_TEXTURE_2D, t);
         glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(img.width), static_cast<GLsizei>(img.height), 0,
-                     GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(img.width),
+                     static_cast<GLsizei>(img.height), 0, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
         glGenerateMipmap(GL_TEXTURE_2D);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -344,6 +346,7 @@ Renderer::~Renderer() = default;  // the context's destruction frees every GL ob
 const View& Renderer::lastView() const { return impl_->last; }
 
 void Renderer::loadTextures(const SceneDesc& scene) {
+    impl_->context->makeCurrent();
     for (const auto& c : scene.cloths)
         if (!c.texture.empty()) impl_->texture(resolveScenePath(scene, c.texture));
     for (const auto& o : scene.obstacles)
@@ -354,6 +357,7 @@ std::string Renderer::rendererName() const { return impl_->context->rendererName
 
 Image Renderer::render(const World& world, const RenderSettings& s) {
     Impl& m = *impl_;
+    m.context->makeCurrent();
     const SceneDesc& scene = world.scene();
     const int w = s.width, h = s.height;
     const Real aspect = static_cast<Real>(w) / h;
@@ -404,10 +408,12 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 n = o.normal.normalized();
             const Vec3 c0 = frame_bounds.empty() ? o.point : frame_bounds.center();
             const Vec3 c = c0 - (c0 - o.point).dot(n) * n;
-            const Vec3 a = (std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)).cross(n).normalized();
+            const Vec3 a =
+                (std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)).cross(n).normalized();
             const Vec3 bb = n.cross(a);
             const Real e = 2 * radius;
-            const Vec3 q[4] = {c - e * a - e * bb, c + e * a - e * bb, c + e * a + e * bb, c - e * a + e * bb};
+            const Vec3 q[4] = {c - e * a - e * bb, c + e * a - e * bb, c + e * a + e * bb,
+                               c - e * a + e * bb};
             for (int i : {0, 1, 2, 0, 2, 3})
                 tris.add(toF(q[i]), toF(n), tris.texture ? tint : kPlaneColor, planarUv(q[i], n));
             continue;
@@ -418,18 +424,21 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 fc = (o.vertices[t[0]] + o.vertices[t[1]] + o.vertices[t[2]]) / 3.0;
             // A tank (`box ... inside`) holds what the picture is about: its walls that
             // face the camera are left out, so one looks into it (cutaway).
-            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0) continue;
+            if (o.shape == ObstacleShape::Box && o.inside && (fc - box_center).dot(v.eye - fc) > 0)
+                continue;
             // Flat faces on a box (its corner normals would round it); smooth elsewhere.
-            const Vec3 fn =
-                (o.vertices[t[1]] - o.vertices[t[0]]).cross(o.vertices[t[2]] - o.vertices[t[0]]).normalized();
+            const Vec3 fn = (o.vertices[t[1]] - o.vertices[t[0]])
+                                .cross(o.vertices[t[2]] - o.vertices[t[0]])
+                                .normalized();
             for (Index i : t)
-                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i], tint,
-                         planarUv(o.vertices[i], fn));
+                tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i],
+                         tint, planarUv(o.vertices[i], fn));
         }
     }
     float max_cloth_speed = 0;
     for (const auto& c : world.cloths())
-        for (const auto& u : c.cloth().velocities()) max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
+        for (const auto& u : c.cloth().velocities())
+            max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
     const bool velocity = s.cloth_color == ClothColor::Velocity && !world.cloths().empty();
     Batch pins;
     float pin_radius = 0;
@@ -448,13 +457,15 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
             for (Index i : t) {
                 const Eigen::Vector3f col =
-                    velocity ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
-                             : (tris.texture ? Eigen::Vector3f(1, 1, 1) : kClothColor);
+                    velocity
+                        ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
+                        : (tris.texture ? Eigen::Vector3f(1, 1, 1) : kClothColor);
                 // A grid carries the whole image once, from its first vertex to its last.
                 const Eigen::Vector2f uv =
-                    mesh.isGrid() ? Eigen::Vector2f(float(i % mesh.grid_nx) / float(mesh.grid_nx - 1),
-                                                    float(i / mesh.grid_nx) / float(mesh.grid_ny - 1))
-                                  : planarUv(mesh.rest[i], fn);
+                    mesh.isGrid()
+                        ? Eigen::Vector2f(float(i % mesh.grid_nx) / float(mesh.grid_nx - 1),
+                                          float(i / mesh.grid_nx) / float(mesh.grid_ny - 1))
+                        : planarUv(mesh.rest[i], fn);
                 tris.add(toF(x[i]), m.normals[i], col, uv);
             }
         }
@@ -465,11 +476,13 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         pin_radius = std::max(pin_radius, static_cast<float>(std::max(0.6 * edge, 0.004 * radius)));
         for (Index p : c.cloth().pinned()) {
             const Eigen::Vector3f q = toF(x[p]);
-            pins.data.insert(pins.data.end(), {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
+            pins.data.insert(pins.data.end(),
+                             {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
         }
     }
     glUseProgram(m.mesh_program);
-    glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE, vp.data());
+    glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE,
+                       vp.data());
     const Eigen::Vector3f eye = toF(v.eye);
     glUniform3fv(glGetUniformLocation(m.mesh_program, "u_eye"), 1, eye.data());
     glUniform1f(glGetUniformLocation(m.mesh_program, "u_shininess"), 24.0f);
