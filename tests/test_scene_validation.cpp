@@ -164,8 +164,6 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
     const std::string obstacle = "scene \"u\" { obstacle \"o\" { plane ";  // 33 characters
     const std::string output = "scene \"u\" { output { obj ";              // 25 characters
     const std::vector<Case> cases = {
-        {output + "png } }", 26, "png output"},
-        {output + "png 320 240 } }", 26, "png output"},
         {output + "surface } }", 26, "surface output"},
         {output + "resolution 0.01 } }", 26, "'resolution'"},
         {output + "visibility on } }", 26, "'visibility'"},
@@ -191,6 +189,29 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
 TEST(SceneValidationUnavailable, RibIsAvailable) {
     const auto ds = errorsOf("scene \"u\" { output { obj rib } }");
     EXPECT_TRUE(ds.empty()) << dump(ds);
+}
+
+// PNG frames are rendered (src/render), so png and its colour modes are plain input.
+TEST(SceneValidationOutput, PngAndItsColourModesAreAccepted) {
+    for (const char* text : {"scene \"p\" { output { png } }", "scene \"p\" { output { png 320 240 } }",
+                             "scene \"p\" { output { png color velocity particles density } }",
+                             "scene \"p\" { output { obj color plain particles pressure } }"})
+        EXPECT_TRUE(errorsOf(text).empty()) << text << dump(errorsOf(text));
+    const auto ds = errorsOf("scene \"p\" { output { png color speedy } }");
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("speedy"));
+    EXPECT_THAT(ds[0].message, HasSubstr("velocity"));
+}
+
+TEST(SceneValidationFiles, AMissingTextureNamesTheObjectAndTheKeyword) {
+    const auto ds = errorsOf("scene \"t\" {\n  cloth \"hanky\" { grid 4 4 texture \"nothere.png\" }\n"
+                             "  obstacle \"floor\" { plane texture \"nothere.png\" }\n}\n");
+    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    EXPECT_EQ(ds[0].where.line, 2);
+    EXPECT_THAT(ds[0].message, HasSubstr("cloth \"hanky\": texture file 'nothere.png' not found"));
+    EXPECT_EQ(ds[1].where.line, 3);
+    EXPECT_THAT(ds[1].message, HasSubstr("obstacle \"floor\": texture file 'nothere.png' not found"));
+    EXPECT_TRUE(errorsOf("scene \"t\" { cloth \"c\" { grid 4 4 texture \"" + kMap + "\" } }").empty());
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {

@@ -32,6 +32,9 @@ int runCommandLine(int argc, char** argv) {
     run->add_flag("--rib-caustics", run_opt.rib_caustics,
                   "write the RIB files with the thesis' two-pass caustics (a photon pass, then the beauty pass)");
     run->add_flag("--quiet", run_opt.quiet, "print nothing but errors");
+    run->add_flag("--png", run_opt.png, "also write frame_<frame>.png (at the scene's png size, default 640x480)");
+    run->add_option("--gl", run_opt.gl, "off-screen OpenGL for PNG frames: auto (EGL, then OSMesa), egl, osmesa")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
 
     StudyCommandOptions study_opt;
     bool study_json = false;

@@ -14,6 +14,7 @@
 #include "io/ply_writer.h"
 #include "io/report_writer.h"
 #include "io/rib_writer.h"
+#include "render/renderer.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
 
@@ -67,6 +68,22 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
         for (const auto& f : world.fluids())
             io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(), f.fluid->positions(),
                               f.fluid->velocities(), f.fluid->densities(), f.fluid->pressures());
+}
+
+// Draws the frame and writes frame_<frame>.png; returns the seconds it took.
+double renderFrame(render::Renderer& renderer, const World& world, const std::filesystem::path& dir, int frame) {
+    Stopwatch watch;
+    const OutputDesc& o = world.scene().output;
+    render::RenderSettings rs;
+    rs.width = o.png_width;
+    rs.height = o.png_height;
+    rs.cloth_color = o.cloth_color;
+    rs.particle_color = o.particle_color;
+    const std::vector<std::uint8_t> png = render::encodePng(renderer.render(world, rs));
+    io::writeFileAtomically((dir / frameName("frame_", frame, ".png")).string(), [&](std::ostream& out) {
+        out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    }, true);
+    return watch.seconds();
 }
 
 void fillReport(RunReport& report, const World& world, double wall) {
@@ -133,6 +150,23 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
         return kBadInput;
     }
     const SceneDesc& scene = world->scene();
+    // The OpenGL context too is made before anything is written: without one, --png
+    // cannot be honoured, which is an input error (exit 2) with nothing on disk.
+    std::unique_ptr<render::Renderer> renderer;
+    if (opt.png || scene.output.png) {
+        render::GlBackend backend = render::GlBackend::Auto;
+        if (!render::glBackendByName(opt.gl, backend)) {
+            err << "error: --gl must be auto, egl or osmesa, got '" << opt.gl << "'\n";
+            return kBadInput;
+        }
+        try {
+            renderer = std::make_unique<render::Renderer>(backend);
+            renderer->loadTextures(scene);
+        } catch (const InputError& e) {
+            err << e.what() << '\n';
+            return kBadInput;
+        }
+    }
     const int frames = opt.frames ? std::min(*opt.frames, scene.frameCount()) : scene.frameCount();
 
     const fs::path dir(opt.out_dir);
@@ -146,6 +180,8 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     RibOutput rib;
     rib.on = opt.rib || opt.rib_caustics || scene.output.rib;
     rib.caustics = opt.rib_caustics;
+    // The render stage exists only when frames are drawn, so report.json lists it only then.
+    const std::size_t render_stage = renderer ? world->stages().slot("render") : 0;
     int status = kOk;
     try {
         for (int f = 1; f <= frames; ++f) {
@@ -153,6 +189,10 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
             {
                 ScopedStage stage(world->stages(), output_stage);
                 writeFrame(*world, dir, f, rib);
+            }
+            if (renderer) {
+                ScopedStage stage(world->stages(), render_stage);
+                report.frames.back().render_seconds = renderFrame(*renderer, *world, dir, f);
             }
             if (opt.progress && !opt.quiet) {
                 err << "\r" << scene.name << ": frame " << f << "/" << frames << "  t = " << std::fixed

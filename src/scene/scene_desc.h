@@ -51,6 +51,9 @@ struct ClothDesc {
     PinMode pin_mode = PinMode::None;
     std::vector<int> pins;  // vertex indices when pin_mode == Indices
     cloth::IntegratorSettings integrator;
+    // A PNG drawn on the cloth in PNG frames (grid UVs: the whole image over the grid),
+    // resolved like `mesh`; empty: the plain colour.
+    std::string texture;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;
@@ -101,6 +104,7 @@ struct ObstacleDesc {
     std::string friction_map;  // "maps": PNG of per-texel friction (thesis 6.4)
     std::string height_map;    // PNG height map (thesis 6.5)
     Real static_friction = 0, dynamic_friction = 0;
+    std::string texture;  // PNG drawn in PNG frames, one image per metre (planar mapping)
     Provenance where;
     bool operator==(const ObstacleDesc&) const = default;
 };
@@ -124,11 +128,19 @@ struct LightDesc {
     bool operator==(const LightDesc&) const = default;
 };
 
+// How PNG frames colour cloths: their material colour, or each vertex's speed (the
+// thesis shows a cloth's velocities as colours, fig. 4.4 and 4.5).
+enum class ClothColor { Plain, Velocity };
+// How PNG frames colour fluid particles.
+enum class ParticleColor { Speed, Density, Pressure };
+
 struct OutputDesc {
     bool obj = true;   // cloth_<name>_<frame>.obj
     bool ply = false;  // fluid_<name>_<frame>.ply
     bool png = false;  // frame_<frame>.png
     int png_width = 640, png_height = 480;
+    ClothColor cloth_color = ClothColor::Plain;           // `color plain|velocity`
+    ParticleColor particle_color = ParticleColor::Speed;  // `particles speed|density|pressure`
     bool rib = false;      // frame_<frame>.rib
     bool surface = false;  // surface_<frame>.obj (marching cubes)
     Real surface_resolution = 0.005;  // voxel size, m

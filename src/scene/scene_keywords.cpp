@@ -13,7 +13,7 @@ const std::vector<KeywordBlock>& sceneKeywordBlocks() {
         {"cloth",
          {"grid", "size", "center", "mesh", "scale", "translate", "mass", "stretch", "shear",
           "bend", "damping", "air_friction", "wind", "pin", "integrator", "dt", "filter",
-          "solver", "tol", "max_iter", "on_instability"}},
+          "solver", "tol", "max_iter", "on_instability", "texture"}},
         {"fluid",
          {"block", "sphere", "nozzle", "solver", "rest_density", "stiffness", "near_stiffness",
           "viscosity", "surface_tension", "radius", "dt", "cfl", "min_dt", "xsph",
@@ -24,10 +24,10 @@ const std::vector<KeywordBlock>& sceneKeywordBlocks() {
         {"nozzle", {"at", "direction", "radius", "speed", "from", "to", "spacing"}},
         {"obstacle",
          {"mesh", "scale", "translate", "box", "min", "max", "inside", "plane", "point",
-          "normal", "sphere", "center", "radius", "maps", "height_map", "friction"}},
+          "normal", "sphere", "center", "radius", "maps", "height_map", "friction", "texture"}},
         {"camera", {"eye", "target", "up", "fov"}},
         {"light", {"position", "intensity", "color"}},
-        {"output", {"obj", "ply", "png", "rib", "surface", "resolution", "visibility"}},
+        {"output", {"obj", "ply", "png", "rib", "surface", "resolution", "visibility", "color", "particles"}},
     };
     return blocks;
 }

@@ -72,6 +72,7 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
         f.positive("scale", "scale", c.scale);
         f.finite("translate", "translate", c.translate);
     }
+    if (!c.texture.empty()) f.fileExists(scene, "cloth \"" + c.name + "\"", "texture", "texture", c.texture);
     const auto& m = c.material;
     f.positive("mass", "mass", m.mass);
     f.positive("stretch", "stretch", m.stretch);
@@ -179,6 +180,7 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
             break;
     }
     if (!o.friction_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "maps", "friction map", o.friction_map);
+    if (!o.texture.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "texture", "texture", o.texture);
     if (!o.height_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "height_map", "height map", o.height_map);
     f.nonNegative("friction", "static friction", o.static_friction);
     f.nonNegative("friction", "dynamic friction", o.dynamic_friction);
@@ -239,8 +241,6 @@ void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
     const auto given = [&](const char* key, bool set) {
         return set || o.where.keys.count(key) > 0;
     };
-    if (given("png", o.png))
-        f.error("png", "png output is" + not_yet + " (frames are not rendered); remove 'png'");
     if (given("surface", o.surface))
         f.error("surface", "surface output (marching cubes) is" + not_yet + "; remove 'surface'");
     if (given("resolution", !(o.surface_resolution == defaults.surface_resolution)))
