@@ -117,3 +117,24 @@ TEST(Progress, SilentWhenDisabledAndCountsWhenEnabled) {
     EXPECT_NE(on.str().find("2/2"), std::string::npos) << on.str();
     EXPECT_EQ(on.str().back(), '\n');
 }
+
+// The work-precision study on the sample stiff sheet (point damping): every unfiltered
+// curve is monotone and its fitted slope is the method's order within 0.2, so the plot
+// shows the integrators, not the reference or the linear solver's floor.
+TEST(Study, StiffSheetSlopesAreTheMethodsOrders) {
+    const SceneDesc scene = parseSceneFile(std::string(TOMATO_SOURCE_DIR) + "/scenes/stiff_sheet.tomato");
+    app::StudyOptions opt;
+    opt.duration = 0.05;
+    opt.jobs = 2;
+    const app::StudyResult r = app::studyCloth(scene, scene.cloths[0], opt);
+    int checked = 0;
+    for (const app::StudyCurve& c : r.curves) {
+        if (c.lambda != 0) continue;
+        const std::string name(cloth::toString(c.kind));
+        EXPECT_TRUE(c.monotone) << name << ": " << c.reason;
+        ASSERT_GE(c.fitted_points, 2) << name;
+        EXPECT_NEAR(c.slope, c.expected_order, 0.2) << name << ": " << c.reason;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 6);  // forward, symplectic, Verlet, RK4, backward Euler, BDF2
+}

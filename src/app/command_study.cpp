@@ -66,6 +66,23 @@ void describeCurve(StudyCurve& c, const std::vector<const StudyRun*>& runs, Real
         }
         fit.push_back(r);
     }
+    // A run past the method's stability limit can still finish within the study's
+    // duration, with an error that jumps by far more than the order predicts (Verlet on
+    // the stiff sheet: x15000 over one doubling, where 4 is second order). Such runs are
+    // not in the asymptotic range: the fit stops before the first of them, and the reason
+    // says so, since they would otherwise steepen the slope.
+    int diverging = 0;
+    Real diverging_from = 0;
+    for (std::size_t i = 1; i < fit.size(); ++i) {
+        const Real ratio = fit[i]->error / fit[i - 1]->error;
+        const Real expected = std::pow(fit[i]->dt / fit[i - 1]->dt, Real(c.expected_order));
+        if (ratio > 16 * expected) {
+            diverging = int(fit.size() - i);
+            diverging_from = fit[i]->dt;
+            fit.resize(i);
+            break;
+        }
+    }
     c.fitted_points = int(fit.size());
     c.slope = std::numeric_limits<Real>::quiet_NaN();
     if (fit.size() >= 2) {
@@ -82,6 +99,9 @@ void describeCurve(StudyCurve& c, const std::vector<const StudyRun*>& runs, Real
     std::ostringstream why;
     if (unstable) why << unstable << " run(s) unstable from dt " << unstable_from << "; ";
     if (below) why << below << " run(s) at round-off; ";
+    if (diverging)
+        why << diverging << " run(s) from dt " << diverging_from
+            << " left out of the fit: their error grows far faster than the order (past the stability limit); ";
     if (!c.monotone) {
         why << "error not falling with dt: "
             << (cloth::isImplicit(c.kind) ? "linear-solver floor" : "the runs near the stability limit") << "; ";
