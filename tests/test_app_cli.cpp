@@ -36,10 +36,11 @@ Result tomato(const std::string& args) {
 std::string source(const std::string& rel) { return std::string(TOMATO_SOURCE_DIR) + "/" + rel; }
 
 class Cli : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
-               ("tomato_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+               ("tomato_cli_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -110,11 +111,12 @@ TEST_F(Cli, BadBenchOptionsAreBadInput) {
 
 TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
     const fs::path out = dir_ / "out";
-    const Result r = tomato("run " + source("scenes/handkerchief.tomato") + " --out " + out.string() +
-                            " --frames 3 --quiet --threads 1");
+    const Result r = tomato("run " + source("scenes/handkerchief.tomato") + " --out " +
+                            out.string() + " --frames 3 --quiet --threads 1");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(r.output.empty()) << "--quiet printed: " << r.output;
-    for (const char* f : {"cloth_hanky_0001.obj", "cloth_hanky_0002.obj", "cloth_hanky_0003.obj", "report.json"})
+    for (const char* f :
+         {"cloth_hanky_0001.obj", "cloth_hanky_0002.obj", "cloth_hanky_0003.obj", "report.json"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
     EXPECT_FALSE(fs::exists(out / "cloth_hanky_0004.obj"));
 
@@ -130,7 +132,8 @@ TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
         const auto& f = j["frames"][i];
         EXPECT_EQ(f["index"], i + 1);
         EXPECT_NEAR(f["time"].get<double>(), (i + 1) / 30.0, 1e-9);
-        for (const char* key : {"kinetic_energy", "potential_energy", "error_estimate", "max_strain", "coupling_steps"})
+        for (const char* key : {"kinetic_energy", "potential_energy", "error_estimate",
+                                "max_strain", "coupling_steps"})
             EXPECT_TRUE(f.contains(key) && f[key].is_number()) << key;
         // Nothing counts leaks until the contact stage exists: no field, never a made-up 0.
         EXPECT_FALSE(f.contains("leaks"));
@@ -140,7 +143,8 @@ TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
         EXPECT_GT(f["cloths"][0]["steps"].get<int>(), 1);
     }
     // Falling cloth gains kinetic energy frame over frame.
-    EXPECT_GT(j["frames"][2]["kinetic_energy"].get<double>(), j["frames"][0]["kinetic_energy"].get<double>());
+    EXPECT_GT(j["frames"][2]["kinetic_energy"].get<double>(),
+              j["frames"][0]["kinetic_energy"].get<double>());
 
     // The handkerchief has only a cloth: a cloth stage ran, and no fluid, hash, contact
     // or surface stage did.
@@ -149,7 +153,9 @@ TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
         const std::string name = s["name"];
         EXPECT_TRUE(s["seconds"].is_number());
         if (name == "cloth") cloth = true;
-        for (const char* absent : {"fluid", "neighbours", "hash", "broad_phase", "contact", "surface"}) EXPECT_NE(name, absent);
+        for (const char* absent :
+             {"fluid", "neighbours", "hash", "broad_phase", "contact", "surface"})
+            EXPECT_NE(name, absent);
     }
     EXPECT_TRUE(cloth);
 
@@ -165,7 +171,8 @@ TEST_F(Cli, RunHandkerchiefWritesFramesAndReport) {
 }
 
 TEST_F(Cli, RunBadSceneWritesNothing) {
-    const std::string scene = writeScene("bad.tomato", "scene \"bad\" {\n  cloth \"c\" { grid 4 4 size 1 1 mass -1 }\n}\n");
+    const std::string scene = writeScene(
+        "bad.tomato", "scene \"bad\" {\n  cloth \"c\" { grid 4 4 size 1 1 mass -1 }\n}\n");
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + scene + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << r.output;
@@ -175,10 +182,12 @@ TEST_F(Cli, RunBadSceneWritesNothing) {
 
 TEST_F(Cli, UnstableRunReportsAndExits3) {
     // Stiff springs, light vertices and a dt far past the explicit limit.
-    const std::string scene = writeScene("unstable.tomato",
-        "scene \"boom\" {\n  duration 0.5 fps 10\n  cloth \"stiff\" {\n    grid 8 8 size 1 1 center 0 1 0\n"
-        "    mass 0.01 stretch 1e6 shear 1e5 bend 1e4 damping none 0\n    pin corners\n"
-        "    integrator symplectic_euler dt 0.01\n    on_instability stop\n  }\n}\n");
+    const std::string scene =
+        writeScene("unstable.tomato",
+                   "scene \"boom\" {\n  duration 0.5 fps 10\n  cloth \"stiff\" {\n    grid 8 8 "
+                   "size 1 1 center 0 1 0\n"
+                   "    mass 0.01 stretch 1e6 shear 1e5 bend 1e4 damping none 0\n    pin corners\n"
+                   "    integrator symplectic_euler dt 0.01\n    on_instability stop\n  }\n}\n");
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
     EXPECT_EQ(r.status, 3) << r.output;
@@ -200,8 +209,10 @@ TEST_F(Cli, UnstableRunReportsAndExits3) {
 }
 
 TEST_F(Cli, HalveDtRescuesAnExplicitRun) {
-    const std::string scene = writeScene("halve.tomato",
-        "scene \"halve\" {\n  duration 0.2 fps 10\n  cloth \"c\" {\n    grid 8 8 size 1 1 center 0 1 0\n"
+    const std::string scene = writeScene(
+        "halve.tomato",
+        "scene \"halve\" {\n  duration 0.2 fps 10\n  cloth \"c\" {\n    grid 8 8 size 1 1 center 0 "
+        "1 0\n"
         "    mass 0.1 stretch 5000 shear 500 bend 50 damping projected 0.01\n    pin corners\n"
         "    integrator symplectic_euler dt 0.01\n    on_instability halve_dt\n  }\n}\n");
     const fs::path out = dir_ / "out";
@@ -214,8 +225,10 @@ TEST_F(Cli, HalveDtRescuesAnExplicitRun) {
 }
 
 TEST_F(Cli, ImplicitFallbackSwitchesIntegrator) {
-    const std::string scene = writeScene("implicit.tomato",
-        "scene \"implicit\" {\n  duration 0.2 fps 10\n  cloth \"c\" {\n    grid 8 8 size 1 1 center 0 1 0\n"
+    const std::string scene = writeScene(
+        "implicit.tomato",
+        "scene \"implicit\" {\n  duration 0.2 fps 10\n  cloth \"c\" {\n    grid 8 8 size 1 1 "
+        "center 0 1 0\n"
         "    mass 0.1 stretch 5000 shear 500 bend 50 damping projected 0.01\n    pin corners\n"
         "    integrator symplectic_euler dt 0.01\n    on_instability implicit\n  }\n}\n");
     const fs::path out = dir_ / "out";
@@ -229,8 +242,12 @@ TEST_F(Cli, ImplicitFallbackSwitchesIntegrator) {
 TEST_F(Cli, ThreadsGiveEqualResults) {
     const fs::path a = dir_ / "a", b = dir_ / "b";
     const std::string scene = source("scenes/handkerchief.tomato");
-    ASSERT_EQ(tomato("run " + scene + " --out " + a.string() + " --frames 2 --quiet --threads 1").status, 0);
-    ASSERT_EQ(tomato("run " + scene + " --out " + b.string() + " --frames 2 --quiet --threads 2").status, 0);
+    ASSERT_EQ(
+        tomato("run " + scene + " --out " + a.string() + " --frames 2 --quiet --threads 1").status,
+        0);
+    ASSERT_EQ(
+        tomato("run " + scene + " --out " + b.string() + " --frames 2 --quiet --threads 2").status,
+        0);
     std::ifstream fa(a / "cloth_hanky_0002.obj"), fb(b / "cloth_hanky_0002.obj");
     std::stringstream sa, sb;
     sa << fa.rdbuf();
@@ -241,13 +258,15 @@ TEST_F(Cli, ThreadsGiveEqualResults) {
 TEST_F(Cli, RunFluidSceneWritesPlyAndFluidStage) {
     // A small block of water in a tank with a sphere obstacle: fluid stage, PLY per frame,
     // per-frame fluid records; no cloth stage.
-    const std::string scene = writeScene("water.tomato",
-        "scene \"water\" {\n  duration 0.1 fps 20\n  fluid \"w\" {\n"
-        "    block min 0.02 0.02 0.02 max 0.1 0.1 0.1 spacing 0.01\n"
-        "    solver sph rest_density 1000 stiffness 1000 viscosity 0.01 radius 0.02 dt 0.0005\n  }\n"
-        "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.12 inside }\n"
-        "  obstacle \"ball\" { sphere center 0.2 0.05 0.06 radius 0.03 }\n"
-        "  output { ply }\n}\n");
+    const std::string scene =
+        writeScene("water.tomato",
+                   "scene \"water\" {\n  duration 0.1 fps 20\n  fluid \"w\" {\n"
+                   "    block min 0.02 0.02 0.02 max 0.1 0.1 0.1 spacing 0.01\n"
+                   "    solver sph rest_density 1000 stiffness 1000 viscosity 0.01 radius 0.02 dt "
+                   "0.0005\n  }\n"
+                   "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.12 inside }\n"
+                   "  obstacle \"ball\" { sphere center 0.2 0.05 0.06 radius 0.03 }\n"
+                   "  output { ply }\n}\n");
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + scene + " --out " + out.string() + " --quiet");
     ASSERT_EQ(r.status, 0) << r.output;
@@ -347,8 +366,10 @@ TEST_F(Cli, RunRibCausticsWritesTwoPassesAndTheShader) {
 }
 
 TEST_F(Cli, FluidStartingOutsideItsTankIsBadInput) {
-    const std::string scene = writeScene("outside.tomato",
-        "scene \"outside\" {\n  fluid \"w\" {\n    block min 0.5 0.5 0.5 max 0.6 0.6 0.6 spacing 0.02\n"
+    const std::string scene = writeScene(
+        "outside.tomato",
+        "scene \"outside\" {\n  fluid \"w\" {\n    block min 0.5 0.5 0.5 max 0.6 0.6 0.6 spacing "
+        "0.02\n"
         "    radius 0.04\n  }\n  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.3 inside }\n}\n");
     const fs::path out = dir_ / "out";
     const Result r = tomato("run " + scene + " --out " + out.string());

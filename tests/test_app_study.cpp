@@ -29,7 +29,9 @@ TEST(Study, ErrorFallsWithDtAndExplicitRunsPastTheLimitAreUnstable) {
     EXPECT_LT(r.reference.dt, r.dt_anchor * std::ldexp(1.0, opt.ladder_low));
 
     std::map<std::pair<std::string, Real>, std::vector<const app::StudyRun*>> curves;
-    for (const auto& run : r.runs) curves[{std::string(cloth::toString(run.settings.kind)), run.settings.filter}].push_back(&run);
+    for (const auto& run : r.runs)
+        curves[{std::string(cloth::toString(run.settings.kind)), run.settings.filter}].push_back(
+            &run);
     // 4 explicit integrators x 2 lambdas + 2 implicit x 1, 7 dts each.
     EXPECT_EQ(curves.size(), 10u);
     for (const auto& [key, runs] : curves) {
@@ -56,7 +58,8 @@ TEST(Study, ErrorFallsWithDtAndExplicitRunsPastTheLimitAreUnstable) {
     EXPECT_TRUE(j.contains("reference"));
     ASSERT_EQ(j["runs"].size(), r.runs.size());
     for (const auto& run : j["runs"]) {
-        for (const char* k : {"integrator", "lambda", "dt", "error", "seconds", "stable"}) EXPECT_TRUE(run.contains(k)) << k;
+        for (const char* k : {"integrator", "lambda", "dt", "error", "seconds", "stable"})
+            EXPECT_TRUE(run.contains(k)) << k;
         if (!run["stable"].get<bool>()) {
             EXPECT_TRUE(run["error"].is_null());
         }
@@ -122,7 +125,8 @@ TEST(Progress, SilentWhenDisabledAndCountsWhenEnabled) {
 // curve is monotone and its fitted slope is the method's order within 0.2, so the plot
 // shows the integrators, not the reference or the linear solver's floor.
 TEST(Study, StiffSheetSlopesAreTheMethodsOrders) {
-    const SceneDesc scene = parseSceneFile(std::string(TOMATO_SOURCE_DIR) + "/scenes/stiff_sheet.tomato");
+    const SceneDesc scene =
+        parseSceneFile(std::string(TOMATO_SOURCE_DIR) + "/scenes/stiff_sheet.tomato");
     app::StudyOptions opt;
     opt.duration = 0.05;
     opt.jobs = 2;

@@ -25,11 +25,13 @@ struct Sheet {
         pins[c[0]] = pins[c[1]] = 1;
         mat.air_friction = 0.01;
         mat.wind = Vec3(0.5, 0, 0);
-        forces = std::make_unique<ForceModel>(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass), pins, mat);
+        forces = std::make_unique<ForceModel>(buildSprings(mesh, mat), lumpedMasses(mesh, mat.mass),
+                                              pins, mat);
         forces->setGravity(kGravity);
         state.x = mesh.rest;
         state.v.assign(n * n, Vec3::Zero());
-        for (Index i = 0; i < n * n; ++i) state.v[i] = Vec3(0.01 * (i % 7), -0.02 * (i % 5), 0.03 * (i % 3));
+        for (Index i = 0; i < n * n; ++i)
+            state.v[i] = Vec3(0.01 * (i % 7), -0.02 * (i % 5), 0.03 * (i % 3));
         if (collapse) state.x[n + 1] = state.x[n + 2];  // a structural spring with l = 0, L > 0
     }
     ClothMesh mesh;
@@ -111,13 +113,14 @@ TEST(DoubleBufferedStep, SameTrajectoryAsTheCopyingPathOfOtherIntegrators) {
     IntegratorSettings s;
     Cloth cloth(makeGrid(9, 9, 1, 1, Vec3::Zero()), Material{}, {c[0], c[1]}, s);
     Sheet ref(9);
-    ref.forces = std::make_unique<ForceModel>(buildSprings(ref.mesh, Material{}), lumpedMasses(ref.mesh, 0.2),
-                                              [&] {
-                                                  std::vector<char> p(81, 0);
-                                                  p[c[0]] = p[c[1]] = 1;
-                                                  return p;
-                                              }(),
-                                              Material{});
+    ref.forces = std::make_unique<ForceModel>(
+        buildSprings(ref.mesh, Material{}), lumpedMasses(ref.mesh, 0.2),
+        [&] {
+            std::vector<char> p(81, 0);
+            p[c[0]] = p[c[1]] = 1;
+            return p;
+        }(),
+        Material{});
     ref.forces->setGravity(kGravity);
     ref.state.v.assign(81, Vec3::Zero());
     auto integ = makeExplicitIntegrator(IntegratorKind::SymplecticEuler, *ref.forces, 0);
@@ -174,8 +177,8 @@ TEST(DoubleBufferedStep, FilteredStepEqualsTheBareStepAndKeepsMomentum) {
         Sheet ref(9);
         std::vector<char> p(81, 0);
         for (Index q : pins) p[q] = 1;
-        ref.forces = std::make_unique<ForceModel>(buildSprings(ref.mesh, Material{}), lumpedMasses(ref.mesh, 0.2), p,
-                                                  Material{});
+        ref.forces = std::make_unique<ForceModel>(buildSprings(ref.mesh, Material{}),
+                                                  lumpedMasses(ref.mesh, 0.2), p, Material{});
         ref.forces->setGravity(gravity);
         std::mt19937 rng(3);
         std::uniform_real_distribution<Real> u(-0.1, 0.1);
@@ -183,7 +186,8 @@ TEST(DoubleBufferedStep, FilteredStepEqualsTheBareStepAndKeepsMomentum) {
         for (Vec3& q : ref.state.v) q = Vec3(u(rng), u(rng), u(rng));
         for (Index q : pins) ref.state.v[q] = Vec3::Zero();
         ref.state.x = ref.mesh.rest;
-        for (Vec3& q : ref.state.x) q += Vec3(u(rng), u(rng), u(rng)) * 0.05 / 8;  // springs stretched
+        for (Vec3& q : ref.state.x)
+            q += Vec3(u(rng), u(rng), u(rng)) * 0.05 / 8;  // springs stretched
         for (Index q : pins) ref.state.x[q] = ref.mesh.rest[q];
         Cloth::State start = cloth.saveState();
         start.x = ref.state.x, start.v = ref.state.v;

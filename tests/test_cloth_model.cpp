@@ -109,7 +109,8 @@ Fixture makeFixture(DampingModel dm, unsigned seed, bool pin = false) {
     mat.wind = Vec3(1, 0, 0.5);
     std::vector<char> pinned(16, 0);
     if (pin) pinned[0] = pinned[3] = 1;
-    f.forces = std::make_unique<ForceModel>(buildSprings(f.mesh, mat), lumpedMasses(f.mesh, mat.mass), pinned, mat);
+    f.forces = std::make_unique<ForceModel>(buildSprings(f.mesh, mat),
+                                            lumpedMasses(f.mesh, mat.mass), pinned, mat);
     f.forces->setGravity(Vec3(0, -9.81, 0));
     f.forces->setDragForce(5, Vec3(0.1, 0.2, 0.3), 40);
     std::mt19937 rng(seed);
@@ -123,7 +124,8 @@ Fixture makeFixture(DampingModel dm, unsigned seed, bool pin = false) {
     return f;
 }
 
-Eigen::MatrixXd finiteDifference(const ForceModel& fm, const Vec3Array& x, const Vec3Array& v, bool wrt_x) {
+Eigen::MatrixXd finiteDifference(const ForceModel& fm, const Vec3Array& x, const Vec3Array& v,
+                                 bool wrt_x) {
     const Index n = fm.vertexCount();
     Eigen::MatrixXd J(3 * n, 3 * n);
     const Real h = 1e-6;
@@ -134,7 +136,8 @@ Eigen::MatrixXd finiteDifference(const ForceModel& fm, const Vec3Array& x, const
         (wrt_x ? xm : vm)[c / 3][c % 3] -= h;
         fm.computeForces(xp, vp, fp);
         fm.computeForces(xm, vm, fmn);
-        for (Index r = 0; r < 3 * n; ++r) J(r, c) = (fp[r / 3][r % 3] - fmn[r / 3][r % 3]) / (2 * h);
+        for (Index r = 0; r < 3 * n; ++r)
+            J(r, c) = (fp[r / 3][r % 3] - fmn[r / 3][r % 3]) / (2 * h);
     }
     return J;
 }
@@ -158,7 +161,9 @@ TEST_P(JacobianTest, ExactJacobiansMatchFiniteDifferences) {
     J.fill(f.x, f.v, 2, -0.1, -0.01, JacobianMode::Exact, false);
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(48, 48);
     for (Index i = 0; i < 48; ++i) M(i, i) = f.forces->masses()[i / 3];
-    EXPECT_LT((Eigen::MatrixXd(J.matrix()) - (2 * M - 0.1 * dfdv - 0.01 * dfdx)).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT(
+        (Eigen::MatrixXd(J.matrix()) - (2 * M - 0.1 * dfdv - 0.01 * dfdx)).cwiseAbs().maxCoeff(),
+        1e-9);
     // Position-Jacobian product agrees with the assembled matrix.
     Vec3Array w(16), jw;
     for (Index i = 0; i < 16; ++i) w[i] = Vec3(i, 1 - i, 0.5 * i);
@@ -167,12 +172,13 @@ TEST_P(JacobianTest, ExactJacobiansMatchFiniteDifferences) {
     Eigen::VectorXd wv(48);
     for (Index i = 0; i < 16; ++i) wv.segment<3>(3 * i) = w[i];
     const Eigen::VectorXd ref = dfdx * wv;
-    for (Index i = 0; i < 16; ++i) EXPECT_LT((jw[i] - ref.segment<3>(3 * i)).norm(), 1e-9 * (1 + ref.norm()));
+    for (Index i = 0; i < 16; ++i)
+        EXPECT_LT((jw[i] - ref.segment<3>(3 * i)).norm(), 1e-9 * (1 + ref.norm()));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllDampingModels, JacobianTest,
-                         ::testing::Values(DampingModel::None, DampingModel::Spring, DampingModel::Point,
-                                           DampingModel::Projected));
+                         ::testing::Values(DampingModel::None, DampingModel::Spring,
+                                           DampingModel::Point, DampingModel::Projected));
 
 TEST(Jacobian, DefiniteModeIsSymmetricPositiveDefiniteSystem) {
     Fixture f = makeFixture(DampingModel::Projected, 3, true);
@@ -235,7 +241,8 @@ TEST(Forces, GravityAirFrictionWindAndDrag) {
 TEST(Forces, ZeroRestLengthAndCollapsedSpringsStayFinite) {
     Material mat;
     mat.damping_model = DampingModel::Projected;
-    ForceModel fm({Spring{0, 1, 0.0, 100.0, SpringKind::Structural}, Spring{1, 2, 1.0, 100.0, SpringKind::Structural}},
+    ForceModel fm({Spring{0, 1, 0.0, 100.0, SpringKind::Structural},
+                   Spring{1, 2, 1.0, 100.0, SpringKind::Structural}},
                   {1.0, 1.0, 1.0}, {}, mat);
     // Vertex 1 and 2 coincide (collapsed spring with L = 1), 0 and 1 coincide too (L = 0).
     Vec3Array x(3, Vec3(0.3, 0.3, 0.3)), v = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, f;

@@ -107,7 +107,8 @@ TEST(Multigrid, SameImplicitStepsAsCholmod) {
 TEST(Multigrid, ConvergesOnTheStiffLightSheetWhereJacobiCgCrawls) {
     const int n = 48;
     const ForceModel f = stiffSheet(n);
-    auto mg = makeImplicitIntegrator(IntegratorKind::BackwardEuler, f, makeMultigridCgSolver(f, 1e-6, 400));
+    auto mg = makeImplicitIntegrator(IntegratorKind::BackwardEuler, f,
+                                     makeMultigridCgSolver(f, 1e-6, 400));
     auto cg = makeImplicitIntegrator(IntegratorKind::BackwardEuler, f, makeCgSolver(1e-6, 600));
     ClothState a = flat(n), b = flat(n);
     int mg_iterations = 0, cg_iterations = 0;
@@ -119,7 +120,8 @@ TEST(Multigrid, ConvergesOnTheStiffLightSheetWhereJacobiCgCrawls) {
         EXPECT_LT(mg->lastIterations(), 60);
     }
     EXPECT_LT(4 * mg_iterations, cg_iterations) << mg_iterations << " against " << cg_iterations;
-    std::printf("multigrid %d, jacobi %d CG iterations over 2 steps\n", mg_iterations, cg_iterations);
+    std::printf("multigrid %d, jacobi %d CG iterations over 2 steps\n", mg_iterations,
+                cg_iterations);
     for (const Vec3& v : a.v) EXPECT_TRUE(v.allFinite());
 }
 

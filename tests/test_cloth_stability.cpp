@@ -110,8 +110,9 @@ TEST(VelocityFilter, EqualMassesReproduceTheKernelWeightedAverage) {
     // spacing is d, so the kernel sees d = 1 (distances in rest-spacing units).
     Material mat = undamped();
     const Real d = 0.1, lambda = 2;
-    ForceModel f({Spring{0, 1, d, 1, SpringKind::Structural}, Spring{1, 2, d, 1, SpringKind::Structural}},
-                 {1.0, 1.0, 1.0}, {}, mat);
+    ForceModel f(
+        {Spring{0, 1, d, 1, SpringKind::Structural}, Spring{1, 2, d, 1, SpringKind::Structural}},
+        {1.0, 1.0, 1.0}, {}, mat);
     Vec3Array v = {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 4)};
     VelocityFilter filter(f, lambda);
     EXPECT_DOUBLE_EQ(filter.restSpacing(), d);
@@ -120,10 +121,12 @@ TEST(VelocityFilter, EqualMassesReproduceTheKernelWeightedAverage) {
     const Real beta = lambda * std::exp(-lambda * 1.0);  // eq. 4.17 at one spacing
     // Middle vertex (norm = lambda + 2 beta, the ends have lambda + beta, so min picks the
     // middle's share): v1 = (lambda v1 + beta v0 + beta v2) / norm1.
-    const Vec3 expect1 = (lambda * Vec3(0, 1, 0) + beta * Vec3(1, 0, 0) + beta * Vec3(0, 0, 4)) / (lambda + 2 * beta);
+    const Vec3 expect1 = (lambda * Vec3(0, 1, 0) + beta * Vec3(1, 0, 0) + beta * Vec3(0, 0, 4)) /
+                         (lambda + 2 * beta);
     EXPECT_LT((v[1] - expect1).norm(), 1e-14);
     // End 0 exchanges the same momentum with 1: v0 = 1 + beta/norm1 (v1 - v0).
-    const Vec3 expect0 = Vec3(1, 0, 0) + beta / (lambda + 2 * beta) * (Vec3(0, 1, 0) - Vec3(1, 0, 0));
+    const Vec3 expect0 =
+        Vec3(1, 0, 0) + beta / (lambda + 2 * beta) * (Vec3(0, 1, 0) - Vec3(1, 0, 0));
     EXPECT_LT((v[0] - expect0).norm(), 1e-14);
 }
 
@@ -147,19 +150,22 @@ TEST(VelocityFilter, NeverReversesAVelocityMode) {
             Vec3Array v(f.vertexCount());
             for (int j = 0; j < n; ++j)
                 for (int i = 0; i < n; ++i)
-                    v[i + n * j] = trial == 0 ? Vec3(((i + j) % 2) ? 1 : -1, 0, 0) : Vec3(u(rng), u(rng), u(rng));
+                    v[i + n * j] = trial == 0 ? Vec3(((i + j) % 2) ? 1 : -1, 0, 0)
+                                              : Vec3(u(rng), u(rng), u(rng));
             // Iterate G = I - F a few times to approach its top mode, then check F there.
             for (int it = 0; it < 60; ++it) {
                 Vec3Array w = v;
                 filter.apply(w);
                 Real scale = 0;
-                for (Index i = 0; i < f.vertexCount(); ++i) v[i] -= w[i], scale = std::max(scale, v[i].norm());
+                for (Index i = 0; i < f.vertexCount(); ++i)
+                    v[i] -= w[i], scale = std::max(scale, v[i].norm());
                 for (Vec3& q : v) q /= scale;
             }
             Vec3Array w = v;
             filter.apply(w);
             Real vfv = 0, vv = 0;
-            for (Index i = 0; i < f.vertexCount(); ++i) vfv += f.masses()[i] * v[i].dot(w[i]), vv += f.masses()[i] * v[i].squaredNorm();
+            for (Index i = 0; i < f.vertexCount(); ++i)
+                vfv += f.masses()[i] * v[i].dot(w[i]), vv += f.masses()[i] * v[i].squaredNorm();
             EXPECT_GT(vfv / vv, -1e-3) << lambda << " trial " << trial;
         }
     }
@@ -267,7 +273,8 @@ TEST(Extreme, EveryVertexPinned) {
     const ClothMesh mesh = makeGrid(4, 4, 1, 1, Vec3::Zero());
     std::vector<Index> all(16);
     for (Index i = 0; i < 16; ++i) all[i] = i;
-    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::RK4, IntegratorKind::BackwardEuler}) {
+    for (IntegratorKind kind :
+         {IntegratorKind::SymplecticEuler, IntegratorKind::RK4, IntegratorKind::BackwardEuler}) {
         IntegratorSettings s;
         s.kind = kind;
         Cloth cloth(mesh, Material{}, all, s);
@@ -280,7 +287,8 @@ TEST(Extreme, EveryVertexPinned) {
 
 TEST(Extreme, ZeroRestLengthSpringsAndCollinearTriangles) {
     ClothMesh mesh;  // vertex 4 sits on vertex 0; triangle 1-2-5 is collinear
-    mesh.rest = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(0, 0, 1), Vec3(0, 0, 0), Vec3(1.5, 0, 0)};
+    mesh.rest = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0),
+                 Vec3(0, 0, 1), Vec3(0, 0, 0), Vec3(1.5, 0, 0)};
     mesh.triangles = {{0, 1, 3}, {4, 3, 1}, {1, 2, 5}, {1, 3, 2}};
     for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::BackwardEuler}) {
         IntegratorSettings s;
@@ -290,7 +298,8 @@ TEST(Extreme, ZeroRestLengthSpringsAndCollinearTriangles) {
         for (const Spring& sp : cloth.springs()) has_zero |= sp.rest == 0;
         EXPECT_TRUE(has_zero);
         const Real dt = kind == IntegratorKind::BackwardEuler ? 0.01 : 0.2 * cloth.predictedMaxDt();
-        for (int n = 0; n < 200; ++n) ASSERT_TRUE(cloth.step(dt, Vec3(0, -9.81, 0))) << toString(kind);
+        for (int n = 0; n < 200; ++n)
+            ASSERT_TRUE(cloth.step(dt, Vec3(0, -9.81, 0))) << toString(kind);
         for (const Vec3& p : cloth.positions()) EXPECT_TRUE(p.allFinite());
         EXPECT_TRUE(std::isfinite(cloth.maxStrain()));
     }
@@ -306,7 +315,8 @@ TEST(Extreme, MassRatioOfOneMillion) {
     const auto& m = probe.forceModel().masses();
     EXPECT_GT(*std::max_element(m.begin(), m.end()) / *std::min_element(m.begin(), m.end()), 1e3);
     // Exact 1e6 ratio from the force model directly: a light vertex between two heavy ones.
-    ForceModel f({Spring{0, 1, 0.1, 1000, SpringKind::Structural}, Spring{1, 2, 0.1, 1000, SpringKind::Structural}},
+    ForceModel f({Spring{0, 1, 0.1, 1000, SpringKind::Structural},
+                  Spring{1, 2, 0.1, 1000, SpringKind::Structural}},
                  {1.0, 1e-6, 1.0}, {}, undamped());
     const Real k0 = largestEigenvalue(f, {Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(0.2, 0, 0)});
     EXPECT_NEAR(k0, 2 * 1000 / 1e-6, 0.01 * 2e9);  // the light vertex sets the limit
@@ -331,9 +341,11 @@ TEST(Extreme, VertexLaunchedAtOneThousandMetresPerSecond) {
         cloth.restoreState(st);
         const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(Vec3::Zero());
         const Real dt = kind == IntegratorKind::BackwardEuler ? 1e-3 : 0.5 * cloth.predictedMaxDt();
-        for (int n = 0; n < 300; ++n) ASSERT_TRUE(cloth.step(dt, Vec3::Zero())) << toString(kind) << " step " << n;
+        for (int n = 0; n < 300; ++n)
+            ASSERT_TRUE(cloth.step(dt, Vec3::Zero())) << toString(kind) << " step " << n;
         // Projected damping only removes energy: never more than at launch.
-        EXPECT_LE(cloth.kineticEnergy() + cloth.potentialEnergy(Vec3::Zero()), 1.001 * e0) << toString(kind);
+        EXPECT_LE(cloth.kineticEnergy() + cloth.potentialEnergy(Vec3::Zero()), 1.001 * e0)
+            << toString(kind);
         for (const Vec3& p : cloth.positions()) EXPECT_TRUE(p.allFinite());
     }
 }
@@ -391,7 +403,8 @@ ClothMesh gradedGrid(int n, Real ratio) {
     std::vector<Real> coord(n, 0);
     for (int i = 1; i < n; ++i) coord[i] = coord[i - 1] + std::pow(r, i - 1);
     for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) mesh.rest[i + n * j] = Vec3(coord[i] / coord[n - 1], 0, coord[j] / coord[n - 1]);
+        for (int i = 0; i < n; ++i)
+            mesh.rest[i + n * j] = Vec3(coord[i] / coord[n - 1], 0, coord[j] / coord[n - 1]);
     return mesh;
 }
 
@@ -404,8 +417,9 @@ std::vector<StabilityCase> stabilityCases() {
     const std::vector<Index> pins{c[0], c[1]};
     std::vector<StabilityCase> cases;
     cases.push_back({"undamped", sheet, undamped(), pins});
-    for (auto [model, name] : {std::pair{DampingModel::Spring, "spring"}, std::pair{DampingModel::Point, "point"},
-                               std::pair{DampingModel::Projected, "projected"}})
+    for (auto [model, name] :
+         {std::pair{DampingModel::Spring, "spring"}, std::pair{DampingModel::Point, "point"},
+          std::pair{DampingModel::Projected, "projected"}})
         for (Real d : {0.05, 1.0}) {
             Material m = undamped();
             m.damping_model = model, m.damping = d;
@@ -428,7 +442,8 @@ std::vector<StabilityCase> stabilityCases() {
 // (f rho^2000 >= 10) and finds a larger dt. The prediction stays on the safe side there.
 bool growthToleranceRegime(const StabilityCase& sc, IntegratorKind kind, Real lambda) {
     if (kind != IntegratorKind::ForwardEuler) return false;
-    const bool weak = sc.material.damping_model == DampingModel::None || sc.material.damping <= 0.05;
+    const bool weak =
+        sc.material.damping_model == DampingModel::None || sc.material.damping <= 0.05;
     return weak && (lambda == 0 || sc.name == "graded 1e3");
 }
 
@@ -441,14 +456,16 @@ TEST(PredictedDt, WithinTenPercentOfEmpiricalForEveryIntegratorDampingAndFilter)
                 IntegratorSettings s;
                 s.kind = kind, s.filter = lambda;
                 Cloth cloth(sc.mesh, sc.material, sc.pins, s);
-                const StepMapPrediction p = predictMaxDt(cloth.forceModel(), s, cloth.positions(), cloth.velocities());
+                const StepMapPrediction p =
+                    predictMaxDt(cloth.forceModel(), s, cloth.positions(), cloth.velocities());
                 EXPECT_EQ(p.dt_max, cloth.predictedMaxDt());
                 predicted_steps += p.steps;
                 const Real e = empiricalMaxDt(sc.mesh, sc.material, sc.pins, s);
                 empirical_trials += 12;  // at least: a bracket of 64x bisected to 1 %
                 const std::string what = sc.name + " " + std::string(toString(kind)) + " lambda " +
-                                         std::to_string(lambda) + ": predicted " + std::to_string(p.dt_max) +
-                                         " empirical " + std::to_string(e);
+                                         std::to_string(lambda) + ": predicted " +
+                                         std::to_string(p.dt_max) + " empirical " +
+                                         std::to_string(e);
                 if (growthToleranceRegime(sc, kind, lambda)) {
                     EXPECT_LE(p.dt_max, 1.02 * e) << what;  // on the safe side
                     EXPECT_GE(p.dt_max, 0.3 * e) << what;
@@ -470,7 +487,8 @@ TEST(StepMap, ArnoldiRadiusMatchesTheDenseJacobian) {
     Material damped = undamped();
     damped.damping_model = DampingModel::Spring, damped.damping = 1.0;
     for (const Material& mat : {undamped(), damped})
-        for (IntegratorKind kind : {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler, IntegratorKind::RK4})
+        for (IntegratorKind kind :
+             {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler, IntegratorKind::RK4})
             for (Real lambda : {0.0, 1.0}) {
                 IntegratorSettings s;
                 s.kind = kind, s.filter = lambda;
@@ -478,8 +496,10 @@ TEST(StepMap, ArnoldiRadiusMatchesTheDenseJacobian) {
                 const Real limit = cloth.undampedBound();
                 for (Real f : {0.3, 0.8, 1.2}) {
                     const Real dt = f * limit;
-                    const Real a = stepMapRadius(cloth.forceModel(), s, dt, cloth.positions(), cloth.velocities());
-                    const Real d = denseStepMapRadius(cloth.forceModel(), s, dt, cloth.positions(), cloth.velocities());
+                    const Real a = stepMapRadius(cloth.forceModel(), s, dt, cloth.positions(),
+                                                 cloth.velocities());
+                    const Real d = denseStepMapRadius(cloth.forceModel(), s, dt, cloth.positions(),
+                                                      cloth.velocities());
                     // Within the growth tolerance where it matters (above 1), else both <= 1 + tol.
                     if (d > 1 + 2e-3) {
                         EXPECT_NEAR(a, d, 1e-3 * d) << toString(kind) << " " << lambda << " " << f;
@@ -500,12 +520,14 @@ TEST(StepMap, UndampedForwardEulerGrowsAtEveryDt) {
     Cloth cloth(makeGrid(n, n, 1, 1, Vec3::Zero()), undamped(), {c[0], c[1]}, s);
     const Real k0 = cloth.k0();
     for (Real dt : {1e-5, 1e-4, 1e-3}) {
-        const Real d = denseStepMapRadius(cloth.forceModel(), s, dt, cloth.positions(), cloth.velocities());
+        const Real d =
+            denseStepMapRadius(cloth.forceModel(), s, dt, cloth.positions(), cloth.velocities());
         EXPECT_GT(d, 1) << dt;
         EXPECT_NEAR(d, std::sqrt(1 + dt * dt * k0), 1e-6 * d) << dt;
     }
     const Real tol = StepMapOptions{}.growth_tolerance;
-    EXPECT_NEAR(cloth.predictedMaxDt(), std::sqrt((1 + tol) * (1 + tol) - 1) / std::sqrt(k0), 0.02 * cloth.predictedMaxDt());
+    EXPECT_NEAR(cloth.predictedMaxDt(), std::sqrt((1 + tol) * (1 + tol) - 1) / std::sqrt(k0),
+                0.02 * cloth.predictedMaxDt());
 }
 
 TEST(EmpiricalDt, RunsLongEnoughToSeeASpectralRadiusOfOnePointZeroOne) {
@@ -523,7 +545,8 @@ TEST(EmpiricalDt, RunsLongEnoughToSeeASpectralRadiusOfOnePointZeroOne) {
         const ClothMesh mesh = makeGrid(n, n, 1, 1, Vec3::Zero());
         Cloth cloth(mesh, mat, {c[0], c[1]}, s);
         const auto rho = [&](Real dt) {
-            return denseStepMapRadius(cloth.forceModel(), s, dt, cloth.positions(), cloth.velocities());
+            return denseStepMapRadius(cloth.forceModel(), s, dt, cloth.positions(),
+                                      cloth.velocities());
         };
         Real lo = 0.5 * cloth.predictedMaxDt(), hi = 4 * cloth.predictedMaxDt();
         ASSERT_LT(rho(lo), 1.01);
@@ -533,6 +556,7 @@ TEST(EmpiricalDt, RunsLongEnoughToSeeASpectralRadiusOfOnePointZeroOne) {
         EXPECT_FALSE(empiricallyStable(mesh, mat, {c[0], c[1]}, s, hi)) << toString(model);
         EmpiricalOptions short_runs;
         short_runs.steps = 100;  // 1.01^200 = 7.3: a run this short misses it
-        EXPECT_TRUE(empiricallyStable(mesh, mat, {c[0], c[1]}, s, hi, short_runs)) << toString(model);
+        EXPECT_TRUE(empiricallyStable(mesh, mat, {c[0], c[1]}, s, hi, short_runs))
+            << toString(model);
     }
 }

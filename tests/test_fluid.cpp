@@ -105,7 +105,9 @@ TEST_P(FluidAtRest, StaysAtRestInATank) {
         // quarter spacing (5 mm, i.e. 5 % of the probed depths) as the bottom layer
         // rests at the wall clamp, so the fill height H is not the surface any more.
         // The surface is half a spacing above the top layer of the central column.
-        auto central = [](const Vec3& x) { return x.x() > 0.04 && x.x() < 0.12 && x.z() > 0.04 && x.z() < 0.12; };
+        auto central = [](const Vec3& x) {
+            return x.x() > 0.04 && x.x() < 0.12 && x.z() > 0.04 && x.z() < 0.12;
+        };
         Real top = 0;
         for (const Vec3& x : f.positions())
             if (central(x)) top = std::max(top, x.y());
@@ -150,8 +152,10 @@ class FluidFree : public ::testing::TestWithParam<SolverKind> {};
 TEST_P(FluidFree, ConservesMomentumAndMass) {
     FluidSettings s = settingsFor(GetParam());
     s.xsph = 0.05;  // symmetric too
-    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1), Vec3(1, 0, 0)),
-                block(Vec3(0.13, 0.01, 0.0), Vec3(0.23, 0.11, 0.1), Vec3(-0.5, 0, 0.1))}, {});
+    Fluid f(s,
+            {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1), Vec3(1, 0, 0)),
+             block(Vec3(0.13, 0.01, 0.0), Vec3(0.23, 0.11, 0.1), Vec3(-0.5, 0, 0.1))},
+            {});
     const Vec3 p0 = f.momentum();
     const Real m0 = f.mass();
     for (int frame = 0; frame < 4; ++frame) f.advance(0.02, Vec3::Zero(), frame * 0.02);
@@ -194,7 +198,8 @@ TEST(Fluid, OneAndTwoThreadsAgree) {
         const Vec3Array one = run(1), two = run(2);
         omp_set_num_threads(2);
         ASSERT_EQ(one.size(), two.size());
-        for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << solverName(kind) << " particle " << i;
+        for (std::size_t i = 0; i < one.size(); ++i)
+            ASSERT_EQ(one[i], two[i]) << solverName(kind) << " particle " << i;
     }
 }
 
@@ -202,7 +207,7 @@ TEST(Fluid, OneAndTwoThreadsAgree) {
 // default hierarchical hash and a brute-force list give the same motion up to rounding.
 TEST(Fluid, AnotherNeighbourSearchGivesTheSameMotion) {
     class BruteForce final : public spatial::NeighbourSearch {
-    public:
+      public:
         void build(const Vec3Array& x, Real r, spatial::NeighbourLists& out) override {
             out.offsets.assign(1, 0), out.indices.clear();
             for (std::size_t i = 0; i < x.size(); ++i) {
@@ -216,14 +221,16 @@ TEST(Fluid, AnotherNeighbourSearchGivesTheSameMotion) {
     auto run = [&](bool brute) {
         FluidSettings s = settingsFor(SolverKind::SPH);
         s.reorder_interval = 0;  // keep indices comparable
-        Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))}, {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
+        Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))},
+                {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
         if (brute) f.setNeighbourSearch(std::make_unique<BruteForce>());
         for (int frame = 0; frame < 2; ++frame) f.advance(0.01, kGravity, frame * 0.01);
         return f.positions();
     };
     const Vec3Array hash = run(false), brute = run(true);
     ASSERT_EQ(hash.size(), brute.size());
-    for (std::size_t i = 0; i < hash.size(); ++i) ASSERT_LT((hash[i] - brute[i]).norm(), 1e-9) << "particle " << i;
+    for (std::size_t i = 0; i < hash.size(); ++i)
+        ASSERT_LT((hash[i] - brute[i]).norm(), 1e-9) << "particle " << i;
 }
 
 // DFSPH keeps the density error under 1 % in a dam break at a step 8x the weakly
@@ -232,7 +239,8 @@ TEST(Fluid, DfsphKeepsDensityErrorUnderOnePercent) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);
     s.dt = 0.004;
     s.density_tolerance = 0.0005;
-    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))}, {tank(Vec3(0, 0, 0), Vec3(0.4, 0.3, 0.1))});
+    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))},
+            {tank(Vec3(0, 0, 0), Vec3(0.4, 0.3, 0.1))});
     Real worst = 0;
     for (int frame = 0; frame < 6; ++frame) {
         const FrameStats st = f.advance(1.0 / 30, kGravity, frame / 30.0);
@@ -323,7 +331,8 @@ TEST(Fluid, DfsphDivergenceSolveConvergesBesideDeficientParticles) {
     s.cfl = 0.2, s.dt = 0.002;
     const Vec3 lo(0, 0, 0), hi(0.2, 0.2, 0.2);
     // One layer, one spacing thick, within h = 0.04 of the floor, falling at 1 m/s.
-    Fluid f(s, {block(Vec3(0.01, 0.02, 0.01), Vec3(0.19, 0.04, 0.19), Vec3(0, -1, 0))}, {tank(lo, hi)});
+    Fluid f(s, {block(Vec3(0.01, 0.02, 0.01), Vec3(0.19, 0.04, 0.19), Vec3(0, -1, 0))},
+            {tank(lo, hi)});
     ASSERT_GT(f.particleCount(), 50);
     int steps = 0;
     for (int frame = 0; frame < 3; ++frame) {
@@ -341,7 +350,8 @@ TEST(Fluid, CflSubStepsLandOnTheFrame) {
     FluidSettings s = settingsFor(SolverKind::DFSPH);
     s.cfl = 0.4;
     s.dt = 0.01;
-    Fluid f(s, {block(Vec3(0, 0.1, 0), Vec3(0.06, 0.16, 0.06))}, {tank(Vec3(0, 0, 0), Vec3(0.2, 0.3, 0.2))});
+    Fluid f(s, {block(Vec3(0, 0.1, 0), Vec3(0.06, 0.16, 0.06))},
+            {tank(Vec3(0, 0, 0), Vec3(0.2, 0.3, 0.2))});
     const FrameStats st = f.advance(1.0 / 25, kGravity, 0);
     ASSERT_EQ(int(st.dts.size()), st.steps);
     Real sum = 0;
@@ -374,7 +384,8 @@ TEST(Fluid, MeshFloorLeaksNothing) {
     Boundary floor;
     floor.kind = Boundary::Kind::Mesh;
     floor.name = "plate";
-    floor.vertices = {Vec3(-0.3, 0, -0.3), Vec3(0.4, 0, -0.3), Vec3(0.4, 0, 0.4), Vec3(-0.3, 0, 0.4)};
+    floor.vertices = {Vec3(-0.3, 0, -0.3), Vec3(0.4, 0, -0.3), Vec3(0.4, 0, 0.4),
+                      Vec3(-0.3, 0, 0.4)};
     floor.triangles = {Vec3i(0, 1, 2), Vec3i(0, 2, 3)};
     FluidSettings s = settingsFor(SolverKind::DFSPH);
     Fluid f(s, {block(Vec3(0, 0.05, 0), Vec3(0.08, 0.13, 0.08), Vec3(0, -2, 0))}, {floor});
@@ -389,7 +400,8 @@ TEST(FluidErrors, BlownUpFluidIsAnInstability) {
     FluidSettings s = settingsFor(SolverKind::SPH);
     s.viscosity = 0, s.xsph = 0;
     s.dt = 4 * s.radius / std::sqrt(s.stiffness);  // 4 h / c: far past the step limit (~1.2 h / c)
-    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))}, {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
+    Fluid f(s, {block(Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.1))},
+            {tank(Vec3(0, 0, 0), Vec3(0.3, 0.3, 0.1))});
     try {
         for (int frame = 0; frame < 50; ++frame) f.advance(0.02, kGravity, frame * 0.02);
         FAIL() << "no instability reported";
@@ -402,9 +414,12 @@ TEST(FluidErrors, BlownUpFluidIsAnInstability) {
 }
 
 TEST(FluidErrors, EmptyBlockIsAnInputError) {
-    EXPECT_THAT([] { Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.005, 0.1))}, {}); },
-                ::testing::ThrowsMessage<InputError>(::testing::AllOf(::testing::HasSubstr("fluid 'water'"),
-                                                                      ::testing::HasSubstr("no particles"))));
+    EXPECT_THAT(
+        [] {
+            Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.005, 0.1))}, {});
+        },
+        ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+            ::testing::HasSubstr("fluid 'water'"), ::testing::HasSubstr("no particles"))));
     EmitterSettings nozzle;
     nozzle.kind = EmitterKind::Nozzle;
     nozzle.radius = 0.03, nozzle.speed = 0, nozzle.spacing = kSpacing;
@@ -414,14 +429,19 @@ TEST(FluidErrors, EmptyBlockIsAnInputError) {
 
 TEST(FluidErrors, FluidStartingInsideASolidIsRejected) {
     // Block pokes out of the tank.
-    EXPECT_THAT([] { Fluid(settingsFor(SolverKind::DFSPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))},
-                           {tank(Vec3(0.02, 0, 0), Vec3(0.3, 0.3, 0.3))}); },
-                ::testing::ThrowsMessage<InputError>(::testing::AllOf(::testing::HasSubstr("fluid 'water'"),
-                                                                      ::testing::HasSubstr("tank"))));
+    EXPECT_THAT(
+        [] {
+            Fluid(settingsFor(SolverKind::DFSPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))},
+                  {tank(Vec3(0.02, 0, 0), Vec3(0.3, 0.3, 0.3))});
+        },
+        ::testing::ThrowsMessage<InputError>(
+            ::testing::AllOf(::testing::HasSubstr("fluid 'water'"), ::testing::HasSubstr("tank"))));
     // Block below a floor plane.
     Boundary plane;
     plane.kind = Boundary::Kind::Plane, plane.name = "floor", plane.point = Vec3(0, 0.05, 0);
-    EXPECT_THROW(Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {plane}), InputError);
+    EXPECT_THROW(
+        Fluid(settingsFor(SolverKind::SPH), {block(Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1))}, {plane}),
+        InputError);
 }
 
 TEST(FluidErrors, BadSettingsAreInputErrors) {

@@ -1,8 +1,8 @@
 // An elongated drop without gravity oscillates under surface tension (thesis fig.
 // 3.12): the surface force (Akinci 2013 cohesion + curvature) pulls the 2:1:1 block
-// towards a sphere, it overshoots into an oblate shape and rings; viscosity damps it. Checks that the x/y aspect ratio
-// (from second moments) crosses 1 at least twice, that the oscillation decays and that
-// the drop stays together (bounded, no particle flies off).
+// towards a sphere, it overshoots into an oblate shape and rings; viscosity damps it. Checks that
+// the x/y aspect ratio (from second moments) crosses 1 at least twice, that the oscillation decays
+// and that the drop stays together (bounded, no particle flies off).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +16,7 @@ using namespace tomato::fluid;
 namespace {
 
 struct Shape {
-    Real aspect;  // sqrt(<dx^2> / <dy^2>)
+    Real aspect;        // sqrt(<dx^2> / <dy^2>)
     Real max_distance;  // from the centre of mass
 };
 
@@ -60,14 +60,16 @@ TEST(FluidDrop, OscillatesUnderSurfaceTension) {
         const Shape sh = shapeOf(f);
         far = std::max(far, sh.max_distance);
         // Hysteresis so noise around 1 is not counted as a crossing.
-        if ((side > 0 && sh.aspect < 0.97) || (side < 0 && sh.aspect > 1.03)) side = -side, swings.push_back(0);
+        if ((side > 0 && sh.aspect < 0.97) || (side < 0 && sh.aspect > 1.03))
+            side = -side, swings.push_back(0);
         swings.back() = std::max(swings.back(), std::abs(sh.aspect - 1));
     }
     const int crossings = int(swings.size()) - 1;
     EXPECT_GE(crossings, 3);  // measured: 4 in 1 s (period ~0.5 s)
     ASSERT_GE(crossings, 2);
     EXPECT_GT(swings[1], 0.15);  // a real overshoot into the oblate shape
-    for (std::size_t k = 2; k < swings.size() - 1; ++k) EXPECT_LT(swings[k], swings[k - 2]) << "half period " << k;
+    for (std::size_t k = 2; k < swings.size() - 1; ++k)
+        EXPECT_LT(swings[k], swings[k - 2]) << "half period " << k;
     // Together: no particle further out than the initial half-diagonal plus a spacing.
     EXPECT_LT(far, start.max_distance + 0.01);
     // Cohesion and curvature forces are pairwise equal and opposite.

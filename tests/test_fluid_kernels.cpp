@@ -137,7 +137,8 @@ TEST(FluidKernels, CoincidentPointsHaveZeroGradient) {
 TEST(FluidNeighbourSearch, HierarchicalHashMatchesBruteForce) {
     Rng rng(11);
     Vec3Array pts;
-    for (int i = 0; i < 3000; ++i) pts.push_back(rng.uniformVec(Vec3(-0.3, -0.2, 0), Vec3(0.3, 0.4, 0.25)));
+    for (int i = 0; i < 3000; ++i)
+        pts.push_back(rng.uniformVec(Vec3(-0.3, -0.2, 0), Vec3(0.3, 0.4, 0.25)));
     pts.push_back(pts[5]);  // a coincident pair
     const Real r = 0.04;
     spatial::HierarchicalHash grid;

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 class MeshImport : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() / ("tomato_mesh_" + std::to_string(::getpid()));
         fs::create_directories(dir_);
@@ -40,7 +40,9 @@ void expectSquare(const TriangleMesh& m) {
     ASSERT_EQ(m.triangles.size(), 2u);
     Real area = 0;
     for (const auto& t : m.triangles)
-        area += 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+        area +=
+            0.5 *
+            (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
     EXPECT_NEAR(area, 1.0, 1e-6);
     for (const Vec3& p : m.vertices) EXPECT_NEAR(p.y(), 0.0, 1e-7);
 }
@@ -50,10 +52,14 @@ std::string binaryStl() {
     auto put32 = [&](std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); };
     auto putf = [&](float v) { s.append(reinterpret_cast<const char*>(&v), 4); };
     put32(2);
-    const float tris[2][3][3] = {{{0, 0, 0}, {1, 0, 0}, {1, 0, 1}}, {{0, 0, 0}, {1, 0, 1}, {0, 0, 1}}};
+    const float tris[2][3][3] = {{{0, 0, 0}, {1, 0, 0}, {1, 0, 1}},
+                                 {{0, 0, 0}, {1, 0, 1}, {0, 0, 1}}};
     for (const auto& t : tris) {
-        putf(0); putf(-1); putf(0);
-        for (const auto& p : t) for (float c : p) putf(c);
+        putf(0);
+        putf(-1);
+        putf(0);
+        for (const auto& p : t)
+            for (float c : p) putf(c);
         s.append(2, '\0');
     }
     return s;
@@ -70,7 +76,8 @@ TEST_F(MeshImport, TriangulatesObjQuads) {
 
 TEST_F(MeshImport, ReadsAsciiPly) {
     const std::string ply =
-        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty "
+        "float z\n"
         "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
         "0 0 0\n1 0 0\n1 0 1\n0 0 1\n3 0 1 2\n3 0 2 3\n";
     expectSquare(importMesh(write("square.ply", ply)));
@@ -79,14 +86,18 @@ TEST_F(MeshImport, ReadsAsciiPly) {
 TEST_F(MeshImport, ReadsAsciiStlAndJoinsVertices) {
     const std::string stl =
         "solid square\n"
-        "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 0 1\nendloop\nendfacet\n"
-        "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 1\nvertex 0 0 1\nendloop\nendfacet\n"
+        "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 0 "
+        "1\nendloop\nendfacet\n"
+        "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 1\nvertex 0 0 "
+        "1\nendloop\nendfacet\n"
         "endsolid square\n";
     // STL stores three vertices per facet; joining identical vertices gives 4 back.
     expectSquare(importMesh(write("square.stl", stl)));
 }
 
-TEST_F(MeshImport, ReadsBinaryStl) { expectSquare(importMesh(write("square_bin.stl", binaryStl()))); }
+TEST_F(MeshImport, ReadsBinaryStl) {
+    expectSquare(importMesh(write("square_bin.stl", binaryStl())));
+}
 
 TEST_F(MeshImport, ReadsSampleDisc) {
     const auto m = importMesh(std::string(TOMATO_SOURCE_DIR) + "/scenes/meshes/disc.obj");
@@ -118,7 +129,8 @@ TEST_F(MeshImport, LinesOnly) {
 
 TEST_F(MeshImport, PointsOnlyPly) {
     const std::string ply =
-        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+        "float z\n"
         "end_header\n0 0 0\n1 0 0\n0 1 0\n";
     expectError(write("points.ply", ply), "cannot read mesh");
 }
@@ -131,7 +143,8 @@ TEST_F(MeshImport, CorruptBinary) {
 
 TEST_F(MeshImport, TruncatedPly) {
     const std::string ply =
-        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty "
+        "float z\n"
         "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0\n";
     expectError(write("truncated.ply", ply), "");
 }

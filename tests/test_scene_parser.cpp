@@ -237,7 +237,8 @@ TEST(SceneParser, DefaultsWhenAKeywordIsLeftOut) {
 
 TEST(SceneParser, ProvenanceRecordsEveryKeyword) {
     const SceneDesc s = parseSceneString(
-        "scene \"p\" {\n  cloth \"c\" {\n    grid 4 4\n    mass 0.5   integrator rk4 dt 0.001\n  }\n}\n",
+        "scene \"p\" {\n  cloth \"c\" {\n    grid 4 4\n    mass 0.5   integrator rk4 dt 0.001\n  "
+        "}\n}\n",
         "p.tomato");
     const Provenance& w = s.cloths[0].where;
     EXPECT_EQ(w.loc.str(), "p.tomato:2:9");
@@ -365,7 +366,8 @@ TEST(SceneParserErrors, EveryFileInScenesErrorsGivesItsExpectedDiagnostic) {
         std::string first;
         std::getline(in, first);
         std::smatch m;
-        ASSERT_TRUE(std::regex_match(first, m, std::regex(R"(# expect: (?:(\S+\.tomato):)?(\d+):(\d+): (.*))")))
+        ASSERT_TRUE(std::regex_match(
+            first, m, std::regex(R"(# expect: (?:(\S+\.tomato):)?(\d+):(\d+): (.*))")))
             << entry.path() << " has no '# expect: line:col: message' first line";
         ++files;
         const std::string path = entry.path().string();
@@ -383,7 +385,9 @@ TEST(SceneParserErrors, EveryFileInScenesErrorsGivesItsExpectedDiagnostic) {
             EXPECT_EQ(ds[0].where.line, std::stoi(m[2]));
             EXPECT_EQ(ds[0].where.column, std::stoi(m[3]));
             EXPECT_THAT(ds[0].message, HasSubstr(m[4].str()));
-            EXPECT_EQ(ds[0].str().rfind(where + ":" + m[2].str() + ":" + m[3].str() + ": error: ", 0), 0u);
+            EXPECT_EQ(
+                ds[0].str().rfind(where + ":" + m[2].str() + ":" + m[3].str() + ": error: ", 0),
+                0u);
         }
     }
     EXPECT_GE(files, 25);
@@ -406,7 +410,8 @@ TEST(SceneParserErrors, SeveralErrorsInOneFile) {
     EXPECT_EQ(ds[2].str(), "t.tomato:2:3: error: fps must be > 0, got 0");
     EXPECT_EQ(ds[3].str(), "t.tomato:3:24: error: mass must be > 0, got -1");
     EXPECT_EQ(ds[4].where.str(), "t.tomato:4:9");
-    EXPECT_THAT(ds[4].message, HasSubstr("duplicate object name \"c\" (first used by cloth at t.tomato:3:9)"));
+    EXPECT_THAT(ds[4].message,
+                HasSubstr("duplicate object name \"c\" (first used by cloth at t.tomato:3:9)"));
     EXPECT_EQ(ds[5].where.str(), "t.tomato:4:24");
     EXPECT_THAT(ds[5].message, HasSubstr("pin index 99 out of range"));
     EXPECT_EQ(ds[6].str(), "t.tomato:5:12: error: fov must be in (0, 180) degrees, got 180");
@@ -415,7 +420,7 @@ TEST(SceneParserErrors, SeveralErrorsInOneFile) {
 TEST(SceneParserErrors, SyntaxErrorsRecoverAtTheNextKeyword) {
     const auto ds = errorsOf(
         "scene \"s\" {\n"
-        "  cloth \"a\" { grid 4 } \n"        // missing the second number
+        "  cloth \"a\" { grid 4 } \n"         // missing the second number
         "  cloth \"b\" { grid 4 4 mass } \n"  // missing the mass
         "  camera { eye 1 2 }\n"
         "}\n");
@@ -443,35 +448,45 @@ TEST(SceneParserErrors, MessagesForEachClass) {
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 scale 2 } }", 1, 34,
               "'scale' applies to mesh cloths only, this cloth is a grid");
     expectOne("scene \"x\" { obstacle \"o\" { } }", 1, 22, "obstacle \"o\" needs a shape");
-    expectOne("scene \"x\" { fluid \"w\" { block min 0 0 0 } }", 1, 25, "block emitter needs 'max'");
+    expectOne("scene \"x\" { fluid \"w\" { block min 0 0 0 } }", 1, 25,
+              "block emitter needs 'max'");
     expectOne("scene \"x\" { fluid \"w\" { block min 1 0 0 max 0 1 1 } }", 1, 41,
               "block min must be < max on every axis, got min 1 0 0 max 0 1 1");
     expectOne("scene \"x\" { obstacle \"o\" { box min 0 0 0 max 1 0 1 } }", 1, 42,
               "box min must be < max on every axis");
-    expectOne("scene \"x\" { obstacle \"o\" { sphere center 0 0 0 } }", 1, 22, "radius must be > 0, got 0");
+    expectOne("scene \"x\" { obstacle \"o\" { sphere center 0 0 0 } }", 1, 22,
+              "radius must be > 0, got 0");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 integrator rk4 dt -0.1 } }", 1, 49,
               "dt must be > 0, got -0.1");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 solver cg tol 0 } }", 1, 44, "tol must be > 0, got 0");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 filter -1 } }", 1, 34, "filter must be >= 0, got -1");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 damping point -2 } }", 1, 34, "damping must be >= 0, got -2");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 pin 3 3 } }", 1, 34, "pin index 3 listed twice");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 pin -1 } }", 1, 34, "pin index must be >= 0, got -1");
-    expectOne("scene \"x\" { cloth \"c\" { mesh \"" + kData + "/meshes/quad.obj\" pin corners } }", 1, 48 + static_cast<int>(kData.size()) + 1,
-              "pin corners needs a grid cloth");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 size 0 1 } }", 1, 34, "size x must be > 0, got 0");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 solver cg tol 0 } }", 1, 44,
+              "tol must be > 0, got 0");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 filter -1 } }", 1, 34,
+              "filter must be >= 0, got -1");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 damping point -2 } }", 1, 34,
+              "damping must be >= 0, got -2");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 pin 3 3 } }", 1, 34,
+              "pin index 3 listed twice");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 pin -1 } }", 1, 34,
+              "pin index must be >= 0, got -1");
+    expectOne("scene \"x\" { cloth \"c\" { mesh \"" + kData + "/meshes/quad.obj\" pin corners } }",
+              1, 48 + static_cast<int>(kData.size()) + 1, "pin corners needs a grid cloth");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 size 0 1 } }", 1, 34,
+              "size x must be > 0, got 0");
     expectOne("scene \"x\" { duration 0 }", 1, 13, "duration must be > 0, got 0");
     expectOne("scene \"x\" { output { surface resolution -0.1 } }", 1, 30,
               "resolution must be > 0, got -0.1", kKeepUnavailable);
     expectOne("scene \"x\" { light { intensity -1 } }", 1, 21, "intensity must be >= 0, got -1");
-    expectOne("scene \"x\" { camera { eye 0 1 0 target 0 1 0 } }", 1, 32, "camera target must differ from eye");
+    expectOne("scene \"x\" { camera { eye 0 1 0 target 0 1 0 } }", 1, 32,
+              "camera target must differ from eye");
     expectOne("scene \"x\" { camera { eye 0 0 1 target 0 0 0 up 0 0 2 } }", 1, 45,
               "camera up must not be parallel to the view direction");
     expectOne("scene \"x\" { fluid \"w\" { sphere center 0 0 0 radius 1 xsph 2 } }", 1, 54,
               "xsph must be in [0, 1], got 2");
     expectOne("scene \"x\" { fluid \"w\" { sphere center 0 0 0 radius 1 spacing 0 } }", 1, 54,
               "spacing must be > 0, got 0");
-    expectOne("scene \"x\" { fluid \"w\" { nozzle at 0 0 0 direction 0 0 0 radius 1 speed 1 to 1 } }", 1, 41,
-              "direction must be a non-zero vector");
+    expectOne(
+        "scene \"x\" { fluid \"w\" { nozzle at 0 0 0 direction 0 0 0 radius 1 speed 1 to 1 } }", 1,
+        41, "direction must be a non-zero vector");
     expectOne("scene \"x\" { obstacle \"o\" { plane maps \"nothere.png\" } }", 1, 34,
               "friction map file 'nothere.png' not found", kKeepUnavailable);
     expectOne("scene \"x\" { obstacle \"o\" { plane friction -0.1 0.1 } }", 1, 34,
@@ -479,19 +494,27 @@ TEST(SceneParserErrors, MessagesForEachClass) {
     expectOne("scene \"\" { }", 1, 7, "scene name must not be empty");
     expectOne("scene \"x\" { cloth \"\" { grid 4 4 } }", 1, 19, "cloth name must not be empty");
     expectOne("scene \"x\" { cloth \"a/b\" { grid 4 4 } }", 1, 19, "must not contain '/'");
-    expectOne("scene \"x\" { }\nscene \"y\" { }", 2, 7, "only one scene per file (the first is at 1:7)");
-    expectOne("scene \"x\" { output { obj } output { ply } }", 1, 28, "only one output block per scene");
-    expectOne("scen \"x\" { }", 1, 1, "unknown keyword 'scen' at the top level, did you mean 'scene'?");
-    expectOne("scene \"x\" { cloth { grid 4 4 } }", 1, 19, "cloth needs a name in quotes before '{'");
+    expectOne("scene \"x\" { }\nscene \"y\" { }", 2, 7,
+              "only one scene per file (the first is at 1:7)");
+    expectOne("scene \"x\" { output { obj } output { ply } }", 1, 28,
+              "only one output block per scene");
+    expectOne("scen \"x\" { }", 1, 1,
+              "unknown keyword 'scen' at the top level, did you mean 'scene'?");
+    expectOne("scene \"x\" { cloth { grid 4 4 } }", 1, 19,
+              "cloth needs a name in quotes before '{'");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 xyzzy 1 2 { nested { 3 } } } }", 1, 34,
               "unknown keyword 'xyzzy' in cloth, expected one of: grid, size, center");
     expectOne("scene \"x\" { } }", 1, 15, "unexpected '}', expected end of file or 'scene'");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 integrator } }", 1, 45, "unexpected '}', expected a name");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 integrator } }", 1, 45,
+              "unexpected '}', expected a name");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 mass 0x10 } }", 1, 39, "bad number '0x10'");
     expectOne("scene \"x\" { cloth \"c\" { grid 4 4 mass 1e } }", 1, 39, "bad number '1e'");
-    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 max_iter 1e10 } }", 1, 43, "expected a whole number, got 1e+10");
+    expectOne("scene \"x\" { cloth \"c\" { grid 4 4 max_iter 1e10 } }", 1, 43,
+              "expected a whole number, got 1e+10");
     expectOne(std::string("scene \"x\" { \x01 }"), 1, 13, "unexpected character byte 0x01");
-    expectOne("scene \"x\" {", 1, 12, "unexpected end of file, expected a scene keyword or '}' to close scene \"x\" opened at t.tomato:1:7");
+    expectOne("scene \"x\" {", 1, 12,
+              "unexpected end of file, expected a scene keyword or '}' to close scene \"x\" opened "
+              "at t.tomato:1:7");
 }
 
 TEST(SceneParserErrors, SyntaxErrorsSkipValidation) {
@@ -517,7 +540,8 @@ TEST(SceneParserErrors, FilesThatCannotBeRead) {
         FAIL();
     } catch (const InputError& e) {
         EXPECT_EQ(e.diagnostics().at(0).str(),
-                  "/nonexistent/scene.tomato: error: cannot open scene file: no such file; check the path "
+                  "/nonexistent/scene.tomato: error: cannot open scene file: no such file; check "
+                  "the path "
                   "(scenes/ holds the samples)");
     }
     EXPECT_THROW(parseSceneFile(kRoot + "/scenes"), InputError);
@@ -557,7 +581,8 @@ TEST(SceneLanguageDocs, EveryKeywordIsDocumented) {
     const std::string doc = ss.str();
     for (const auto& block : sceneKeywordBlocks())
         for (auto kw : block.keywords) {
-            std::string quoted = "`";  // appended, not "`" + ...: a GCC 12 -Wrestrict false positive
+            std::string quoted =
+                "`";  // appended, not "`" + ...: a GCC 12 -Wrestrict false positive
             quoted += kw;
             EXPECT_NE(doc.find(quoted), std::string::npos)
                 << "keyword '" << kw << "' of " << block.block << " is not in the reference";

@@ -193,9 +193,10 @@ TEST(SceneValidationUnavailable, RibIsAvailable) {
 
 // PNG frames are rendered (src/render), so png and its colour modes are plain input.
 TEST(SceneValidationOutput, PngAndItsColourModesAreAccepted) {
-    for (const char* text : {"scene \"p\" { output { png } }", "scene \"p\" { output { png 320 240 } }",
-                             "scene \"p\" { output { png color velocity particles density } }",
-                             "scene \"p\" { output { obj color plain particles pressure } }"})
+    for (const char* text :
+         {"scene \"p\" { output { png } }", "scene \"p\" { output { png 320 240 } }",
+          "scene \"p\" { output { png color velocity particles density } }",
+          "scene \"p\" { output { obj color plain particles pressure } }"})
         EXPECT_TRUE(errorsOf(text).empty()) << text << dump(errorsOf(text));
     const auto ds = errorsOf("scene \"p\" { output { png color speedy } }");
     ASSERT_EQ(ds.size(), 1u) << dump(ds);
@@ -204,14 +205,17 @@ TEST(SceneValidationOutput, PngAndItsColourModesAreAccepted) {
 }
 
 TEST(SceneValidationFiles, AMissingTextureNamesTheObjectAndTheKeyword) {
-    const auto ds = errorsOf("scene \"t\" {\n  cloth \"hanky\" { grid 4 4 texture \"nothere.png\" }\n"
-                             "  obstacle \"floor\" { plane texture \"nothere.png\" }\n}\n");
+    const auto ds = errorsOf(
+        "scene \"t\" {\n  cloth \"hanky\" { grid 4 4 texture \"nothere.png\" }\n"
+        "  obstacle \"floor\" { plane texture \"nothere.png\" }\n}\n");
     ASSERT_EQ(ds.size(), 2u) << dump(ds);
     EXPECT_EQ(ds[0].where.line, 2);
     EXPECT_THAT(ds[0].message, HasSubstr("cloth \"hanky\": texture file 'nothere.png' not found"));
     EXPECT_EQ(ds[1].where.line, 3);
-    EXPECT_THAT(ds[1].message, HasSubstr("obstacle \"floor\": texture file 'nothere.png' not found"));
-    EXPECT_TRUE(errorsOf("scene \"t\" { cloth \"c\" { grid 4 4 texture \"" + kMap + "\" } }").empty());
+    EXPECT_THAT(ds[1].message,
+                HasSubstr("obstacle \"floor\": texture file 'nothere.png' not found"));
+    EXPECT_TRUE(
+        errorsOf("scene \"t\" { cloth \"c\" { grid 4 4 texture \"" + kMap + "\" } }").empty());
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
@@ -254,5 +258,6 @@ TEST(SceneValidationFiles, AMissingMeshNamesTheObjectTheKeywordAndWhatToDo) {
     EXPECT_THAT(ds[0].message, HasSubstr("cloth \"hanky\": mesh file 'nothere.obj' not found"));
     EXPECT_THAT(ds[0].message, HasSubstr("fix the path or add the file"));
     EXPECT_EQ(ds[1].where.line, 3);
-    EXPECT_THAT(ds[1].message, HasSubstr("obstacle \"table\": mesh file 'table_missing.obj' not found"));
+    EXPECT_THAT(ds[1].message,
+                HasSubstr("obstacle \"table\": mesh file 'table_missing.obj' not found"));
 }

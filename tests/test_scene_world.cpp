@@ -17,21 +17,30 @@ namespace {
 // A small cloth beside a small fluid block in a tank. The cloth does not touch the fluid
 // (no contact stage yet); both must advance over the same coupling steps.
 std::string coupledScene(const std::string& cloth_integrator, const std::string& fluid_step,
-                         const std::string& cloth_material = "mass 0.1 stretch 500 shear 50 bend 5 damping projected 0.01",
+                         const std::string& cloth_material =
+                             "mass 0.1 stretch 500 shear 50 bend 5 damping projected 0.01",
                          const std::string& policy = "stop") {
     return "scene \"coupled\" {\n"
            "  duration 0.1 fps 50\n"
            "  cloth \"sheet\" {\n"
            "    grid 6 6 size 0.3 0.3 center 1 1 0\n"
-           "    " + cloth_material + "\n"
+           "    " +
+           cloth_material +
+           "\n"
            "    pin corners\n"
-           "    integrator " + cloth_integrator + "\n"
-           "    on_instability " + policy + "\n"
+           "    integrator " +
+           cloth_integrator +
+           "\n"
+           "    on_instability " +
+           policy +
+           "\n"
            "  }\n"
            "  fluid \"water\" {\n"
            "    block min 0 0 0 max 0.08 0.08 0.08 spacing 0.02\n"
            "    solver sph rest_density 1000 stiffness 1000 viscosity 0.05 radius 0.04\n"
-           "    " + fluid_step + "\n"
+           "    " +
+           fluid_step +
+           "\n"
            "  }\n"
            "  obstacle \"tank\" { box min 0 0 0 max 0.2 0.3 0.2 inside }\n"
            "}\n";
@@ -80,7 +89,8 @@ TEST(WorldCoupling, CflFluidSetsTheCouplingStep) {
 
 TEST(WorldCoupling, ImplicitClothTakesOneStepPerCouplingStep) {
     // An implicit cloth whose dt exceeds the fluid's step takes steps of h.
-    World w(parseSceneString(coupledScene("backward_euler dt 0.01 solver cg tol 1e-8", "dt 0.001")));
+    World w(
+        parseSceneString(coupledScene("backward_euler dt 0.01 solver cg tol 1e-8", "dt 0.001")));
     const FrameRecord r = w.advanceFrame();
     EXPECT_EQ(r.coupling_steps, 20);
     EXPECT_EQ(r.cloths[0].steps, 20);
@@ -93,7 +103,8 @@ TEST(WorldCoupling, FluidAloneMatchesItsOwnFrameStepping) {
     const std::string text =
         "scene \"f\" {\n  duration 0.1 fps 30\n  fluid \"water\" {\n"
         "    block min 0 0 0 max 0.08 0.1 0.08 spacing 0.02\n"
-        "    solver dfsph rest_density 1000 viscosity 0.05 radius 0.04 xsph 0.1\n    cfl 0.3 dt 0.004\n  }\n"
+        "    solver dfsph rest_density 1000 viscosity 0.05 radius 0.04 xsph 0.1\n    cfl 0.3 dt "
+        "0.004\n  }\n"
         "  obstacle \"tank\" { box min 0 0 0 max 0.2 0.3 0.2 inside }\n}\n";
     const SceneDesc scene = parseSceneString(text);
     World w(scene);
@@ -101,7 +112,8 @@ TEST(WorldCoupling, FluidAloneMatchesItsOwnFrameStepping) {
     std::unique_ptr<fluid::Fluid> alone = buildFluid(scene.fluids[0], obstacles, nullptr);
     for (int k = 0; k < 3; ++k) {
         const FrameRecord r = w.advanceFrame();
-        const fluid::FrameStats st = alone->advance(w.frameDt(), scene.gravity, (k + 1) * w.frameDt() - w.frameDt());
+        const fluid::FrameStats st =
+            alone->advance(w.frameDt(), scene.gravity, (k + 1) * w.frameDt() - w.frameDt());
         EXPECT_EQ(r.fluids[0].steps, st.steps);
         EXPECT_EQ(r.coupling_steps, st.steps);
     }
@@ -112,9 +124,9 @@ TEST(WorldCoupling, FluidAloneMatchesItsOwnFrameStepping) {
 }
 
 TEST(WorldPolicy, HalveDtRescuesAClothInsideACoupledStep) {
-    World w(parseSceneString(coupledScene("symplectic_euler dt 0.001", "dt 0.001",
-                                          "mass 0.01 stretch 5e4 shear 5e3 bend 50 damping projected 0.01",
-                                          "halve_dt")));
+    World w(parseSceneString(coupledScene(
+        "symplectic_euler dt 0.001", "dt 0.001",
+        "mass 0.01 stretch 5e4 shear 5e3 bend 50 damping projected 0.01", "halve_dt")));
     for (int k = 1; k <= 2; ++k) {
         EXPECT_NO_THROW(w.advanceFrame());
         EXPECT_EQ(w.cloths()[0].time(), k * w.frameDt());
@@ -127,9 +139,9 @@ TEST(WorldPolicy, HalveDtRescuesAClothInsideACoupledStep) {
 }
 
 TEST(WorldPolicy, ImplicitRescuesAClothInsideACoupledStep) {
-    World w(parseSceneString(coupledScene("symplectic_euler dt 0.001", "dt 0.001",
-                                          "mass 0.01 stretch 5e4 shear 5e3 bend 50 damping projected 0.01",
-                                          "implicit")));
+    World w(parseSceneString(coupledScene(
+        "symplectic_euler dt 0.001", "dt 0.001",
+        "mass 0.01 stretch 5e4 shear 5e3 bend 50 damping projected 0.01", "implicit")));
     EXPECT_NO_THROW(w.advanceFrame());
     ASSERT_FALSE(w.events().empty());
     EXPECT_THAT(w.events()[0], ::testing::HasSubstr("backward_euler"));
@@ -138,9 +150,9 @@ TEST(WorldPolicy, ImplicitRescuesAClothInsideACoupledStep) {
 }
 
 TEST(WorldPolicy, StopNamesTheObjectStepTimeAndDt) {
-    World w(parseSceneString(coupledScene("symplectic_euler dt 0.001", "dt 0.001",
-                                          "mass 0.01 stretch 5e4 shear 5e3 bend 50 damping projected 0.01",
-                                          "stop")));
+    World w(parseSceneString(
+        coupledScene("symplectic_euler dt 0.001", "dt 0.001",
+                     "mass 0.01 stretch 5e4 shear 5e3 bend 50 damping projected 0.01", "stop")));
     try {
         w.advanceFrame();
         FAIL() << "no instability reported";
@@ -154,12 +166,14 @@ TEST(WorldPolicy, StopNamesTheObjectStepTimeAndDt) {
 
 TEST(WorldPolicy, BlownUpFluidStopsTheCoupledStep) {
     // WCSPH at 4 h / c, far past its step limit (~1.2 h / c), beside a cloth.
-    World w(parseSceneString(
-        "scene \"boom\" {\n  duration 1 fps 50\n"
-        "  cloth \"sheet\" { grid 4 4 size 0.3 0.3 center 1 1 0 pin corners integrator symplectic_euler dt 0.001 }\n"
-        "  fluid \"water\" {\n    block min 0 0 0 max 0.1 0.2 0.1 spacing 0.02\n"
-        "    solver sph rest_density 1000 stiffness 1000 viscosity 0 radius 0.04\n    dt 0.005\n  }\n"
-        "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.1 inside }\n}\n"));
+    World w(
+        parseSceneString("scene \"boom\" {\n  duration 1 fps 50\n"
+                         "  cloth \"sheet\" { grid 4 4 size 0.3 0.3 center 1 1 0 pin corners "
+                         "integrator symplectic_euler dt 0.001 }\n"
+                         "  fluid \"water\" {\n    block min 0 0 0 max 0.1 0.2 0.1 spacing 0.02\n"
+                         "    solver sph rest_density 1000 stiffness 1000 viscosity 0 radius "
+                         "0.04\n    dt 0.005\n  }\n"
+                         "  obstacle \"tank\" { box min 0 0 0 max 0.3 0.3 0.1 inside }\n}\n"));
     try {
         for (int k = 0; k < 50; ++k) w.advanceFrame();
         FAIL() << "no instability reported";
@@ -171,9 +185,10 @@ TEST(WorldPolicy, BlownUpFluidStopsTheCoupledStep) {
 }
 
 TEST(WorldStages, ClothOnlySceneBuildsNoHashAndNoFluidStage) {
-    World w(parseSceneString("scene \"c\" {\n  duration 0.1 fps 30\n  cloth \"c\" { grid 4 4 size 1 1 center 0 1 0 "
-                             "integrator symplectic_euler dt 0.001 }\n"
-                             "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n}\n"));
+    World w(parseSceneString(
+        "scene \"c\" {\n  duration 0.1 fps 30\n  cloth \"c\" { grid 4 4 size 1 1 center 0 1 0 "
+        "integrator symplectic_euler dt 0.001 }\n"
+        "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n}\n"));
     EXPECT_EQ(w.hash(), nullptr);
     const FrameRecord r = w.advanceFrame();
     EXPECT_EQ(r.coupling_steps, 1);
@@ -188,12 +203,14 @@ TEST(WorldStages, ClothOnlySceneBuildsNoHashAndNoFluidStage) {
 TEST(WorldStages, FluidSceneTimesItsNeighbourSearch) {
     World w(parseSceneString(coupledScene("symplectic_euler dt 0.0001", "dt 0.001")));
     w.advanceFrame();
-    for (const char* present : {"cloth", "fluid", "neighbours"}) EXPECT_TRUE(w.stages().has(present)) << present;
+    for (const char* present : {"cloth", "fluid", "neighbours"})
+        EXPECT_TRUE(w.stages().has(present)) << present;
 }
 
 TEST(WorldObstacles, AnalyticShapesAndStaticTriangles) {
     const SceneDesc scene = parseSceneString(
-        "scene \"o\" {\n  fluid \"water\" {\n    block min 0.3 0.3 0.3 max 0.4 0.4 0.4 spacing 0.02\n"
+        "scene \"o\" {\n  fluid \"water\" {\n    block min 0.3 0.3 0.3 max 0.4 0.4 0.4 spacing "
+        "0.02\n"
         "    solver sph radius 0.04\n  }\n"
         "  obstacle \"tank\" { box min 0 0 0 max 1 1 1 inside }\n"
         "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n"

@@ -217,7 +217,8 @@ TEST(SceneWriter, WritesNoUnavailableStatementsUnlessSet) {
 // Every colour mode of PNG frames survives the writer.
 TEST(SceneWriter, RoundTripsEveryColourMode) {
     for (ClothColor c : {ClothColor::Plain, ClothColor::Velocity})
-        for (ParticleColor p : {ParticleColor::Speed, ParticleColor::Density, ParticleColor::Pressure}) {
+        for (ParticleColor p :
+             {ParticleColor::Speed, ParticleColor::Density, ParticleColor::Pressure}) {
             SceneDesc s = parseSceneString("scene \"c\" { output { png 64 48 } }");
             s.output.cloth_color = c;
             s.output.particle_color = p;
@@ -247,7 +248,8 @@ TEST(SceneWriter, AnEmptyOutputBlockStaysEmpty) {
 TEST(SceneWriter, RoundTripsEveryLinearSolver) {
     for (const auto kind : {cloth::LinearSolverKind::CG, cloth::LinearSolverKind::Cholmod,
                             cloth::LinearSolverKind::Multigrid}) {
-        SceneDesc s = parseSceneString("scene \"k\" { cloth \"c\" { grid 4 4 integrator backward_euler } }");
+        SceneDesc s =
+            parseSceneString("scene \"k\" { cloth \"c\" { grid 4 4 integrator backward_euler } }");
         s.cloths[0].integrator.solver = kind;
         const SceneDesc back = roundTrip(s);
         ASSERT_EQ(back.cloths.size(), 1u);
@@ -258,11 +260,14 @@ TEST(SceneWriter, RoundTripsEveryLinearSolver) {
 // Both filter forms survive write -> parse; `filter L` alone is the consistent form.
 TEST(SceneWriter, FilterFormRoundTrips) {
     for (const char* form : {"", " consistent", " thesis"}) {
-        const std::string text = std::string("scene \"f\" { cloth \"c\" { grid 4 4 integrator symplectic_euler filter 1.5") +
-                                 form + " } }";
+        const std::string text =
+            std::string(
+                "scene \"f\" { cloth \"c\" { grid 4 4 integrator symplectic_euler filter 1.5") +
+            form + " } }";
         const SceneDesc s = parseSceneString(text);
-        EXPECT_EQ(s.cloths[0].integrator.filter_form,
-                  std::string(form) == " thesis" ? cloth::FilterForm::Thesis : cloth::FilterForm::Consistent);
+        EXPECT_EQ(s.cloths[0].integrator.filter_form, std::string(form) == " thesis"
+                                                          ? cloth::FilterForm::Thesis
+                                                          : cloth::FilterForm::Consistent);
         const SceneDesc back = parseSceneString(writeScene(s));
         EXPECT_EQ(back.cloths[0].integrator, s.cloths[0].integrator) << form;
     }

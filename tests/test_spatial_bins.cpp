@@ -7,20 +7,19 @@
 // their masked tails) equals the scalar test for every run length and position, up to
 // the last element of the arrays.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include <omp.h>
-
 #include "core/rng.h"
+#include "neighbour_sets.h"
 #include "spatial/brute_force_search.h"
 #include "spatial/distance.h"
 #include "spatial/hierarchical_hash.h"
 #include "spatial/particle_cell_grid.h"
 #include "spatial/radius_kernel.h"
-#include "neighbour_sets.h"
 
 using namespace tomato;
 using namespace tomato::spatial;
@@ -61,13 +60,19 @@ Vec3Array jitteredLattice(Rng& rng, int per_axis, Real spacing, Real jitter, con
 TEST(SpatialBins, JitteredBlockLikeTheClothSceneEqualsBruteForce) {
     // Fig. 5.5's block: 10^3 particles, spacing r / 2, jitter 10 %: 8 per cell, 8 bins.
     Rng rng(11);
-    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 10, 0.125, 0.0125, Vec3(-0.6, 1.0, -0.6)), 0.25,
-                                         "block"),
+    EXPECT_EQ(expectGridEqualsBruteForce(
+                  jitteredLattice(rng, 10, 0.125, 0.0125, Vec3(-0.6, 1.0, -0.6)), 0.25, "block"),
               8);
     // Denser and sparser blocks: 2 and 4 bins per cell, and 1 (no bins) below 2 per cell.
-    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 12, 0.2, 0.05, Vec3(0, 0, 0)), 0.3, "2 per cell"), 2);
-    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 13, 0.16, 0.04, Vec3(0, 0, 0)), 0.3, "4 per cell"), 4);
-    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 10, 0.3, 0.05, Vec3(0, 0, 0)), 0.3, "1 per cell"), 1);
+    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 12, 0.2, 0.05, Vec3(0, 0, 0)), 0.3,
+                                         "2 per cell"),
+              2);
+    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 13, 0.16, 0.04, Vec3(0, 0, 0)), 0.3,
+                                         "4 per cell"),
+              4);
+    EXPECT_EQ(expectGridEqualsBruteForce(jitteredLattice(rng, 10, 0.3, 0.05, Vec3(0, 0, 0)), 0.3,
+                                         "1 per cell"),
+              1);
 }
 
 TEST(SpatialBins, PointsOnBinBordersAtDistanceExactlyR) {
@@ -79,7 +84,8 @@ TEST(SpatialBins, PointsOnBinBordersAtDistanceExactlyR) {
         Vec3Array p;
         for (int z = 0; z < per_axis; ++z)
             for (int y = 0; y < per_axis; ++y)
-                for (int x = 0; x < per_axis; ++x) p.push_back(Vec3(x, y, z) * (0.25 / 4) - Vec3(0.5, 0.25, 0));
+                for (int x = 0; x < per_axis; ++x)
+                    p.push_back(Vec3(x, y, z) * (0.25 / 4) - Vec3(0.5, 0.25, 0));
         Rng rng(12);
         std::shuffle(p.begin(), p.end(), rng.engine());
         EXPECT_EQ(expectGridEqualsBruteForce(p, 0.25, "borders " + std::to_string(per_axis)), 8);
@@ -90,7 +96,8 @@ TEST(SpatialBins, LargeOffsetsAndLargeSetsEqualBruteForce) {
     Rng rng(13);
     // At 1e6 the margin of the cell over r (it covers the rounding there) is what keeps
     // points at the window's edges.
-    EXPECT_GT(expectGridEqualsBruteForce(jitteredLattice(rng, 12, 0.05, 0.02, Vec3(1e6, -1e6, 3e5)), 0.1, "at 1e6"),
+    EXPECT_GT(expectGridEqualsBruteForce(jitteredLattice(rng, 12, 0.05, 0.02, Vec3(1e6, -1e6, 3e5)),
+                                         0.1, "at 1e6"),
               1);
     // Random points, 9000 (the cell-order path with its copy pass), ~9 per cell.
     Vec3Array p;
@@ -136,9 +143,11 @@ TEST(SpatialBins, KernelsEqualTheScalarTestForEveryRun) {
                 std::vector<Index> want;
                 for (const IndexRange& r : runs)
                     for (int j = r.begin; j < r.end; ++j)
-                        if (squaredDistance(px, py, pz, xs[j], ys[j], zs[j]) <= r2) want.push_back(ids[j]);
+                        if (squaredDistance(px, py, pz, xs[j], ys[j], zs[j]) <= r2)
+                            want.push_back(ids[j]);
                 std::vector<Index> got(2 * n + 8, -1);
-                Index* const e = kernel(px, py, pz, r2, xs.data(), ys.data(), zs.data(), ids.data(), runs, 2, got.data());
+                Index* const e = kernel(px, py, pz, r2, xs.data(), ys.data(), zs.data(), ids.data(),
+                                        runs, 2, got.data());
                 got.resize(std::size_t(e - got.data()));
                 ASSERT_EQ(got, want) << name << ", run [" << begin << ", " << end << ")";
             }

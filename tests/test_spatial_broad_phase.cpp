@@ -55,7 +55,8 @@ MovingScene randomScene(Rng& rng, int n_triangles, int n_particles) {
         for (int v = 0; v < 3; ++v) {
             const Vec3 p = c + size * rng.uniformVec(Vec3::Constant(-0.5), Vec3::Constant(0.5));
             s.x0.push_back(p);
-            s.x1.push_back(p + move + 0.1 * size * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
+            s.x1.push_back(p + move +
+                           0.1 * size * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
         }
         s.triangles.push_back({base, base + 1, base + 2});
     }
@@ -88,7 +89,8 @@ void expectCoverage(Hash& hash, const MovingScene& s, bool particles, const char
         for (Index t = 0; t < Index(boxes.size()); ++t)
             if (segmentMeetsBox(s.p0[i], s.p1[i], boxes[t])) {
                 ++colliding;
-                ASSERT_TRUE(got.count({i, t})) << what << ": missed point " << i << " triangle " << t;
+                ASSERT_TRUE(got.count({i, t}))
+                    << what << ": missed point " << i << " triangle " << t;
             }
     EXPECT_GT(colliding, 10) << "the scene should have real collisions";
 }
@@ -106,7 +108,8 @@ TEST(SpatialVoxelTraversal, VisitsEveryVoxelTheSegmentCrosses) {
         bool first = true;
         traverseVoxels(a, b, cell, [&](const Voxel& v) {
             if (!first) {  // face-connected steps
-                EXPECT_EQ(std::abs(v.x - last.x) + std::abs(v.y - last.y) + std::abs(v.z - last.z), 1);
+                EXPECT_EQ(std::abs(v.x - last.x) + std::abs(v.y - last.y) + std::abs(v.z - last.z),
+                          1);
             }
             first = false;
             last = v;
@@ -160,7 +163,8 @@ TEST(SpatialBroadPhase, ClassesFollowEquation51WithSentinel) {
     h.beginStep();
     h.triangles().add(x, x, tris, h.epsilon());
     h.insertTriangles();
-    EXPECT_EQ(h.classExponents(), (std::vector<int>{3, 2, -1, -3}));  // sentinel 2^3 first, C^p last
+    EXPECT_EQ(h.classExponents(),
+              (std::vector<int>{3, 2, -1, -3}));  // sentinel 2^3 first, C^p last
     EXPECT_EQ(h.particleClassExponent(), -3);
     // One prime table per class, each at least the class's elements (>= 61 cells).
     ASSERT_EQ(h.tableSizes().size(), 4u);
@@ -224,10 +228,12 @@ MovingScene crumpledSheet(Rng& rng, int n, Real size) {
     MovingScene s;
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) {
-            const Vec3 p(size * i / n, 0.3 * size * std::sin(0.7 * i) * std::cos(0.5 * j), size * j / n);
+            const Vec3 p(size * i / n, 0.3 * size * std::sin(0.7 * i) * std::cos(0.5 * j),
+                         size * j / n);
             s.x0.push_back(p + rng.uniformVec(Vec3::Constant(-0.02), Vec3::Constant(0.02)) * size);
             const Real speed = (i + j) % 9 == 0 ? 0.3 : 0.02;
-            s.x1.push_back(s.x0.back() + speed * size * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
+            s.x1.push_back(s.x0.back() +
+                           speed * size * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
         }
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
@@ -243,10 +249,13 @@ bool ownsVertex(const TriangleIndices& t, Index v) { return t[0] == v || t[1] ==
 // Vertex queries with the mesh: no pair with an own triangle, every pair whose path
 // meets another triangle's box present, and every pair emitted has overlapping boxes.
 template <class Hash>
-void expectVertexPairsWithOwnFilter(Hash& hash, const MovingScene& other, const MovingScene& sheet, const char* what) {
+void expectVertexPairsWithOwnFilter(Hash& hash, const MovingScene& other, const MovingScene& sheet,
+                                    const char* what) {
     hash.beginStep();
-    const Index first_other = hash.triangles().add(other.x0, other.x1, other.triangles, hash.epsilon());
-    const Index first_sheet = hash.triangles().add(sheet.x0, sheet.x1, sheet.triangles, hash.epsilon());
+    const Index first_other =
+        hash.triangles().add(other.x0, other.x1, other.triangles, hash.epsilon());
+    const Index first_sheet =
+        hash.triangles().add(sheet.x0, sheet.x1, sheet.triangles, hash.epsilon());
     hash.insertTriangles();
     std::vector<CandidatePair> pairs;
     hash.collectVertexCandidates(sheet.x0, sheet.x1, sheet.triangles, first_sheet, pairs);
@@ -256,10 +265,13 @@ void expectVertexPairsWithOwnFilter(Hash& hash, const MovingScene& other, const 
         ASSERT_TRUE(got.insert({c.point, c.triangle}).second) << what << ": duplicate pair";
         const Index k = c.triangle - first_sheet;
         if (k >= 0 && k < Index(sheet.triangles.size())) {
-            ASSERT_FALSE(ownsVertex(sheet.triangles[k], c.point)) << what << ": vertex paired with its own triangle";
+            ASSERT_FALSE(ownsVertex(sheet.triangles[k], c.point))
+                << what << ": vertex paired with its own triangle";
         }
-        const Vec3 lo = sheet.x0[c.point].cwiseMin(sheet.x1[c.point]), hi = sheet.x0[c.point].cwiseMax(sheet.x1[c.point]);
-        ASSERT_TRUE(pathMeetsBox(lo, hi, boxes[c.triangle])) << what << ": pair whose boxes do not overlap";
+        const Vec3 lo = sheet.x0[c.point].cwiseMin(sheet.x1[c.point]),
+                   hi = sheet.x0[c.point].cwiseMax(sheet.x1[c.point]);
+        ASSERT_TRUE(pathMeetsBox(lo, hi, boxes[c.triangle]))
+            << what << ": pair whose boxes do not overlap";
     }
     int sheet_contacts = 0, other_contacts = 0, own_skipped = 0;
     for (Index v = 0; v < Index(sheet.x0.size()); ++v)
@@ -272,8 +284,9 @@ void expectVertexPairsWithOwnFilter(Hash& hash, const MovingScene& other, const 
                 continue;
             }
             (in_sheet ? sheet_contacts : other_contacts) += 1;
-            ASSERT_TRUE(got.count({v, t})) << what << ": missed vertex " << v << " triangle " << t
-                                           << (in_sheet ? " (same mesh, not its own)" : " (other mesh)");
+            ASSERT_TRUE(got.count({v, t}))
+                << what << ": missed vertex " << v << " triangle " << t
+                << (in_sheet ? " (same mesh, not its own)" : " (other mesh)");
         }
     EXPECT_EQ(first_other, 0);
     // The sheet's vertices meet other triangles of the sheet and the other mesh, and
@@ -331,7 +344,8 @@ TEST(SpatialBroadPhase, ClassSkippingGivesThePairsOfBruteForce) {
                     ASSERT_TRUE(got.count({i, t})) << "r " << r << ": missed " << i << " " << t;
                 }
                 if (!overlap) {
-                    ASSERT_FALSE(got.count({i, t})) << "r " << r << ": box-disjoint pair " << i << " " << t;
+                    ASSERT_FALSE(got.count({i, t}))
+                        << "r " << r << ": box-disjoint pair " << i << " " << t;
                 }
             }
         EXPECT_GT(meets, 50);

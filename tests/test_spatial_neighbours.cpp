@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/rng.h"
+#include "neighbour_sets.h"
 #include "spatial/brute_force_search.h"
 #include "spatial/cell_hash.h"
 #include "spatial/hierarchical_hash.h"
@@ -16,7 +17,6 @@
 #include "spatial/particle_cell_grid.h"
 #include "spatial/sorted_cell_list.h"
 #include "spatial/uniform_hash.h"
-#include "neighbour_sets.h"
 
 using namespace tomato;
 using namespace tomato::spatial;
@@ -109,17 +109,20 @@ TEST(SpatialNeighbours, SheetLikeAndDiagonalSheet) {
 
 TEST(SpatialNeighbours, NegativeAndVeryLargeCoordinates) {
     Rng rng(4);
-    expectAllEqualBruteForce(randomBox(rng, 800, Vec3(-10, -20, -30), Vec3(-9, -19, -29)), 0.12, "negative");
+    expectAllEqualBruteForce(randomBox(rng, 800, Vec3(-10, -20, -30), Vec3(-9, -19, -29)), 0.12,
+                             "negative");
     // Two clusters 2e6 apart: far too sparse for a dense grid, cells are hashed.
     Vec3Array far = randomBox(rng, 500, Vec3::Constant(1e6), Vec3::Constant(1e6 + 1));
-    for (const Vec3& q : randomBox(rng, 500, Vec3::Constant(-1e6 - 1), Vec3::Constant(-1e6))) far.push_back(q);
+    for (const Vec3& q : randomBox(rng, 500, Vec3::Constant(-1e6 - 1), Vec3::Constant(-1e6)))
+        far.push_back(q);
     expectAllEqualBruteForce(far, 0.15, "+-1e6");
     ParticleCellGrid grid;
     grid.sort(far, 0.15);
     EXPECT_FALSE(grid.dense());
     // One cluster at 1e6: dense grid at large offsets.
-    expectAllEqualBruteForce(randomBox(rng, 800, Vec3(1e6, -1e6, 1e6), Vec3(1e6 + 1, -1e6 + 1, 1e6 + 1)), 0.12,
-                             "at 1e6");
+    expectAllEqualBruteForce(
+        randomBox(rng, 800, Vec3(1e6, -1e6, 1e6), Vec3(1e6 + 1, -1e6 + 1, 1e6 + 1)), 0.12,
+        "at 1e6");
 }
 
 TEST(SpatialNeighbours, PointsExactlyOnCellBordersAndAtDistanceR) {
@@ -165,9 +168,11 @@ TEST(SpatialNeighbours, OrderIsAPermutationInCellOrder) {
     h.build(permuted, 0.1, lp);
     for (std::size_t q = 0; q < p.size(); ++q) {
         std::vector<Index> renamed;
-        for (Index k = lp.begin(Index(q)); k < lp.end(Index(q)); ++k) renamed.push_back(order[lp.indices[k]]);
+        for (Index k = lp.begin(Index(q)); k < lp.end(Index(q)); ++k)
+            renamed.push_back(order[lp.indices[k]]);
         std::sort(renamed.begin(), renamed.end());
-        std::vector<Index> direct(l.indices.begin() + l.begin(order[q]), l.indices.begin() + l.end(order[q]));
+        std::vector<Index> direct(l.indices.begin() + l.begin(order[q]),
+                                  l.indices.begin() + l.end(order[q]));
         std::sort(direct.begin(), direct.end());
         ASSERT_EQ(renamed, direct);
     }
@@ -197,12 +202,14 @@ TEST(SpatialPointQueries, ParticlesNearBoxMatchBruteForce) {
                 for (Index i = 0; i < Index(p.size()); ++i) {
                     Real d2 = 0;
                     for (int a = 0; a < 3; ++a) {
-                        const Real d = std::max({box.min[a] - p[i][a], p[i][a] - box.max[a], Real(0)});
+                        const Real d =
+                            std::max({box.min[a] - p[i][a], p[i][a] - box.max[a], Real(0)});
                         d2 += d * d;
                     }
                     if (d2 <= radius * radius) want.push_back(i);
                 }
-                ASSERT_EQ(got, want) << "sparse=" << sparse << " query " << k << " radius " << radius;
+                ASSERT_EQ(got, want)
+                    << "sparse=" << sparse << " query " << k << " radius " << radius;
             }
         }
     }

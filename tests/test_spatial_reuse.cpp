@@ -43,7 +43,8 @@ struct Scene {
                 triangles.push_back({a + 1, a + n + 1, a + n});
             }
         Rng rng(21);
-        for (int k = 0; k < 1500; ++k) p0.push_back(rng.uniformVec(Vec3(0, 0.05, 0), Vec3(2.3, 0.6, 2.3)));
+        for (int k = 0; k < 1500; ++k)
+            p0.push_back(rng.uniformVec(Vec3(0, 0.05, 0), Vec3(2.3, 0.6, 2.3)));
         cloth1 = cloth0;
         p1 = p0;
     }

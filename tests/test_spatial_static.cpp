@@ -44,7 +44,8 @@ std::vector<std::vector<CandidatePair>> run(Hash& hash, bool use_static) {
     const Grid big = grid(4, 4.0, Vec3(-1, -0.2, -1));
     for (const Vec3& p : big.x) floor.x.push_back(p);
     const Index base = Index(grid(8, 2.0, Vec3(0, 0.1, 0)).x.size());
-    for (const TriangleIndices& t : big.triangles) floor.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    for (const TriangleIndices& t : big.triangles)
+        floor.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
     Grid cloth = grid(10, 2.0, Vec3(0, 0.5, 0));
     const Grid huge = grid(1, 40.0, Vec3(-20, 0.3, -20));
     Rng rng(7);
@@ -54,7 +55,8 @@ std::vector<std::vector<CandidatePair>> run(Hash& hash, bool use_static) {
     Vec3Array c0 = cloth.x, c1 = cloth.x;
     for (int k = 0; k < 10; ++k) {
         if (k == 4)
-            for (int i = 0; i < 3000; ++i) p0.push_back(rng.uniformVec(Vec3(0, 0.0, 0), Vec3(2, 0.8, 2)));
+            for (int i = 0; i < 3000; ++i)
+                p0.push_back(rng.uniformVec(Vec3(0, 0.0, 0), Vec3(2, 0.8, 2)));
         if (k == 8) {
             for (Vec3& x : floor.x) x.y() += 0.25;
             if (use_static) hash.clearStaticTriangles();
@@ -84,7 +86,8 @@ std::vector<std::vector<CandidatePair>> run(Hash& hash, bool use_static) {
     return steps;
 }
 
-std::size_t floorPairs(const std::vector<std::vector<CandidatePair>>& steps, Index floor_triangles) {
+std::size_t floorPairs(const std::vector<std::vector<CandidatePair>>& steps,
+                       Index floor_triangles) {
     std::size_t n = 0;
     for (const auto& s : steps)
         for (const CandidatePair& c : s) n += c.triangle < floor_triangles;
@@ -94,7 +97,8 @@ std::size_t floorPairs(const std::vector<std::vector<CandidatePair>>& steps, Ind
 // Runs `run` with the static obstacle and re-inserted; the pairs must be the same
 // sequence at every step. Returns the static run's pairs.
 template <class Hash>
-std::vector<std::vector<CandidatePair>> expectSameAsReinserted(Hash& with_static_hash, Hash& reinserted_hash) {
+std::vector<std::vector<CandidatePair>> expectSameAsReinserted(Hash& with_static_hash,
+                                                               Hash& reinserted_hash) {
     const auto with_static = run(with_static_hash, true);
     const auto reinserted = run(reinserted_hash, false);
     EXPECT_EQ(with_static.size(), reinserted.size());

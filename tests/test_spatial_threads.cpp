@@ -55,13 +55,14 @@ NeighbourLists buildWith(int threads, const Vec3Array& p, Real r) {
 
 TEST(SpatialThreads, PrimeModulusEqualsTheRemainder) {
     std::mt19937_64 g(5);
-    const std::uint64_t primes[] = {2, 3, 61, 1061, 3049, 2000003, 4294967291ULL, nextPrime(std::uint64_t(1) << 40)};
+    const std::uint64_t primes[] = {
+        2, 3, 61, 1061, 3049, 2000003, 4294967291ULL, nextPrime(std::uint64_t(1) << 40)};
     for (const std::uint64_t m : primes) {
         const PrimeModulus mod(m);
         const std::uint64_t all = ~std::uint64_t(0);
-        const std::uint64_t edges[] = {0, 1, m - 1, m, m + 1, all, all - 1, (all / m) * m, (all / m) * m - 1};
-        for (const std::uint64_t a : edges)
-            ASSERT_EQ(mod.reduce(a), a % m) << a << " mod " << m;
+        const std::uint64_t edges[] = {
+            0, 1, m - 1, m, m + 1, all, all - 1, (all / m) * m, (all / m) * m - 1};
+        for (const std::uint64_t a : edges) ASSERT_EQ(mod.reduce(a), a % m) << a << " mod " << m;
         for (int k = 0; k < 20000; ++k) {
             const std::uint64_t a = g();
             ASSERT_EQ(mod.reduce(a), a % m) << a << " mod " << m;
@@ -82,8 +83,10 @@ TEST(SpatialThreads, ParallelNeighbourListsEqualBruteForce) {
         h.build(p, r, got);
         ASSERT_EQ(got.offsets, want.offsets) << (far ? "hashed" : "dense");
         for (Index i = 0; i < got.count(); ++i) {
-            std::vector<Index> a(got.indices.begin() + got.begin(i), got.indices.begin() + got.end(i));
-            std::vector<Index> b(want.indices.begin() + want.begin(i), want.indices.begin() + want.end(i));
+            std::vector<Index> a(got.indices.begin() + got.begin(i),
+                                 got.indices.begin() + got.end(i));
+            std::vector<Index> b(want.indices.begin() + want.begin(i),
+                                 want.indices.begin() + want.end(i));
             std::sort(a.begin(), a.end());
             std::sort(b.begin(), b.end());
             ASSERT_EQ(a, b) << (far ? "hashed" : "dense") << ", particle " << i;
@@ -104,8 +107,8 @@ TEST(SpatialThreads, NeighbourListsAreTheSameSequenceWithOneAndTwoThreads) {
 
 TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
     ThreadCount restore;
-    // A waving sheet of 2x70x70 triangles (5041 vertices) and 5000 particles falling through it, some
-    // fast; enough points for the parallel path (>= 4096).
+    // A waving sheet of 2x70x70 triangles (5041 vertices) and 5000 particles falling through it,
+    // some fast; enough points for the parallel path (>= 4096).
     const int n = 70;
     Vec3Array x0, x1;
     std::vector<TriangleIndices> tris;
@@ -124,11 +127,12 @@ TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
     Vec3Array p0, p1;
     for (int k = 0; k < 5000; ++k) {
         p0.push_back(rng.uniformVec(Vec3(0, -0.1, 0), Vec3(2, 0.1, 2)));
-        p1.push_back(p0.back() + (k % 7 == 0 ? 0.3 : 0.02) * rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
+        p1.push_back(p0.back() + (k % 7 == 0 ? 0.3 : 0.02) *
+                                     rng.uniformVec(Vec3::Constant(-1), Vec3::Constant(1)));
     }
     std::vector<CandidatePair> filtered1, filtered2, *filtered = &filtered1;
-    auto run = [&](int threads, std::vector<CandidatePair>& particles, std::vector<CandidatePair>& vertices,
-                   std::vector<Index>& in_cell) {
+    auto run = [&](int threads, std::vector<CandidatePair>& particles,
+                   std::vector<CandidatePair>& vertices, std::vector<Index>& in_cell) {
         omp_set_num_threads(threads);
         HierarchicalHash h({.particle_radius = 0.02});
         for (int step = 0; step < 2; ++step) {  // the second step reuses the structure
@@ -143,7 +147,8 @@ TEST(SpatialThreads, CandidatePairsAreTheSameSequenceWithOneAndTwoThreads) {
             h.collectVertexCandidates(x0, x1, tris, first, *filtered);  // own triangles filtered
         }
         in_cell.clear();
-        for (int k = 0; k < 50; ++k) h.forEachParticleInCell(p1[k], [&](Index i) { in_cell.push_back(i); });
+        for (int k = 0; k < 50; ++k)
+            h.forEachParticleInCell(p1[k], [&](Index i) { in_cell.push_back(i); });
     };
     std::vector<CandidatePair> p1t, v1t, p2t, v2t;
     std::vector<Index> c1, c2;

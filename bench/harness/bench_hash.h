@@ -33,7 +33,7 @@ struct BenchHashOptions {
     bool quick = false;                   // tiny sizes: for tests (well under a second)
     bool scenes = true;                   // run the fig. 5.6 scenes (20 steps, best of 3;
                                           // quick: 2 steps, 1 run)
-    std::vector<long> scale_sizes;         // empty: 1e4, 1e5, 1e6 (quick: 2000)
+    std::vector<long> scale_sizes;        // empty: 1e4, 1e5, 1e6 (quick: 2000)
     std::vector<std::string> structures;  // scale structures (hierarchical, uniform, cell_list,
                                           // nanoflann); empty: all four
     int threads = 1;                      // OpenMP threads (the thesis comparison is one thread)

@@ -119,7 +119,9 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
     render->add_option("--threads", c.render.threads, "llvmpipe threads (default 1 2)")
         ->delimiter(',')
         ->check(CLI::Range(1, 256));
-    render->add_option("--frames", c.render.frames, "timed frames per run")->capture_default_str()->check(CLI::PositiveNumber);
+    render->add_option("--frames", c.render.frames, "timed frames per run")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     render->add_option("--gl", c.render.gl, "auto, egl or osmesa")->capture_default_str();
     return bench;
 }

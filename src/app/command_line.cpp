@@ -18,33 +18,44 @@ int runCommandLine(int argc, char** argv) {
     app.set_version_flag("--version", "tomato 0.1.0");
 
     std::string check_scene;
-    auto* check = app.add_subcommand("check", "Validate a scene; exit 0, or 2 with file:line:col errors");
+    auto* check =
+        app.add_subcommand("check", "Validate a scene; exit 0, or 2 with file:line:col errors");
     check->add_option("SCENE", check_scene, "scene file")->required();
 
     RunOptions run_opt;
     int frames = 0, threads = 0;
-    auto* run = app.add_subcommand("run", "Simulate a scene headless, writing frames and report.json");
+    auto* run =
+        app.add_subcommand("run", "Simulate a scene headless, writing frames and report.json");
     run->add_option("SCENE", run_opt.scene, "scene file")->required();
     run->add_option("--out", run_opt.out_dir, "output folder (created if missing)")->required();
     auto* frames_opt = run->add_option("--frames", frames, "stop after N frames");
-    auto* threads_opt = run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
-    run->add_flag("--rib", run_opt.rib, "also write frame_<frame>.rib for a RenderMan renderer (as output { rib })");
+    auto* threads_opt =
+        run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
+    run->add_flag("--rib", run_opt.rib,
+                  "also write frame_<frame>.rib for a RenderMan renderer (as output { rib })");
     run->add_flag("--rib-caustics", run_opt.rib_caustics,
-                  "write the RIB files with the thesis' two-pass caustics (a photon pass, then the beauty pass)");
+                  "write the RIB files with the thesis' two-pass caustics (a photon pass, then the "
+                  "beauty pass)");
     run->add_flag("--quiet", run_opt.quiet, "print nothing but errors");
-    run->add_flag("--png", run_opt.png, "also write frame_<frame>.png (at the scene's png size, default 640x480)");
-    run->add_option("--gl", run_opt.gl, "off-screen OpenGL for PNG frames: auto (EGL, then OSMesa), egl, osmesa")
+    run->add_flag("--png", run_opt.png,
+                  "also write frame_<frame>.png (at the scene's png size, default 640x480)");
+    run->add_option("--gl", run_opt.gl,
+                    "off-screen OpenGL for PNG frames: auto (EGL, then OSMesa), egl, osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
 
     StudyCommandOptions study_opt;
     bool study_json = false;
-    auto* study = app.add_subcommand("study", "Error against run time of every cloth integrator (JSON on stdout)");
+    auto* study = app.add_subcommand(
+        "study", "Error against run time of every cloth integrator (JSON on stdout)");
     study->add_option("SCENE", study_opt.scene, "scene file")->required();
-    study->add_flag("--json", study_json, "print the JSON report (the only format; accepted for scripts)");
+    study->add_flag("--json", study_json,
+                    "print the JSON report (the only format; accepted for scripts)");
     study->add_option("--plot", study_opt.plot, "also draw a log-log PNG of error against seconds");
     study->add_option("--cloth", study_opt.cloth, "which cloth (default: the first)");
-    study->add_option("--duration", study_opt.study.duration, "simulated seconds (default: the scene's)");
-    study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")->check(CLI::PositiveNumber);
+    study->add_option("--duration", study_opt.study.duration,
+                      "simulated seconds (default: the scene's)");
+    study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")
+        ->check(CLI::PositiveNumber);
     study_opt.study.jobs = defaultJobs();
     // --jobs below 1 is refused by the command itself, with a message that says why.
     study->add_option("--jobs", study_opt.study.jobs,
@@ -53,12 +64,16 @@ int runCommandLine(int argc, char** argv) {
 
     StabilityOptions stab_opt;
     bool stab_json = false;
-    auto* stability = app.add_subcommand("stability", "Predicted vs empirical largest stable dt (JSON on stdout)");
+    auto* stability = app.add_subcommand(
+        "stability", "Predicted vs empirical largest stable dt (JSON on stdout)");
     stability->add_option("SCENE", stab_opt.scene, "scene file")->required();
-    stability->add_flag("--json", stab_json, "print the JSON report (the only format; accepted for scripts)");
+    stability->add_flag("--json", stab_json,
+                        "print the JSON report (the only format; accepted for scripts)");
     stability->add_option("--cloth", stab_opt.cloth, "which cloth (default: the first)");
-    stability->add_option("--lambda", stab_opt.lambdas, "filter strengths to analyse (default: 0 1)");
-    stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")->check(CLI::PositiveNumber);
+    stability->add_option("--lambda", stab_opt.lambdas,
+                          "filter strengths to analyse (default: 0 1)");
+    stability->add_option("--steps", stab_opt.steps, "steps per bisection trial")
+        ->check(CLI::PositiveNumber);
     stab_opt.jobs = defaultJobs();
     stability->add_option("--jobs", stab_opt.jobs,
                           "bisections side by side, one thread each (default: all cores); the "

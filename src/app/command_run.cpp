@@ -43,12 +43,14 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
         io::RibSettings s;
         s.width = scene.output.png_width;
         s.height = scene.output.png_height;
-        if (!rib.camera) rib.camera = io::ribCamera(scene, io::sceneBounds(world), s.width, s.height);
+        if (!rib.camera)
+            rib.camera = io::ribCamera(scene, io::sceneBounds(world), s.width, s.height);
         s.camera = *rib.camera;
         // The renderer's image is named after its RIB file, apart from OpenGL's frame_<frame>.png.
         s.image = frameName("frame_", frame, "_rib.png");
         std::ostringstream title;
-        title << "Tomato scene \"" << scene.name << "\", frame " << frame << ", t = " << world.time() << " s";
+        title << "Tomato scene \"" << scene.name << "\", frame " << frame
+              << ", t = " << world.time() << " s";
         s.title = title.str();
         if (rib.caustics) {
             s.caustics = true;
@@ -62,16 +64,18 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
     }
     if (scene.output.obj)
         for (const auto& c : world.cloths())
-            io::writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(), c.cloth().positions(),
-                         c.cloth().triangles(), true, c.name());
+            io::writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(),
+                         c.cloth().positions(), c.cloth().triangles(), true, c.name());
     if (scene.output.ply)
         for (const auto& f : world.fluids())
-            io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(), f.fluid->positions(),
-                              f.fluid->velocities(), f.fluid->densities(), f.fluid->pressures());
+            io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(),
+                              f.fluid->positions(), f.fluid->velocities(), f.fluid->densities(),
+                              f.fluid->pressures());
 }
 
 // Draws the frame and writes frame_<frame>.png; returns the seconds it took.
-double renderFrame(render::Renderer& renderer, const World& world, const std::filesystem::path& dir, int frame) {
+double renderFrame(render::Renderer& renderer, const World& world, const std::filesystem::path& dir,
+                   int frame) {
     Stopwatch watch;
     const OutputDesc& o = world.scene().output;
     render::RenderSettings rs;
@@ -80,9 +84,12 @@ double renderFrame(render::Renderer& renderer, const World& world, const std::fi
     rs.cloth_color = o.cloth_color;
     rs.particle_color = o.particle_color;
     const std::vector<std::uint8_t> png = render::encodePng(renderer.render(world, rs));
-    io::writeFileAtomically((dir / frameName("frame_", frame, ".png")).string(), [&](std::ostream& out) {
-        out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    }, true);
+    io::writeFileAtomically((dir / frameName("frame_", frame, ".png")).string(),
+                            [&](std::ostream& out) {
+                                out.write(reinterpret_cast<const char*>(png.data()),
+                                          static_cast<std::streamsize>(png.size()));
+                            },
+                            true);
     return watch.seconds();
 }
 
@@ -195,9 +202,10 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
                 report.frames.back().render_seconds = renderFrame(*renderer, *world, dir, f);
             }
             if (opt.progress && !opt.quiet) {
-                err << "\r" << scene.name << ": frame " << f << "/" << frames << "  t = " << std::fixed
-                    << std::setprecision(3) << world->time() << " s  wall " << std::setprecision(1) << wall.seconds()
-                    << " s   " << std::defaultfloat << std::flush;
+                err << "\r" << scene.name << ": frame " << f << "/" << frames
+                    << "  t = " << std::fixed << std::setprecision(3) << world->time()
+                    << " s  wall " << std::setprecision(1) << wall.seconds() << " s   "
+                    << std::defaultfloat << std::flush;
             }
         }
         if (opt.progress && !opt.quiet) err << '\n';
@@ -224,7 +232,8 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     }
     if (!opt.quiet && status == kOk)
         out << scene.name << ": " << frames << " frame(s), " << report.steps << " steps, "
-            << std::setprecision(3) << report.wall_seconds << " s wall -> " << (dir / "report.json").string() << '\n';
+            << std::setprecision(3) << report.wall_seconds << " s wall -> "
+            << (dir / "report.json").string() << '\n';
     return status;
 }
 

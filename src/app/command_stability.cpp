@@ -16,7 +16,9 @@
 namespace tomato::app {
 
 namespace {
-nlohmann::json num(Real v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json num(Real v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 // The lambdas asked for, and the cloth's own filter if it has one.
 std::vector<Real> analysedLambdas(const ClothDesc& desc, const StabilityOptions& opt) {
@@ -65,7 +67,8 @@ nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
     runJobs(opt.jobs, int(lambdas.size()), [&](int i) {
         if (lambdas[i] > 0) {
             const cloth::Cloth own = buildCloth(desc, mesh);
-            const cloth::FilteredSpectrum sp = cloth::filteredSpectrum(own.forceModel(), own.positions(), lambdas[i]);
+            const cloth::FilteredSpectrum sp =
+                cloth::filteredSpectrum(own.forceModel(), own.positions(), lambdas[i]);
             k_of[i] = sp.k0, g_of[i] = sp.filter_factor;
         }
     });
@@ -89,7 +92,8 @@ nlohmann::json stabilityReport(const SceneDesc& scene, const ClothDesc& desc,
             const cloth::StepMapPrediction p =
                 cloth::predictMaxDt(own.forceModel(), s, own.positions(), own.velocities());
             const auto t1 = Clock::now();
-            e.predicted = p.dt_max, e.radius_evaluations = p.radius_evaluations, e.prediction_steps = p.steps;
+            e.predicted = p.dt_max, e.radius_evaluations = p.radius_evaluations,
+            e.prediction_steps = p.steps;
             cloth::EmpiricalOptions eo;
             eo.steps = opt.steps;
             e.empirical = cloth::empiricalMaxDt(mesh, desc.material, pins, s, eo);
@@ -119,12 +123,14 @@ int stabilityCommand(const StabilityOptions& opt, std::ostream& out, std::ostrea
     SceneDesc scene;
     try {
         scene = parseSceneFile(opt.scene);
-        if (scene.cloths.empty()) throw InputError(opt.scene + ": the scene has no cloth to analyse");
+        if (scene.cloths.empty())
+            throw InputError(opt.scene + ": the scene has no cloth to analyse");
         const ClothDesc* desc = &scene.cloths.front();
         if (!opt.cloth.empty()) {
             auto it = std::find_if(scene.cloths.begin(), scene.cloths.end(),
                                    [&](const ClothDesc& c) { return c.name == opt.cloth; });
-            if (it == scene.cloths.end()) throw InputError(opt.scene + ": no cloth named \"" + opt.cloth + "\"");
+            if (it == scene.cloths.end())
+                throw InputError(opt.scene + ": no cloth named \"" + opt.cloth + "\"");
             desc = &*it;
         }
         for (Real l : opt.lambdas)

@@ -4,10 +4,10 @@
 // and the solver tolerance.
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <map>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
@@ -34,9 +34,7 @@ Real rmsDistance(const Vec3Array& a, const Vec3Array& b) {
 
 // The number of ladder runs, for the progress line: per dt 4 explicit integrators with
 // and without the filter and 2 implicit (the reference runs come after, one at a time).
-int studyRunCount(const StudyOptions& opt) {
-    return 10 * (opt.ladder_high - opt.ladder_low + 1);
-}
+int studyRunCount(const StudyOptions& opt) { return 10 * (opt.ladder_high - opt.ladder_low + 1); }
 
 // Richardson's divisor 2^p - 1 for RK4.
 constexpr Real kRichardsonRk4 = 15;
@@ -101,10 +99,13 @@ void describeCurve(StudyCurve& c, const std::vector<const StudyRun*>& runs, Real
     if (below) why << below << " run(s) at round-off; ";
     if (diverging)
         why << diverging << " run(s) from dt " << diverging_from
-            << " left out of the fit: their error grows far faster than the order (past the stability limit); ";
+            << " left out of the fit: their error grows far faster than the order (past the "
+               "stability limit); ";
     if (!c.monotone) {
         why << "error not falling with dt: "
-            << (cloth::isImplicit(c.kind) ? "linear-solver floor" : "the runs near the stability limit") << "; ";
+            << (cloth::isImplicit(c.kind) ? "linear-solver floor"
+                                          : "the runs near the stability limit")
+            << "; ";
     } else if (fit.size() < 2) {
         why << "fewer than 2 runs above round-off: no slope; ";
     } else if (std::abs(c.slope - c.expected_order) > 0.2) {
@@ -122,15 +123,16 @@ int expectedOrder(cloth::IntegratorKind kind) {
     using cloth::IntegratorKind;
     switch (kind) {
         case IntegratorKind::Verlet:
-        case IntegratorKind::BDF2: return 2;
-        case IntegratorKind::RK4: return 4;
-        default: return 1;
+        case IntegratorKind::BDF2:
+            return 2;
+        case IntegratorKind::RK4:
+            return 4;
+        default:
+            return 1;
     }
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::ClothMesh& mesh,
                        const cloth::IntegratorSettings& settings, Real duration) {
@@ -171,12 +173,13 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
     const Real dt0 = buildCloth(pd, mesh).predictedMaxDt();
     result.dt_anchor = dt0;
     std::vector<Real> ladder;
-    for (int k = opt.ladder_low; k <= opt.ladder_high; ++k) ladder.push_back(dt0 * std::ldexp(1.0, k));
+    for (int k = opt.ladder_low; k <= opt.ladder_high; ++k)
+        ladder.push_back(dt0 * std::ldexp(1.0, k));
 
     std::vector<cloth::IntegratorSettings> settings;
     using cloth::IntegratorKind;
-    const IntegratorKind kinds[] = {IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
-                                    IntegratorKind::Verlet,       IntegratorKind::RK4,
+    const IntegratorKind kinds[] = {IntegratorKind::ForwardEuler,  IntegratorKind::SymplecticEuler,
+                                    IntegratorKind::Verlet,        IntegratorKind::RK4,
                                     IntegratorKind::BackwardEuler, IntegratorKind::BDF2};
     for (IntegratorKind kind : kinds) {
         std::vector<Real> lambdas{0};
@@ -223,21 +226,24 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
     // Richardson error is below 1 % of the smallest error above round-off.
     const StudyRun* rk4_coarse = nullptr;
     for (const StudyRun& r : runs)
-        if (r.settings.kind == IntegratorKind::RK4 && r.settings.filter == 0 && r.dt == runs.front().dt) rk4_coarse = &r;
+        if (r.settings.kind == IntegratorKind::RK4 && r.settings.filter == 0 &&
+            r.dt == runs.front().dt)
+            rk4_coarse = &r;
     for (const StudyRun& r : runs)
-        if (r.settings.kind == IntegratorKind::RK4 && r.settings.filter == 0 && (!rk4_coarse || r.dt < rk4_coarse->dt))
+        if (r.settings.kind == IntegratorKind::RK4 && r.settings.filter == 0 &&
+            (!rk4_coarse || r.dt < rk4_coarse->dt))
             rk4_coarse = &r;
     if (!rk4_coarse || !rk4_coarse->stable)
-        throw InstabilityError("RK4 at the smallest dt of the ladder went unstable on cloth \"" + desc.name +
-                               "\"; the scene is too stiff to study");
+        throw InstabilityError("RK4 at the smallest dt of the ladder went unstable on cloth \"" +
+                               desc.name + "\"; the scene is too stiff to study");
     StudyRun coarse = *rk4_coarse;
     cloth::IntegratorSettings ref = coarse.settings;
     for (int halving = 1;; ++halving) {
         ref.dt = coarse.dt / 2;
         StudyRun fine = simulateCloth(scene, desc, mesh, ref, result.duration);
         if (!fine.stable)
-            throw InstabilityError("the RK4 reference run of cloth \"" + desc.name + "\" went unstable at dt = " +
-                                   std::to_string(ref.dt) + " s");
+            throw InstabilityError("the RK4 reference run of cloth \"" + desc.name +
+                                   "\" went unstable at dt = " + std::to_string(ref.dt) + " s");
         result.round_off = kRoundOff * extent(fine.positions);
         result.reference_error = rmsDistance(coarse.positions, fine.positions) / kRichardsonRk4;
         Real smallest = std::numeric_limits<Real>::infinity();
@@ -247,8 +253,8 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
             if (e > result.round_off) smallest = std::min(smallest, e);
         }
         result.reference = std::move(fine);
-        if (result.reference_error <= result.round_off || result.reference_error <= 0.01 * smallest ||
-            halving >= opt.max_reference_halvings)
+        if (result.reference_error <= result.round_off ||
+            result.reference_error <= 0.01 * smallest || halving >= opt.max_reference_halvings)
             break;
         coarse = result.reference;
     }
@@ -259,9 +265,11 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
     }
     result.runs = std::move(runs);
     std::map<std::pair<int, Real>, std::vector<const StudyRun*>> by_curve;
-    for (const StudyRun& r : result.runs) by_curve[{int(r.settings.kind), r.settings.filter}].push_back(&r);
+    for (const StudyRun& r : result.runs)
+        by_curve[{int(r.settings.kind), r.settings.filter}].push_back(&r);
     for (auto& [key, curve_runs] : by_curve) {
-        std::sort(curve_runs.begin(), curve_runs.end(), [](auto* a, auto* b) { return a->dt < b->dt; });
+        std::sort(curve_runs.begin(), curve_runs.end(),
+                  [](auto* a, auto* b) { return a->dt < b->dt; });
         StudyCurve c;
         c.kind = IntegratorKind(key.first);
         c.lambda = key.second;
@@ -273,7 +281,9 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
 }
 
 nlohmann::json toJson(const StudyResult& r) {
-    auto num = [](Real v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    auto num = [](Real v) {
+        return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
     nlohmann::json j;
     j["cloth"] = r.cloth;
     j["duration"] = r.duration;
@@ -314,7 +324,8 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
         return kBadInput;
     }
     if (scene.cloths.empty()) {
-        err << opt.scene << ": error: `study` compares cloth integrators, but the scene has no cloth\n";
+        err << opt.scene
+            << ": error: `study` compares cloth integrators, but the scene has no cloth\n";
         return kBadInput;
     }
     const ClothDesc* desc = &scene.cloths.front();
@@ -353,7 +364,8 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
         const std::string script = std::string(TOMATO_SCRIPT_DIR) + "/plot_study.py";
         // Debian's interpreter first: matplotlib comes from python3-matplotlib, which a
         // python3 earlier on PATH (pyenv, a venv) may not see.
-        const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+        const std::string python =
+            std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
         const std::string cmd = python + " '" + script + "' '" + json_path + "' '" + opt.plot + "'";
         const int rc = std::system(cmd.c_str());
         std::filesystem::remove(json_path);

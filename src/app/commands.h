@@ -21,9 +21,9 @@ struct RunOptions {
     bool rib = false;            // also write frame_<frame>.rib, as `output { rib }` does
     bool rib_caustics = false;   // the RIB files in two passes, photons then beauty (implies rib)
     bool quiet = false;
-    bool progress = false;       // a live progress line (only on a terminal)
-    bool png = false;            // --png: PNG frames even when the scene's output omits png
-    std::string gl = "auto";     // --gl auto|egl|osmesa: the off-screen OpenGL backend
+    bool progress = false;    // a live progress line (only on a terminal)
+    bool png = false;         // --png: PNG frames even when the scene's output omits png
+    std::string gl = "auto";  // --gl auto|egl|osmesa: the off-screen OpenGL backend
 };
 
 // `tomato run SCENE --out DIR`: simulate and write per-frame files and report.json.

@@ -15,11 +15,11 @@ namespace tomato::app {
 
 struct StabilityOptions {
     std::string scene;
-    std::string cloth;                  // empty: the first cloth
-    std::vector<Real> lambdas{0, 1};    // filter strengths to analyse (0 = no filter)
-    int steps = 1000;                   // steps per bisection trial (cloth::EmpiricalOptions)
-    int jobs = 1;                       // bisections side by side, each on one thread
-    bool progress = false;              // a live progress line on `err` (only on a terminal)
+    std::string cloth;                // empty: the first cloth
+    std::vector<Real> lambdas{0, 1};  // filter strengths to analyse (0 = no filter)
+    int steps = 1000;                 // steps per bisection trial (cloth::EmpiricalOptions)
+    int jobs = 1;                     // bisections side by side, each on one thread
+    bool progress = false;            // a live progress line on `err` (only on a terminal)
 };
 
 class Progress;

@@ -26,12 +26,12 @@
 namespace tomato::app {
 
 struct StudyOptions {
-    Real duration = 0;         // simulated seconds; 0 = the scene's duration
-    int ladder_low = -4;       // dt = anchor * 2^k for k in [low, high], anchor = predicted
-    int ladder_high = 2;       //   largest stable dt of symplectic Euler
+    Real duration = 0;               // simulated seconds; 0 = the scene's duration
+    int ladder_low = -4;             // dt = anchor * 2^k for k in [low, high], anchor = predicted
+    int ladder_high = 2;             //   largest stable dt of symplectic Euler
     int max_reference_halvings = 6;  // reference dt >= smallest ladder dt / 2^this
-    Real lambda = 1;           // filter strength of the filtered runs
-    int jobs = 1;              // runs side by side, each on one thread (same numbers for any N)
+    Real lambda = 1;                 // filter strength of the filtered runs
+    int jobs = 1;  // runs side by side, each on one thread (same numbers for any N)
 };
 
 struct StudyRun {
@@ -81,8 +81,8 @@ nlohmann::json toJson(const StudyResult& result);
 
 struct StudyCommandOptions {
     std::string scene;
-    std::string cloth;  // empty: the first cloth
-    std::string plot;   // PNG path; empty: no plot
+    std::string cloth;      // empty: the first cloth
+    std::string plot;       // PNG path; empty: no plot
     bool progress = false;  // a live progress line on `err` (only on a terminal)
     StudyOptions study;
 };

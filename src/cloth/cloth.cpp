@@ -16,7 +16,8 @@ void validate(const Material& m) {
     const auto need = [](bool ok, const std::string& what) {
         if (!ok) throw InputError(what);
     };
-    need(m.mass > 0 && std::isfinite(m.mass), "cloth mass must be > 0, got " + std::to_string(m.mass));
+    need(m.mass > 0 && std::isfinite(m.mass),
+         "cloth mass must be > 0, got " + std::to_string(m.mass));
     need(m.stretch >= 0 && std::isfinite(m.stretch), "cloth stretch stiffness must be >= 0");
     need(m.shear >= 0 && std::isfinite(m.shear), "cloth shear stiffness must be >= 0");
     need(m.bend >= 0 && std::isfinite(m.bend), "cloth bend stiffness must be >= 0");
@@ -26,8 +27,10 @@ void validate(const Material& m) {
 }
 
 void validate(const IntegratorSettings& s) {
-    if (!(s.dt > 0) || !std::isfinite(s.dt)) throw InputError("cloth dt must be > 0, got " + std::to_string(s.dt));
-    if (!(s.filter >= 0)) throw InputError("velocity filter lambda must be >= 0, got " + std::to_string(s.filter));
+    if (!(s.dt > 0) || !std::isfinite(s.dt))
+        throw InputError("cloth dt must be > 0, got " + std::to_string(s.dt));
+    if (!(s.filter >= 0))
+        throw InputError("velocity filter lambda must be >= 0, got " + std::to_string(s.filter));
     if (!(s.cg_tolerance > 0)) throw InputError("cg tolerance must be > 0");
     if (s.cg_max_iterations < 1) throw InputError("cg max iterations must be >= 1");
 }
@@ -40,7 +43,8 @@ bool finite(const Vec3Array& a) {
 
 }  // namespace
 
-Cloth::Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned, const IntegratorSettings& settings)
+Cloth::Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned,
+             const IntegratorSettings& settings)
     : mesh_(std::move(mesh)), pinned_(std::move(pinned)), settings_(settings) {
     validate(material);
     validate(settings_);
@@ -49,10 +53,12 @@ Cloth::Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned
     std::vector<char> mask(n, 0);
     for (Index p : pinned_) {
         if (p < 0 || p >= n)
-            throw InputError("pinned vertex " + std::to_string(p) + " outside 0.." + std::to_string(n - 1));
+            throw InputError("pinned vertex " + std::to_string(p) + " outside 0.." +
+                             std::to_string(n - 1));
         mask[p] = 1;
     }
-    forces_ = std::make_unique<ForceModel>(buildSprings(mesh_, material), std::move(masses), std::move(mask), material);
+    forces_ = std::make_unique<ForceModel>(buildSprings(mesh_, material), std::move(masses),
+                                           std::move(mask), material);
     state_.x = mesh_.rest;
     state_.v.assign(n, Vec3::Zero());
     integrator_ = makeIntegrator(settings_, *forces_);
@@ -73,11 +79,13 @@ void Cloth::setSettings(const IntegratorSettings& settings) {
 }
 
 Real Cloth::freeEnergy() const {
-    return forces_->kineticEnergy(state_.v) + forces_->springEnergy(state_.x) + forces_->dragEnergy(state_.x);
+    return forces_->kineticEnergy(state_.v) + forces_->springEnergy(state_.x) +
+           forces_->dragEnergy(state_.x);
 }
 
 bool Cloth::step(Real dt, const Vec3& gravity) {
-    if (!(dt > 0) || !std::isfinite(dt)) throw InputError("cloth time step must be > 0, got " + std::to_string(dt));
+    if (!(dt > 0) || !std::isfinite(dt))
+        throw InputError("cloth time step must be > 0, got " + std::to_string(dt));
     forces_->setGravity(gravity);
     // e0 = kinetic + springs + drag at the step's start. The spring part (one length per
     // spring, the costly term) comes from the step's first force pass when that pass
@@ -132,8 +140,8 @@ bool Cloth::step(Real dt, const Vec3& gravity) {
     return true;
 }
 
-bool Cloth::acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array& v1, Real dt, Real e0,
-                       Real spring0, const StepSums& sums) {
+bool Cloth::acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array& v1, Real dt,
+                       Real e0, Real spring0, const StepSums& sums) {
     // Energy balance over the step: free energy (kinetic + springs + drag) after, minus the
     // work of gravity, of the external buffer and of the wind's push on the displacement.
     // Air friction and damping only take energy out, so on a stable step this stays near
@@ -175,7 +183,8 @@ bool Cloth::acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array
     // Exchanged work also counts dt * sum |F_i| |v1_i| (forward Euler gains speed before
     // it moves), bounded by Cauchy-Schwarz: sum |F||v| <= sqrt(sum |F|^2/m * sum m |v|^2).
     const Real cum_work = work_since_ref_ + work;
-    const Real cum_abs = abs_work_since_ref_ + std::abs(work) + dt * std::sqrt(sums.force_sq_per_mass * kinetic);
+    const Real cum_abs =
+        abs_work_since_ref_ + std::abs(work) + dt * std::sqrt(sums.force_sq_per_mass * kinetic);
     if (!(0.5 * kinetic - cum_work <= 10 * (energy_ref_ + cum_abs) + tiny)) return false;
     work_since_ref_ = cum_work, abs_work_since_ref_ = cum_abs;
     return true;
@@ -199,7 +208,8 @@ Real Cloth::potentialEnergy(const Vec3& gravity) const {
 Real Cloth::maxStrain() const {
     Real s = 0;
     for (const Spring& sp : forces_->springs())
-        if (sp.rest > 0) s = std::max(s, std::abs((state_.x[sp.j] - state_.x[sp.i]).norm() - sp.rest) / sp.rest);
+        if (sp.rest > 0)
+            s = std::max(s, std::abs((state_.x[sp.j] - state_.x[sp.i]).norm() - sp.rest) / sp.rest);
     return s;
 }
 
@@ -218,7 +228,8 @@ Real Cloth::errorEstimate(Real dt, const Vec3& gravity) const {
     forces_->setGravity(g_saved);
     if (!ok1 || !ok2) return std::numeric_limits<Real>::infinity();
     Real sum = 0;
-    for (Index i = 0; i < vertexCount(); ++i) sum += (estimate_one_.x[i] - estimate_two_.x[i]).squaredNorm();
+    for (Index i = 0; i < vertexCount(); ++i)
+        sum += (estimate_one_.x[i] - estimate_two_.x[i]).squaredNorm();
     const Real e = std::sqrt(sum / std::max<Index>(vertexCount(), 1));
     return std::isfinite(e) ? e : std::numeric_limits<Real>::infinity();
 }

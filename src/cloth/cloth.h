@@ -19,9 +19,10 @@
 namespace tomato::cloth {
 
 class Cloth {
-public:
+  public:
     // Throws InputError for a bad mesh, material, settings or pinned index.
-    Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned, const IntegratorSettings& settings);
+    Cloth(ClothMesh mesh, const Material& material, std::vector<Index> pinned,
+          const IntegratorSettings& settings);
     ~Cloth();
     Cloth(Cloth&&) noexcept;
     Cloth& operator=(Cloth&&) noexcept;
@@ -43,7 +44,9 @@ public:
     const std::vector<Spring>& springs() const { return forces_->springs(); }
 
     Vec3Array& externalForces() { return forces_->externalForces(); }
-    void setDragForce(Index vertex, const Vec3& target, Real stiffness) { forces_->setDragForce(vertex, target, stiffness); }
+    void setDragForce(Index vertex, const Vec3& target, Real stiffness) {
+        forces_->setDragForce(vertex, target, stiffness);
+    }
     void clearDrag() { forces_->clearDrag(); }
 
     Real kineticEnergy() const;
@@ -75,12 +78,12 @@ public:
     State saveState() const;
     void restoreState(const State& s);
 
-private:
+  private:
     Real freeEnergy() const;  // kinetic + springs + drag (no gravity)
     // The instability check of step() on the step x0 -> (x1, v1): true to accept; on
     // acceptance it advances the cumulative energy balance.
-    bool acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array& v1, Real dt, Real e0, Real spring0,
-                    const StepSums& sums);
+    bool acceptStep(const Vec3Array& x0, const Vec3Array& x1, const Vec3Array& v1, Real dt, Real e0,
+                    Real spring0, const StepSums& sums);
 
     ClothMesh mesh_;
     std::vector<Index> pinned_;

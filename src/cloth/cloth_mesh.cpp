@@ -9,8 +9,8 @@ namespace tomato::cloth {
 
 ClothMesh makeGrid(int nx, int ny, Real size_x, Real size_y, const Vec3& center) {
     if (nx < 2 || ny < 2)
-        throw InputError("cloth grid needs at least 2x2 vertices, got " + std::to_string(nx) +
-                         "x" + std::to_string(ny));
+        throw InputError("cloth grid needs at least 2x2 vertices, got " + std::to_string(nx) + "x" +
+                         std::to_string(ny));
     if (!(size_x > 0) || !(size_y > 0))
         throw InputError("cloth grid size must be > 0, got " + std::to_string(size_x) + " x " +
                          std::to_string(size_y));
@@ -39,9 +39,7 @@ ClothMesh makeGrid(int nx, int ny, Real size_x, Real size_y, const Vec3& center)
     return mesh;
 }
 
-std::vector<Index> gridCorners(int nx, int ny) {
-    return {0, nx - 1, nx * (ny - 1), nx * ny - 1};
-}
+std::vector<Index> gridCorners(int nx, int ny) { return {0, nx - 1, nx * (ny - 1), nx * ny - 1}; }
 
 void validate(const ClothMesh& mesh) {
     if (mesh.rest.empty())
@@ -72,7 +70,8 @@ void validate(const ClothMesh& mesh) {
 }
 
 std::vector<Real> lumpedMasses(const ClothMesh& mesh, Real total_mass) {
-    if (!(total_mass > 0)) throw InputError("cloth mass must be > 0, got " + std::to_string(total_mass));
+    if (!(total_mass > 0))
+        throw InputError("cloth mass must be > 0, got " + std::to_string(total_mass));
     validate(mesh);
     const std::size_t n = mesh.rest.size();
     std::vector<Real> area(n, 0.0);
@@ -96,7 +95,8 @@ std::vector<Real> lumpedMasses(const ClothMesh& mesh, Real total_mass) {
     const Real mean = sum / Real(with_area);
     Real total = 0;
     for (std::size_t i = 0; i < n; ++i) total += (area[i] > 0 ? area[i] : mean);
-    for (std::size_t i = 0; i < n; ++i) mass[i] = (area[i] > 0 ? area[i] : mean) * total_mass / total;
+    for (std::size_t i = 0; i < n; ++i)
+        mass[i] = (area[i] > 0 ? area[i] : mean) * total_mass / total;
     return mass;
 }
 

@@ -42,10 +42,10 @@ enum class OnInstability { Stop, HalveDt, Implicit };
 enum class FilterForm { Consistent, Thesis };
 
 struct Material {
-    Real mass = 0.2;     // total mass, kg, spread over vertices by lumped area
-    Real stretch = 2000; // structural spring stiffness, N/m
-    Real shear = 200;    // shear (diagonal) spring stiffness, N/m
-    Real bend = 20;      // bend (two-apart) spring stiffness, N/m
+    Real mass = 0.2;      // total mass, kg, spread over vertices by lumped area
+    Real stretch = 2000;  // structural spring stiffness, N/m
+    Real shear = 200;     // shear (diagonal) spring stiffness, N/m
+    Real bend = 20;       // bend (two-apart) spring stiffness, N/m
     DampingModel damping_model = DampingModel::Projected;
     Real damping = 0.05;       // N s/m
     Real air_friction = 0.0;   // N s/m per vertex, against the medium velocity

@@ -19,7 +19,8 @@ namespace tomato::cloth {
 inline Vec3 dampingForce(DampingModel model, Real d, const Vec3& xi, const Vec3& xj, const Vec3& vi,
                          const Vec3& vj) {
     switch (model) {
-        case DampingModel::Spring: return d * (vj - vi);
+        case DampingModel::Spring:
+            return d * (vj - vi);
         case DampingModel::Projected: {
             const Vec3 r = xj - xi;
             const Real l = r.norm();
@@ -27,14 +28,16 @@ inline Vec3 dampingForce(DampingModel model, Real d, const Vec3& xi, const Vec3&
             const Vec3 u = r / l;
             return (d * (vj - vi).dot(u)) * u;
         }
-        default: return Vec3::Zero();
+        default:
+            return Vec3::Zero();
     }
 }
 
 // df_i/dv_j of a spring's damping (= -df_i/dv_i).
 inline Mat3 dampingVelocityJacobian(DampingModel model, Real d, const Vec3& xi, const Vec3& xj) {
     switch (model) {
-        case DampingModel::Spring: return d * Mat3::Identity();
+        case DampingModel::Spring:
+            return d * Mat3::Identity();
         case DampingModel::Projected: {
             const Vec3 r = xj - xi;
             const Real l = r.norm();
@@ -42,7 +45,8 @@ inline Mat3 dampingVelocityJacobian(DampingModel model, Real d, const Vec3& xi, 
             const Vec3 u = r / l;
             return d * (u * u.transpose());
         }
-        default: return Mat3::Zero();
+        default:
+            return Mat3::Zero();
     }
 }
 

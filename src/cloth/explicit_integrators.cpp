@@ -1,9 +1,9 @@
 #include "cloth/explicit_integrators.h"
-#include "cloth/filter_schedule.h"
-#include "cloth/parallel.h"
 
 #include <algorithm>
 
+#include "cloth/filter_schedule.h"
+#include "cloth/parallel.h"
 #include "core/error.h"
 
 namespace tomato::cloth {
@@ -12,16 +12,18 @@ namespace {
 
 // Shared workspace and the optional filter.
 class ExplicitIntegrator : public Integrator {
-public:
-    ExplicitIntegrator(const ForceModel& forces, Real lambda, FilterNeighbours neighbours, FilterForm form)
+  public:
+    ExplicitIntegrator(const ForceModel& forces, Real lambda, FilterNeighbours neighbours,
+                       FilterForm form)
         : form_(form) {
         if (lambda > 0) filter_ = std::make_unique<VelocityFilter>(forces, lambda, neighbours);
         const std::size_t n = forces.vertexCount();
-        for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_, &filter_dv_}) b->assign(n, Vec3::Zero());
+        for (Vec3Array* b : {&a_, &a2_, &x2_, &v2_, &dx_, &dv_, &filter_dv_})
+            b->assign(n, Vec3::Zero());
         partial_.resize(std::size_t((Index(n) + kSumBlock - 1) / kSumBlock));
     }
 
-protected:
+  protected:
     // The last vertex loop of a double-buffered step with the check sums of Cloth::step
     // folded in: update(i, x0, v0, x1, v1) computes the new state of vertex i. Partial
     // sums per fixed block of vertices, added in block order: the same sums for any
@@ -120,7 +122,7 @@ protected:
 Index count(const Vec3Array& v) { return static_cast<Index>(v.size()); }
 
 class ForwardEuler final : public ExplicitIntegrator {
-public:
+  public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::ForwardEuler; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
@@ -137,7 +139,7 @@ public:
 };
 
 class SymplecticEuler final : public ExplicitIntegrator {
-public:
+  public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::SymplecticEuler; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
@@ -182,16 +184,18 @@ public:
     }
     // The same arithmetic as step(), with the new state written to `out` and the check
     // sums gathered by the last loop (Cloth::step: no backup copies, no check pass).
-    bool stepInto(const ClothState& in, ClothState& out, const ForceModel& f, Real h, StepSums& sums) override {
+    bool stepInto(const ClothState& in, ClothState& out, const ForceModel& f, Real h,
+                  StepSums& sums) override {
         const Index n = count(in.x);
         out.x.resize(n), out.v.resize(n);  // no-ops once warm
         if (!prepareFilter(in.x, f, h)) {
             f.computeForces(in.x, in.v, a_);
             const auto& inv_m = f.inverseMasses();
-            updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3& v0, Vec3& x1, Vec3& v1) {
-                v1 = v0 + h * (a_[i] * inv_m[i]);
-                x1 = x0 + h * v1;
-            });
+            updateWithSums(in, out, f, sums,
+                           [&](Index i, const Vec3& x0, const Vec3& v0, Vec3& x1, Vec3& v1) {
+                               v1 = v0 + h * (a_[i] * inv_m[i]);
+                               x1 = x0 + h * v1;
+                           });
             return true;
         }
         // Algorithm 1's exchange fused into the update loop: one thread sweeps the vertices
@@ -201,22 +205,24 @@ public:
         const Vec3* w = a_.data();
         if (VelocityFilter::sequential(n)) {
             Vec3* dv = filter_dv_.data();
-            updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
-                v1 = filter_->filteredInOrder(i, w, dv);
-                x1 = x0 + h * v1;
-            });
+            updateWithSums(in, out, f, sums,
+                           [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
+                               v1 = filter_->filteredInOrder(i, w, dv);
+                               x1 = x0 + h * v1;
+                           });
         } else {
-            updateWithSums(in, out, f, sums, [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
-                v1 = filter_->filteredGather(i, w);
-                x1 = x0 + h * v1;
-            });
+            updateWithSums(in, out, f, sums,
+                           [&](Index i, const Vec3& x0, const Vec3&, Vec3& x1, Vec3& v1) {
+                               v1 = filter_->filteredGather(i, w);
+                               x1 = x0 + h * v1;
+                           });
         }
         return true;
     }
 };
 
 class VelocityVerlet final : public ExplicitIntegrator {
-public:
+  public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::Verlet; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
@@ -242,7 +248,7 @@ public:
 };
 
 class RungeKutta4 final : public ExplicitIntegrator {
-public:
+  public:
     using ExplicitIntegrator::ExplicitIntegrator;
     IntegratorKind kind() const override { return IntegratorKind::RK4; }
     void step(ClothState& s, const ForceModel& f, Real h) override {
@@ -259,8 +265,10 @@ public:
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
             for (Index i = 0; i < n; ++i) {
                 const Vec3 kv = vk[i], ka = a_[i];
-                if (k == 0) dx_[i] = kv, dv_[i] = ka;
-                else dx_[i] += weight[k] * kv, dv_[i] += weight[k] * ka;
+                if (k == 0)
+                    dx_[i] = kv, dv_[i] = ka;
+                else
+                    dx_[i] += weight[k] * kv, dv_[i] += weight[k] * ka;
                 if (k < 3) {
                     x2_[i] = s.x[i] + stage_step[k] * kv;
                     a2_[i] = s.v[i] + stage_step[k] * ka;  // next stage velocity
@@ -282,15 +290,20 @@ public:
 
 }  // namespace
 
-std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces, Real lambda,
-                                                   FilterNeighbours neighbours, FilterForm form) {
+std::unique_ptr<Integrator> makeExplicitIntegrator(IntegratorKind kind, const ForceModel& forces,
+                                                   Real lambda, FilterNeighbours neighbours,
+                                                   FilterForm form) {
     switch (kind) {
-        case IntegratorKind::ForwardEuler: return std::make_unique<ForwardEuler>(forces, lambda, neighbours, form);
+        case IntegratorKind::ForwardEuler:
+            return std::make_unique<ForwardEuler>(forces, lambda, neighbours, form);
         case IntegratorKind::SymplecticEuler:
             return std::make_unique<SymplecticEuler>(forces, lambda, neighbours, form);
-        case IntegratorKind::Verlet: return std::make_unique<VelocityVerlet>(forces, lambda, neighbours, form);
-        case IntegratorKind::RK4: return std::make_unique<RungeKutta4>(forces, lambda, neighbours, form);
-        default: throw InputError("not an explicit integrator: " + std::string(toString(kind)));
+        case IntegratorKind::Verlet:
+            return std::make_unique<VelocityVerlet>(forces, lambda, neighbours, form);
+        case IntegratorKind::RK4:
+            return std::make_unique<RungeKutta4>(forces, lambda, neighbours, form);
+        default:
+            throw InputError("not an explicit integrator: " + std::string(toString(kind)));
     }
 }
 

@@ -31,7 +31,8 @@ Real radius(const Mat2& m) {
 
 }  // namespace
 
-FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x, VelocityFilter& filter) {
+FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x,
+                               VelocityFilter& filter) {
     FilterModes out;
     const Index n = forces.vertexCount();
     const auto& m = forces.masses();
@@ -112,7 +113,9 @@ Real modalSpectralRadius(IntegratorKind kind, Real h, Real w2, Real c, Real g) {
     const Mat2 I = Mat2::Identity();
     Mat2 step;
     switch (kind) {
-        case IntegratorKind::ForwardEuler: step = I + h * a; break;
+        case IntegratorKind::ForwardEuler:
+            step = I + h * a;
+            break;
         case IntegratorKind::SymplecticEuler: {
             // v' = g (v + h a(x, v)), then x' = x + h v' (the filter sits between).
             Mat2 kick;
@@ -135,7 +138,8 @@ Real modalSpectralRadius(IntegratorKind kind, Real h, Real w2, Real c, Real g) {
             step = I + ha * (I + ha / 2 * (I + ha / 3 * (I + ha / 4)));
             break;
         }
-        default: return 0;  // implicit: no filter
+        default:
+            return 0;  // implicit: no filter
     }
     Mat2 f;
     f << 1, 0, 0, g;
@@ -149,8 +153,8 @@ Real consistentStrength(IntegratorKind kind, Real h, const FilterModes& modes) {
             for (int k = 1; k <= kModeSamples; ++k) {
                 const Real r = Real(k) / kModeSamples;
                 const Real g = 1 - s * r * mode.removal;
-                if (modalSpectralRadius(kind, h, r * mode.stiffness * kStiffnessMargin, r * mode.damping, g) >
-                    1 + kRadiusTolerance)
+                if (modalSpectralRadius(kind, h, r * mode.stiffness * kStiffnessMargin,
+                                        r * mode.damping, g) > 1 + kRadiusTolerance)
                     return false;
             }
         return true;

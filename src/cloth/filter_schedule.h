@@ -20,9 +20,9 @@
 // filtered step. K is anisotropic and its springs are weighted otherwise than the
 // kernel's, so the top mode of K is not the one the filter finds hardest, and which
 // mode that is shifts with s (with the top mode and s = 1 alone, a 12^2 sheet ran at
-// 1.13x the unfiltered dt_max where Algorithm 1 holds 1.38x). Each is extended to a family by the Laplacian-like
-// scaling w^2 = r w0^2, c = r c0, gamma = r gamma0 (0 < r <= 1: K, the spring damping and
-// L are all graph Laplacians of the mesh), sampled so that an unstable mode inside the
+// 1.13x the unfiltered dt_max where Algorithm 1 holds 1.38x). Each is extended to a family by the
+// Laplacian-like scaling w^2 = r w0^2, c = r c0, gamma = r gamma0 (0 < r <= 1: K, the spring
+// damping and L are all graph Laplacians of the mesh), sampled so that an unstable mode inside the
 // spectrum is seen too.
 //
 // Rule. s(h) = the least s in [0, 1] for which every sampled mode's spectral radius is
@@ -62,7 +62,8 @@ struct FilterModes {
 
 // The modes at positions x; `filter` is read at full strength (its strength is
 // restored). Zeros when nothing is free or there are no springs.
-FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x, VelocityFilter& filter);
+FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x,
+                               VelocityFilter& filter);
 
 // Spectral radius of one step of `kind` on the mode (w2, c) with the filter factor g on
 // the velocity (1 = unfiltered). Explicit kinds only.

@@ -1,5 +1,4 @@
 #include "cloth/force_model.h"
-#include "cloth/parallel.h"
 
 #include <omp.h>
 
@@ -10,31 +9,37 @@
 
 #include "cloth/air_friction.h"
 #include "cloth/damping_force.h"
+#include "cloth/parallel.h"
 #include "cloth/spring_force.h"
 #include "core/error.h"
 
 namespace tomato::cloth {
 
-ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses, std::vector<char> pinned,
-                       const Material& material)
-    : springs_(std::move(springs)), masses_(std::move(masses)), pinned_(std::move(pinned)), material_(material) {
+ForceModel::ForceModel(std::vector<Spring> springs, std::vector<Real> masses,
+                       std::vector<char> pinned, const Material& material)
+    : springs_(std::move(springs)),
+      masses_(std::move(masses)),
+      pinned_(std::move(pinned)),
+      material_(material) {
     const std::size_t n = masses_.size();
     if (pinned_.empty()) pinned_.assign(n, 0);
     if (pinned_.size() != n) throw InputError("pinned mask size does not match the vertex count");
     inv_masses_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         if (!(masses_[i] > 0) || !std::isfinite(masses_[i]))
-            throw InputError("cloth vertex " + std::to_string(i) + " has mass " + std::to_string(masses_[i]) +
-                             ", must be > 0");
+            throw InputError("cloth vertex " + std::to_string(i) + " has mass " +
+                             std::to_string(masses_[i]) + ", must be > 0");
         inv_masses_[i] = pinned_[i] ? 0 : 1 / masses_[i];
-        if (!pinned_[i]) free_mass_ += masses_[i], free_count_ += 1, free_inv_mass_ += inv_masses_[i];
+        if (!pinned_[i])
+            free_mass_ += masses_[i], free_count_ += 1, free_inv_mass_ += inv_masses_[i];
     }
     external_.assign(n, Vec3::Zero());
     // Vertex -> incident springs (counting sort keeps spring order inside each vertex).
     incident_offsets_.assign(n + 1, 0);
     for (const Spring& s : springs_) {
         if (s.i < 0 || s.j < 0 || std::size_t(s.i) >= n || std::size_t(s.j) >= n || s.i == s.j)
-            throw InputError("spring joins invalid vertices " + std::to_string(s.i) + ", " + std::to_string(s.j));
+            throw InputError("spring joins invalid vertices " + std::to_string(s.i) + ", " +
+                             std::to_string(s.j));
         ++incident_offsets_[s.i + 1], ++incident_offsets_[s.j + 1];
     }
     for (std::size_t i = 0; i < n; ++i) incident_offsets_[i + 1] += incident_offsets_[i];
@@ -78,7 +83,8 @@ bool ForceModel::scatterProjectedFast(const Vec3Array& x, const Vec3Array& v, Ve
         f[s.j] -= fs;
     }
     if (!(margin > 0)) return false;
-    if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
+    if (record_armed_)
+        record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
     return true;
 }
 
@@ -103,7 +109,8 @@ void ForceModel::scatterProjected(const Vec3Array& x, const Vec3Array& v, Vec3Ar
         f[s.i] += fs;
         f[s.j] -= fs;
     }
-    if (record_armed_) record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
+    if (record_armed_)
+        record_armed_ = false, recorded_x_ = x.data(), recorded_energy_ = 0.5 * energy;
 }
 
 void ForceModel::setDragForce(Index vertex, const Vec3& target, Real stiffness) {
@@ -117,7 +124,8 @@ void ForceModel::setDragForce(Index vertex, const Vec3& target, Real stiffness) 
     drags_.push_back({vertex, target, stiffness});
 }
 
-void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f, bool vertex_terms) const {
+void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f,
+                            bool vertex_terms) const {
     const Index n = vertexCount();
     f.resize(n);
     const DampingModel dm = material_.damping_model;
@@ -162,10 +170,10 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
             }
         } else {
             for (Index s = 0; s < ns; ++s) {
-            const Spring& sp = springs_[s];
-            const Vec3 fs = spring_total(sp);
-            f[sp.i] += fs;
-            f[sp.j] -= fs;
+                const Spring& sp = springs_[s];
+                const Vec3 fs = spring_total(sp);
+                f[sp.i] += fs;
+                f[sp.j] -= fs;
             }
         }
     } else {
@@ -189,7 +197,8 @@ void ForceModel::accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f
     }
     record_armed_ = false;  // only the first pass of a step may record
     if (vertex_terms)
-        for (const DragForce& dr : drags_) f[dr.vertex] += dr.stiffness * (dr.target - x[dr.vertex]);
+        for (const DragForce& dr : drags_)
+            f[dr.vertex] += dr.stiffness * (dr.target - x[dr.vertex]);
 }
 
 void ForceModel::computeForces(const Vec3Array& x, const Vec3Array& v, Vec3Array& f) const {
@@ -233,7 +242,8 @@ Real ForceModel::gravityEnergy(const Vec3Array& x) const {
 
 Real ForceModel::dragEnergy(const Vec3Array& x) const {
     Real e = 0;
-    for (const DragForce& d : drags_) e += 0.5 * d.stiffness * (d.target - x[d.vertex]).squaredNorm();
+    for (const DragForce& d : drags_)
+        e += 0.5 * d.stiffness * (d.target - x[d.vertex]).squaredNorm();
     return e;
 }
 

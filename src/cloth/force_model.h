@@ -26,7 +26,7 @@ struct DragForce {
 };
 
 class ForceModel {
-public:
+  public:
     ForceModel(std::vector<Spring> springs, std::vector<Real> masses, std::vector<char> pinned,
                const Material& material);
 
@@ -73,7 +73,8 @@ public:
     // sum over free vertices of |m_i g + w|^2 / m_i (g: the current gravity), from sums
     // of m, 1 and 1/m kept since construction: O(1).
     Real appliedForceSquaredPerMass(const Vec3& w) const {
-        return gravity_.squaredNorm() * free_mass_ + 2 * gravity_.dot(w) * free_count_ + w.squaredNorm() * free_inv_mass_;
+        return gravity_.squaredNorm() * free_mass_ + 2 * gravity_.dot(w) * free_count_ +
+               w.squaredNorm() * free_inv_mass_;
     }
     // Sum of the stiffnesses of the springs at vertex i (bounds the energy change).
     Real incidentStiffness(Index i) const { return incident_stiffness_[i]; }
@@ -83,7 +84,7 @@ public:
     Index incidentBegin(Index i) const { return incident_offsets_[i]; }
     Index incidentEntry(Index e) const { return incident_[e]; }
 
-private:
+  private:
     void accumulate(const Vec3Array& x, const Vec3Array& v, Vec3Array& f, bool vertex_terms) const;
     // One-thread spring pass for the projected model (the hot loop of every explicit step).
     // scatterProjectedFast returns false when a spring had collapsed (f is then garbage).

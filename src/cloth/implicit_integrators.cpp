@@ -1,6 +1,6 @@
 #include "cloth/implicit_integrators.h"
-#include "cloth/parallel.h"
 
+#include "cloth/parallel.h"
 #include "core/error.h"
 
 namespace tomato::cloth {
@@ -8,8 +8,9 @@ namespace tomato::cloth {
 namespace {
 
 class ImplicitIntegrator final : public Integrator {
-public:
-    ImplicitIntegrator(IntegratorKind kind, const ForceModel& forces, std::unique_ptr<LinearSolver> solver)
+  public:
+    ImplicitIntegrator(IntegratorKind kind, const ForceModel& forces,
+                       std::unique_ptr<LinearSolver> solver)
         : kind_(kind), assembly_(forces), solver_(std::move(solver)) {
         const Index n = forces.vertexCount();
         f0_.assign(n, Vec3::Zero()), w_.assign(n, Vec3::Zero()), jw_.assign(n, Vec3::Zero());
@@ -47,7 +48,7 @@ public:
         // dv_ keeps the previous step's solution: a warm start for CG.
         ok_ = solver_->solve(assembly_.matrix(), b_, dv_);
         if (!ok_) dv_.setZero();  // the caller (Cloth::step) rejects the step
-        // New state into the scratch buffers first: BDF2 still needs x_-1 here.
+            // New state into the scratch buffers first: BDF2 still needs x_-1 here.
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
             if (f.isPinned(i)) {
@@ -68,7 +69,7 @@ public:
         last_dt_ = h;
     }
 
-private:
+  private:
     IntegratorKind kind_;
     JacobianAssembly assembly_;
     std::unique_ptr<LinearSolver> solver_;
@@ -82,7 +83,8 @@ private:
 
 std::unique_ptr<Integrator> makeImplicitIntegrator(IntegratorKind kind, const ForceModel& forces,
                                                    std::unique_ptr<LinearSolver> solver) {
-    if (!isImplicit(kind)) throw InputError("not an implicit integrator: " + std::string(toString(kind)));
+    if (!isImplicit(kind))
+        throw InputError("not an implicit integrator: " + std::string(toString(kind)));
     return std::make_unique<ImplicitIntegrator>(kind, forces, std::move(solver));
 }
 

@@ -32,15 +32,15 @@ struct StepSums {
 };
 
 class Integrator {
-public:
+  public:
     virtual ~Integrator() = default;
     virtual void step(ClothState& state, const ForceModel& forces, Real dt) = 0;
     // Double-buffered step: writes the new x and v into out (warm buffers of the same
     // size; `in` is not modified, its history fields are not touched) and fills `sums`.
     // Bitwise the same x and v as step(). Returns false, doing nothing, where the
     // integrator has no such path (the caller then copies and calls step()).
-    virtual bool stepInto(const ClothState& /*in*/, ClothState& /*out*/, const ForceModel& /*forces*/, Real /*dt*/,
-                          StepSums& /*sums*/) {
+    virtual bool stepInto(const ClothState& /*in*/, ClothState& /*out*/,
+                          const ForceModel& /*forces*/, Real /*dt*/, StepSums& /*sums*/) {
         return false;
     }
     virtual IntegratorKind kind() const = 0;
@@ -50,6 +50,7 @@ public:
     virtual bool lastSolveSucceeded() const { return true; }
 };
 
-std::unique_ptr<Integrator> makeIntegrator(const IntegratorSettings& settings, const ForceModel& forces);
+std::unique_ptr<Integrator> makeIntegrator(const IntegratorSettings& settings,
+                                           const ForceModel& forces);
 
 }  // namespace tomato::cloth

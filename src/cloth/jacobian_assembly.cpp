@@ -1,9 +1,9 @@
 #include "cloth/jacobian_assembly.h"
-#include "cloth/parallel.h"
 
 #include <algorithm>
 
 #include "cloth/damping_force.h"
+#include "cloth/parallel.h"
 #include "cloth/spring_force.h"
 
 namespace tomato::cloth {
@@ -65,8 +65,8 @@ void JacobianAssembly::addBlock(int base, int stride, const Mat3& m) {
         for (int r = 0; r < 3; ++r) v[base + c * stride + r] += m(r, c);
 }
 
-void JacobianAssembly::fill(const Vec3Array& x, const Vec3Array& v, Real a, Real b, Real c, JacobianMode mode,
-                            bool eliminate_pinned) {
+void JacobianAssembly::fill(const Vec3Array& x, const Vec3Array& v, Real a, Real b, Real c,
+                            JacobianMode mode, bool eliminate_pinned) {
     const auto& springs = forces_.springs();
     const Material& mat = forces_.material();
     const DampingModel dm = mat.damping_model;
@@ -109,7 +109,9 @@ void JacobianAssembly::fill(const Vec3Array& x, const Vec3Array& v, Real a, Real
         }
     }
     for (const DragForce& d : forces_.drags())
-        if (!pinned(d.vertex)) addBlock(diag_base_[d.vertex], col_stride_[d.vertex], -c * d.stiffness * Mat3::Identity());
+        if (!pinned(d.vertex))
+            addBlock(diag_base_[d.vertex], col_stride_[d.vertex],
+                     -c * d.stiffness * Mat3::Identity());
 }
 
 void JacobianAssembly::applyPositionJacobian(const Vec3Array& w, Vec3Array& out) const {

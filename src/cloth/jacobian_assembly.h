@@ -28,7 +28,7 @@ enum class JacobianMode {
 };
 
 class JacobianAssembly {
-public:
+  public:
     explicit JacobianAssembly(const ForceModel& forces);
     void fill(const Vec3Array& x, const Vec3Array& v, Real a, Real b, Real c, JacobianMode mode,
               bool eliminate_pinned);
@@ -37,7 +37,7 @@ public:
     // spring by spring without a second matrix; pinned rows are not treated specially.
     void applyPositionJacobian(const Vec3Array& w, Vec3Array& out) const;
 
-private:
+  private:
     // Values of the 3x3 block whose top-left entry is at `base`, column stride `stride`.
     void setBlock(int base, int stride, const Mat3& m);
     void addBlock(int base, int stride, const Mat3& m);

@@ -12,7 +12,7 @@ namespace tomato::cloth {
 namespace {
 
 class CgSolver final : public LinearSolver {
-public:
+  public:
     CgSolver(Real tolerance, int max_iterations) : tolerance_(tolerance) {
         cg_.setTolerance(tolerance);
         cg_.setMaxIterations(max_iterations);
@@ -41,10 +41,12 @@ public:
     int iterations() const override { return iterations_; }
     Real residual() const override { return residual_; }
 
-private:
+  private:
     // Lower|Upper on the full matrix lets Eigen run the product multithreaded (row-major
     // view of the symmetric matrix), with a deterministic per-row sum.
-    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>> cg_;
+    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper,
+                             Eigen::DiagonalPreconditioner<Real>>
+        cg_;
     Real tolerance_;
     VectorX guess_;
     int iterations_ = 0;
@@ -52,7 +54,7 @@ private:
 };
 
 class CholmodSolver final : public LinearSolver {
-public:
+  public:
     explicit CholmodSolver(const CholmodOptions& o) : options_(o) {
         cholmod_common& c = llt_.cholmod();
         c.nmethods = 1;
@@ -84,7 +86,7 @@ public:
     int iterations() const override { return iterations_; }
     int factorizations() const override { return factorizations_; }
 
-private:
+  private:
     bool factorAndSolve(const SparseMatrix& A, const VectorX& b, VectorX& x) {
         llt_.factorize(A);
         ++factorizations_;
@@ -104,7 +106,8 @@ private:
         // A is stored full (both triangles): A^T x = A x runs as a row-major product, which
         // Eigen parallelises with a fixed per-row sum (deterministic for any thread count).
         r_.noalias() = b - A.transpose() * x;
-        const Real target = options_.tolerance * std::max(bnorm, Real((b - r_).norm()));  // as CgSolver
+        const Real target =
+            options_.tolerance * std::max(bnorm, Real((b - r_).norm()));  // as CgSolver
         if (r_.norm() <= target) return true;
         z_ = llt_.solve(r_);
         p_ = z_;
@@ -138,7 +141,7 @@ private:
 // with the products by A in the same block form as the preconditioner. Stops as CgSolver
 // does: |b - A x| <= tol max(|b|, |A x0|), x0 the caller's guess (warm start).
 class MultigridCgSolver final : public LinearSolver {
-public:
+  public:
     MultigridCgSolver(const ForceModel& forces, Real tolerance, int max_iterations)
         : mg_(forces), tolerance_(tolerance), max_iterations_(max_iterations) {}
     bool solve(const SparseMatrix& A, const VectorX& b, VectorX& x) override {
@@ -180,7 +183,7 @@ public:
     int iterations() const override { return iterations_; }
     Real residual() const override { return residual_; }
 
-private:
+  private:
     AggregationMultigrid mg_;
     Real tolerance_;
     int max_iterations_;
@@ -204,24 +207,29 @@ std::unique_ptr<LinearSolver> makeCholmodSolver(CholmodOrdering ordering) {
 }
 
 std::unique_ptr<LinearSolver> makeCholmodSolver(const CholmodOptions& options) {
-    if (options.refactor_iterations < 0) throw InputError("cholmod refactor iterations must be >= 0");
+    if (options.refactor_iterations < 0)
+        throw InputError("cholmod refactor iterations must be >= 0");
     if (!(options.tolerance > 0)) throw InputError("cholmod tolerance must be > 0");
     return std::make_unique<CholmodSolver>(options);
 }
 
-std::unique_ptr<LinearSolver> makeMultigridCgSolver(const ForceModel& forces, Real tolerance, int max_iterations) {
+std::unique_ptr<LinearSolver> makeMultigridCgSolver(const ForceModel& forces, Real tolerance,
+                                                    int max_iterations) {
     if (!(tolerance > 0)) throw InputError("cg tolerance must be > 0");
     if (max_iterations < 1) throw InputError("cg max iterations must be >= 1");
     return std::make_unique<MultigridCgSolver>(forces, tolerance, max_iterations);
 }
 
-std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& s, const ForceModel& forces) {
-    if (s.solver == LinearSolverKind::Multigrid) return makeMultigridCgSolver(forces, s.cg_tolerance, s.cg_max_iterations);
+std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& s,
+                                               const ForceModel& forces) {
+    if (s.solver == LinearSolverKind::Multigrid)
+        return makeMultigridCgSolver(forces, s.cg_tolerance, s.cg_max_iterations);
     return makeLinearSolver(s);
 }
 
 std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& s) {
-    if (s.solver == LinearSolverKind::Multigrid) throw InputError("the multigrid solver needs the cloth's topology");
+    if (s.solver == LinearSolverKind::Multigrid)
+        throw InputError("the multigrid solver needs the cloth's topology");
     if (s.solver == LinearSolverKind::Cholmod) {
         CholmodOptions o;
         o.refactor_iterations = 8;

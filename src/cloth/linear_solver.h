@@ -29,14 +29,14 @@ struct CholmodOptions {
 };
 
 class LinearSolver {
-public:
+  public:
     virtual ~LinearSolver() = default;
     // Solves A x = b; x holds the initial guess on entry (used by CG). Returns false when
     // the solve failed (not positive definite, or CG did not reach the tolerance).
     virtual bool solve(const SparseMatrix& A, const VectorX& b, VectorX& x) = 0;
-    virtual int iterations() const { return 0; }   // of the last solve (CG; CHOLMOD reuse: PCG)
+    virtual int iterations() const { return 0; }      // of the last solve (CG; CHOLMOD reuse: PCG)
     virtual int factorizations() const { return 0; }  // numeric factorisations so far (CHOLMOD)
-    virtual Real residual() const { return 0; }    // relative, of the last solve (CG)
+    virtual Real residual() const { return 0; }       // relative, of the last solve (CG)
 };
 
 std::unique_ptr<LinearSolver> makeCgSolver(Real tolerance, int max_iterations);
@@ -48,8 +48,10 @@ std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& setting
 // Conjugate gradient preconditioned by an aggregation multigrid V-cycle built from the
 // cloth's topology (cloth/multigrid.h): for stiff, light cloths where Jacobi-CG needs
 // thousands of iterations. Same stopping rule as makeCgSolver.
-std::unique_ptr<LinearSolver> makeMultigridCgSolver(const ForceModel& forces, Real tolerance, int max_iterations);
+std::unique_ptr<LinearSolver> makeMultigridCgSolver(const ForceModel& forces, Real tolerance,
+                                                    int max_iterations);
 // As above, plus `solver multigrid` (LinearSolverKind::Multigrid), which needs the topology.
-std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& settings, const ForceModel& forces);
+std::unique_ptr<LinearSolver> makeLinearSolver(const IntegratorSettings& settings,
+                                               const ForceModel& forces);
 
 }  // namespace tomato::cloth

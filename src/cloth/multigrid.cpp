@@ -59,7 +59,8 @@ AggregationMultigrid::AggregationMultigrid(const ForceModel& forces) {
     const Index n = forces.vertexCount();
     Graph g(n);
     for (const Spring& s : forces.springs())
-        if (s.kind == SpringKind::Structural) g[s.i].push_back({s.j, 1}), g[s.j].push_back({s.i, 1});
+        if (s.kind == SpringKind::Structural)
+            g[s.i].push_back({s.j, 1}), g[s.j].push_back({s.i, 1});
     levels_.emplace_back();
     levels_.back().n = n;
     while (levels_.back().n > kCoarseVertices) {
@@ -91,7 +92,8 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
         // First call: the block patterns of every level and the maps (then fixed).
         fine.row_begin.assign(fine.n + 1, 0);
         for (Index R = 0; R < fine.n; ++R) {
-            for (int p = outer[3 * R]; p < outer[3 * R + 1]; p += 3) fine.col.push_back(inner[p] / 3);
+            for (int p = outer[3 * R]; p < outer[3 * R + 1]; p += 3)
+                fine.col.push_back(inner[p] / 3);
             fine.row_begin[R + 1] = Index(fine.col.size());
         }
         for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
@@ -112,15 +114,18 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
             L.coarse_block.resize(L.col.size());
             for (Index R = 0; R < L.n; ++R) {
                 const Index I = L.aggregate[R];
-                const auto b = N.col.begin() + N.row_begin[I], e = N.col.begin() + N.row_begin[I + 1];
+                const auto b = N.col.begin() + N.row_begin[I],
+                           e = N.col.begin() + N.row_begin[I + 1];
                 for (Index k = L.row_begin[R]; k < L.row_begin[R + 1]; ++k)
-                    L.coarse_block[k] = Index(std::lower_bound(b, e, L.aggregate[L.col[k]]) - N.col.begin());
+                    L.coarse_block[k] =
+                        Index(std::lower_bound(b, e, L.aggregate[L.col[k]]) - N.col.begin());
             }
         }
         for (Level& L : levels_) {
             L.diag.resize(L.n);
             for (Index R = 0; R < L.n; ++R)
-                L.diag[R] = Index(std::find(L.col.begin() + L.row_begin[R], L.col.begin() + L.row_begin[R + 1], R) -
+                L.diag[R] = Index(std::find(L.col.begin() + L.row_begin[R],
+                                            L.col.begin() + L.row_begin[R + 1], R) -
                                   L.col.begin());
             L.val.assign(9 * L.col.size(), 0);
             L.valf.assign(9 * L.col.size(), 0);
@@ -157,7 +162,8 @@ bool AggregationMultigrid::update(const SparseMatrix& A) {
         for (int r = 0; r < 3; ++r) {
             const Real* src = values + outer[3 * R + r];
             Real* dst = fine.val.data() + 9 * std::size_t(first) + 3 * r;
-            for (Index p = 0; p < count; ++p, src += 3, dst += 9) dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
+            for (Index p = 0; p < count; ++p, src += 3, dst += 9)
+                dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
         }
     }
     for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
@@ -208,11 +214,14 @@ void AggregationMultigrid::multiply(const Level& L, const Real* x, Real* y) cons
         Index k = L.row_begin[R];
         const Index end = L.row_begin[R + 1];
         for (; k + 1 < end; k += 2) {
-            s0.noalias() += ConstBlockMap(L.val.data() + 9 * std::size_t(k)) * Eigen::Map<const Vec3>(x + 3 * L.col[k]);
-            s1.noalias() +=
-                ConstBlockMap(L.val.data() + 9 * std::size_t(k + 1)) * Eigen::Map<const Vec3>(x + 3 * L.col[k + 1]);
+            s0.noalias() += ConstBlockMap(L.val.data() + 9 * std::size_t(k)) *
+                            Eigen::Map<const Vec3>(x + 3 * L.col[k]);
+            s1.noalias() += ConstBlockMap(L.val.data() + 9 * std::size_t(k + 1)) *
+                            Eigen::Map<const Vec3>(x + 3 * L.col[k + 1]);
         }
-        if (k < end) s0.noalias() += ConstBlockMap(L.val.data() + 9 * std::size_t(k)) * Eigen::Map<const Vec3>(x + 3 * L.col[k]);
+        if (k < end)
+            s0.noalias() += ConstBlockMap(L.val.data() + 9 * std::size_t(k)) *
+                            Eigen::Map<const Vec3>(x + 3 * L.col[k]);
         Eigen::Map<Vec3>(y + 3 * R) = s0 + s1;
     }
 }
@@ -252,13 +261,14 @@ void AggregationMultigrid::smooth(Level& L, bool from_zero) {
     const Real* dinv = L.diag_inv.data();
     if (from_zero) {
         for (Index R = 0; R < L.n; ++R)
-            L.x.segment<3>(3 * R) = L.omega * (ConstBlockMap(dinv + 9 * std::size_t(R)) * L.b.segment<3>(3 * R));
+            L.x.segment<3>(3 * R) =
+                L.omega * (ConstBlockMap(dinv + 9 * std::size_t(R)) * L.b.segment<3>(3 * R));
         return;
     }
     multiplyF(L, L.x.data(), L.r.data());
     for (Index R = 0; R < L.n; ++R)
-        L.x.segment<3>(3 * R) +=
-            L.omega * (ConstBlockMap(dinv + 9 * std::size_t(R)) * (L.b.segment<3>(3 * R) - L.r.segment<3>(3 * R)));
+        L.x.segment<3>(3 * R) += L.omega * (ConstBlockMap(dinv + 9 * std::size_t(R)) *
+                                            (L.b.segment<3>(3 * R) - L.r.segment<3>(3 * R)));
 }
 
 void AggregationMultigrid::cycle(int l) {
@@ -273,9 +283,11 @@ void AggregationMultigrid::cycle(int l) {
     L.r = L.b - L.r;
     Level& N = levels_[l + 1];
     N.b.setZero();
-    for (Index R = 0; R < L.n; ++R) N.b.segment<3>(3 * L.aggregate[R]) += L.r.segment<3>(3 * R);  // P^T r
+    for (Index R = 0; R < L.n; ++R)
+        N.b.segment<3>(3 * L.aggregate[R]) += L.r.segment<3>(3 * R);  // P^T r
     cycle(l + 1);
-    for (Index R = 0; R < L.n; ++R) L.x.segment<3>(3 * R) += N.x.segment<3>(3 * L.aggregate[R]);  // + P e
+    for (Index R = 0; R < L.n; ++R)
+        L.x.segment<3>(3 * R) += N.x.segment<3>(3 * L.aggregate[R]);  // + P e
     smooth(L, false);
 }
 
@@ -289,7 +301,8 @@ void AggregationMultigrid::estimateDamping(Level& L) {
     for (int it = 0; it < 15; ++it) {
         multiply(L, q.data(), aq.data());
         for (Index R = 0; R < L.n; ++R)
-            q.segment<3>(3 * R) = ConstBlockMap(L.diag_inv.data() + 9 * std::size_t(R)) * aq.segment<3>(3 * R);
+            q.segment<3>(3 * R) =
+                ConstBlockMap(L.diag_inv.data() + 9 * std::size_t(R)) * aq.segment<3>(3 * R);
         lambda = q.norm() / std::sqrt(Real(3 * L.n));  // |D^-1 A q| with |q| = sqrt(3n)
         if (!(lambda > 0) || !std::isfinite(lambda)) break;
         q *= std::sqrt(Real(3 * L.n)) / q.norm();

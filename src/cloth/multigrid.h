@@ -15,11 +15,11 @@
 // (no sparse matrix product per step).
 //
 // Per solve (every step: the matrix changes as the cloth moves): A (symmetric, as
-// JacobianAssembly builds it) is copied into a 3 x 3 block-row (BSR) form, the coarse operators are summed, the
-// diagonal blocks inverted, and the coarsest level factored by a sparse Cholesky whose
-// symbolic analysis is kept. V-cycle: one forward block Gauss-Seidel sweep before, one backward sweep after the coarse correction: a symmetric positive definite
-// preconditioner, as CG requires. Deterministic (sequential sweeps), so the result does
-// not depend on the thread count.
+// JacobianAssembly builds it) is copied into a 3 x 3 block-row (BSR) form, the coarse operators are
+// summed, the diagonal blocks inverted, and the coarsest level factored by a sparse Cholesky whose
+// symbolic analysis is kept. V-cycle: one forward block Gauss-Seidel sweep before, one backward
+// sweep after the coarse correction: a symmetric positive definite preconditioner, as CG requires.
+// Deterministic (sequential sweeps), so the result does not depend on the thread count.
 #include <memory>
 #include <vector>
 
@@ -29,7 +29,7 @@
 namespace tomato::cloth {
 
 class AggregationMultigrid {
-public:
+  public:
     static constexpr Index kCoarseVertices = 1200;
     static constexpr Real kOmega = 0.8;  // block-Jacobi damping, unless the spectrum needs less
 
@@ -47,9 +47,9 @@ public:
     int levels() const { return int(levels_.size()); }
     Index levelVertices(int l) const { return levels_[l].n; }
 
-private:
+  private:
     struct Level {
-        Index n = 0;                       // vertices (3 DOFs each)
+        Index n = 0;                        // vertices (3 DOFs each)
         std::vector<Index> row_begin, col;  // block rows: blocks row_begin[i] .. row_begin[i+1]
         std::vector<Index> diag;            // index of the diagonal block of each row
         std::vector<Real> val;              // 9 values per block, row-major

@@ -25,8 +25,10 @@ std::vector<Spring> gridSprings(const ClothMesh& m, const Material& mat) {
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
             const Index a = i + nx * j;
-            if (i + 1 < nx) s.push_back(makeSpring(m, a, a + 1, mat.stretch, SpringKind::Structural));
-            if (j + 1 < ny) s.push_back(makeSpring(m, a, a + nx, mat.stretch, SpringKind::Structural));
+            if (i + 1 < nx)
+                s.push_back(makeSpring(m, a, a + 1, mat.stretch, SpringKind::Structural));
+            if (j + 1 < ny)
+                s.push_back(makeSpring(m, a, a + nx, mat.stretch, SpringKind::Structural));
             if (i + 1 < nx && j + 1 < ny) {
                 s.push_back(makeSpring(m, a, a + nx + 1, mat.shear, SpringKind::Shear));
                 s.push_back(makeSpring(m, a + 1, a + nx, mat.shear, SpringKind::Shear));
@@ -47,7 +49,8 @@ std::vector<Spring> meshSprings(const ClothMesh& m, const Material& mat) {
         for (int e = 0; e < 3; ++e) {
             const Index a = t[e], b = t[(e + 1) % 3], c = t[(e + 2) % 3];
             const auto key = pairKey(a, b);
-            if (edges.insert(key).second) s.push_back(makeSpring(m, a, b, mat.stretch, SpringKind::Structural));
+            if (edges.insert(key).second)
+                s.push_back(makeSpring(m, a, b, mat.stretch, SpringKind::Structural));
             auto [it, fresh] = opposite.emplace(key, c);
             if (!fresh && it->second != c) bends.emplace_back(it->second, c);
         }

@@ -118,7 +118,8 @@ Real denseLargestEigenvalue(const ForceModel& forces, const Vec3Array& x) {
     Eigen::MatrixXd S(nf, nf);
     for (Index a = 0; a < nf; ++a)
         for (Index b = 0; b < nf; ++b)
-            S(a, b) = K(free[a], free[b]) / std::sqrt(forces.masses()[free[a] / 3] * forces.masses()[free[b] / 3]);
+            S(a, b) = K(free[a], free[b]) /
+                      std::sqrt(forces.masses()[free[a] / 3] * forces.masses()[free[b] / 3]);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S, Eigen::EigenvaluesOnly);
     return es.eigenvalues().maxCoeff();
 }
@@ -152,10 +153,12 @@ namespace {
 // J of one step of `settings` at (x, v) and dt, applied in the coordinates
 // z = sqrt(m) (x, dt v) (stability.h): z = [x of every vertex, then v], pinned entries 0.
 class StepMap {
-public:
-    StepMap(const ForceModel& f, const IntegratorSettings& settings, Real dt, const Vec3Array& x, const Vec3Array& v)
+  public:
+    StepMap(const ForceModel& f, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+            const Vec3Array& v)
         : f_(f), dt_(dt), x0_(x), v0_(v), n_(f.vertexCount()) {
-        if (isImplicit(settings.kind)) throw InputError("the step-map radius is for explicit integrators");
+        if (isImplicit(settings.kind))
+            throw InputError("the step-map radius is for explicit integrators");
         integrator_ = makeIntegrator(settings, f);
         ClothState base{x, v, {}, {}, false};
         integrator_->step(base, f, dt);
@@ -201,7 +204,7 @@ public:
         }
     }
 
-private:
+  private:
     const ForceModel& f_;
     Real dt_;
     const Vec3Array &x0_, &v0_;
@@ -249,7 +252,8 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     for (Index i = 0; i < ev.size(); ++i) {
         if (std::abs(ev[i] - 1.0) < slow) continue;
         if (top < 0 || std::abs(ev[i]) > std::abs(ev[top])) top = i;
-        const Real residual = beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
+        const Real residual =
+            beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
         if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])))
             radius = std::max(radius, std::abs(ev[i]));
         else  // (theta, r): an eigenvalue of J + E with |E| = r lies at theta, so |theta| - r
@@ -266,8 +270,9 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
 
 }  // namespace
 
-Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
-                   const Vec3Array& v, const StepMapOptions& o, long long* steps) {
+Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
+                   const Vec3Array& x, const Vec3Array& v, const StepMapOptions& o,
+                   long long* steps) {
     if (!anyFree(forces)) return 0;
     StepMap J(forces, settings, dt, x, v);
     if (steps) ++*steps;  // the base step
@@ -302,7 +307,8 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
                 }
             const Real norm = w.norm();
             H(j + 1, j) = norm;
-            if (!(norm > 1e-12 * H.col(j).norm())) {  // invariant subspace: its Ritz values are exact
+            if (!(norm >
+                  1e-12 * H.col(j).norm())) {  // invariant subspace: its Ritz values are exact
                 k = j + 1;
                 break;
             }
@@ -335,9 +341,10 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
     return radius;
 }
 
-Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
-                        const Vec3Array& v) {
-    if (forces.vertexCount() > 400) throw InputError("dense step map is for small meshes (<= 400 vertices)");
+Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
+                        const Vec3Array& x, const Vec3Array& v) {
+    if (forces.vertexCount() > 400)
+        throw InputError("dense step map is for small meshes (<= 400 vertices)");
     if (!anyFree(forces)) return 0;
     StepMap J(forces, settings, dt, x, v);
     const Index N = J.size();
@@ -357,8 +364,8 @@ Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& sett
     return largestModulus(A, which, nullptr);
 }
 
-StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSettings& settings, const Vec3Array& x,
-                               const Vec3Array& v, const StepMapOptions& o) {
+StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSettings& settings,
+                               const Vec3Array& x, const Vec3Array& v, const StepMapOptions& o) {
     StepMapPrediction p;
     if (isImplicit(settings.kind) || !anyFree(forces)) return p;
     StepMapOptions quick = o;
@@ -412,7 +419,8 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     mean_rest /= std::max<std::size_t>(cloth.springs().size(), 1);
     std::vector<Real> local(cloth.vertexCount(), mean_rest);
     for (const Spring& s : cloth.springs())
-        if (s.rest > 0) local[s.i] = std::min(local[s.i], s.rest), local[s.j] = std::min(local[s.j], s.rest);
+        if (s.rest > 0)
+            local[s.i] = std::min(local[s.i], s.rest), local[s.j] = std::min(local[s.j], s.rest);
     auto st = cloth.saveState();
     std::mt19937 rng(o.seed);
     std::uniform_real_distribution<Real> uni(-1, 1);
@@ -429,10 +437,12 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     Real largest = 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
         if (!is_pinned[i]) largest = std::max(largest, mode[i].cwiseAbs().maxCoeff() / local[i]);
-    const Real along = o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation / largest : 0;
+    const Real along =
+        o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation / largest : 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
         if (!is_pinned[i])
-            st.x[i] += (1 - o.mode_share) * o.perturbation * local[i] * Vec3(uni(rng), uni(rng), uni(rng)) +
+            st.x[i] += (1 - o.mode_share) * o.perturbation * local[i] *
+                           Vec3(uni(rng), uni(rng), uni(rng)) +
                        along * mode[i];
     cloth.restoreState(st);
     const Vec3 g = Vec3::Zero();
@@ -463,13 +473,15 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
 
 }  // namespace
 
-bool empiricallyStable(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
-                       const IntegratorSettings& settings, Real dt, const EmpiricalOptions& o) {
+bool empiricallyStable(const ClothMesh& mesh, const Material& material,
+                       const std::vector<Index>& pinned, const IntegratorSettings& settings,
+                       Real dt, const EmpiricalOptions& o) {
     return trialStable(mesh, material, pinned, settings, dt, o);
 }
 
-Real empiricalMaxDt(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
-                    const IntegratorSettings& settings, const EmpiricalOptions& o) {
+Real empiricalMaxDt(const ClothMesh& mesh, const Material& material,
+                    const std::vector<Index>& pinned, const IntegratorSettings& settings,
+                    const EmpiricalOptions& o) {
     Real lo = o.dt_low, hi = o.dt_high;
     if (lo <= 0 || hi <= 0) {
         Cloth probe(mesh, material, pinned, settings);
@@ -479,8 +491,10 @@ Real empiricalMaxDt(const ClothMesh& mesh, const Material& material, const std::
         if (hi <= 0) hi = guess * 8;
     }
     // Grow/shrink the bracket until lo is stable and hi unstable.
-    for (int k = 0; k < 20 && !trialStable(mesh, material, pinned, settings, lo, o); ++k) hi = lo, lo /= 4;
-    for (int k = 0; k < 20 && trialStable(mesh, material, pinned, settings, hi, o); ++k) lo = hi, hi *= 4;
+    for (int k = 0; k < 20 && !trialStable(mesh, material, pinned, settings, lo, o); ++k)
+        hi = lo, lo /= 4;
+    for (int k = 0; k < 20 && trialStable(mesh, material, pinned, settings, hi, o); ++k)
+        lo = hi, hi *= 4;
     while (hi - lo > o.relative_tolerance * lo) {
         const Real mid = 0.5 * (lo + hi);
         (trialStable(mesh, material, pinned, settings, mid, o) ? lo : hi) = mid;

@@ -91,11 +91,12 @@ struct StepMapOptions {
     // the empirical side (EmpiricalOptions, same threshold and horizon) can just see.
     Real growth_tolerance = 1.1519e-3;
     Real relative_tolerance = 0.01;  // the dt bisection stops when hi / lo < 1 + tol
-    unsigned seed = 12345;            // Arnoldi start vector (fixed: reproducible)
+    unsigned seed = 12345;           // Arnoldi start vector (fixed: reproducible)
     // A Ritz value counts when its residual is below this, relative to max(1, |value|).
     Real residual_tolerance = 1e-4;
     Real slow_mode_distance = 0.03;  // Ritz values this close to 1 are not counted (stability.cpp)
-    Real stop_above = std::numeric_limits<Real>::infinity();  // stop the cycles once the radius exceeds this
+    Real stop_above =
+        std::numeric_limits<Real>::infinity();  // stop the cycles once the radius exceeds this
 };
 
 // Spectral radius of J at state (x, v) for the explicit integrator (and filter) of
@@ -106,24 +107,26 @@ struct StepMapOptions {
 // when it is still outside 1 + growth_tolerance after max_cycles cycles (nothing is called
 // stable because nothing converged): see stability.cpp. +inf when a step overflows; 0 when
 // every vertex is pinned.
-Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
-                   const Vec3Array& v, const StepMapOptions& options = {}, long long* steps = nullptr);
+Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
+                   const Vec3Array& x, const Vec3Array& v, const StepMapOptions& options = {},
+                   long long* steps = nullptr);
 // The same radius from J formed column by column (6n products) and a dense eigen-solve:
 // the reference for tests, small meshes only.
-Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
-                        const Vec3Array& v);
+Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
+                        const Vec3Array& x, const Vec3Array& v);
 
 struct StepMapPrediction {
     Real dt_max = std::numeric_limits<Real>::infinity();  // +inf: implicit, or nothing free
     int radius_evaluations = 0;                           // dts tried by the bisection
-    long long steps = 0;                                  // steps of the cloth taken (one per product, one base step per dt)
+    long long steps = 0;  // steps of the cloth taken (one per product, one base step per dt)
 };
 // The predicted largest stable dt: bisection on dt (geometric) for
 // stepMapRadius <= 1 + growth_tolerance, from a bracket around the Gershgorin bound of
 // k0 (no power method needed). Implicit integrators: +infinity. 0 when even 1e-12 of the
 // Gershgorin bound is unstable.
-StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSettings& settings, const Vec3Array& x,
-                               const Vec3Array& v, const StepMapOptions& options = {});
+StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSettings& settings,
+                               const Vec3Array& x, const Vec3Array& v,
+                               const StepMapOptions& options = {});
 
 // An upper bound of k0 (Gershgorin on M^-1/2 K M^-1/2 with |K_s| <= k_s per spring, and
 // the drags' stiffness): 2/sqrt of it is a cheap lower estimate of eq. 4.18.
@@ -142,17 +145,18 @@ Real boxermanMaxDt(Real k0, Real damping_per_mass);
 // rho = 1.01 is seen within 116 steps of the energy's low point. Shorter runs flatter the
 // integrator: at 100 steps rho = 1.01 gives 1.01^200 = 7.3, below the threshold.
 struct EmpiricalOptions {
-    int steps = 1000;              // steps per trial run
-    Real perturbation = 1e-3;      // initial displacement, fraction of the vertex's shortest spring
-    Real mode_share = 0.5;         // of it, along the stiffest mode (stiffestMode); the rest random
+    int steps = 1000;          // steps per trial run
+    Real perturbation = 1e-3;  // initial displacement, fraction of the vertex's shortest spring
+    Real mode_share = 0.5;     // of it, along the stiffest mode (stiffestMode); the rest random
     Real relative_tolerance = 0.01;  // bisection stops when (hi - lo) < tol * lo
-    Real dt_low = 0, dt_high = 0;  // bracket; 0 = derived from the predicted dt
+    Real dt_low = 0, dt_high = 0;    // bracket; 0 = derived from the predicted dt
     unsigned seed = 1;
 };
 
 // One trial of the bisection below: true when the run stays stable at dt.
-bool empiricallyStable(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
-                       const IntegratorSettings& settings, Real dt, const EmpiricalOptions& options = {});
+bool empiricallyStable(const ClothMesh& mesh, const Material& material,
+                       const std::vector<Index>& pinned, const IntegratorSettings& settings,
+                       Real dt, const EmpiricalOptions& options = {});
 
 // Empirical largest stable dt of `settings` (kind, filter, solver) by bisection. Each
 // trial starts from the rest shape with a small random displacement of the free
@@ -160,7 +164,8 @@ bool empiricallyStable(const ClothMesh& mesh, const Material& material, const st
 // Cloth::step; a trial is unstable when a step fails (non-finite value, or energy more
 // than 10x up with no external work) or the total energy ends above 10x its start. The
 // bracket starts around 2/sqrt(gershgorinK0): it does not depend on the prediction.
-Real empiricalMaxDt(const ClothMesh& mesh, const Material& material, const std::vector<Index>& pinned,
-                    const IntegratorSettings& settings, const EmpiricalOptions& options = {});
+Real empiricalMaxDt(const ClothMesh& mesh, const Material& material,
+                    const std::vector<Index>& pinned, const IntegratorSettings& settings,
+                    const EmpiricalOptions& options = {});
 
 }  // namespace tomato::cloth

@@ -1,5 +1,4 @@
 #include "cloth/velocity_filter.h"
-#include "cloth/parallel.h"
 
 #include <omp.h>
 
@@ -7,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "cloth/parallel.h"
 #include "core/error.h"
 
 namespace tomato::cloth {
@@ -20,7 +20,8 @@ Real meanRestSpacing(const std::vector<Spring>& springs) {
         Real sum = 0;
         std::size_t count = 0;
         for (const Spring& s : springs)
-            if (s.rest > 0 && (!structural_only || s.kind == SpringKind::Structural)) sum += s.rest, ++count;
+            if (s.rest > 0 && (!structural_only || s.kind == SpringKind::Structural))
+                sum += s.rest, ++count;
         if (count > 0) return sum / Real(count);
     }
     return 1;
@@ -30,13 +31,15 @@ Real meanRestSpacing(const std::vector<Spring>& springs) {
 
 VelocityFilter::VelocityFilter(const ForceModel& forces, Real lambda, FilterNeighbours neighbours)
     : forces_(forces), lambda_(lambda), inv_m_(forces.inverseMasses()) {
-    if (!(lambda > 0)) throw InputError("velocity filter lambda must be > 0, got " + std::to_string(lambda));
+    if (!(lambda > 0))
+        throw InputError("velocity filter lambda must be > 0, got " + std::to_string(lambda));
     const auto& springs = forces.springs();
     const Index n = forces.vertexCount();
     spacing_ = meanRestSpacing(springs);
     std::vector<Real> beta(springs.size()), norm(n, lambda);  // norm starts at beta(0) = lambda
     const auto used = [&](std::size_t s) {
-        return neighbours == FilterNeighbours::AllSprings || springs[s].kind == SpringKind::Structural;
+        return neighbours == FilterNeighbours::AllSprings ||
+               springs[s].kind == SpringKind::Structural;
     };
     for (std::size_t s = 0; s < springs.size(); ++s) {
         if (!used(s)) continue;  // beta = 0: no weight, no exchange
@@ -125,7 +128,9 @@ void VelocityFilter::setStrength(Real s) {
     for (std::size_t e = 0; e < weight_.size(); ++e) weight_[e] = s * full_weight_[e];
 }
 
-bool VelocityFilter::sequential(Index n) { return omp_get_max_threads() == 1 || n < kParallelMinimum; }
+bool VelocityFilter::sequential(Index n) {
+    return omp_get_max_threads() == 1 || n < kParallelMinimum;
+}
 
 void VelocityFilter::applyTo(const Vec3Array& v, Vec3Array& out) const {
     const Index n = forces_.vertexCount();

@@ -47,13 +47,14 @@ namespace tomato::cloth {
 enum class FilterNeighbours { AllSprings, Structural };
 
 class VelocityFilter {
-public:
+  public:
     static constexpr Real kMaxRemoval = 0.98;
 
-    VelocityFilter(const ForceModel& forces, Real lambda, FilterNeighbours neighbours = FilterNeighbours::AllSprings);
+    VelocityFilter(const ForceModel& forces, Real lambda,
+                   FilterNeighbours neighbours = FilterNeighbours::AllSprings);
     Real lambda() const { return lambda_; }
     Real restSpacing() const { return spacing_; }  // h, m: the unit of d in the kernel
-    Real capScale() const { return cap_scale_; }    // 1 unless the sign cap engaged
+    Real capScale() const { return cap_scale_; }   // 1 unless the sign cap engaged
     // Fraction s in [0, 1] of every exchange that apply() and the fused passes perform:
     // the filter becomes I - s G (G as above). 1 (the default) is Algorithm 1; the
     // dt-consistent form (filter_schedule.h) sets the least s that its step needs.
@@ -98,14 +99,16 @@ public:
             const Index code = incident_[k];
             const Index e = code >> 1;
             const Vec3 p = weight_[e] * (w[second_[e]] - w[first_[e]]);
-            if (code & 1) acc -= p;
-            else acc += p;
+            if (code & 1)
+                acc -= p;
+            else
+                acc += p;
         }
         return w[i] + inv_m_[i] * acc;
     }
     Index exchangeCount() const { return Index(weight_.size()); }
 
-private:
+  private:
     void applyTo(const Vec3Array& v, Vec3Array& out) const;
 
     const ForceModel& forces_;

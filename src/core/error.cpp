@@ -26,6 +26,7 @@ InputError::InputError(std::vector<Diagnostic> diagnostics)
     : std::runtime_error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
 
 InputError::InputError(const std::string& message)
-    : std::runtime_error("error: " + message), diagnostics_{Diagnostic{SourceLocation{}, message}} {}
+    : std::runtime_error("error: " + message),
+      diagnostics_{Diagnostic{SourceLocation{}, message}} {}
 
 }  // namespace tomato

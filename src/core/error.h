@@ -26,18 +26,18 @@ struct Diagnostic {
 // Bad input: a scene, a mesh, a map, a command-line value. Carries every diagnostic
 // found, so the user can fix them all in one go.
 class InputError : public std::runtime_error {
-public:
+  public:
     explicit InputError(std::vector<Diagnostic> diagnostics);
     explicit InputError(const std::string& message);  // no location (e.g. a CLI value)
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
-private:
+  private:
     std::vector<Diagnostic> diagnostics_;
 };
 
 // A simulation left its stability region: non-finite state or runaway energy.
 class InstabilityError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 

@@ -9,16 +9,18 @@
 namespace tomato {
 
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed = 0x7011a70ULL) : engine_(seed) {}
-    Real uniform(Real lo = 0, Real hi = 1) { return std::uniform_real_distribution<Real>(lo, hi)(engine_); }
+    Real uniform(Real lo = 0, Real hi = 1) {
+        return std::uniform_real_distribution<Real>(lo, hi)(engine_);
+    }
     Vec3 uniformVec(const Vec3& lo, const Vec3& hi) {
         return Vec3(uniform(lo.x(), hi.x()), uniform(lo.y(), hi.y()), uniform(lo.z(), hi.z()));
     }
     std::uint64_t next() { return engine_(); }
     std::mt19937_64& engine() { return engine_; }
 
-private:
+  private:
     std::mt19937_64 engine_;
 };
 

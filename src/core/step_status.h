@@ -30,7 +30,8 @@ struct StepStatus {
     std::string message() const {
         std::ostringstream s;
         s.precision(4);
-        s << object << ' ' << reason << " at step " << step << " (t = " << time << " s) with dt = " << dt << " s";
+        s << object << ' ' << reason << " at step " << step << " (t = " << time
+          << " s) with dt = " << dt << " s";
         if (predicted_dt < std::numeric_limits<Real>::infinity())
             s << " against a predicted largest stable dt of " << predicted_dt << " s";
         return s.str();

@@ -8,19 +8,19 @@
 namespace tomato {
 
 class Stopwatch {
-public:
+  public:
     Stopwatch() : start_(Clock::now()) {}
     void restart() { start_ = Clock::now(); }
     double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
-private:
+  private:
     using Clock = std::chrono::steady_clock;
     Clock::time_point start_;
 };
 
 // Accumulated seconds per named stage, in the order stages first ran.
 class StageTimes {
-public:
+  public:
     struct Entry {
         std::string name;
         double seconds = 0;
@@ -32,19 +32,19 @@ public:
     const std::vector<Entry>& entries() const { return entries_; }
     bool has(const std::string& name) const;
 
-private:
+  private:
     std::vector<Entry> entries_;
 };
 
 // Times one scope into a StageTimes slot.
 class ScopedStage {
-public:
+  public:
     ScopedStage(StageTimes& times, std::size_t slot) : times_(times), slot_(slot) {}
     ~ScopedStage() { times_.add(slot_, watch_.seconds()); }
     ScopedStage(const ScopedStage&) = delete;
     ScopedStage& operator=(const ScopedStage&) = delete;
 
-private:
+  private:
     StageTimes& times_;
     std::size_t slot_;
     Stopwatch watch_;

@@ -15,11 +15,23 @@ Real ClavetSolver::particleMass(Real spacing) const {
 }
 
 void ClavetSolver::setup(const WallSet& walls, Real spacing) {
-    auto far = [&](Real r) { const Real q = 1 - r / h_; return r < h_ ? q * q : 0; };
+    auto far = [&](Real r) {
+        const Real q = 1 - r / h_;
+        return r < h_ ? q * q : 0;
+    };
     rest_ = latticeKernelSum(h_, spacing, far) - 1;
-    walls_ = WallField(&walls, h_, spacing, 1, far, [&](Real r) { return r < h_ ? -(1 - r / h_) : 0; });
-    walls_near_ = WallField(&walls, h_, spacing, 1, [&](Real r) { const Real q = 1 - r / h_; return r < h_ ? q * q * q : 0; },
-                            [&](Real r) { const Real q = 1 - r / h_; return r < h_ ? -q * q : 0; });
+    walls_ =
+        WallField(&walls, h_, spacing, 1, far, [&](Real r) { return r < h_ ? -(1 - r / h_) : 0; });
+    walls_near_ = WallField(
+        &walls, h_, spacing, 1,
+        [&](Real r) {
+            const Real q = 1 - r / h_;
+            return r < h_ ? q * q * q : 0;
+        },
+        [&](Real r) {
+            const Real q = 1 - r / h_;
+            return r < h_ ? -q * q : 0;
+        });
 }
 
 void ClavetSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists& nl) const {
@@ -36,7 +48,8 @@ void ClavetSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists
 }
 
 void ClavetSolver::resize(Index n) {
-    rho_.resize(n), rho_near_.resize(n), x_prev_.resize(n), dx_.resize(n), wall_g_.resize(n), wall_gn_.resize(n);
+    rho_.resize(n), rho_near_.resize(n), x_prev_.resize(n), dx_.resize(n), wall_g_.resize(n),
+        wall_gn_.resize(n);
 }
 
 Real ClavetSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3&) const {

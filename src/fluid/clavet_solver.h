@@ -14,7 +14,7 @@
 namespace tomato::fluid {
 
 class ClavetSolver final : public FluidSolver {
-public:
+  public:
     explicit ClavetSolver(const FluidSettings& s);
     void setup(const WallSet& walls, Real spacing) override;
     Real particleMass(Real spacing) const override;
@@ -23,7 +23,7 @@ public:
     Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
     void resize(Index n) override;
 
-private:
+  private:
     FluidSettings s_;
     Real h_, k_, k_near_, rest_ = 1;  // rest_: far kernel sum of the lattice, self excluded
     WallField walls_, walls_near_;

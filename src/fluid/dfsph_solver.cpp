@@ -12,7 +12,8 @@ constexpr Real kDeficientDensity = 0.9;
 constexpr Real kDensityWarmFactor = 0.7;
 }  // namespace
 
-DfsphSolver::DfsphSolver(const FluidSettings& s, const DfsphPairLoops& loops) : s_(s), W_(s.radius), loops_(loops) {
+DfsphSolver::DfsphSolver(const FluidSettings& s, const DfsphPairLoops& loops)
+    : s_(s), W_(s.radius), loops_(loops) {
     static_assert(sizeof(Vec3) == 3 * sizeof(Real), "the pair loops read positions as xyz triples");
 }
 
@@ -21,21 +22,24 @@ Real DfsphSolver::particleMass(Real spacing) const {
 }
 
 void DfsphSolver::setup(const WallSet& walls, Real spacing) {
-    walls_ = WallField(&walls, s_.radius, spacing, particleMass(spacing), [&](Real r) { return W_.W(r); },
-                       [&](Real r) { return W_.dW(r); });
+    walls_ = WallField(
+        &walls, s_.radius, spacing, particleMass(spacing), [&](Real r) { return W_.W(r); },
+        [&](Real r) { return W_.dW(r); });
 }
 
 void DfsphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists& nl) const {
     for (Index i = 0; i < b.size(); ++i) {
         Real sum = 0;
-        for (Index k = nl.begin(i); k < nl.end(i); ++k) sum += W_.W((b.x[i] - b.x[nl.indices[k]]).norm());
+        for (Index k = nl.begin(i); k < nl.end(i); ++k)
+            sum += W_.W((b.x[i] - b.x[nl.indices[k]]).norm());
         b.psi[i] = s_.rest_density / sum;
     }
 }
 
 void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
-    alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n), acc_.resize(n), kr_.resize(n);
+    alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n),
+        acc_.resize(n), kr_.resize(n);
     drho_.resize(n), warm_s_.resize(n), inv_rho_.resize(n);
     kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
     warm_.resize(n, 0);
@@ -94,8 +98,9 @@ Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
     // D rho / Dt = sum m_j (v_i - v_j) . grad W_ij (+ boundary samples, walls).
     // Samples: psi_b (v_i - v_b) . grad W; vi . boundary_grad_ holds the static
     // part, the samples' own velocities (moving membranes) add -psi v_b . grad W.
-    Real drho = loops_.rate(pair_.data(), c.nl.begin(i), c.nl.end(i), p.v.data()->data(), vi.data()) +
-                vi.dot(boundary_grad_[i]);
+    Real drho =
+        loops_.rate(pair_.data(), c.nl.begin(i), c.nl.end(i), p.v.data()->data(), vi.data()) +
+        vi.dot(boundary_grad_[i]);
     if (moving_samples_) drho += movingSampleRate(c, i);
     return drho;
 }
@@ -175,7 +180,8 @@ bool DfsphSolver::warmStart(const StepContext& c) {
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         Real k = 0;
-        if (warm_s_[i] > 0 && p.density[i] + dt * (drho_[i] + dt * c.gravity.dot(boundary_grad_[i])) > rho0)
+        if (warm_s_[i] > 0 &&
+            p.density[i] + dt * (drho_[i] + dt * c.gravity.dot(boundary_grad_[i])) > rho0)
             k = kDensityWarmFactor * warm_s_[i];
         kappa_sum_[i] = k;
         kr_[i] = float(k * inv_rho_[i]);
@@ -208,8 +214,9 @@ StepResult DfsphSolver::step(const StepContext& c) {
         // Kernels, pair records, density, alpha's sums and the warm start's Shepard
         // sum over the fluid neighbours (dfsph_pair_loops.h). Self needs no case of its
         // own: r = 0 gives W(0) and a zero gradient.
-        const DensitySums f = loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(),
-                                             p.mass.data(), warm_.data(), sc, pair_.data(), pair_w_.data());
+        const DensitySums f =
+            loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(),
+                           p.mass.data(), warm_.data(), sc, pair_.data(), pair_w_.data());
         Real rho = f.rho, rhob = 0;
         Vec3 gb = Vec3::Zero();
         if (f.boundary)  // boundary samples: their density and gradient here
@@ -281,10 +288,13 @@ StepResult DfsphSolver::step(const StepContext& c) {
     if (nu > 0 || xsph > 0) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            const ForceSums f = loops_.forces(i, pair_.data(), pair_w_.data(), off[i], off[i + 1], p.x.data()->data(),
-                                              p.v.data()->data(), p.density.data(), kr_.data(), nu, h2);
-            const Vec3 a(f.a[0], f.a[1], f.a[2]), dv(f.dv[0], f.dv[1], f.dv[2]), kg(f.kg[0], f.kg[1], f.kg[2]);
-            acc_[i] = p.v[i] + dt * (a + c.gravity) + xsph * dv - dt * (kg + Real(kr_[i]) * boundary_grad_[i]);
+            const ForceSums f = loops_.forces(i, pair_.data(), pair_w_.data(), off[i], off[i + 1],
+                                              p.x.data()->data(), p.v.data()->data(),
+                                              p.density.data(), kr_.data(), nu, h2);
+            const Vec3 a(f.a[0], f.a[1], f.a[2]), dv(f.dv[0], f.dv[1], f.dv[2]),
+                kg(f.kg[0], f.kg[1], f.kg[2]);
+            acc_[i] = p.v[i] + dt * (a + c.gravity) + xsph * dv -
+                      dt * (kg + Real(kr_[i]) * boundary_grad_[i]);
         }
         std::swap(p.v, acc_);  // the new velocities (no copy; acc_ keeps the old buffer)
     } else {

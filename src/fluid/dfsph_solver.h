@@ -26,9 +26,10 @@
 namespace tomato::fluid {
 
 class DfsphSolver final : public FluidSolver {
-public:
+  public:
     // loops: the pair loops' version (tests compare them; by default the fastest).
-    explicit DfsphSolver(const FluidSettings& s, const DfsphPairLoops& loops = bestDfsphPairLoops());
+    explicit DfsphSolver(const FluidSettings& s,
+                         const DfsphPairLoops& loops = bestDfsphPairLoops());
     void setup(const WallSet& walls, Real spacing) override;
     Real particleMass(Real spacing) const override;
     void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
@@ -37,7 +38,7 @@ public:
     void resize(Index n) override;
     void permute(const std::vector<Index>& order) override;
 
-private:
+  private:
     // One Jacobi sweep of either solver: source_i from velocities, kappa_i, velocity
     // update. Returns the mean of the (clamped) source over particles.
     template <bool Density>
@@ -61,7 +62,7 @@ private:
     WallField walls_;
     std::vector<Real> alpha_, alpha_div_, inv_rho_, kappa_sum_, kappa_v_sum_, error_, drho_;
     std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)
-    Real worst_error_ = 0;  // worst particle of the last sweep (predicted compression / rho0)
+    Real worst_error_ = 0;   // worst particle of the last sweep (predicted compression / rho0)
     // Last step's summed stiffness of the density solve, and smoothed (_s).
     std::vector<Real> warm_, warm_s_;
     Vec3Array boundary_grad_, acc_;

@@ -9,9 +9,12 @@ namespace tomato::fluid {
 namespace {
 const char* kindName(EmitterKind k) {
     switch (k) {
-        case EmitterKind::Block: return "block";
-        case EmitterKind::Sphere: return "sphere";
-        case EmitterKind::Nozzle: return "nozzle";
+        case EmitterKind::Block:
+            return "block";
+        case EmitterKind::Sphere:
+            return "sphere";
+        case EmitterKind::Nozzle:
+            return "nozzle";
     }
     return "?";
 }
@@ -30,7 +33,8 @@ Emitter::Emitter(const EmitterSettings& s, const std::string& fluid_name, int in
         case EmitterKind::Block: {
             const Vec3 size = s.max - s.min;
             int n[3];
-            for (int a = 0; a < 3; ++a) n[a] = size[a] > 0 ? int(std::floor(size[a] / sp + 1e-9)) : 0;
+            for (int a = 0; a < 3; ++a)
+                n[a] = size[a] > 0 ? int(std::floor(size[a] / sp + 1e-9)) : 0;
             if (n[0] * n[1] * n[2] == 0)
                 fail_empty("block " + std::to_string(size.x()) + " x " + std::to_string(size.y()) +
                            " x " + std::to_string(size.z()) + " m is thinner than the spacing " +
@@ -50,18 +54,22 @@ Emitter::Emitter(const EmitterSettings& s, const std::string& fluid_name, int in
                         const Vec3 o = sp * Vec3(i, j, k);
                         if (o.norm() <= s.radius) lattice_.push_back(s.center + o);
                     }
-            if (!(s.radius > 0) || lattice_.empty()) fail_empty("radius " + std::to_string(s.radius) + " m");
+            if (!(s.radius > 0) || lattice_.empty())
+                fail_empty("radius " + std::to_string(s.radius) + " m");
             break;
         }
         case EmitterKind::Nozzle: {
             const Real len = s.direction.norm();
             if (!(len > 0)) throw InputError(label_ + ": direction must not be zero");
             if (!(s.speed > 0)) fail_empty("speed must be > 0, got " + std::to_string(s.speed));
-            if (!(s.to >= s.from)) fail_empty("pouring interval [" + std::to_string(s.from) + ", " + std::to_string(s.to) + "] is empty");
+            if (!(s.to >= s.from))
+                fail_empty("pouring interval [" + std::to_string(s.from) + ", " +
+                           std::to_string(s.to) + "] is empty");
             s_.direction = s.direction / len;
             // Disc of lattice points in the plane orthogonal to the axis.
             const Vec3 d = s_.direction;
-            const Vec3 t1 = (std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(d).normalized();
+            const Vec3 t1 =
+                (std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(d).normalized();
             const Vec3 t2 = d.cross(t1);
             const int m = int(std::ceil(s.radius / sp));
             for (int j = -m; j <= m; ++j)
@@ -69,7 +77,9 @@ Emitter::Emitter(const EmitterSettings& s, const std::string& fluid_name, int in
                     const Vec3 o = sp * (Real(i) * t1 + Real(j) * t2);
                     if (o.norm() <= s.radius) lattice_.push_back(o);
                 }
-            if (lattice_.empty()) fail_empty("radius " + std::to_string(s.radius) + " m holds no particle at spacing " + std::to_string(sp) + " m");
+            if (lattice_.empty())
+                fail_empty("radius " + std::to_string(s.radius) +
+                           " m holds no particle at spacing " + std::to_string(sp) + " m");
             layer_period_ = sp / s.speed;
             layers_ = int(std::floor((s.to - s.from) / layer_period_ + 1e-9)) + 1;
             break;
@@ -78,7 +88,8 @@ Emitter::Emitter(const EmitterSettings& s, const std::string& fluid_name, int in
 }
 
 Index Emitter::totalCount() const {
-    return s_.kind == EmitterKind::Nozzle ? Index(lattice_.size()) * layers_ : Index(lattice_.size());
+    return s_.kind == EmitterKind::Nozzle ? Index(lattice_.size()) * layers_
+                                          : Index(lattice_.size());
 }
 
 void Emitter::emit(Real t0, Real t1, Vec3Array& x, Vec3Array& v) const {

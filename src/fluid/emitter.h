@@ -10,7 +10,7 @@
 namespace tomato::fluid {
 
 class Emitter {
-public:
+  public:
     // Throws InputError (naming the fluid and the emitter) when the settings are
     // invalid or the emitter would produce no particle.
     Emitter(const EmitterSettings& s, const std::string& fluid_name, int index);
@@ -24,7 +24,7 @@ public:
     Vec3Array birthPositions() const;
     const std::string& label() const { return label_; }
 
-private:
+  private:
     EmitterSettings s_;
     std::string label_;
     Vec3Array lattice_;  // block/sphere particles, or one nozzle disc (relative)

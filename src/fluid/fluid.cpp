@@ -26,8 +26,8 @@ std::string num(Real v) {
 
 }  // namespace
 
-Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters, std::vector<Boundary> boundaries,
-             spatial::NeighbourSearch* search)
+Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters,
+             std::vector<Boundary> boundaries, spatial::NeighbourSearch* search)
     : settings_(settings), boundaries_(std::move(boundaries)) {
     const FluidSettings& s = settings_;
     // The same checks as the scene validation (validateFluid), all reported at once.
@@ -41,11 +41,13 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
                      i.message});
         throw InputError(std::move(ds));
     }
-    for (std::size_t k = 0; k < emitters.size(); ++k) emitters_.emplace_back(emitters[k], s.name, int(k));
+    for (std::size_t k = 0; k < emitters.size(); ++k)
+        emitters_.emplace_back(emitters[k], s.name, int(k));
     spacing_ = emitters.front().spacing;
     for (const Boundary& b : boundaries_) {
         if (b.kind == Boundary::Kind::Box)
-            require((b.max - b.min).minCoeff() > 0, s, "boundary box '" + b.name + "' has an empty extent");
+            require((b.max - b.min).minCoeff() > 0, s,
+                    "boundary box '" + b.name + "' has an empty extent");
         if (b.kind == Boundary::Kind::Plane)
             require(b.normal.norm() > 0, s, "boundary plane '" + b.name + "' has a zero normal");
     }
@@ -58,13 +60,16 @@ Fluid::Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitter
         const std::string* where = nullptr;
         std::string mesh_hit;
         for (const Vec3& x : e.birthPositions()) {
-            if (const std::string* w = walls_.violated(x)) ++bad, where = w;
-            else if (!meshes_.empty() && meshes_.distance(x, 0.25 * spacing_) < 0.25 * spacing_) ++bad, mesh_hit = "a boundary mesh";
+            if (const std::string* w = walls_.violated(x))
+                ++bad, where = w;
+            else if (!meshes_.empty() && meshes_.distance(x, 0.25 * spacing_) < 0.25 * spacing_)
+                ++bad, mesh_hit = "a boundary mesh";
         }
         if (bad)
-            throw InputError(e.label() + ": " + std::to_string(bad) + " particles start " +
-                             (where ? "outside the fluid side of boundary '" + *where + "'" : "on " + mesh_hit) +
-                             "; move or shrink the emitter so the fluid starts in free space");
+            throw InputError(
+                e.label() + ": " + std::to_string(bad) + " particles start " +
+                (where ? "outside the fluid side of boundary '" + *where + "'" : "on " + mesh_hit) +
+                "; move or shrink the emitter so the fluid starts in free space");
     }
 
     solver_ = makeSolver(s);
@@ -205,8 +210,10 @@ StepStatus Fluid::proposeDt(const Vec3& gravity, Real& dt) {
                            "lower cfl or dt, or raise viscosity");
         }
         dt = std::min(cfl_dt, s.dt);
-        if (dt >= left) dt = left;
-        else if (dt > 0.5 * left) dt = 0.5 * left;  // no sliver at the frame end
+        if (dt >= left)
+            dt = left;
+        else if (dt > 0.5 * left)
+            dt = 0.5 * left;  // no sliver at the frame end
     } else if (frame_.steps + 1 < fixed_steps_) {
         dt = frame_dt_ / fixed_steps_;  // equal steps that land on the frame end
     } else if (left <= s.dt * (1 + 1e-9)) {
@@ -221,7 +228,8 @@ StepStatus Fluid::proposeDt(const Vec3& gravity, Real& dt) {
 void Fluid::predict(Real dt, const Vec3& gravity) {
     step_dt_ = dt;
     emitUntil(t_);
-    if (settings_.reorder_interval > 0 && steps_ > 0 && steps_ % settings_.reorder_interval == 0) reorder();
+    if (settings_.reorder_interval > 0 && steps_ > 0 && steps_ % settings_.reorder_interval == 0)
+        reorder();
     {
         Stopwatch watch;
         buildNeighbours();
@@ -252,8 +260,9 @@ StepStatus Fluid::commit() {
     // FluidFree.CoincidentParticlesStayFinite starts at 200 %) and only relaxes.
     if (steps_ == 0) first_density_error_ = r.mean_density_error;
     if (r.mean_density_error > std::max(kBlownUpDensityError, 2 * first_density_error_))
-        return failure("blew up: the mean density error reached " + num(100 * r.mean_density_error) + " %",
-                       "lower dt or cfl");
+        return failure(
+            "blew up: the mean density error reached " + num(100 * r.mean_density_error) + " %",
+            "lower dt or cfl");
     ++steps_;
     ++frame_.steps;
     frame_.dts.push_back(step_dt_);
@@ -269,7 +278,8 @@ FrameStats Fluid::endFrame() {
     FrameStats st = std::move(frame_);
     frame_ = FrameStats{};
     if (st.steps) {
-        for (Index i = 0; i < p_.size(); ++i) p_.pressure[i] = pressure_sum_[i] / st.steps, pressure_sum_[i] = 0;
+        for (Index i = 0; i < p_.size(); ++i)
+            p_.pressure[i] = pressure_sum_[i] / st.steps, pressure_sum_[i] = 0;
         st.dt_min = *std::min_element(st.dts.begin(), st.dts.end());
         st.dt_max = *std::max_element(st.dts.begin(), st.dts.end());
         st.dt_mean = frame_dt_ / st.steps;

@@ -15,26 +15,26 @@
 #include <memory>
 #include <vector>
 
+#include "core/step_status.h"
 #include "fluid/emitter.h"
 #include "fluid/fluid_particles.h"
 #include "fluid/fluid_settings.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/mesh_boundary.h"
-#include "core/step_status.h"
 #include "fluid/walls.h"
 #include "spatial/neighbour_lists.h"
 
 namespace tomato::fluid {
 
 class Fluid {
-public:
+  public:
     // Throws InputError (naming the fluid) on bad settings, an emitter producing no
     // particle, mixed emitter spacings, or fluid starting outside a tank, below a
     // plane, inside a solid box or on a boundary mesh. `search` answers the neighbour
     // queries (the World's hierarchical hash, shared by every fluid; it must outlive the
     // fluid); null: the fluid owns a hierarchical hash of its own.
-    Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters, std::vector<Boundary> boundaries,
-          spatial::NeighbourSearch* search = nullptr);
+    Fluid(const FluidSettings& settings, std::vector<EmitterSettings> emitters,
+          std::vector<Boundary> boundaries, spatial::NeighbourSearch* search = nullptr);
     ~Fluid();
 
     // --- the coupled step ---
@@ -53,7 +53,7 @@ public:
     StepStatus commit();
     // Ends the frame: emits what is due at its end, averages the frame's pressures.
     FrameStats endFrame();
-    Real time() const { return t_; }  // the fluid's clock
+    Real time() const { return t_; }                            // the fluid's clock
     const Vec3Array& startPositions() const { return x_old_; }  // the step's x(t)
     long long steps() const { return steps_; }
     // Seconds spent building neighbour lists since the fluid was made (the World's
@@ -84,7 +84,7 @@ public:
     void setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search);
     const char* neighbourSearchName() const { return search_->name(); }
 
-private:
+  private:
     void emitUntil(Real t);
     void reorder();
     void buildNeighbours();
@@ -112,7 +112,7 @@ private:
     std::vector<Real> pressure_sum_;  // per particle, over the frame's steps
     // The step between predict() and commit(), and the frame's running statistics.
     Real t_ = 0, end_ = 0, frame_dt_ = 0;  // the clock and the frame it is in
-    int fixed_steps_ = 1;                   // equal fixed steps of the frame (cfl == 0)
+    int fixed_steps_ = 1;                  // equal fixed steps of the frame (cfl == 0)
     Real step_dt_ = 0;
     StepResult step_result_;
     FrameStats frame_;

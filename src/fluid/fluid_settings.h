@@ -67,13 +67,13 @@ enum class EmitterKind { Block, Sphere, Nozzle };
 struct EmitterSettings {
     EmitterKind kind = EmitterKind::Block;
     Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // block: particles fill [min, max]
-    Vec3 center = Vec3::Zero();                    // sphere centre / nozzle outlet
-    Real radius = 0;                               // sphere / nozzle radius
-    Vec3 direction = Vec3(0, -1, 0);               // nozzle axis (normalised inside)
-    Real speed = 0;                                // nozzle exit speed, m/s
-    Real from = 0, to = 0;                         // nozzle pouring interval, s
-    Real spacing = 0.01;                           // particle spacing, m (equal for all emitters)
-    Vec3 velocity = Vec3::Zero();                  // initial velocity (block, sphere)
+    Vec3 center = Vec3::Zero();                   // sphere centre / nozzle outlet
+    Real radius = 0;                              // sphere / nozzle radius
+    Vec3 direction = Vec3(0, -1, 0);              // nozzle axis (normalised inside)
+    Real speed = 0;                               // nozzle exit speed, m/s
+    Real from = 0, to = 0;                        // nozzle pouring interval, s
+    Real spacing = 0.01;                          // particle spacing, m (equal for all emitters)
+    Vec3 velocity = Vec3::Zero();                 // initial velocity (block, sphere)
 
     bool operator==(const EmitterSettings&) const = default;
 };
@@ -116,11 +116,11 @@ struct Boundary {
 struct FrameStats {
     int steps = 0;
     Real dt_min = 0, dt_max = 0, dt_mean = 0;
-    std::vector<Real> dts;          // every sub-step, in order
-    Real max_density_error = 0;     // max over steps and particles of max(rho-rho0,0)/rho0
-    Real mean_density_error = 0;    // mean over steps of the per-step particle mean
-    Real mean_iterations = 0;       // pressure-solver iterations per step (DFSPH)
-    int capped_solves = 0;          // DFSPH solves stopped by max_iterations, not the tolerance
+    std::vector<Real> dts;        // every sub-step, in order
+    Real max_density_error = 0;   // max over steps and particles of max(rho-rho0,0)/rho0
+    Real mean_density_error = 0;  // mean over steps of the per-step particle mean
+    Real mean_iterations = 0;     // pressure-solver iterations per step (DFSPH)
+    int capped_solves = 0;        // DFSPH solves stopped by max_iterations, not the tolerance
     Index particles = 0;
 };
 

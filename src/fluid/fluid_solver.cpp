@@ -17,9 +17,12 @@ constexpr SolverKind kSolvers[] = {SolverKind::SPH, SolverKind::Clavet, SolverKi
 
 const char* solverName(SolverKind kind) {
     switch (kind) {
-        case SolverKind::SPH: return "sph";
-        case SolverKind::Clavet: return "clavet";
-        case SolverKind::DFSPH: return "dfsph";
+        case SolverKind::SPH:
+            return "sph";
+        case SolverKind::Clavet:
+            return "clavet";
+        case SolverKind::DFSPH:
+            return "dfsph";
     }
     return "?";
 }
@@ -147,17 +150,23 @@ Loops pickLoops(const FluidSettings& s, const std::vector<Loops>& all) {
 
 const char* pairLoopsName(const FluidSettings& s) {
     switch (s.solver) {
-        case SolverKind::SPH: return pickLoops(s, sphPairLoops()).name;
-        case SolverKind::DFSPH: return pickLoops(s, dfsphPairLoops()).name;
-        default: return "none";
+        case SolverKind::SPH:
+            return pickLoops(s, sphPairLoops()).name;
+        case SolverKind::DFSPH:
+            return pickLoops(s, dfsphPairLoops()).name;
+        default:
+            return "none";
     }
 }
 
 std::unique_ptr<FluidSolver> makeSolver(const FluidSettings& s) {
     switch (s.solver) {
-        case SolverKind::SPH: return std::make_unique<SphSolver>(s, pickLoops(s, sphPairLoops()));
-        case SolverKind::Clavet: return std::make_unique<ClavetSolver>(s);
-        case SolverKind::DFSPH: return std::make_unique<DfsphSolver>(s, pickLoops(s, dfsphPairLoops()));
+        case SolverKind::SPH:
+            return std::make_unique<SphSolver>(s, pickLoops(s, sphPairLoops()));
+        case SolverKind::Clavet:
+            return std::make_unique<ClavetSolver>(s);
+        case SolverKind::DFSPH:
+            return std::make_unique<DfsphSolver>(s, pickLoops(s, dfsphPairLoops()));
     }
     throw InputError("fluid '" + s.name + "': unknown solver; use " + solverNames());
 }
@@ -167,7 +176,8 @@ Real latticeKernelSum(Real h, Real spacing, const std::function<Real(Real)>& W) 
     Real sum = 0;
     for (int k = -m; k <= m; ++k)
         for (int j = -m; j <= m; ++j)
-            for (int i = -m; i <= m; ++i) sum += W(spacing * std::sqrt(Real(i * i + j * j + k * k)));
+            for (int i = -m; i <= m; ++i)
+                sum += W(spacing * std::sqrt(Real(i * i + j * j + k * k)));
     return sum;
 }
 

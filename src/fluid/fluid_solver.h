@@ -29,7 +29,7 @@ struct StepResult {
 };
 
 class FluidSolver {
-public:
+  public:
     virtual ~FluidSolver() = default;
     // Called once the walls and particle spacing are known, before any step.
     virtual void setup(const WallSet& walls, Real spacing) = 0;

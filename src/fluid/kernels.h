@@ -18,8 +18,11 @@ inline constexpr Real kCoincidentFraction = 1e-9;
 struct Poly6Kernel {
     Real h, h2, k, kg, kl;
     explicit Poly6Kernel(Real h_)
-        : h(h_), h2(h_ * h_), k(315.0 / (64.0 * std::numbers::pi * std::pow(h_, 9))),
-          kg(-945.0 / (32.0 * std::numbers::pi * std::pow(h_, 9))), kl(kg) {}
+        : h(h_),
+          h2(h_ * h_),
+          k(315.0 / (64.0 * std::numbers::pi * std::pow(h_, 9))),
+          kg(-945.0 / (32.0 * std::numbers::pi * std::pow(h_, 9))),
+          kl(kg) {}
     Real W(Real r2) const {  // takes r^2: no square root in density loops
         if (r2 >= h2) return 0;
         const Real d = h2 - r2;
@@ -40,7 +43,8 @@ struct Poly6Kernel {
 struct SpikyKernel {
     Real h, k, kg;
     explicit SpikyKernel(Real h_)
-        : h(h_), k(15.0 / (std::numbers::pi * std::pow(h_, 6))),
+        : h(h_),
+          k(15.0 / (std::numbers::pi * std::pow(h_, 6))),
           kg(-45.0 / (std::numbers::pi * std::pow(h_, 6))) {}
     Real W(Real r) const { return r >= h ? 0 : k * (h - r) * (h - r) * (h - r); }
     Real dW(Real r) const { return r >= h ? 0 : kg * (h - r) * (h - r); }
@@ -53,7 +57,8 @@ struct SpikyKernel {
 struct ViscosityKernel {
     Real h, k, kl;
     explicit ViscosityKernel(Real h_)
-        : h(h_), k(15.0 / (2.0 * std::numbers::pi * h_ * h_ * h_)),
+        : h(h_),
+          k(15.0 / (2.0 * std::numbers::pi * h_ * h_ * h_)),
           kl(45.0 / (std::numbers::pi * std::pow(h_, 6))) {}
     Real W(Real r) const {
         if (r >= h || r <= 0) return 0;
@@ -67,7 +72,9 @@ struct ViscosityKernel {
 struct CubicSplineKernel {
     Real h, inv_h, k, l;
     explicit CubicSplineKernel(Real h_)
-        : h(h_), inv_h(1 / h_), k(8.0 / (std::numbers::pi * h_ * h_ * h_)),
+        : h(h_),
+          inv_h(1 / h_),
+          k(8.0 / (std::numbers::pi * h_ * h_ * h_)),
           l(48.0 / (std::numbers::pi * h_ * h_ * h_)) {}
     Real W(Real r) const {
         const Real q = r * inv_h;

@@ -11,7 +11,9 @@ namespace {
 
 std::uint64_t cellKey(std::int64_t x, std::int64_t y, std::int64_t z) {
     constexpr std::int64_t bias = std::int64_t(1) << 20;
-    auto c = [&](std::int64_t v) { return std::uint64_t(std::clamp<std::int64_t>(v + bias, 0, 2 * bias - 1)); };
+    auto c = [&](std::int64_t v) {
+        return std::uint64_t(std::clamp<std::int64_t>(v + bias, 0, 2 * bias - 1));
+    };
     return c(x) | c(y) << 21 | c(z) << 42;
 }
 
@@ -56,8 +58,8 @@ MeshBoundary::MeshBoundary(const std::vector<Boundary>& boundaries, Real spacing
             tri.n = n.normalized();
             triangles_.push_back(tri);
             // Boundary particles on a barycentric grid about spacing apart.
-            const Real longest = std::max({(tri.b - tri.a).norm(), (tri.c - tri.b).norm(),
-                                           (tri.a - tri.c).norm()});
+            const Real longest =
+                std::max({(tri.b - tri.a).norm(), (tri.c - tri.b).norm(), (tri.a - tri.c).norm()});
             const int m = std::max(1, int(std::ceil(longest / spacing)));
             for (int i = 0; i <= m; ++i)
                 for (int j = 0; i + j <= m; ++j) {
@@ -72,7 +74,8 @@ MeshBoundary::MeshBoundary(const std::vector<Boundary>& boundaries, Real spacing
     std::vector<std::pair<std::array<std::int64_t, 3>, Index>> keyed;
     for (Index i = 0; i < Index(xs.size()); ++i)
         keyed.push_back({{std::llround(xs[i].x() * q), std::llround(xs[i].y() * q),
-                          std::llround(xs[i].z() * q)}, i});
+                          std::llround(xs[i].z() * q)},
+                         i});
     std::sort(keyed.begin(), keyed.end());
     Vec3Array unique;
     for (std::size_t k = 0; k < keyed.size(); ++k)
@@ -89,9 +92,12 @@ void MeshBoundary::buildGrid() {
     for (int t = 0; t < int(triangles_.size()); ++t) {
         const Tri& tr = triangles_[t];
         const Vec3 lo = tr.a.cwiseMin(tr.b).cwiseMin(tr.c), hi = tr.a.cwiseMax(tr.b).cwiseMax(tr.c);
-        for (std::int64_t z = std::int64_t(std::floor(lo.z() * inv)); z <= std::int64_t(std::floor(hi.z() * inv)); ++z)
-            for (std::int64_t y = std::int64_t(std::floor(lo.y() * inv)); y <= std::int64_t(std::floor(hi.y() * inv)); ++y)
-                for (std::int64_t x = std::int64_t(std::floor(lo.x() * inv)); x <= std::int64_t(std::floor(hi.x() * inv)); ++x)
+        for (std::int64_t z = std::int64_t(std::floor(lo.z() * inv));
+             z <= std::int64_t(std::floor(hi.z() * inv)); ++z)
+            for (std::int64_t y = std::int64_t(std::floor(lo.y() * inv));
+                 y <= std::int64_t(std::floor(hi.y() * inv)); ++y)
+                for (std::int64_t x = std::int64_t(std::floor(lo.x() * inv));
+                     x <= std::int64_t(std::floor(hi.x() * inv)); ++x)
                     grid_.push_back({cellKey(x, y, z), t});
     }
     std::sort(grid_.begin(), grid_.end());
@@ -100,9 +106,12 @@ void MeshBoundary::buildGrid() {
 template <class F>
 void MeshBoundary::forEachCandidate(const Vec3& lo, const Vec3& hi, F&& f) const {
     const Real inv = 1 / cell_;
-    for (std::int64_t z = std::int64_t(std::floor(lo.z() * inv)); z <= std::int64_t(std::floor(hi.z() * inv)); ++z)
-        for (std::int64_t y = std::int64_t(std::floor(lo.y() * inv)); y <= std::int64_t(std::floor(hi.y() * inv)); ++y)
-            for (std::int64_t x = std::int64_t(std::floor(lo.x() * inv)); x <= std::int64_t(std::floor(hi.x() * inv)); ++x) {
+    for (std::int64_t z = std::int64_t(std::floor(lo.z() * inv));
+         z <= std::int64_t(std::floor(hi.z() * inv)); ++z)
+        for (std::int64_t y = std::int64_t(std::floor(lo.y() * inv));
+             y <= std::int64_t(std::floor(hi.y() * inv)); ++y)
+            for (std::int64_t x = std::int64_t(std::floor(lo.x() * inv));
+                 x <= std::int64_t(std::floor(hi.x() * inv)); ++x) {
                 const std::uint64_t key = cellKey(x, y, z);
                 auto it = std::lower_bound(grid_.begin(), grid_.end(), std::make_pair(key, -1));
                 for (; it != grid_.end() && it->first == key; ++it) f(triangles_[it->second]);

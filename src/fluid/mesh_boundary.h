@@ -15,7 +15,7 @@
 namespace tomato::fluid {
 
 class MeshBoundary {
-public:
+  public:
     MeshBoundary() = default;
     // Meshes among boundaries; spacing = the sampling distance; cell = the triangle
     // grid cell size (the smoothing radius). Throws InputError on a bad triangle index.
@@ -31,7 +31,7 @@ public:
     // Smallest distance from x to any triangle within range, or range if none.
     Real distance(const Vec3& x, Real range) const;
 
-private:
+  private:
     struct Tri {
         Vec3 a, b, c, n;
         std::string owner;

@@ -8,7 +8,11 @@
 namespace tomato::fluid {
 
 SphSolver::SphSolver(const FluidSettings& s, const SphPairLoops& loops)
-    : s_(s), poly6_(s.radius), spiky_(s.radius), visc_(s.radius), loops_(loops),
+    : s_(s),
+      poly6_(s.radius),
+      spiky_(s.radius),
+      visc_(s.radius),
+      loops_(loops),
       k_{s.radius, s.radius * s.radius, poly6_.k, spiky_.kg, visc_.kl},
       cohesion_k_(32 / (std::numbers::pi * std::pow(s.radius, 9))) {
     static_assert(sizeof(Vec3) == 3 * sizeof(Real), "the pair loops read positions as xyz triples");
@@ -24,25 +28,29 @@ Real SphSolver::cohesion(Real r) const {
 }
 
 Real SphSolver::particleMass(Real spacing) const {
-    return s_.rest_density / latticeKernelSum(s_.radius, spacing, [&](Real r) { return poly6_.W(r * r); });
+    return s_.rest_density /
+           latticeKernelSum(s_.radius, spacing, [&](Real r) { return poly6_.W(r * r); });
 }
 
 void SphSolver::setup(const WallSet& walls, Real spacing) {
     mass_ = particleMass(spacing);
-    walls_ = WallField(&walls, s_.radius, spacing, mass_, [&](Real r) { return poly6_.W(r * r); },
-                       [&](Real r) { return spiky_.dW(r); });
+    walls_ = WallField(
+        &walls, s_.radius, spacing, mass_, [&](Real r) { return poly6_.W(r * r); },
+        [&](Real r) { return spiky_.dW(r); });
 }
 
 void SphSolver::boundaryPsi(BoundarySamples& b, const spatial::NeighbourLists& nl) const {
     for (Index i = 0; i < b.size(); ++i) {
         Real sum = 0;
-        for (Index k = nl.begin(i); k < nl.end(i); ++k) sum += poly6_.W((b.x[i] - b.x[nl.indices[k]]).squaredNorm());
+        for (Index k = nl.begin(i); k < nl.end(i); ++k)
+            sum += poly6_.W((b.x[i] - b.x[nl.indices[k]]).squaredNorm());
         b.psi[i] = s_.rest_density / sum;
     }
 }
 
 void SphSolver::resize(Index n) {
-    acc_.resize(n), boundary_grad_.resize(n), smoothed_.resize(n), normal_.resize(n), error_.resize(n), pr2_.resize(n), mr_.resize(n);
+    acc_.resize(n), boundary_grad_.resize(n), smoothed_.resize(n), normal_.resize(n),
+        error_.resize(n), pr2_.resize(n), mr_.resize(n);
 }
 
 Real SphSolver::cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const {
@@ -68,8 +76,8 @@ StepResult SphSolver::step(const StepContext& c) {
     for (Index i = 0; i < n; ++i) {
         const Vec3 xi = p.x[i];
         bool samples = false;
-        Real rho = loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.mass.data(),
-                                  k_, &samples);
+        Real rho = loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i),
+                                  p.x.data()->data(), p.mass.data(), k_, &samples);
         Vec3 gb = Vec3::Zero();
         if (samples)
             for (Index e = nl.begin(i); e < nl.end(i); ++e) {
@@ -128,7 +136,9 @@ StepResult SphSolver::step(const StepContext& c) {
                 // Akinci et al. 2013: cohesion m_j C(r) r/|r| plus curvature n_i - n_j,
                 // weighted by K_ij = 2 rho0 / (rho_i + rho_j) (antisymmetric pair terms).
                 const Real Kij = 2 * rho0 / (rhoi + rhoj);
-                const Vec3 coh = rl > kCoincidentFraction * s_.radius ? Vec3((mj * cohesion(rl) / rl) * r) : Vec3::Zero();
+                const Vec3 coh = rl > kCoincidentFraction * s_.radius
+                                     ? Vec3((mj * cohesion(rl) / rl) * r)
+                                     : Vec3::Zero();
                 a_s -= Kij * (coh + normal_[i] - normal_[j]);
             }
             // Akinci 2012: the boundary term is the derivative of the wall density, so the
@@ -144,9 +154,9 @@ StepResult SphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Vec3 a_p, a_v, dv = Vec3::Zero();
-            loops_.forces(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.v.data()->data(),
-                          p.mass.data(), mr_.data(), pr2_.data(), p.density.data(), k_, a_p.data(), a_v.data(),
-                          xsph ? dv.data() : nullptr);
+            loops_.forces(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(),
+                          p.v.data()->data(), p.mass.data(), mr_.data(), pr2_.data(),
+                          p.density.data(), k_, a_p.data(), a_v.data(), xsph ? dv.data() : nullptr);
             a_p -= pr2_[i] * boundary_grad_[i];  // the boundary term, as above
             acc_[i] = c.gravity + a_p + (mu / p.density[i]) * a_v;
             smoothed_[i] = s_.xsph * dv;
@@ -160,8 +170,8 @@ StepResult SphSolver::step(const StepContext& c) {
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Vec3 dv;
-            loops_.xsph(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(), p.v.data()->data(),
-                        p.mass.data(), p.density.data(), k_, dv.data());
+            loops_.xsph(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(),
+                        p.v.data()->data(), p.mass.data(), p.density.data(), k_, dv.data());
             smoothed_[i] = s_.xsph * dv;
         }
     }
@@ -175,7 +185,8 @@ StepResult SphSolver::step(const StepContext& c) {
 
     StepResult r;
     Real sum = 0;
-    for (Index i = 0; i < n; ++i) r.max_density_error = std::max(r.max_density_error, error_[i]), sum += error_[i];
+    for (Index i = 0; i < n; ++i)
+        r.max_density_error = std::max(r.max_density_error, error_[i]), sum += error_[i];
     r.mean_density_error = n ? sum / n : 0;
     return r;
 }

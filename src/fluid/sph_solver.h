@@ -15,7 +15,7 @@
 namespace tomato::fluid {
 
 class SphSolver final : public FluidSolver {
-public:
+  public:
     // loops: the pair loops' version (tests compare them; by default the fastest).
     explicit SphSolver(const FluidSettings& s, const SphPairLoops& loops = bestSphPairLoops());
     void setup(const WallSet& walls, Real spacing) override;
@@ -25,7 +25,7 @@ public:
     Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
     void resize(Index n) override;
 
-private:
+  private:
     FluidSettings s_;
     Poly6Kernel poly6_;
     SpikyKernel spiky_;

@@ -206,7 +206,8 @@ Real WallField::octant(const Real d[3], Real g[3]) const {
         for (int dx = 0; dx < 2; ++dx)
             for (int dy = 0; dy < 2; ++dy)
                 for (int dz = 0; dz < 2; ++dz) {
-                    const Real wgt = (dx ? f[x] : 1 - f[x]) * (dy ? f[y] : 1 - f[y]) * (dz ? f[z] : 1 - f[z]);
+                    const Real wgt =
+                        (dx ? f[x] : 1 - f[x]) * (dy ? f[y] : 1 - f[y]) * (dz ? f[z] : 1 - f[z]);
                     r += wgt * t[(std::size_t(c[x] + dx) * w + (c[y] + dy)) * w + (c[z] + dz)];
                 }
         return r;

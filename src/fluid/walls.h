@@ -13,7 +13,7 @@
 namespace tomato::fluid {
 
 class WallSet {
-public:
+  public:
     WallSet() = default;
     // Takes the Box and Plane entries of boundaries (meshes are skipped).
     explicit WallSet(const std::vector<Boundary>& boundaries);
@@ -44,8 +44,10 @@ public:
             int sign[3];
             for (int a = 0; a < 3; ++a) {
                 const Real lo = x[a] - t.box.min[a], hi = t.box.max[a] - x[a];
-                if (lo <= hi) d[a] = lo, sign[a] = 1;
-                else d[a] = hi, sign[a] = -1;
+                if (lo <= hi)
+                    d[a] = lo, sign[a] = 1;
+                else
+                    d[a] = hi, sign[a] = -1;
             }
             f(d, sign, range);
         }
@@ -60,7 +62,7 @@ public:
     // or nullptr.
     const std::string* violated(const Vec3& x) const;
 
-private:
+  private:
     struct Plane {
         Vec3 point, normal;
         std::string owner;
@@ -80,7 +82,7 @@ private:
 // rho_w(d) = m * sum over a mirrored half lattice of W, grad_w = m * sum of grad W
 // (the gradient kernel may differ from the density kernel, as in Müller 2003).
 class WallField {
-public:
+  public:
     WallField() = default;
     WallField(const WallSet* walls, Real h, Real spacing, Real mass,
               const std::function<Real(Real)>& W, const std::function<Real(Real)>& dW);
@@ -88,7 +90,7 @@ public:
     void add(const Vec3& x, Real& rho, Vec3& grad) const;
     bool empty() const { return walls_ == nullptr || walls_->empty(); }
 
-private:
+  private:
     const WallSet* walls_ = nullptr;
     Real h_ = 0, inv_step_ = 0;
     std::vector<Real> rho_, grad_;  // half-space, tabulated on d in [0, h]

@@ -42,15 +42,21 @@ void writeObj(const std::string& path, const Vec3Array& x,
         if (!object_name.empty()) out << "o " << object_name << '\n';
         for (const Vec3& p : x) {
             out << "v ";
-            put(out, p.x()); out << ' ';
-            put(out, p.y()); out << ' ';
-            put(out, p.z()); out << '\n';
+            put(out, p.x());
+            out << ' ';
+            put(out, p.y());
+            out << ' ';
+            put(out, p.z());
+            out << '\n';
         }
         for (const Vec3& n : normals) {
             out << "vn ";
-            put(out, n.x()); out << ' ';
-            put(out, n.y()); out << ' ';
-            put(out, n.z()); out << '\n';
+            put(out, n.x());
+            out << ' ';
+            put(out, n.y());
+            out << ' ';
+            put(out, n.z());
+            out << '\n';
         }
         for (const auto& t : triangles) {
             out << 'f';

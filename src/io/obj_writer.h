@@ -16,6 +16,7 @@ void writeObj(const std::string& path, const Vec3Array& positions,
               const std::string& object_name = "");
 
 // Area-weighted vertex normals (zero-area triangles contribute nothing).
-Vec3Array vertexNormals(const Vec3Array& positions, const std::vector<std::array<Index, 3>>& triangles);
+Vec3Array vertexNormals(const Vec3Array& positions,
+                        const std::vector<std::array<Index, 3>>& triangles);
 
 }  // namespace tomato::io

@@ -28,13 +28,15 @@ void writeFluidPly(const std::string& path, const Vec3Array& x, const Vec3Array&
                    const std::vector<Real>& density, const std::vector<Real>& pressure) {
     const std::size_t n = x.size();
     if (v.size() != n || density.size() != n || pressure.size() != n)
-        throw InputError("PLY '" + path + "': positions, velocities, densities and pressures differ in count (" +
-                         std::to_string(n) + ", " + std::to_string(v.size()) + ", " +
-                         std::to_string(density.size()) + ", " + std::to_string(pressure.size()) + ")");
+        throw InputError(
+            "PLY '" + path + "': positions, velocities, densities and pressures differ in count (" +
+            std::to_string(n) + ", " + std::to_string(v.size()) + ", " +
+            std::to_string(density.size()) + ", " + std::to_string(pressure.size()) + ")");
     std::string body;
     body.reserve(n * 32);
     for (std::size_t i = 0; i < n; ++i) {
-        const Real vals[8] = {x[i].x(), x[i].y(), x[i].z(), v[i].x(), v[i].y(), v[i].z(), density[i], pressure[i]};
+        const Real vals[8] = {x[i].x(), x[i].y(), x[i].z(),   v[i].x(),
+                              v[i].y(), v[i].z(), density[i], pressure[i]};
         for (Real r : vals) {
             // float range too: a finite double beyond 3.4e38 would become inf.
             if (!std::isfinite(r) || std::abs(r) > 3.0e38)

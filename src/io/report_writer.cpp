@@ -7,7 +7,9 @@
 namespace tomato::io {
 
 namespace {
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 nlohmann::json toJson(const RunReport& r) {
@@ -21,7 +23,8 @@ nlohmann::json toJson(const RunReport& r) {
     j["wall_seconds"] = number(r.wall_seconds);
     j["threads"] = r.threads;
     j["stages"] = nlohmann::json::array();
-    for (const auto& s : r.stages) j["stages"].push_back({{"name", s.name}, {"seconds", number(s.seconds)}});
+    for (const auto& s : r.stages)
+        j["stages"].push_back({{"name", s.name}, {"seconds", number(s.seconds)}});
     j["frames"] = nlohmann::json::array();
     for (const auto& f : r.frames) {
         nlohmann::json cloths = nlohmann::json::array();

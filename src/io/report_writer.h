@@ -1,9 +1,8 @@
 #pragma once
 // report.json: the machine-readable account of a run (format: docs/user-guide.md,
 // `tomato run`). Non-finite numbers are written as null, never as NaN.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "scene/run_report.h"
 

@@ -65,7 +65,8 @@ cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
 
 std::vector<Index> pinnedVertices(const ClothDesc& desc, Index vertex_count) {
     switch (desc.pin_mode) {
-        case PinMode::None: return {};
+        case PinMode::None:
+            return {};
         case PinMode::Corners:
             if (desc.shape != ClothShape::Grid)
                 throw InputError(

@@ -24,7 +24,8 @@ StepStatus ClothObject::predict(Real t_end, const Vec3& gravity, Real& error_est
             st.time = time_;
             st.dt = h;
             st.predicted_dt = cloth_.predictedMaxDt();
-            st.reason = "went unstable with " + std::string(cloth::toString(cloth_.settings().kind));
+            st.reason =
+                "went unstable with " + std::string(cloth::toString(cloth_.settings().kind));
             return st;
         }
         time_ = n <= 1 ? t_end : time_ + h;

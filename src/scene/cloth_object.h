@@ -18,7 +18,7 @@
 namespace tomato {
 
 class ClothObject {
-public:
+  public:
     ClothObject(std::string name, cloth::Cloth cloth, cloth::OnInstability policy, Real dt)
         : name_(std::move(name)), cloth_(std::move(cloth)), policy_(policy), dt_(dt) {}
 
@@ -49,7 +49,7 @@ public:
     Real frameDtMax() const { return frame_dt_max_; }
     const Vec3Array& startPositions() const { return x_start_; }
 
-private:
+  private:
     std::string name_;
     cloth::Cloth cloth_;
     cloth::OnInstability policy_;

@@ -4,7 +4,8 @@ namespace tomato {
 
 namespace {
 
-std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at, const std::string& prefix) {
+std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at,
+                               const std::string& prefix) {
     std::vector<Diagnostic> ds;
     for (const auto& d : e.diagnostics()) ds.push_back({at, prefix + d.message});
     return ds;
@@ -46,7 +47,8 @@ std::vector<fluid::Boundary> fluidBoundaries(const std::vector<Obstacle>& obstac
             case ObstacleShape::Mesh:
                 b.kind = fluid::Boundary::Kind::Mesh;
                 b.vertices = o.vertices;
-                for (const auto& t : o.triangles) b.triangles.push_back(Vec3i(int(t[0]), int(t[1]), int(t[2])));
+                for (const auto& t : o.triangles)
+                    b.triangles.push_back(Vec3i(int(t[0]), int(t[1]), int(t[2])));
                 break;
         }
         out.push_back(std::move(b));
@@ -54,11 +56,12 @@ std::vector<fluid::Boundary> fluidBoundaries(const std::vector<Obstacle>& obstac
     return out;
 }
 
-std::unique_ptr<fluid::Fluid> buildFluid(const FluidDesc& desc, const std::vector<Obstacle>& obstacles,
+std::unique_ptr<fluid::Fluid> buildFluid(const FluidDesc& desc,
+                                         const std::vector<Obstacle>& obstacles,
                                          spatial::NeighbourSearch* search) {
     try {
-        return std::make_unique<fluid::Fluid>(fluidSettings(desc), fluidEmitters(desc), fluidBoundaries(obstacles),
-                                              search);
+        return std::make_unique<fluid::Fluid>(fluidSettings(desc), fluidEmitters(desc),
+                                              fluidBoundaries(obstacles), search);
     } catch (const InputError& e) {
         // Errors from the fluid module name the fluid but carry no location: put them at
         // the fluid's name in the scene file.

@@ -15,7 +15,8 @@ fluid::FluidSettings fluidSettings(const FluidDesc& desc);
 std::vector<fluid::EmitterSettings> fluidEmitters(const FluidDesc& desc);
 std::vector<fluid::Boundary> fluidBoundaries(const std::vector<Obstacle>& obstacles);
 // `search`: the World's neighbour search, shared by every fluid (outlives the fluid).
-std::unique_ptr<fluid::Fluid> buildFluid(const FluidDesc& desc, const std::vector<Obstacle>& obstacles,
+std::unique_ptr<fluid::Fluid> buildFluid(const FluidDesc& desc,
+                                         const std::vector<Obstacle>& obstacles,
                                          spatial::NeighbourSearch* search);
 
 }  // namespace tomato

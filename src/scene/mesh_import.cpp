@@ -27,9 +27,13 @@ namespace {
 TriangleMesh importMesh(const std::string& path) {
     namespace fs = std::filesystem;
     std::error_code ec;
-    if (!fs::exists(path, ec)) fail(path, "mesh file not found; check the path (relative paths are resolved against the scene file's folder)");
+    if (!fs::exists(path, ec))
+        fail(path,
+             "mesh file not found; check the path (relative paths are resolved against the scene "
+             "file's folder)");
     if (!fs::is_regular_file(path, ec)) fail(path, "mesh path is not a regular file");
-    if (fs::file_size(path, ec) == 0) fail(path, "mesh file is empty; expected an OBJ, PLY or STL triangle mesh");
+    if (fs::file_size(path, ec) == 0)
+        fail(path, "mesh file is empty; expected an OBJ, PLY or STL triangle mesh");
     {
         std::ifstream probe(path, std::ios::binary);
         if (!probe) fail(path, "mesh file cannot be opened for reading; check its permissions");
@@ -38,12 +42,13 @@ TriangleMesh importMesh(const std::string& path) {
     Assimp::Importer importer;
     // Points and lines are kept (not dropped) so that a file of lines is reported as
     // such instead of as "empty".
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_ValidateDataStructure;
+    const unsigned flags =
+        aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure;
     const aiScene* scene = importer.ReadFile(path, flags);
     if (!scene || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode) {
         std::string why = importer.GetErrorString();
-        fail(path, "cannot read mesh (" + (why.empty() ? std::string("unknown format or corrupt file") : why) +
+        fail(path, "cannot read mesh (" +
+                       (why.empty() ? std::string("unknown format or corrupt file") : why) +
                        "); expected an OBJ, PLY or STL triangle mesh");
     }
 
@@ -55,7 +60,8 @@ TriangleMesh importMesh(const std::string& path) {
         for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
             const aiVector3D& p = mesh->mVertices[v];
             Vec3 q(p.x, p.y, p.z);
-            if (!q.allFinite()) fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+            if (!q.allFinite())
+                fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
             out.vertices.push_back(q);
         }
         for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -76,7 +82,8 @@ TriangleMesh importMesh(const std::string& path) {
     }
     if (non_triangles > 0)
         fail(path, "mesh mixes triangles with " + std::to_string(non_triangles) +
-                       " point or line primitives; remove them (a cloth or obstacle needs triangles only)");
+                       " point or line primitives; remove them (a cloth or obstacle needs "
+                       "triangles only)");
 
     // Drop vertices no triangle uses (e.g. from a stray point primitive) so that every
     // cloth vertex gets mass from some triangle.

@@ -10,18 +10,23 @@ namespace tomato {
 
 namespace {
 
-std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at, const std::string& prefix) {
+std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at,
+                               const std::string& prefix) {
     std::vector<Diagnostic> ds;
     for (const auto& d : e.diagnostics()) ds.push_back({at, prefix + d.message});
     return ds;
 }
 
 // The 12 outward-facing triangles of an axis-aligned box.
-void boxTriangles(const Vec3& lo, const Vec3& hi, Vec3Array& v, std::vector<std::array<Index, 3>>& t) {
-    for (int k = 0; k < 8; ++k) v.push_back(Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()));
+void boxTriangles(const Vec3& lo, const Vec3& hi, Vec3Array& v,
+                  std::vector<std::array<Index, 3>>& t) {
+    for (int k = 0; k < 8; ++k)
+        v.push_back(
+            Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()));
     // Corner k has bit 0 = x, bit 1 = y, bit 2 = z; each face as two triangles, counter-
     // clockwise seen from outside.
-    const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
     for (const auto& f : faces) {
         t.push_back({f[0], f[1], f[2]});
         t.push_back({f[0], f[2], f[3]});
@@ -30,7 +35,8 @@ void boxTriangles(const Vec3& lo, const Vec3& hi, Vec3Array& v, std::vector<std:
 
 }  // namespace
 
-void tessellateSphere(const Vec3& c, Real r, Vec3Array& vertices, std::vector<std::array<Index, 3>>& triangles) {
+void tessellateSphere(const Vec3& c, Real r, Vec3Array& vertices,
+                      std::vector<std::array<Index, 3>>& triangles) {
     const int slices = 48, stacks = 24;
     const Index base = Index(vertices.size());
     vertices.push_back(c + Vec3(0, r, 0));
@@ -51,7 +57,8 @@ void tessellateSphere(const Vec3& c, Real r, Vec3Array& vertices, std::vector<st
             triangles.push_back({ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)});
             triangles.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
         }
-    for (int j = 0; j < slices; ++j) triangles.push_back({south, ring(stacks - 1, j), ring(stacks - 1, j + 1)});
+    for (int j = 0; j < slices; ++j)
+        triangles.push_back({south, ring(stacks - 1, j), ring(stacks - 1, j + 1)});
 }
 
 std::vector<Obstacle> buildObstacles(const SceneDesc& scene) {
@@ -66,18 +73,25 @@ std::vector<Obstacle> buildObstacles(const SceneDesc& scene) {
         o.center = d.center, o.radius = d.radius;
         o.static_friction = d.static_friction, o.dynamic_friction = d.dynamic_friction;
         switch (d.shape) {
-            case ObstacleShape::Box: boxTriangles(d.min, d.max, o.vertices, o.triangles); break;
-            case ObstacleShape::Plane: break;
-            case ObstacleShape::Sphere: tessellateSphere(d.center, d.radius, o.vertices, o.triangles); break;
+            case ObstacleShape::Box:
+                boxTriangles(d.min, d.max, o.vertices, o.triangles);
+                break;
+            case ObstacleShape::Plane:
+                break;
+            case ObstacleShape::Sphere:
+                tessellateSphere(d.center, d.radius, o.vertices, o.triangles);
+                break;
             case ObstacleShape::Mesh: {
                 TriangleMesh m;
                 try {
                     m = importMesh(resolveScenePath(scene, d.mesh));
                 } catch (const InputError& e) {
-                    throw InputError(locate(e, d.where.at("mesh"), "obstacle \"" + d.name + "\": "));
+                    throw InputError(
+                        locate(e, d.where.at("mesh"), "obstacle \"" + d.name + "\": "));
                 }
                 for (const Vec3& p : m.vertices) o.vertices.push_back(d.scale * p + d.translate);
-                for (const auto& t : m.triangles) o.triangles.push_back({Index(t[0]), Index(t[1]), Index(t[2])});
+                for (const auto& t : m.triangles)
+                    o.triangles.push_back({Index(t[0]), Index(t[1]), Index(t[2])});
                 break;
             }
         }

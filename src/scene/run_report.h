@@ -27,8 +27,8 @@ struct ClothFrameRecord {
 };
 
 struct FrameRecord {
-    int index = 0;      // 1-based
-    Real time = 0;      // simulated seconds at the end of the frame
+    int index = 0;  // 1-based
+    Real time = 0;  // simulated seconds at the end of the frame
     Real kinetic_energy = 0;
     Real potential_energy = 0;
     Real error_estimate = 0;  // step doubling on the frame's first step, max over cloths

@@ -20,8 +20,8 @@ namespace tomato {
 // Where an object and each of its keywords were written; used by validation to point
 // at the offending value. Compares equal to any other Provenance.
 struct Provenance {
-    SourceLocation loc;                            // the object's name (or keyword)
-    std::map<std::string, SourceLocation> keys;    // keyword -> its location
+    SourceLocation loc;                          // the object's name (or keyword)
+    std::map<std::string, SourceLocation> keys;  // keyword -> its location
     const SourceLocation& at(const std::string& key) const {
         auto it = keys.find(key);
         return it == keys.end() ? loc : it->second;
@@ -93,7 +93,7 @@ enum class ObstacleShape { Mesh, Box, Plane, Sphere };
 struct ObstacleDesc {
     std::string name;
     ObstacleShape shape = ObstacleShape::Plane;
-    std::string mesh;                                   // Mesh
+    std::string mesh;  // Mesh
     Real scale = 1.0;
     Vec3 translate = Vec3::Zero();
     Vec3 min = Vec3::Zero(), max = Vec3::Zero();        // Box
@@ -141,10 +141,10 @@ struct OutputDesc {
     int png_width = 640, png_height = 480;
     ClothColor cloth_color = ClothColor::Plain;           // `color plain|velocity`
     ParticleColor particle_color = ParticleColor::Speed;  // `particles speed|density|pressure`
-    bool rib = false;      // frame_<frame>.rib
-    bool surface = false;  // surface_<frame>.obj (marching cubes)
-    Real surface_resolution = 0.005;  // voxel size, m
-    bool visibility = true;           // visibility correction against membranes (ch. 7)
+    bool rib = false;                                     // frame_<frame>.rib
+    bool surface = false;                                 // surface_<frame>.obj (marching cubes)
+    Real surface_resolution = 0.005;                      // voxel size, m
+    bool visibility = true;  // visibility correction against membranes (ch. 7)
     Provenance where;
     bool operator==(const OutputDesc&) const = default;
 };
@@ -169,10 +169,9 @@ struct SceneDesc {
 
     int frameCount() const;  // ceil(duration * fps), at least 1
     bool operator==(const SceneDesc& o) const {
-        return name == o.name && duration == o.duration && fps == o.fps &&
-               gravity == o.gravity && cloths == o.cloths && fluids == o.fluids &&
-               obstacles == o.obstacles && camera == o.camera && lights == o.lights &&
-               output == o.output;
+        return name == o.name && duration == o.duration && fps == o.fps && gravity == o.gravity &&
+               cloths == o.cloths && fluids == o.fluids && obstacles == o.obstacles &&
+               camera == o.camera && lights == o.lights && output == o.output;
     }
 };
 

@@ -141,18 +141,25 @@ bool has(const Provenance& p, const char* k) { return p.keys.count(k) > 0; }
 
 const char* shapeWord(ObstacleShape s) {
     switch (s) {
-        case ObstacleShape::Mesh: return "mesh";
-        case ObstacleShape::Box: return "box";
-        case ObstacleShape::Plane: return "plane";
-        case ObstacleShape::Sphere: return "sphere";
+        case ObstacleShape::Mesh:
+            return "mesh";
+        case ObstacleShape::Box:
+            return "box";
+        case ObstacleShape::Plane:
+            return "plane";
+        case ObstacleShape::Sphere:
+            return "sphere";
     }
     return "";
 }
 const char* emitterWord(EmitterKind k) {
     switch (k) {
-        case EmitterKind::Block: return "block";
-        case EmitterKind::Sphere: return "sphere";
-        case EmitterKind::Nozzle: return "nozzle";
+        case EmitterKind::Block:
+            return "block";
+        case EmitterKind::Sphere:
+            return "sphere";
+        case EmitterKind::Nozzle:
+            return "nozzle";
     }
     return "";
 }
@@ -168,7 +175,8 @@ void SceneParseContext::endBlock() {
     // syntax error, it stops validation (whose findings would repeat it).
     const auto error_at = [&](const SourceLocation& where, std::string message) {
         ++syntax_errors_;
-        if (diagnostics_.size() <= kMaxDiagnostics) diagnostics_.push_back({where, std::move(message)});
+        if (diagnostics_.size() <= kMaxDiagnostics)
+            diagnostics_.push_back({where, std::move(message)});
     };
     switch (b.kind) {
         case Block::Cloth: {
@@ -179,22 +187,24 @@ void SceneParseContext::endBlock() {
                 const auto& m = k.at("mesh");
                 const bool mesh_later = std::tie(m.line, m.column) > std::tie(g.line, g.column);
                 error_at(mesh_later ? m : g, "a cloth is a grid or a mesh, not both (" +
-                                                std::string(mesh_later ? "grid" : "mesh") +
-                                                " at " + shortWhere(mesh_later ? g : m, m) + ")");
+                                                 std::string(mesh_later ? "grid" : "mesh") +
+                                                 " at " + shortWhere(mesh_later ? g : m, m) + ")");
             } else if (!has(c.where, "grid") && !has(c.where, "mesh")) {
                 error_at(c.where.loc, "cloth " + quoteString(c.name) +
-                                         " needs a shape: grid NX NY [size SX SY] [center X Y Z], "
-                                         "or mesh \"file\"");
+                                          " needs a shape: grid NX NY [size SX SY] [center X Y Z], "
+                                          "or mesh \"file\"");
             } else if (c.shape == ClothShape::Grid) {
                 for (const char* kw : {"scale", "translate"})
                     if (has(c.where, kw))
-                        error_at(k.at(kw), std::string("'") + kw +
-                                              "' applies to mesh cloths only, this cloth is a grid");
+                        error_at(k.at(kw),
+                                 std::string("'") + kw +
+                                     "' applies to mesh cloths only, this cloth is a grid");
             } else {
                 for (const char* kw : {"size", "center"})
                     if (has(c.where, kw))
-                        error_at(k.at(kw), std::string("'") + kw +
-                                              "' applies to grid cloths only, this cloth is a mesh");
+                        error_at(k.at(kw),
+                                 std::string("'") + kw +
+                                     "' applies to grid cloths only, this cloth is a mesh");
             }
             break;
         }
@@ -208,7 +218,7 @@ void SceneParseContext::endBlock() {
                 for (const char* kw : required)
                     if (!has(e.where, kw))
                         error_at(e.where.loc,
-                                std::string(emitterWord(kind)) + " emitter needs '" + kw + "'");
+                                 std::string(emitterWord(kind)) + " emitter needs '" + kw + "'");
             }
             break;
         }
@@ -225,39 +235,41 @@ void SceneParseContext::endBlock() {
             for (const auto& [shape, kws] : shapes)
                 if (has(o.where, kws[0])) given.push_back({o.where.keys.at(kws[0]), shape});
             std::sort(given.begin(), given.end(), [](const auto& a, const auto& b) {
-                return std::tie(a.first.line, a.first.column) < std::tie(b.first.line, b.first.column);
+                return std::tie(a.first.line, a.first.column) <
+                       std::tie(b.first.line, b.first.column);
             });
             if (given.empty()) {
                 error_at(o.where.loc, "obstacle " + quoteString(o.name) +
-                                         " needs a shape: mesh \"file\", box min X Y Z max X Y Z, "
-                                         "plane point X Y Z normal X Y Z, or sphere center X Y Z "
-                                         "radius R");
+                                          " needs a shape: mesh \"file\", box min X Y Z max X Y Z, "
+                                          "plane point X Y Z normal X Y Z, or sphere center X Y Z "
+                                          "radius R");
                 break;
             }
             for (std::size_t i = 1; i < given.size(); ++i)
-                error_at(given[i].first, std::string("an obstacle has one shape; this one is already a ") +
-                                            shapeWord(given[0].second) + " (at " +
-                                            shortWhere(given[0].first, given[i].first) + ")");
+                error_at(given[i].first,
+                         std::string("an obstacle has one shape; this one is already a ") +
+                             shapeWord(given[0].second) + " (at " +
+                             shortWhere(given[0].first, given[i].first) + ")");
             if (given.size() > 1) break;
             for (const auto& [shape, kws] : shapes) {
                 if (shape == o.shape) continue;
                 for (const char* kw : kws)
                     if (has(o.where, kw) && std::string_view(kw) != shapeWord(shape))
-                        error_at(o.where.keys.at(kw), std::string("'") + kw + "' applies to " +
-                                                         shapeWord(shape) +
-                                                         " obstacles only, this one is a " +
-                                                         shapeWord(o.shape));
+                        error_at(o.where.keys.at(kw),
+                                 std::string("'") + kw + "' applies to " + shapeWord(shape) +
+                                     " obstacles only, this one is a " + shapeWord(o.shape));
             }
             break;
         }
-        default: break;
+        default:
+            break;
     }
 }
 
 std::string SceneParseContext::openBlockDescription() const {
     if (blocks_.empty()) return "the block";
     const OpenBlock& b = blocks_.back();
-    static const char* words[] = {"file", "scene", "cloth", "fluid", "obstacle",
+    static const char* words[] = {"file",   "scene", "cloth",  "fluid",  "obstacle",
                                   "camera", "light", "output", "emitter"};
     std::string s = words[static_cast<int>(b.kind)];
     if (b.kind == Block::Scene || b.kind == Block::Cloth || b.kind == Block::Fluid ||
@@ -277,7 +289,7 @@ int SceneParseContext::toInt(double v, const Span& s) {
 }
 
 void SceneParseContext::unknownKeyword(const std::string& word, const Span& s) {
-    static const char* words[] = {"file", "scene", "cloth", "fluid", "obstacle",
+    static const char* words[] = {"file",   "scene", "cloth",  "fluid",  "obstacle",
                                   "camera", "light", "output", "emitter"};
     const std::string block = words[static_cast<int>(this->block())];
     std::string msg = "unknown keyword '" + word + "' " +
@@ -316,41 +328,48 @@ template <class Enum, std::size_t N>
 void choose(SceneParseContext& ctx, const char* what, const std::string& word, const Span& s,
             const std::pair<const char*, Enum> (&choices)[N], Enum& out) {
     if (!pick(word, choices, out))
-        ctx.error(s, std::string("unknown ") + what + " '" + word + "', expected " + choiceList(choices));
+        ctx.error(
+            s, std::string("unknown ") + what + " '" + word + "', expected " + choiceList(choices));
 }
 }  // namespace
 
 void SceneParseContext::setDamping(const std::string& word, const Span& s) {
     using cloth::DampingModel;
-    static const std::pair<const char*, DampingModel> c[] = {{"none", DampingModel::None},
-                                                             {"spring", DampingModel::Spring},
-                                                             {"point", DampingModel::Point},
-                                                             {"projected", DampingModel::Projected}};
+    static const std::pair<const char*, DampingModel> c[] = {
+        {"none", DampingModel::None},
+        {"spring", DampingModel::Spring},
+        {"point", DampingModel::Point},
+        {"projected", DampingModel::Projected}};
     choose(*this, "damping model", word, s, c, cloth().material.damping_model);
 }
 
 void SceneParseContext::setIntegrator(const std::string& word, const Span& s) {
     using cloth::IntegratorKind;
     static const std::pair<const char*, IntegratorKind> c[] = {
-        {"forward_euler", IntegratorKind::ForwardEuler}, {"symplectic_euler", IntegratorKind::SymplecticEuler},
-        {"verlet", IntegratorKind::Verlet},             {"rk4", IntegratorKind::RK4},
-        {"backward_euler", IntegratorKind::BackwardEuler}, {"bdf2", IntegratorKind::BDF2}};
+        {"forward_euler", IntegratorKind::ForwardEuler},
+        {"symplectic_euler", IntegratorKind::SymplecticEuler},
+        {"verlet", IntegratorKind::Verlet},
+        {"rk4", IntegratorKind::RK4},
+        {"backward_euler", IntegratorKind::BackwardEuler},
+        {"bdf2", IntegratorKind::BDF2}};
     choose(*this, "integrator", word, s, c, cloth().integrator.kind);
 }
 
 void SceneParseContext::setClothSolver(const std::string& word, const Span& s) {
     using cloth::LinearSolverKind;
-    static const std::pair<const char*, LinearSolverKind> c[] = {{"cg", LinearSolverKind::CG},
-                                                                 {"cholmod", LinearSolverKind::Cholmod},
-                                                                 {"multigrid", LinearSolverKind::Multigrid}};
+    static const std::pair<const char*, LinearSolverKind> c[] = {
+        {"cg", LinearSolverKind::CG},
+        {"cholmod", LinearSolverKind::Cholmod},
+        {"multigrid", LinearSolverKind::Multigrid}};
     choose(*this, "linear solver", word, s, c, cloth().integrator.solver);
 }
 
 void SceneParseContext::setOnInstability(const std::string& word, const Span& s) {
     using cloth::OnInstability;
-    static const std::pair<const char*, OnInstability> c[] = {{"stop", OnInstability::Stop},
-                                                              {"halve_dt", OnInstability::HalveDt},
-                                                              {"implicit", OnInstability::Implicit}};
+    static const std::pair<const char*, OnInstability> c[] = {
+        {"stop", OnInstability::Stop},
+        {"halve_dt", OnInstability::HalveDt},
+        {"implicit", OnInstability::Implicit}};
     choose(*this, "on_instability reaction", word, s, c, cloth().integrator.on_instability);
 }
 
@@ -387,9 +406,10 @@ void SceneParseContext::setClothColor(const std::string& word, const Span& s) {
 }
 
 void SceneParseContext::setParticleColor(const std::string& word, const Span& s) {
-    static const std::pair<const char*, ParticleColor> c[] = {{"speed", ParticleColor::Speed},
-                                                              {"density", ParticleColor::Density},
-                                                              {"pressure", ParticleColor::Pressure}};
+    static const std::pair<const char*, ParticleColor> c[] = {
+        {"speed", ParticleColor::Speed},
+        {"density", ParticleColor::Density},
+        {"pressure", ParticleColor::Pressure}};
     choose(*this, "particle colour", word, s, c, output().particle_color);
 }
 
@@ -399,7 +419,7 @@ void SceneParseContext::quoteNameError(const std::string& name, const Span& s) {
 
 void SceneParseContext::missingNameError(const char* block, const Span& brace) {
     syntaxError(brace, std::string(block) + " needs a name in quotes before '{', as in " + block +
-                     " \"name\" { ... }");
+                           " \"name\" { ... }");
 }
 
 // ---- includes -------------------------------------------------------------------------
@@ -408,20 +428,22 @@ void SceneParseContext::pushRootFile(const std::string& canonical_path) {
     file_stack_.push_back(canonical_path);
 }
 
-bool SceneParseContext::enterInclude(const std::string& path, const Span& path_at, std::string& text) {
+bool SceneParseContext::enterInclude(const std::string& path, const Span& path_at,
+                                     std::string& text) {
     if (!options_.allow_includes) {
         error(path_at, "include is not allowed in this text (includes are off)");
         return false;
     }
     if (static_cast<int>(includes_.size()) >= options_.max_include_depth) {
-        error(path_at, "includes nested more than " + std::to_string(options_.max_include_depth) +
-                           " deep");
+        error(path_at,
+              "includes nested more than " + std::to_string(options_.max_include_depth) + " deep");
         return false;
     }
     const fs::path written(path);
     const std::string& current = *loc.begin.file;
     fs::path p = written;
-    if (!written.is_absolute() && current != "<string>") p = fs::path(current).parent_path() / written;
+    if (!written.is_absolute() && current != "<string>")
+        p = fs::path(current).parent_path() / written;
     p = p.lexically_normal();
     const std::string display = p.string();
     std::error_code ec;

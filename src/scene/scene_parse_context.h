@@ -35,7 +35,7 @@ struct Span {
 enum class Block { Top, Scene, Cloth, Fluid, Obstacle, Camera, Light, Output, Emitter };
 
 class SceneParseContext {
-public:
+  public:
     SceneParseContext(const std::string& filename, const SceneParseOptions& options);
 
     SceneDesc scene;
@@ -44,8 +44,8 @@ public:
     // --- diagnostics -------------------------------------------------------------
     SourceLocation at(const Span& s) const;
     SourceLocation at(const Position& p) const;
-    void error(const Span& s, std::string message);          // semantic (validation still runs)
-    void syntaxError(const Span& s, std::string message);    // syntax/lexical (it does not)
+    void error(const Span& s, std::string message);        // semantic (validation still runs)
+    void syntaxError(const Span& s, std::string message);  // syntax/lexical (it does not)
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
     bool hadSyntaxError() const { return syntax_errors_ > 0; }
 
@@ -92,7 +92,7 @@ public:
     // --- includes (called by the scanner) ----------------------------------------
     // Reads the file an `include "path"` names; false (and an error) when it cannot.
     bool enterInclude(const std::string& path, const Span& path_at, std::string& text);
-    void leaveInclude();  // back in the including file, its position restored
+    void leaveInclude();                 // back in the including file, its position restored
     std::vector<void*> include_buffers;  // the scanner's suspended buffers (YY_BUFFER_STATE)
     Span include_at;                     // where the `include` keyword being read began
     std::size_t includeDepth() const { return includes_.size(); }
@@ -102,7 +102,7 @@ public:
     const std::string* rootFile() const { return &file_names.front(); }
     std::deque<std::string> file_names;  // stable addresses for Position::file
 
-private:
+  private:
     struct OpenBlock {
         Block kind;
         Span at;
@@ -116,8 +116,8 @@ private:
     std::vector<Diagnostic> diagnostics_;
     int syntax_errors_ = 0;
     std::vector<OpenBlock> blocks_;
-    std::vector<std::string> file_stack_;    // canonical paths, root first (cycle check)
-    std::vector<std::string> display_stack_; // the same files as messages name them
+    std::vector<std::string> file_stack_;     // canonical paths, root first (cycle check)
+    std::vector<std::string> display_stack_;  // the same files as messages name them
     std::vector<IncludeFrame> includes_;
     bool scene_seen_ = false;
     bool output_seen_ = false;

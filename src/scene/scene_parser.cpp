@@ -43,9 +43,9 @@ SceneDesc parseSceneString(const std::string& text, const std::string& filename)
 SceneDesc parseSceneString(const std::string& text, const std::string& filename,
                            const SceneParseOptions& options) {
     if (text.size() > options.max_file_bytes)
-        throw InputError({Diagnostic{SourceLocation{filename, 0, 0},
-                                     "scene text is larger than " +
-                                         std::to_string(options.max_file_bytes) + " bytes"}});
+        throw InputError({Diagnostic{
+            SourceLocation{filename, 0, 0},
+            "scene text is larger than " + std::to_string(options.max_file_bytes) + " bytes"}});
     std::string canonical;
     if (filename != "<string>") {
         std::error_code ec;
@@ -65,10 +65,14 @@ SceneDesc parseSceneFile(const std::string& path, const SceneParseOptions& optio
     const auto fail = [&](const std::string& why) {
         return InputError({Diagnostic{SourceLocation{path, 0, 0}, why}});
     };
-    if (!fs::exists(st)) throw fail("cannot open scene file: no such file; check the path (scenes/ holds the samples)");
-    if (!fs::is_regular_file(st)) throw fail("cannot open scene file: not a regular file; give the path of a .tomato file");
+    if (!fs::exists(st))
+        throw fail(
+            "cannot open scene file: no such file; check the path (scenes/ holds the samples)");
+    if (!fs::is_regular_file(st))
+        throw fail("cannot open scene file: not a regular file; give the path of a .tomato file");
     if (fs::file_size(path, ec) > options.max_file_bytes)
-        throw fail("scene file is larger than " + std::to_string(options.max_file_bytes) + " bytes");
+        throw fail("scene file is larger than " + std::to_string(options.max_file_bytes) +
+                   " bytes");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw fail("cannot open scene file: it cannot be read; check its permissions");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

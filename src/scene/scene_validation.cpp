@@ -14,7 +14,7 @@ namespace {
 
 // Collects findings about one object; `where` gives the keyword locations.
 class Findings {
-public:
+  public:
     Findings(std::vector<Diagnostic>& out, const Provenance& where) : out_(out), where_(where) {}
 
     void error(const std::string& key, std::string message) {
@@ -34,11 +34,13 @@ public:
         if (!(v.norm() > 0) || !v.allFinite())
             error(key, label + " must be a non-zero vector, got 0 0 0");
     }
-    void boxOrder(const std::string& key, const std::string& label, const Vec3& lo, const Vec3& hi) {
+    void boxOrder(const std::string& key, const std::string& label, const Vec3& lo,
+                  const Vec3& hi) {
         if (!(lo.array() < hi.array()).all())
             error(key, label + " min must be < max on every axis, got min " + formatReal(lo.x()) +
                            " " + formatReal(lo.y()) + " " + formatReal(lo.z()) + " max " +
-                           formatReal(hi.x()) + " " + formatReal(hi.y()) + " " + formatReal(hi.z()));
+                           formatReal(hi.x()) + " " + formatReal(hi.y()) + " " +
+                           formatReal(hi.z()));
     }
     // `object` names who needs the file ("cloth \"hanky\""), so the message stands alone.
     void fileExists(const SceneDesc& scene, const std::string& object, const std::string& key,
@@ -46,11 +48,13 @@ public:
         const std::string resolved = resolveScenePath(scene, path);
         std::error_code ec;
         if (path.empty() || !std::filesystem::is_regular_file(resolved, ec))
-            error(key, object + ": " + what + " file '" + path + "' not found (looked for " + resolved +
-                           "); paths are relative to the scene file's folder: fix the path or add the file");
+            error(key, object + ": " + what + " file '" + path + "' not found (looked for " +
+                           resolved +
+                           "); paths are relative to the scene file's folder: fix the path or add "
+                           "the file");
     }
 
-private:
+  private:
     std::vector<Diagnostic>& out_;
     const Provenance& where_;
 };
@@ -59,11 +63,11 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
     Findings f(out, c.where);
     if (c.shape == ClothShape::Grid) {
         if (c.grid_nx < 2 || c.grid_ny < 2)
-            f.error("grid", "grid must be at least 2 x 2 vertices, got " + std::to_string(c.grid_nx) +
-                                " x " + std::to_string(c.grid_ny));
+            f.error("grid", "grid must be at least 2 x 2 vertices, got " +
+                                std::to_string(c.grid_nx) + " x " + std::to_string(c.grid_ny));
         else if (static_cast<long long>(c.grid_nx) * c.grid_ny > 100'000'000LL)
-            f.error("grid", "grid has more than 1e8 vertices (" + std::to_string(c.grid_nx) + " x " +
-                                std::to_string(c.grid_ny) + ")");
+            f.error("grid", "grid has more than 1e8 vertices (" + std::to_string(c.grid_nx) +
+                                " x " + std::to_string(c.grid_ny) + ")");
         f.positive("size", "size x", c.size_x);
         f.positive("size", "size y", c.size_y);
         f.finite("center", "center", c.center);
@@ -72,7 +76,8 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
         f.positive("scale", "scale", c.scale);
         f.finite("translate", "translate", c.translate);
     }
-    if (!c.texture.empty()) f.fileExists(scene, "cloth \"" + c.name + "\"", "texture", "texture", c.texture);
+    if (!c.texture.empty())
+        f.fileExists(scene, "cloth \"" + c.name + "\"", "texture", "texture", c.texture);
     const auto& m = c.material;
     f.positive("mass", "mass", m.mass);
     f.positive("stretch", "stretch", m.stretch);
@@ -95,7 +100,8 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
                 f.error("pin", "pin index must be >= 0, got " + std::to_string(p));
             } else if (n >= 0 && p >= n) {
                 f.error("pin", "pin index " + std::to_string(p) + " out of range: the grid has " +
-                                   std::to_string(n) + " vertices (0 to " + std::to_string(n - 1) + ")");
+                                   std::to_string(n) + " vertices (0 to " + std::to_string(n - 1) +
+                                   ")");
             } else if (!seen.insert(p).second) {
                 f.error("pin", "pin index " + std::to_string(p) + " listed twice");
             }
@@ -169,7 +175,9 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
             f.positive("scale", "scale", o.scale);
             f.finite("translate", "translate", o.translate);
             break;
-        case ObstacleShape::Box: f.boxOrder("max", "box", o.min, o.max); break;
+        case ObstacleShape::Box:
+            f.boxOrder("max", "box", o.min, o.max);
+            break;
         case ObstacleShape::Plane:
             f.finite("point", "point", o.point);
             f.nonZero("normal", "normal", o.normal);
@@ -179,9 +187,13 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
             f.positive("radius", "radius", o.radius);
             break;
     }
-    if (!o.friction_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "maps", "friction map", o.friction_map);
-    if (!o.texture.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "texture", "texture", o.texture);
-    if (!o.height_map.empty()) f.fileExists(scene, "obstacle \"" + o.name + "\"", "height_map", "height map", o.height_map);
+    if (!o.friction_map.empty())
+        f.fileExists(scene, "obstacle \"" + o.name + "\"", "maps", "friction map", o.friction_map);
+    if (!o.texture.empty())
+        f.fileExists(scene, "obstacle \"" + o.name + "\"", "texture", "texture", o.texture);
+    if (!o.height_map.empty())
+        f.fileExists(scene, "obstacle \"" + o.name + "\"", "height_map", "height map",
+                     o.height_map);
     f.nonNegative("friction", "static friction", o.static_friction);
     f.nonNegative("friction", "dynamic friction", o.dynamic_friction);
 }
@@ -190,11 +202,13 @@ void validateView(const SceneDesc& s, std::vector<Diagnostic>& out) {
     if (s.camera) {
         const auto& c = *s.camera;
         Findings f(out, c.where);
-        if (!(c.fov > 0 && c.fov < 180)) f.error("fov", "fov must be in (0, 180) degrees, got " + formatReal(c.fov));
+        if (!(c.fov > 0 && c.fov < 180))
+            f.error("fov", "fov must be in (0, 180) degrees, got " + formatReal(c.fov));
         const Vec3 view = c.target - c.eye;
         if (!(view.norm() > 0)) f.error("target", "camera target must differ from eye");
         f.nonZero("up", "up", c.up);
-        if (view.norm() > 0 && c.up.norm() > 0 && view.normalized().cross(c.up.normalized()).norm() < 1e-9)
+        if (view.norm() > 0 && c.up.norm() > 0 &&
+            view.normalized().cross(c.up.normalized()).norm() < 1e-9)
             f.error("up", "camera up must not be parallel to the view direction");
     }
     for (const auto& l : s.lights) {
@@ -206,7 +220,8 @@ void validateView(const SceneDesc& s, std::vector<Diagnostic>& out) {
     }
     const auto& o = s.output;
     Findings f(out, o.where);
-    if (o.png && (o.png_width < 1 || o.png_height < 1 || o.png_width > 16384 || o.png_height > 16384))
+    if (o.png &&
+        (o.png_width < 1 || o.png_height < 1 || o.png_width > 16384 || o.png_height > 16384))
         f.error("png", "png size must be 1 to 16384 pixels each way, got " +
                            std::to_string(o.png_width) + " x " + std::to_string(o.png_height));
     f.positive("resolution", "resolution", o.surface_resolution);
@@ -281,7 +296,8 @@ std::vector<Diagnostic> validateScene(const SceneDesc& s, Unavailable unavailabl
         auto [it, inserted] = names.emplace(n, std::make_pair(kind, where.loc));
         if (!inserted) {
             const auto& [first_kind, first_at] = it->second;
-            f.error("", "duplicate object name " + quoteString(n) + " (first used by " + first_kind +
+            f.error("", "duplicate object name " + quoteString(n) + " (first used by " +
+                            first_kind +
                             (first_at.line > 0 ? " at " + first_at.str() : std::string()) + ")");
         }
     };

@@ -16,12 +16,23 @@ std::string quoteString(const std::string& s) {
     std::string out = "\"";
     for (char c : s) {
         switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            case '\r': out += "\\r"; break;
-            default: out += c;
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
+            case '\r':
+                out += "\\r";
+                break;
+            default:
+                out += c;
         }
     }
     return out + "\"";
@@ -75,13 +86,13 @@ void writeEmitter(std::ostringstream& o, const EmitterDesc& d) {
               << num(e.spacing) << " velocity " << vec(e.velocity) << "\n";
             break;
         case EmitterKind::Sphere:
-            o << "    sphere center " << vec(e.center) << " radius " << num(e.radius)
-              << " spacing " << num(e.spacing) << " velocity " << vec(e.velocity) << "\n";
+            o << "    sphere center " << vec(e.center) << " radius " << num(e.radius) << " spacing "
+              << num(e.spacing) << " velocity " << vec(e.velocity) << "\n";
             break;
         case EmitterKind::Nozzle:
             o << "    nozzle at " << vec(e.center) << " direction " << vec(e.direction)
-              << " radius " << num(e.radius) << " speed " << num(e.speed) << " from "
-              << num(e.from) << " to " << num(e.to) << " spacing " << num(e.spacing) << "\n";
+              << " radius " << num(e.radius) << " speed " << num(e.speed) << " from " << num(e.from)
+              << " to " << num(e.to) << " spacing " << num(e.spacing) << "\n";
             break;
     }
 }

@@ -35,8 +35,10 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
     }
     cloths_.reserve(scene_.cloths.size());
     for (const ClothDesc& d : scene_.cloths)
-        cloths_.emplace_back(d.name, buildCloth(scene_, d), d.integrator.on_instability, d.integrator.dt);
-    for (const FluidDesc& d : scene_.fluids) fluids_.push_back({d.name, buildFluid(d, obstacles_, hash_.get())});
+        cloths_.emplace_back(d.name, buildCloth(scene_, d), d.integrator.on_instability,
+                             d.integrator.dt);
+    for (const FluidDesc& d : scene_.fluids)
+        fluids_.push_back({d.name, buildFluid(d, obstacles_, hash_.get())});
     // Only stages this scene has are created, so report.json lists only those.
     if (!cloths_.empty()) cloth_stage_ = stages_.slot("cloth");
     if (!fluids_.empty()) {
@@ -57,9 +59,11 @@ void World::applyPolicy(ClothObject* c, const StepStatus& st) {
     if (c == nullptr) throw InstabilityError(where + "; " + st.advice);
     switch (c->policy()) {
         case cloth::OnInstability::Stop:
-            throw InstabilityError(where + "; lower dt, add a velocity filter, or set `on_instability implicit`");
+            throw InstabilityError(
+                where + "; lower dt, add a velocity filter, or set `on_instability implicit`");
         case cloth::OnInstability::HalveDt:
-            if (st.dt / 2 < kSmallestDt) throw InstabilityError(where + "; halving dt did not help (dt < 1e-9 s)");
+            if (st.dt / 2 < kSmallestDt)
+                throw InstabilityError(where + "; halving dt did not help (dt < 1e-9 s)");
             c->setDt(st.dt / 2);
             events_.push_back(where + "; dt halved to " + fmt(c->dt()) + " s");
             return;
@@ -150,8 +154,8 @@ FrameRecord World::advanceFrame() {
     }
     for (FluidObject& f : fluids_) {
         const fluid::FrameStats st = f.fluid->endFrame();
-        record.fluids.push_back({f.name, int(st.particles), st.steps, st.dt_min, st.dt_max, st.max_density_error,
-                                 st.mean_density_error});
+        record.fluids.push_back({f.name, int(st.particles), st.steps, st.dt_min, st.dt_max,
+                                 st.max_density_error, st.mean_density_error});
         record.kinetic_energy += f.fluid->kineticEnergy();
         record.potential_energy += f.fluid->potentialEnergy(g);
     }

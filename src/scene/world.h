@@ -34,7 +34,7 @@
 namespace tomato {
 
 class World {
-public:
+  public:
     struct FluidObject {
         std::string name;
         std::unique_ptr<fluid::Fluid> fluid;
@@ -68,7 +68,7 @@ public:
     const std::vector<std::string>& events() const { return events_; }
     const SceneDesc& scene() const { return scene_; }
 
-private:
+  private:
     void predictCloths(Real t_end, FrameRecord& record);
     void predictFluids(Real h);
     void commit();

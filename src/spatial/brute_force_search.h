@@ -6,7 +6,7 @@
 namespace tomato::spatial {
 
 class BruteForceSearch : public NeighbourSearch {
-public:
+  public:
     void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
     const char* name() const override { return "brute_force"; }
 };

@@ -36,7 +36,8 @@ inline VoxelIndex voxelCoordinate(Real v, Real inverse_cell) {
     const Real q = v * inverse_cell;
     if (!(std::abs(q) < kMaxVoxelCoordinate))
         throw InputError("spatial hash: coordinate " + std::to_string(v) +
-                         " is not finite or too large for cell size " + std::to_string(1 / inverse_cell));
+                         " is not finite or too large for cell size " +
+                         std::to_string(1 / inverse_cell));
     const VoxelIndex t = VoxelIndex(q);  // toward zero
     return t - VoxelIndex(Real(t) > q);
 }
@@ -48,16 +49,23 @@ inline Voxel voxelOf(const Vec3& p, Real inverse_cell) {
 
 // Eq. 5.2 without the final "mod m" (callers reduce, eq. 5.3 sums several of these).
 inline std::uint64_t hashVoxelRaw(const Voxel& v) {
-    return kHashAlpha * std::uint64_t(v.x) + kHashBeta * std::uint64_t(v.y) + kHashGamma * std::uint64_t(v.z);
+    return kHashAlpha * std::uint64_t(v.x) + kHashBeta * std::uint64_t(v.y) +
+           kHashGamma * std::uint64_t(v.z);
 }
 
-inline std::uint64_t hashVoxel(const Voxel& v, std::uint64_t table_size) { return hashVoxelRaw(v) % table_size; }
+inline std::uint64_t hashVoxel(const Voxel& v, std::uint64_t table_size) {
+    return hashVoxelRaw(v) % table_size;
+}
 // The same, reduced by a precomputed reciprocal (no division): equal results.
-inline std::uint64_t hashVoxel(const Voxel& v, const PrimeModulus& m) { return m.reduce(hashVoxelRaw(v)); }
+inline std::uint64_t hashVoxel(const Voxel& v, const PrimeModulus& m) {
+    return m.reduce(hashVoxelRaw(v));
+}
 
 // The parent voxel `levels` classes up: classes are powers of two, so a voxel of class
 // c lies in exactly one voxel of class c + levels (thesis definition 5.1). An arithmetic
 // right shift of a signed integer is a floor division by 2^levels (C++20).
-inline Voxel parentVoxel(const Voxel& v, int levels) { return {v.x >> levels, v.y >> levels, v.z >> levels}; }
+inline Voxel parentVoxel(const Voxel& v, int levels) {
+    return {v.x >> levels, v.y >> levels, v.z >> levels};
+}
 
 }  // namespace tomato::spatial

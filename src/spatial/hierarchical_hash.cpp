@@ -1,11 +1,11 @@
 #include "spatial/hierarchical_hash.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
-
-#include <omp.h>
 
 #include "core/error.h"
 #include "spatial/prime.h"
@@ -24,7 +24,8 @@ std::size_t bytesOf(const std::vector<T>& v) {
 // normal x = 1.f * 2^k: dim = k when f = 0 (x a power of two), k + 1 otherwise.
 int dimOf(Real largest_edge) {
     if (!(largest_edge > 0) || !std::isfinite(largest_edge))
-        throw InputError("hierarchical hash: an element box has size " + std::to_string(largest_edge) +
+        throw InputError("hierarchical hash: an element box has size " +
+                         std::to_string(largest_edge) +
                          " (must be finite and > 0; is epsilon > 0?)");
     if (largest_edge < std::numeric_limits<Real>::min()) {  // subnormal: the slow exact way
         int e = 0;
@@ -81,7 +82,8 @@ void HierarchicalHash::addClass(int exponent) {
     t.exponent = exponent;
     t.inverse_cell = std::ldexp(Real(1), -exponent);
     static_valid_ = false;  // every key below the new class changes (eq. 5.3)
-    auto at = std::find_if(classes_.begin(), classes_.end(), [&](const ClassTable& c) { return c.exponent < exponent; });
+    auto at = std::find_if(classes_.begin(), classes_.end(),
+                           [&](const ClassTable& c) { return c.exponent < exponent; });
     classes_.insert(at, std::move(t));
 }
 
@@ -103,13 +105,15 @@ void HierarchicalHash::sizeTables() {
     // own elements instead, the tables have fewer cells and the linear hash of eq. 5.2
     // more conflicts: the plates scene walks 20-200 % more list entries, depending on
     // m.)
-    const std::uint64_t total = std::uint64_t(triangles_.count()) + std::uint64_t(particle_count_hint_);
+    const std::uint64_t total =
+        std::uint64_t(triangles_.count()) + std::uint64_t(particle_count_hint_);
     for (int c = 0; c < int(classes_.size()); ++c) sizeTable(c, total);
     // C^p's own triangles: with the particles they size it in collect().
     const int p = int(classes_.size()) - 1, smallest = classes_.back().exponent;
     particle_class_triangles_ = 0;
     for (Index t = 0; t < triangles_.count(); ++t)
-        particle_class_triangles_ += class_of_exponent_[std::size_t(triangle_class_[t] - smallest)] == p;
+        particle_class_triangles_ +=
+            class_of_exponent_[std::size_t(triangle_class_[t] - smallest)] == p;
 }
 
 void HierarchicalHash::rekeyParticleClass() {
@@ -118,7 +122,8 @@ void HierarchicalHash::rekeyParticleClass() {
     const int p = int(classes_.size()) - 1;
     const Index n_static = triangles_.staticCount();
     if (n_static > 0) {
-        classes_[std::size_t(p)].static_cells.assign(classes_[std::size_t(p)].cells.size(), StaticCell{});
+        classes_[std::size_t(p)].static_cells.assign(classes_[std::size_t(p)].cells.size(),
+                                                     StaticCell{});
         insertRange(0, n_static, true, p);
     }
     static_valid_ = true;  // the larger classes' static lists did not change
@@ -141,7 +146,8 @@ void HierarchicalHash::setUpClasses() {
 
 std::uint64_t HierarchicalHash::keyOf(const Voxel& v, int c) const {
     std::uint64_t key = 0;
-    for (int i = 0; i <= c; ++i) key = classes_[std::size_t(i)].chain(key, parentVoxel(v, levels(i, c)));
+    for (int i = 0; i <= c; ++i)
+        key = classes_[std::size_t(i)].chain(key, parentVoxel(v, levels(i, c)));
     return key;
 }
 
@@ -153,7 +159,8 @@ std::uint64_t HierarchicalHash::ancestorKey(const Voxel& a, int c, bool is_stati
     KeyMemo& m = insert_memo_[std::size_t(c)];
     const int w = KeyMemo::way(a);
     if (m.voxel[w] == a) return m.key[w];
-    const std::uint64_t parent = c > 0 ? ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, is_static) : 0;
+    const std::uint64_t parent =
+        c > 0 ? ancestorKey(parentVoxel(a, levels(c - 1, c)), c - 1, is_static) : 0;
     const std::uint64_t key = classes_[std::size_t(c)].chain(parent, a);
     if (is_static)
         classes_[std::size_t(c)].static_cells[key].child_stamp = static_epoch_;
@@ -175,7 +182,8 @@ void HierarchicalHash::insertTriangles() {
     } else if (classes_.empty()) {
         // No particles: C^p is the smallest triangle class of the first step.
         particle_exponent_ = std::numeric_limits<int>::max();
-        for (const AABB& b : triangles_.boxes()) particle_exponent_ = std::min(particle_exponent_, dimOf(b.size().maxCoeff()));
+        for (const AABB& b : triangles_.boxes())
+            particle_exponent_ = std::min(particle_exponent_, dimOf(b.size().maxCoeff()));
         if (n_triangles == 0) particle_exponent_ = 0;
         setUpClasses();
     }
@@ -203,12 +211,14 @@ void HierarchicalHash::insertTriangles() {
     // Class index of each exponent, so that a triangle finds its table without a search.
     const int smallest = classes_.back().exponent, largest = classes_.front().exponent;
     class_of_exponent_.assign(std::size_t(largest - smallest + 1), -1);
-    for (int e = smallest; e <= largest; ++e) class_of_exponent_[std::size_t(e - smallest)] = findClass(e);
+    for (int e = smallest; e <= largest; ++e)
+        class_of_exponent_[std::size_t(e - smallest)] = findClass(e);
     sizeTables();
     if (!static_valid_) {
         // A new epoch makes every old static list and flag stale at once.
         if (++static_epoch_ == 0) {
-            for (ClassTable& t : classes_) std::fill(t.static_cells.begin(), t.static_cells.end(), StaticCell{});
+            for (ClassTable& t : classes_)
+                std::fill(t.static_cells.begin(), t.static_cells.end(), StaticCell{});
             static_epoch_ = 1;
         }
         for (ClassTable& t : classes_) {
@@ -220,7 +230,8 @@ void HierarchicalHash::insertTriangles() {
         static_nodes_.clear();
         // A box is at most its class's cell size on every axis (eq. 5.1), so it spans at
         // most 2 x 2 x 2 voxels: 8 nodes per triangle is a bound, reserved once.
-        if (static_nodes_.capacity() < 8 * std::size_t(n_static)) static_nodes_.reserve(8 * std::size_t(n_static));
+        if (static_nodes_.capacity() < 8 * std::size_t(n_static))
+            static_nodes_.reserve(8 * std::size_t(n_static));
         insertRange(0, n_static, true);
         static_valid_ = true;
         static_version_ = triangles_.version();
@@ -250,7 +261,8 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool is_static, int o
         if (only_class >= 0 && c != only_class) continue;
         ClassTable& table = classes_[c];
         const AABB& box = triangles_.boxes()[t];
-        const Voxel lo = voxelOf(box.min, table.inverse_cell), hi = voxelOf(box.max, table.inverse_cell);
+        const Voxel lo = voxelOf(box.min, table.inverse_cell),
+                    hi = voxelOf(box.max, table.inverse_cell);
         const int up = c > 0 ? levels(c - 1, c) : 0;
         // The parents of the box's voxels: usually 1 to 8, their keys computed once here.
         const Voxel plo = parentVoxel(lo, up), phi = parentVoxel(hi, up);
@@ -261,7 +273,8 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool is_static, int o
             for (VoxelIndex z = plo.z; z <= phi.z; ++z)
                 for (VoxelIndex y = plo.y; y <= phi.y; ++y)
                     for (VoxelIndex x = plo.x; x <= phi.x; ++x)
-                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] = ancestorKey({x, y, z}, c - 1, is_static);
+                        pb.key[(x - plo.x) + nx * (y - plo.y) + nxy * (z - plo.z)] =
+                            ancestorKey({x, y, z}, c - 1, is_static);
             pb.lo = plo;
             pb.hi = phi;
         }
@@ -271,9 +284,10 @@ void HierarchicalHash::insertRange(Index begin, Index end, bool is_static, int o
                 for (VoxelIndex x = lo.x; x <= hi.x; ++x) {
                     // Eq. 5.3: the parent's key (which marked every ancestor's child flag)
                     // shifts this voxel's own eq. 5.2 hash.
-                    const std::uint64_t parent = few_parents ? pb.key[row + (x >> up)]
-                                                 : c > 0    ? ancestorKey(parentVoxel({x, y, z}, up), c - 1, is_static)
-                                                            : 0;
+                    const std::uint64_t parent =
+                        few_parents ? pb.key[row + (x >> up)]
+                        : c > 0     ? ancestorKey(parentVoxel({x, y, z}, up), c - 1, is_static)
+                                    : 0;
                     const std::uint64_t key = table.chain(parent, {x, y, z});
                     if (is_static) {
                         StaticCell& cell = table.static_cells[key];
@@ -303,15 +317,15 @@ namespace {
 // into `out` might alias them). The box test is pathMeetsBox (swept_triangles.h) with the
 // axes reordered, z before y: a cloth lies across x and z, so its thin y extent rarely
 // rejects and testing it last saves comparisons (the result does not depend on the order).
-inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* boxes, const Vec3& lo, const Vec3& hi,
-                     std::uint32_t* seen_by, std::uint32_t stamp, Index point, const PathFilter& filter,
-                     std::vector<CandidatePair>& out) {
+inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* boxes, const Vec3& lo,
+                     const Vec3& hi, std::uint32_t* seen_by, std::uint32_t stamp, Index point,
+                     const PathFilter& filter, std::vector<CandidatePair>& out) {
     const Real lx = lo.x(), ly = lo.y(), lz = lo.z(), hx = hi.x(), hy = hi.y(), hz = hi.z();
     for (; k >= 0; k = nodes[k].next) {
         const Index tri = nodes[k].item;
         const AABB& b = boxes[tri];
-        if (lx <= b.max.x() && b.min.x() <= hx && lz <= b.max.z() && b.min.z() <= hz && ly <= b.max.y() &&
-            b.min.y() <= hy && seen_by[tri] != stamp) {
+        if (lx <= b.max.x() && b.min.x() <= hx && lz <= b.max.z() && b.min.z() <= hz &&
+            ly <= b.max.y() && b.min.y() <= hy && seen_by[tri] != stamp) {
             seen_by[tri] = stamp;
             if (!filter.isOwn(point, tri)) out.push_back({point, tri});
         }
@@ -319,8 +333,8 @@ inline void walkList(const HierarchicalHashNode* nodes, Index k, const AABB* box
 }
 }  // namespace
 
-void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
-                                  std::vector<CandidatePair>& out) const {
+void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter& filter,
+                                  QueryScratch& q, std::vector<CandidatePair>& out) const {
     // Classes from the largest to C^p (fig. 5.4); a cell whose child flag is off has no
     // triangle below it, so the smaller classes are skipped.
     const int p = int(classes_.size()) - 1;
@@ -344,12 +358,14 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
         // Box test first (in walkList): most triangles of a larger cell are far from a
         // short path, and a rejected one needs no "already paired" mark.
         if (cell.stamp == stamp_)
-            walkList(triangle_nodes_.data(), cell.triangle_head, boxes, q.lo, q.hi, seen_by, q.stamp, point, filter, out);
+            walkList(triangle_nodes_.data(), cell.triangle_head, boxes, q.lo, q.hi, seen_by,
+                     q.stamp, point, filter, out);
         bool child = cell.child_stamp == stamp_;
         if (!table.static_cells.empty()) {
             const StaticCell& sc = table.static_cells[key];
             if (sc.stamp == static_epoch_)
-                walkList(static_nodes_.data(), sc.head, boxes, q.lo, q.hi, seen_by, q.stamp, point, filter, out);
+                walkList(static_nodes_.data(), sc.head, boxes, q.lo, q.hi, seen_by, q.stamp, point,
+                         filter, out);
             child = child || sc.child_stamp == static_epoch_;
         }
         if (c < p && !child) break;
@@ -358,8 +374,9 @@ void HierarchicalHash::visitVoxel(const Voxel& v, Index point, const PathFilter&
     q.depth_key = key;
 }
 
-void HierarchicalHash::queryRange(const Vec3Array& x_start, const Vec3Array& x_end, Index begin, Index end, bool insert,
-                                  const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out) {
+void HierarchicalHash::queryRange(const Vec3Array& x_start, const Vec3Array& x_end, Index begin,
+                                  Index end, bool insert, const PathFilter& filter, QueryScratch& q,
+                                  std::vector<CandidatePair>& out) {
     const int p = int(classes_.size()) - 1;  // C^p, the smallest class
     const Real cell = std::ldexp(Real(1), classes_[p].exponent);
     for (Index i = begin; i < end; ++i) {
@@ -379,7 +396,8 @@ void HierarchicalHash::queryRange(const Vec3Array& x_start, const Vec3Array& x_e
             // and its eq. 5.3 key is known down to the class where the visit stopped: only
             // the smaller classes' terms remain to add.
             std::uint64_t key = q.depth_key;
-            for (int c = q.depth + 1; c <= p; ++c) key = classes_[std::size_t(c)].chain(key, parentVoxel(last, levels(c, p)));
+            for (int c = q.depth + 1; c <= p; ++c)
+                key = classes_[std::size_t(c)].chain(key, parentVoxel(last, levels(c, p)));
             end_key_[i] = std::uint32_t(key);
         }
     }
@@ -389,11 +407,13 @@ void HierarchicalHash::collect(const Vec3Array& x_start, const Vec3Array& x_end,
                                const PathFilter& filter, std::vector<CandidatePair>& out) {
     if (x_start.size() != x_end.size())
         throw InputError("hierarchical hash: start and end positions differ in size (" +
-                         std::to_string(x_start.size()) + " vs " + std::to_string(x_end.size()) + ")");
+                         std::to_string(x_start.size()) + " vs " + std::to_string(x_end.size()) +
+                         ")");
     if (!inserted_) insertTriangles();
     if (classes_.empty()) return;
     const Index n = Index(x_start.size());
-    if (insert && end_key_.size() < std::size_t(n)) end_key_.resize(std::size_t(n) + std::size_t(n) / 8);
+    if (insert && end_key_.size() < std::size_t(n))
+        end_key_.resize(std::size_t(n) + std::size_t(n) / 8);
     if (insert) {
         // More particles than C^p was sized for (the first step, or a growing fluid).
         const int p = int(classes_.size()) - 1;
@@ -406,7 +426,8 @@ void HierarchicalHash::collect(const Vec3Array& x_start, const Vec3Array& x_end,
     for (int t = 0; t < threads; ++t) {
         QueryScratch& q = scratch_[std::size_t(t)];
         q.memo.assign(classes_.size(), KeyMemo{});  // classes may have changed
-        if (q.seen_by.size() < std::size_t(triangles_.count())) q.seen_by.resize(std::size_t(triangles_.count()), 0);
+        if (q.seen_by.size() < std::size_t(triangles_.count()))
+            q.seen_by.resize(std::size_t(triangles_.count()), 0);
     }
     if (threads == 1) {
         queryRange(x_start, x_end, 0, n, insert, filter, scratch_[0], out);
@@ -420,15 +441,17 @@ void HierarchicalHash::collect(const Vec3Array& x_start, const Vec3Array& x_end,
             q.pairs.clear();
             // Contiguous ranges, concatenated in order below: the same sequence of pairs
             // as one thread would give.
-            queryRange(x_start, x_end, Index(std::int64_t(n) * t / nt), Index(std::int64_t(n) * (t + 1) / nt), insert,
-                       filter, q, q.pairs);
+            queryRange(x_start, x_end, Index(std::int64_t(n) * t / nt),
+                       Index(std::int64_t(n) * (t + 1) / nt), insert, filter, q, q.pairs);
         }
-        for (int t = 0; t < used; ++t) out.insert(out.end(), scratch_[t].pairs.begin(), scratch_[t].pairs.end());
+        for (int t = 0; t < used; ++t)
+            out.insert(out.end(), scratch_[t].pairs.begin(), scratch_[t].pairs.end());
     }
     if (insert) {
         // Linked in order, so a cell's list does not depend on the number of threads.
         // Headroom so that a count varying from step to step stops reallocating.
-        if (particle_nodes_.capacity() < std::size_t(n)) particle_nodes_.reserve(std::size_t(n) + std::size_t(n) / 8);
+        if (particle_nodes_.capacity() < std::size_t(n))
+            particle_nodes_.reserve(std::size_t(n) + std::size_t(n) / 8);
         ClassTable& t = classes_.back();
         for (Index i = 0; i < n; ++i) {
             Cell& cell = t.cells[end_key_[i]];
@@ -454,7 +477,8 @@ void HierarchicalHash::collectVertexCandidates(const Vec3Array& x_start, const V
 }
 
 void HierarchicalHash::collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
-                                               const std::vector<TriangleIndices>& mesh, Index first_triangle,
+                                               const std::vector<TriangleIndices>& mesh,
+                                               Index first_triangle,
                                                std::vector<CandidatePair>& out) {
     collect(x_start, x_end, false, PathFilter{&mesh, first_triangle}, out);
 }
@@ -466,9 +490,12 @@ std::vector<int> HierarchicalHash::classExponents() const {
 }
 
 std::size_t HierarchicalHash::memoryBytes() const {
-    std::size_t bytes = triangles_.memoryBytes() + bytesOf(triangle_class_) + bytesOf(class_of_exponent_) + bytesOf(parent_boxes_) + bytesOf(triangle_nodes_) +
-                        bytesOf(static_nodes_) + bytesOf(particle_nodes_) + bytesOf(insert_memo_) + bytesOf(end_key_) + grid_.memoryBytes();
-    for (const QueryScratch& q : scratch_) bytes += bytesOf(q.memo) + bytesOf(q.seen_by) + bytesOf(q.pairs);
+    std::size_t bytes =
+        triangles_.memoryBytes() + bytesOf(triangle_class_) + bytesOf(class_of_exponent_) +
+        bytesOf(parent_boxes_) + bytesOf(triangle_nodes_) + bytesOf(static_nodes_) +
+        bytesOf(particle_nodes_) + bytesOf(insert_memo_) + bytesOf(end_key_) + grid_.memoryBytes();
+    for (const QueryScratch& q : scratch_)
+        bytes += bytesOf(q.memo) + bytesOf(q.seen_by) + bytesOf(q.pairs);
     for (const ClassTable& t : classes_) bytes += bytesOf(t.cells) + bytesOf(t.static_cells);
     return bytes;
 }

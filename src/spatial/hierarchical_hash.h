@@ -45,9 +45,10 @@
 // (neighbouring voxels share them), and the parent keys of the last triangle box of each
 // class are kept for the next triangle; a query stops at the first class whose cell has
 // no child flag; a triangle met in a cell becomes a pair only if the path's box overlaps
-// its swept box, and a vertex is never paired with its own triangles (PathFilter). Path queries run in parallel (OpenMP) over contiguous ranges of points,
-// each range's pairs appended in order: the pairs come out in the same sequence for any
-// number of threads. Neighbour lists are built in parallel too (particle_cell_grid.h).
+// its swept box, and a vertex is never paired with its own triangles (PathFilter). Path queries run
+// in parallel (OpenMP) over contiguous ranges of points, each range's pairs appended in order: the
+// pairs come out in the same sequence for any number of threads. Neighbour lists are built in
+// parallel too (particle_cell_grid.h).
 //
 // A caller may touch nothing inside; all inputs are passed per call. Not thread-safe:
 // one call at a time (each call uses the OpenMP threads itself).
@@ -71,10 +72,10 @@ struct HierarchicalHashNode {
 };
 
 class HierarchicalHash : public NeighbourSearch {
-public:
+  public:
     struct Settings {
         Real particle_radius = 0;  // SPH radius r, defines C^p = dim(r); 0: no particles
-        Real epsilon = 1e-6;      // enlargement of every swept triangle box (sec. 5.3.3.1)
+        Real epsilon = 1e-6;       // enlargement of every swept triangle box (sec. 5.3.3.1)
     };
     HierarchicalHash() = default;
     explicit HierarchicalHash(const Settings& settings) : settings_(settings) {}
@@ -106,7 +107,8 @@ public:
     void insertTriangles();
     // Particles: path x_start[i] -> x_end[i] checked against all triangles, and particle
     // i inserted in its C^p cell at x_end. Appends (i, triangle) pairs, each pair once.
-    void collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
+    void collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                   std::vector<CandidatePair>& out);
     // Cloth vertices: checked like particles, not inserted (sec. 5.3.3.2). `mesh` is the
     // vertices' triangles as passed to triangles().add(), which returned `first_triangle`:
     // a vertex is never paired with a triangle it belongs to.
@@ -114,7 +116,8 @@ public:
                                  const std::vector<TriangleIndices>& mesh, Index first_triangle,
                                  std::vector<CandidatePair>& out);
     // The same without a mesh: every triangle the path meets, its own included.
-    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
+    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                 std::vector<CandidatePair>& out);
     // Particles inserted this step in the C^p cell containing p (conflicting cells of the
     // same table cell included: the caller tests distances).
     template <class Visit>
@@ -128,7 +131,7 @@ public:
     std::vector<std::uint64_t> tableSizes() const;
     std::size_t memoryBytes() const;
 
-private:
+  private:
     // One cell of a class table, 16 bytes (a query touches one cache line per class):
     // its triangle and particle lists, valid when `stamp` is the current step's, and its
     // child flag, set when `child_stamp` is. Every fresh page of a table costs a page fault
@@ -170,7 +173,9 @@ private:
         KeyMemo() {
             for (Voxel& v : voxel) v = {kNoVoxel, kNoVoxel, kNoVoxel};
         }
-        static int way(const Voxel& v) { return int((v.x & 1) | ((v.y & 1) << 1) | ((v.z & 1) << 2)); }
+        static int way(const Voxel& v) {
+            return int((v.x & 1) | ((v.y & 1) << 1) | ((v.z & 1) << 2));
+        }
     };
     static constexpr VoxelIndex kNoVoxel = std::numeric_limits<VoxelIndex>::min();
     // The parent voxels of the last triangle box inserted in a class and their keys.
@@ -180,27 +185,28 @@ private:
     };
     // What one thread needs to answer path queries.
     struct QueryScratch {
-        std::vector<KeyMemo> memo;            // per class
-        std::vector<std::uint32_t> seen_by;    // per triangle: last query point that collected it
+        std::vector<KeyMemo> memo;           // per class
+        std::vector<std::uint32_t> seen_by;  // per triangle: last query point that collected it
         std::uint32_t stamp = 0;
-        Vec3 lo, hi;                          // the current point's path box
+        Vec3 lo, hi;  // the current point's path box
         // The last visited voxel's deepest class reached (the child flags stopped the
         // descent there, or C^p) and its eq. 5.3 key.
         int depth = 0;
         std::uint64_t depth_key = 0;
-        std::vector<CandidatePair> pairs;     // this thread's share of the output
+        std::vector<CandidatePair> pairs;  // this thread's share of the output
     };
     int classOfBox(const AABB& box) const;
     void setUpClasses();
     void addClass(int exponent);
-    void sizeTables();                 // per-class sizes for this step's elements
+    void sizeTables();  // per-class sizes for this step's elements
     bool sizeTable(int class_index, std::uint64_t elements);  // true: resized (keys changed)
-    void rekeyParticleClass();         // C^p resized: its triangles re-inserted
+    void rekeyParticleClass();          // C^p resized: its triangles re-inserted
     int findClass(int exponent) const;  // index of the smallest class >= exponent, -1 if none
-    void collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert, const PathFilter& filter,
-                 std::vector<CandidatePair>& out);
-    void queryRange(const Vec3Array& x_start, const Vec3Array& x_end, Index begin, Index end, bool insert,
-                    const PathFilter& filter, QueryScratch& q, std::vector<CandidatePair>& out);
+    void collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert,
+                 const PathFilter& filter, std::vector<CandidatePair>& out);
+    void queryRange(const Vec3Array& x_start, const Vec3Array& x_end, Index begin, Index end,
+                    bool insert, const PathFilter& filter, QueryScratch& q,
+                    std::vector<CandidatePair>& out);
     void visitVoxel(const Voxel& v, Index point, const PathFilter& filter, QueryScratch& q,
                     std::vector<CandidatePair>& out) const;
     std::uint64_t keyOf(const Voxel& v, int class_index) const;  // eq. 5.3
@@ -220,16 +226,16 @@ private:
     bool inserted_ = false;
     Index particle_count_hint_ = 0;
     std::vector<int> triangle_class_;
-    std::vector<int> class_of_exponent_;      // exponent - smallest -> class index
-    std::vector<ParentBox> parent_boxes_;    // per class
+    std::vector<int> class_of_exponent_;   // exponent - smallest -> class index
+    std::vector<ParentBox> parent_boxes_;  // per class
     std::vector<Node> triangle_nodes_, particle_nodes_;
-    std::vector<Node> static_nodes_;         // lists of the static triangles (kept across steps)
-    std::uint32_t static_epoch_ = 0;         // stamp of the static lists and flags
+    std::vector<Node> static_nodes_;  // lists of the static triangles (kept across steps)
+    std::uint32_t static_epoch_ = 0;  // stamp of the static lists and flags
     std::uint64_t static_version_ = ~std::uint64_t(0);  // triangles_.version() they were built from
-    bool static_valid_ = false;              // false: re-insert the static triangles
-    std::vector<KeyMemo> insert_memo_;       // ancestors of the triangle voxels being inserted
-    std::vector<QueryScratch> scratch_;     // per thread
-    std::vector<std::uint32_t> end_key_;     // per particle: its C^p cell at the end of the step
+    bool static_valid_ = false;                         // false: re-insert the static triangles
+    std::vector<KeyMemo> insert_memo_;    // ancestors of the triangle voxels being inserted
+    std::vector<QueryScratch> scratch_;   // per thread
+    std::vector<std::uint32_t> end_key_;  // per particle: its C^p cell at the end of the step
     ParticleCellGrid grid_;
 };
 
@@ -240,7 +246,8 @@ void HierarchicalHash::forEachParticleInCell(const Vec3& p, Visit&& visit) const
     const ClassTable& t = classes_[c];
     const std::uint64_t key = keyOf(voxelOf(p, t.inverse_cell), c);
     if (t.cells[key].stamp != stamp_) return;
-    for (Index n = t.cells[key].particle_head; n >= 0; n = particle_nodes_[n].next) visit(particle_nodes_[n].item);
+    for (Index n = t.cells[key].particle_head; n >= 0; n = particle_nodes_[n].next)
+        visit(particle_nodes_[n].item);
 }
 
 }  // namespace tomato::spatial

@@ -11,13 +11,16 @@ namespace {
 struct PointCloud {
     const Vec3Array* points = nullptr;
     std::size_t kdtree_get_point_count() const { return points->size(); }
-    Real kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][Eigen::Index(dim)]; }
+    Real kdtree_get_pt(std::size_t i, std::size_t dim) const {
+        return (*points)[i][Eigen::Index(dim)];
+    }
     template <class Box>
     bool kdtree_get_bbox(Box&) const {
         return false;
     }
 };
-using Tree3 = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<Real, PointCloud>, PointCloud, 3, Index>;
+using Tree3 = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<Real, PointCloud>,
+                                                  PointCloud, 3, Index>;
 
 // Appends straight into the lists, re-testing each hit with distance.h (nanoflann's own
 // test is strict and rounds differently at exactly r).
@@ -51,7 +54,8 @@ KdTreeSearch::~KdTreeSearch() = default;
 
 void KdTreeSearch::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
     tree_->cloud.points = &points;
-    tree_->index = std::make_unique<Tree3>(3, tree_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    tree_->index =
+        std::make_unique<Tree3>(3, tree_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     tree_->index->buildIndex();
     const Index n = Index(points.size());
     const Real r2 = radius * radius;

@@ -10,14 +10,14 @@
 namespace tomato::spatial {
 
 class KdTreeSearch : public NeighbourSearch {
-public:
+  public:
     KdTreeSearch();
     ~KdTreeSearch() override;
     void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
     const char* name() const override { return "nanoflann"; }
     std::size_t memoryBytes() const;  // the tree's pool and index array
 
-private:
+  private:
     struct Tree;
     std::unique_ptr<Tree> tree_;
 };

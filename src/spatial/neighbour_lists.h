@@ -21,7 +21,7 @@ struct NeighbourLists {
 // hierarchical hash, the uniform hash, the sorted cell list, nanoflann, brute force.
 // Implementations keep their buffers between calls (no allocation after warm-up).
 class NeighbourSearch {
-public:
+  public:
     virtual ~NeighbourSearch() = default;
     // Neighbours j of each i with |x_i - x_j| <= radius (self included).
     virtual void build(const Vec3Array& points, Real radius, NeighbourLists& out) = 0;

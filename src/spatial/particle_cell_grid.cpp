@@ -1,10 +1,10 @@
 #include "spatial/particle_cell_grid.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-
-#include <omp.h>
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -49,15 +49,16 @@ void resizeWithHeadroom(std::vector<T>& v, std::size_t n) {
 }  // namespace
 
 std::size_t ParticleCellGrid::memoryBytes() const {
-    std::size_t bytes = bytesOf(keys_) + bytesOf(cell_start_) + bytesOf(sx_) + bytesOf(sy_) + bytesOf(sz_) +
-                        bytesOf(sorted_id_);
+    std::size_t bytes = bytesOf(keys_) + bytesOf(cell_start_) + bytesOf(sx_) + bytesOf(sy_) +
+                        bytesOf(sz_) + bytesOf(sorted_id_);
     bytes += bytesOf(list_start_) + bytesOf(first_unit_) + bytesOf(rank_);
     for (const ListBuffer& b : buffers_) bytes += b.capacity * sizeof(Index);
     return bytes;
 }
 
 Voxel ParticleCellGrid::voxelOfPoint(Real x, Real y, Real z) const {
-    Voxel v{voxelCoordinate(x - origin_.x(), inverse_cell_), voxelCoordinate(y - origin_.y(), inverse_cell_),
+    Voxel v{voxelCoordinate(x - origin_.x(), inverse_cell_),
+            voxelCoordinate(y - origin_.y(), inverse_cell_),
             voxelCoordinate(z - origin_.z(), inverse_cell_)};
     if (dense_) {
         // The last cell is closed: rounding may put the box maximum one cell out.
@@ -73,10 +74,13 @@ VoxelIndex ParticleCellGrid::binOf(Real x) const {
     // right of x is never in a bin left of binOf(x). Below the origin: bin 0.
     // The clamp to [0, row_bins_ - 0.5] is done on the double (also monotone), so the
     // truncation gives a valid bin without a second clamp.
-    return VoxelIndex(std::min(std::max((x - origin_.x()) * inverse_bin_, Real(0)), Real(row_bins_) - Real(0.5)));
+    return VoxelIndex(
+        std::min(std::max((x - origin_.x()) * inverse_bin_, Real(0)), Real(row_bins_) - Real(0.5)));
 }
 
-Voxel ParticleCellGrid::voxelOfSorted(Index p) const { return voxelOfPoint(sx_[p], sy_[p], sz_[p]); }
+Voxel ParticleCellGrid::voxelOfSorted(Index p) const {
+    return voxelOfPoint(sx_[p], sy_[p], sz_[p]);
+}
 
 std::uint64_t ParticleCellGrid::bucketOf(const Voxel& v) const {
     if (dense_) return std::uint64_t(v.x + dims_[0] * (v.y + dims_[1] * v.z));
@@ -85,7 +89,8 @@ std::uint64_t ParticleCellGrid::bucketOf(const Voxel& v) const {
 
 void ParticleCellGrid::sort(const Vec3Array& points, Real radius) {
     if (!(radius > 0) || !std::isfinite(radius))
-        throw InputError("neighbour search: radius must be finite and > 0, got " + std::to_string(radius));
+        throw InputError("neighbour search: radius must be finite and > 0, got " +
+                         std::to_string(radius));
     n_ = Index(points.size());
     AABB box;
     Real max_abs = 0;
@@ -114,7 +119,8 @@ void ParticleCellGrid::sort(const Vec3Array& points, Real radius) {
         while (bins_ < 8 && Real(2 * bins_) * cells <= Real(n_)) bins_ *= 2;
     row_bins_ = dims_[0] * bins_;
     inverse_bin_ = inverse_cell_ * Real(bins_);  // a power of two: exact
-    buckets_ = dense_ ? std::uint64_t(cells) * std::uint64_t(bins_) : nextPrime(2 * std::uint64_t(n_) + 1);
+    buckets_ =
+        dense_ ? std::uint64_t(cells) * std::uint64_t(bins_) : nextPrime(2 * std::uint64_t(n_) + 1);
 
     resizeWithHeadroom(keys_, n_);
     resizeWithHeadroom(cell_start_, buckets_ + 1);
@@ -179,7 +185,8 @@ void ParticleCellGrid::denseUnit(Index zy, DenseUnit& u) const {
     const VoxelIndex y = zy % dims_[1], z = zy / dims_[1];
     u.n_rows = 0;
     for (VoxelIndex rz = std::max<VoxelIndex>(z - 1, 0); rz <= std::min(z + 1, dims_[2] - 1); ++rz)
-        for (VoxelIndex ry = std::max<VoxelIndex>(y - 1, 0); ry <= std::min(y + 1, dims_[1] - 1); ++ry) {
+        for (VoxelIndex ry = std::max<VoxelIndex>(y - 1, 0); ry <= std::min(y + 1, dims_[1] - 1);
+             ++ry) {
             const std::uint64_t base = std::uint64_t(row_bins_ * (ry + dims_[1] * rz));
             if (cell_start_[base] == cell_start_[base + std::uint64_t(row_bins_)]) continue;
             u.rows[u.n_rows++] = {base, int(ry - y + 1) + 3 * int(rz - z + 1)};
@@ -190,8 +197,8 @@ void ParticleCellGrid::denseUnit(Index zy, DenseUnit& u) const {
     u.zhi = u.zlo + cell_;
 }
 
-inline int ParticleCellGrid::denseRuns(const DenseUnit& u, Real px, Real py, Real pz, IndexRange* runs,
-                                       std::size_t& candidates) const {
+inline int ParticleCellGrid::denseRuns(const DenseUnit& u, Real px, Real py, Real pz,
+                                       IndexRange* runs, std::size_t& candidates) const {
     // In each neighbour row, only the x bins that overlap [x - h, x + h]. With w = cell_
     // >= r and d the particle's distance to the row in (y, z), a point of the row within
     // r lies within the half chord sqrt(r^2 - d^2) <= r - d^2 / (2 r) <= w - d^2 / (2 w)
@@ -240,8 +247,8 @@ void ParticleCellGrid::ListBuffer::reserve(std::size_t needed) {
     capacity = grown;
 }
 
-void ParticleCellGrid::listsOfUnits(Index unit_begin, Index unit_end, Real radius, RadiusKernel kernel, ListBuffer& buf,
-                                    Index* offsets) {
+void ParticleCellGrid::listsOfUnits(Index unit_begin, Index unit_end, Real radius,
+                                    RadiusKernel kernel, ListBuffer& buf, Index* offsets) {
     const Real r2 = radius * radius;
     const Real* X = sx_.data();
     const Real* Y = sy_.data();
@@ -262,7 +269,8 @@ void ParticleCellGrid::listsOfUnits(Index unit_begin, Index unit_end, Real radiu
         for (Index zy = unit_begin; zy < unit_end; ++zy) {
             denseUnit(zy, u);
             const Index p_end = cell_start_[std::uint64_t(zy + 1) * std::uint64_t(row_bins_)];
-            for (Index p = cell_start_[std::uint64_t(zy) * std::uint64_t(row_bins_)]; p < p_end; ++p) {
+            for (Index p = cell_start_[std::uint64_t(zy) * std::uint64_t(row_bins_)]; p < p_end;
+                 ++p) {
                 std::size_t candidates = 0;
                 const int n_runs = denseRuns(u, X[p], Y[p], Z[p], runs, candidates);
                 emit(p, n_runs, candidates);
@@ -331,11 +339,13 @@ void ParticleCellGrid::listsInCallerOrder(Real radius, RadiusKernel kernel, Neig
                 have_cell = true;
                 n_runs = gatherHashed(c, runs);
                 candidates = 0;
-                for (int k = 0; k < n_runs; ++k) candidates += std::size_t(runs[k].end - runs[k].begin);
+                for (int k = 0; k < n_runs; ++k)
+                    candidates += std::size_t(runs[k].end - runs[k].begin);
             }
         }
         const std::size_t need = pos + candidates + 4;  // the kernel may write 4 ids past the hits
-        if (need > indices.size()) indices.resize(std::max(need, std::min(indices.capacity(), indices.size() + 1024)));
+        if (need > indices.size())
+            indices.resize(std::max(need, std::min(indices.capacity(), indices.size() + 1024)));
         Index* const start = indices.data() + pos;
         pos += std::size_t(kernel(X[p], Y[p], Z[p], r2, X, Y, Z, ids, runs, n_runs, start) - start);
         offsets[i + 1] = Index(pos);
@@ -375,7 +385,10 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
         Index lo = first_unit[t - 1], hi = unitCount();
         while (lo < hi) {
             const Index mid = lo + (hi - lo) / 2;
-            if (unitStart(mid) < target) lo = mid + 1; else hi = mid;
+            if (unitStart(mid) < target)
+                lo = mid + 1;
+            else
+                hi = mid;
         }
         first_unit[t] = lo;
     }
@@ -383,7 +396,8 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
     auto pass1 = [&](int t) {
         ListBuffer& buf = buffers_[std::size_t(t)];
         buf.size = 0;
-        const Index p_begin = particle_of_unit(first_unit[t]), p_end = particle_of_unit(first_unit[t + 1]);
+        const Index p_begin = particle_of_unit(first_unit[t]),
+                    p_end = particle_of_unit(first_unit[t + 1]);
         buf.reserve(std::size_t(double(p_end - p_begin) * per_particle) + 64);
         listsOfUnits(first_unit[t], first_unit[t + 1], radius, kernel, buf, offsets);
     };
@@ -410,10 +424,12 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
     Index* indices = out.indices.data();
     auto pass2 = [&](int t) {
         const Index* src = buffers_[std::size_t(t)].data.get();
-        const Index p_begin = particle_of_unit(first_unit[t]), p_end = particle_of_unit(first_unit[t + 1]);
+        const Index p_begin = particle_of_unit(first_unit[t]),
+                    p_end = particle_of_unit(first_unit[t + 1]);
         for (Index p = p_begin; p < p_end; ++p) {
             const Index length = offsets[ids[p] + 1] - offsets[ids[p]];
-            std::copy(src + list_start_[p], src + list_start_[p] + length, indices + offsets[ids[p]]);
+            std::copy(src + list_start_[p], src + list_start_[p] + length,
+                      indices + offsets[ids[p]]);
         }
     };
     if (threads == 1) {
@@ -426,7 +442,8 @@ void ParticleCellGrid::build(const Vec3Array& points, Real radius, NeighbourList
     }
 }
 
-void ParticleCellGrid::particlesNearBox(const AABB& box, Real radius, std::vector<Index>& out) const {
+void ParticleCellGrid::particlesNearBox(const AABB& box, Real radius,
+                                        std::vector<Index>& out) const {
     if (n_ == 0 || box.empty()) return;
     const Real r2 = radius * radius;
     const Vec3 lo = box.min.array() - radius, hi = box.max.array() + radius;

@@ -38,7 +38,7 @@
 namespace tomato::spatial {
 
 class ParticleCellGrid {
-public:
+  public:
     // Sorts the points into cells and writes their neighbour lists (caller indexing).
     void build(const Vec3Array& points, Real radius, NeighbourLists& out);
     // Sorts the points only (for point queries without neighbour lists).
@@ -60,7 +60,7 @@ public:
     int xBinsPerCell() const { return int(bins_); }  // dense grid: x bins per cell (1..8)
     std::size_t memoryBytes() const;
 
-private:
+  private:
     // One neighbour row of a dense-grid row of cells: its first bin, and where it lies
     // relative to the particle's own row, (dy + 1) + 3 (dz + 1) with dy, dz in -1..1.
     struct DenseRow {
@@ -76,7 +76,8 @@ private:
     void denseUnit(Index zy, DenseUnit& u) const;
     // The runs of sorted particles a particle of unit u tests; returns their count and
     // adds their total length to `candidates`.
-    int denseRuns(const DenseUnit& u, Real px, Real py, Real pz, IndexRange* runs, std::size_t& candidates) const;
+    int denseRuns(const DenseUnit& u, Real px, Real py, Real pz, IndexRange* runs,
+                  std::size_t& candidates) const;
     Voxel voxelOfSorted(Index p) const;
     Voxel voxelOfPoint(Real x, Real y, Real z) const;
     std::uint64_t bucketOf(const Voxel& v) const;
@@ -96,8 +97,8 @@ private:
     };
     // Pass 1 of build() for the units [unit_begin, unit_end): each particle's list, in
     // sorted order, into buf; list_start_ and the list lengths (offsets[id + 1]) filled.
-    void listsOfUnits(Index unit_begin, Index unit_end, Real radius, RadiusKernel kernel, ListBuffer& buf,
-                      Index* offsets);
+    void listsOfUnits(Index unit_begin, Index unit_end, Real radius, RadiusKernel kernel,
+                      ListBuffer& buf, Index* offsets);
     // Small sets (n < kParallelFrom, one thread): the lists computed in the caller's
     // order, straight into out (no buffer, no copy pass; all of it is in cache anyway).
     void listsInCallerOrder(Real radius, RadiusKernel kernel, NeighbourLists& out);
@@ -105,22 +106,23 @@ private:
     Real cell_ = 0, inverse_cell_ = 0;
     Vec3 origin_ = Vec3::Zero();
     VoxelIndex dims_[3] = {0, 0, 0};
-    VoxelIndex bins_ = 1;     // dense grid: x bins per cell (S)
+    VoxelIndex bins_ = 1;      // dense grid: x bins per cell (S)
     VoxelIndex row_bins_ = 0;  // dense grid: x bins per row of cells, dims_[0] * bins_
     Real inverse_bin_ = 0;     // bins_ / cell_
     bool dense_ = true;
     std::uint64_t buckets_ = 0;
     Index n_ = 0;
 
-    std::vector<std::uint32_t> keys_;     // per caller index: its bucket
-    std::vector<Index> cell_start_;        // buckets_ + 1: the sorted range of each bucket
-    std::vector<Real> sx_, sy_, sz_;      // positions in cell order
-    std::vector<Index> sorted_id_;         // caller index of each sorted particle
-    std::vector<Index> rank_;             // n < kParallelFrom: sorted position of each caller index
+    std::vector<std::uint32_t> keys_;  // per caller index: its bucket
+    std::vector<Index> cell_start_;    // buckets_ + 1: the sorted range of each bucket
+    std::vector<Real> sx_, sy_, sz_;   // positions in cell order
+    std::vector<Index> sorted_id_;     // caller index of each sorted particle
+    std::vector<Index> rank_;          // n < kParallelFrom: sorted position of each caller index
     std::vector<ListBuffer> buffers_;  // per thread
-    std::vector<Index> list_start_;     // per sorted particle: where its list starts in its thread's buffer
-    std::vector<Index> first_unit_;     // per thread + 1: its share of the units
-    double last_per_particle_ = 0;       // mean list length of the last build (sizes the buffers)
+    std::vector<Index>
+        list_start_;  // per sorted particle: where its list starts in its thread's buffer
+    std::vector<Index> first_unit_;  // per thread + 1: its share of the units
+    double last_per_particle_ = 0;   // mean list length of the last build (sizes the buffers)
 };
 
 }  // namespace tomato::spatial

@@ -13,10 +13,11 @@ std::uint64_t nextPrime(std::uint64_t n);
 
 // a mod m for any 64-bit a, exactly, without a division instruction.
 class PrimeModulus {
-public:
+  public:
     PrimeModulus() = default;
     // m >= 2 (a table size from nextPrime()).
-    explicit PrimeModulus(std::uint64_t m) : m_(m), reciprocal_(~std::uint64_t(0) / (m > 1 ? m : 2)) {}
+    explicit PrimeModulus(std::uint64_t m)
+        : m_(m), reciprocal_(~std::uint64_t(0) / (m > 1 ? m : 2)) {}
     std::uint64_t value() const { return m_; }
     // q = floor(a * floor((2^64 - 1) / m) / 2^64) undershoots a / m by less than 2, so
     // the remainder a - q m is in [0, 2m) and one subtraction finishes it.
@@ -33,7 +34,7 @@ public:
         return s >= m_ ? s - m_ : s;
     }
 
-private:
+  private:
     std::uint64_t m_ = 0, reciprocal_ = 0;
 };
 

@@ -22,15 +22,17 @@ struct IndexRange {
     Index begin, end;
 };
 
-using RadiusKernel = Index* (*)(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
-                                const Index* ids, const IndexRange* runs, int n_runs, Index* dst);
+using RadiusKernel = Index* (*)(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys,
+                                const Real* zs, const Index* ids, const IndexRange* runs,
+                                int n_runs, Index* dst);
 
 // The fastest kernel this processor runs.
 RadiusKernel bestRadiusKernel();
 // Every kernel this processor runs, slowest first, with its name (for tests).
 std::vector<std::pair<const char*, RadiusKernel>> radiusKernels();
 // The portable one (SSE2 on x86-64, plain C++ elsewhere).
-Index* appendWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys, const Real* zs,
-                          const Index* ids, const IndexRange* runs, int n_runs, Index* dst);
+Index* appendWithinRadius(Real px, Real py, Real pz, Real r2, const Real* xs, const Real* ys,
+                          const Real* zs, const Index* ids, const IndexRange* runs, int n_runs,
+                          Index* dst);
 
 }  // namespace tomato::spatial

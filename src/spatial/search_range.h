@@ -15,7 +15,8 @@ inline Real searchSlack(Real radius, Real max_abs_coordinate) {
     return radius * (1 + 1e-9) + 32 * DBL_EPSILON * (max_abs_coordinate + radius);
 }
 
-inline void searchVoxels(const Vec3& p, Real slack_radius, Real inverse_cell, Voxel& lo, Voxel& hi) {
+inline void searchVoxels(const Vec3& p, Real slack_radius, Real inverse_cell, Voxel& lo,
+                         Voxel& hi) {
     lo = voxelOf(p - Vec3::Constant(slack_radius), inverse_cell);
     hi = voxelOf(p + Vec3::Constant(slack_radius), inverse_cell);
 }

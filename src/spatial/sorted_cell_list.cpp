@@ -10,12 +10,14 @@
 namespace tomato::spatial {
 
 void SortedCellList::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
-    if (!(radius > 0)) throw InputError("sorted cell list: radius must be > 0, got " + std::to_string(radius));
+    if (!(radius > 0))
+        throw InputError("sorted cell list: radius must be > 0, got " + std::to_string(radius));
     const Index n = Index(points.size());
     const Real inv = 1 / radius;
     const std::uint64_t m = nextPrime(2 * std::uint64_t(n) + 1);
     sorted_.resize(std::size_t(n));
-    for (Index i = 0; i < n; ++i) sorted_[i] = {std::uint32_t(hashVoxel(voxelOf(points[i], inv), m)), i};
+    for (Index i = 0; i < n; ++i)
+        sorted_[i] = {std::uint32_t(hashVoxel(voxelOf(points[i], inv), m)), i};
     std::sort(sorted_.begin(), sorted_.end());
     key_start_.assign(m + 1, 0);
     for (const auto& e : sorted_) ++key_start_[e.first + 1];

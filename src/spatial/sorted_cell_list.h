@@ -14,12 +14,12 @@
 namespace tomato::spatial {
 
 class SortedCellList : public NeighbourSearch {
-public:
+  public:
     void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
     const char* name() const override { return "cell_list"; }
     std::size_t memoryBytes() const;
 
-private:
+  private:
     std::vector<std::pair<std::uint32_t, Index>> sorted_;  // (key, caller index)
     std::vector<Index> key_start_;                         // m + 1
     std::vector<std::uint32_t> visit_stamp_;

@@ -8,7 +8,8 @@ Index SweptTriangles::add(const Vec3Array& x_start, const Vec3Array& x_end,
                           const std::vector<TriangleIndices>& triangles, Real epsilon) {
     if (x_start.size() != x_end.size())
         throw InputError("swept triangles: start and end positions differ in size (" +
-                         std::to_string(x_start.size()) + " vs " + std::to_string(x_end.size()) + ")");
+                         std::to_string(x_start.size()) + " vs " + std::to_string(x_end.size()) +
+                         ")");
     const Index first = count();
     const Index n = Index(x_start.size());
     // One exact allocation instead of doubling from empty: the copies of a growing vector
@@ -18,8 +19,8 @@ Index SweptTriangles::add(const Vec3Array& x_start, const Vec3Array& x_end,
         AABB box;
         for (Index v : t) {
             if (v < 0 || v >= n)
-                throw InputError("swept triangles: vertex index " + std::to_string(v) + " out of range [0, " +
-                                 std::to_string(n) + ")");
+                throw InputError("swept triangles: vertex index " + std::to_string(v) +
+                                 " out of range [0, " + std::to_string(n) + ")");
             box.expand(x_start[v]);
             box.expand(x_end[v]);
         }
@@ -29,9 +30,11 @@ Index SweptTriangles::add(const Vec3Array& x_start, const Vec3Array& x_end,
     return first;
 }
 
-Index SweptTriangles::addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles, Real epsilon) {
+Index SweptTriangles::addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles,
+                                Real epsilon) {
     if (count() != static_count_)
-        throw InputError("swept triangles: static triangles must be added before the step's moving ones");
+        throw InputError(
+            "swept triangles: static triangles must be added before the step's moving ones");
     const Index first = add(x, x, triangles, epsilon);
     static_count_ = count();
     ++version_;

@@ -32,7 +32,7 @@ struct CandidatePair {
 //    triangles move with it; self-contact of a triangle with its corner is meaningless).
 struct PathFilter {
     const std::vector<TriangleIndices>* own = nullptr;  // the vertices' mesh, or none
-    Index first_own = 0;                                 // global id of own->front()
+    Index first_own = 0;                                // global id of own->front()
 
     bool isOwn(Index point, Index triangle) const {
         if (own == nullptr) return false;
@@ -45,8 +45,8 @@ struct PathFilter {
 
 // Closed overlap of the path box [lo, hi] with a triangle's box, as three intervals.
 inline bool pathMeetsBox(const Vec3& lo, const Vec3& hi, const AABB& box) {
-    return lo.x() <= box.max.x() && box.min.x() <= hi.x() && lo.y() <= box.max.y() && box.min.y() <= hi.y() &&
-           lo.z() <= box.max.z() && box.min.z() <= hi.z();
+    return lo.x() <= box.max.x() && box.min.x() <= hi.x() && lo.y() <= box.max.y() &&
+           box.min.y() <= hi.y() && lo.z() <= box.max.z() && box.min.z() <= hi.z();
 }
 
 // Static obstacles (a real feature for unmoving boundaries; not in the thesis, which
@@ -54,12 +54,13 @@ inline bool pathMeetsBox(const Vec3& lo, const Vec3& hi, const AABB& box) {
 // ids, their boxes survive clear() (the per-step reset), and the hashes keep their cells
 // from step to step until the static set changes (version()) or their tables change.
 class SweptTriangles {
-public:
+  public:
     // The per-step reset: drops the moving triangles, keeps the static ones.
     void clear() { boxes_.resize(std::size_t(static_count_)); }
     // Appends one unmoving mesh (positions x) as static triangles, before any moving
     // triangle of the step (throws otherwise); returns the global id of its first triangle.
-    Index addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles, Real epsilon);
+    Index addStatic(const Vec3Array& x, const std::vector<TriangleIndices>& triangles,
+                    Real epsilon);
     // Removes every triangle, static ones included.
     void clearStatic() {
         boxes_.clear();
@@ -71,15 +72,15 @@ public:
     std::uint64_t version() const { return version_; }
     // Appends one mesh's triangles; returns the global id of its first triangle (ids of
     // several meshes follow one another). x_start/x_end: vertex positions at t and t + dt.
-    Index add(const Vec3Array& x_start, const Vec3Array& x_end, const std::vector<TriangleIndices>& triangles,
-              Real epsilon);
+    Index add(const Vec3Array& x_start, const Vec3Array& x_end,
+              const std::vector<TriangleIndices>& triangles, Real epsilon);
     // Appends one box directly (an element other than a triangle, or a precomputed box).
     Index addBox(const AABB& box);
     const std::vector<AABB>& boxes() const { return boxes_; }
     Index count() const { return Index(boxes_.size()); }
     std::size_t memoryBytes() const { return boxes_.capacity() * sizeof(AABB); }
 
-private:
+  private:
     std::vector<AABB> boxes_;
     Index static_count_ = 0;
     std::uint64_t version_ = 0;

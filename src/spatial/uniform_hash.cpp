@@ -18,7 +18,8 @@ std::size_t bytesOf(const std::vector<T>& v) {
 }  // namespace
 
 void UniformHash::build(const Vec3Array& points, Real radius, NeighbourLists& out) {
-    if (!(radius > 0)) throw InputError("uniform hash: radius must be > 0, got " + std::to_string(radius));
+    if (!(radius > 0))
+        throw InputError("uniform hash: radius must be > 0, got " + std::to_string(radius));
     const Index n = Index(points.size());
     const Real cell = cell_ > 0 ? cell_ : radius;
     const Real inv = 1 / cell;
@@ -91,7 +92,8 @@ void UniformHash::insertTriangles() {
     // Headroom so that a count varying from step to step stops reallocating after warm-up.
     if (triangle_nodes_.capacity() < triangle_nodes_.size() + triangle_nodes_.size() / 8)
         triangle_nodes_.reserve(2 * triangle_nodes_.size());
-    if (particle_nodes_.capacity() < std::size_t(particle_count_hint_) + std::size_t(particle_count_hint_) / 8)
+    if (particle_nodes_.capacity() <
+        std::size_t(particle_count_hint_) + std::size_t(particle_count_hint_) / 8)
         particle_nodes_.reserve(2 * std::size_t(particle_count_hint_));
     triangle_nodes_.clear();
     particle_nodes_.clear();
@@ -142,9 +144,10 @@ void UniformHash::insertRange(Index begin, Index end, bool is_static) {
     }
 }
 
-void UniformHash::collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert, const PathFilter& filter,
-                          std::vector<CandidatePair>& out) {
-    if (x_start.size() != x_end.size()) throw InputError("uniform hash: start and end positions differ in size");
+void UniformHash::collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert,
+                          const PathFilter& filter, std::vector<CandidatePair>& out) {
+    if (x_start.size() != x_end.size())
+        throw InputError("uniform hash: start and end positions differ in size");
     if (!inserted_) insertTriangles();
     const Index n = Index(x_start.size());
     const Real inv = 1 / cell_;
@@ -199,15 +202,15 @@ void UniformHash::collectVertexCandidates(const Vec3Array& x_start, const Vec3Ar
 }
 
 void UniformHash::collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
-                                          const std::vector<TriangleIndices>& mesh, Index first_triangle,
-                                          std::vector<CandidatePair>& out) {
+                                          const std::vector<TriangleIndices>& mesh,
+                                          Index first_triangle, std::vector<CandidatePair>& out) {
     collect(x_start, x_end, false, PathFilter{&mesh, first_triangle}, out);
 }
 
 std::size_t UniformHash::memoryBytes() const {
-    return bytesOf(keys_) + bytesOf(visit_stamp_) + bytesOf(bucket_start_) + bytesOf(bucket_items_) +
-           triangles_.memoryBytes() + bytesOf(cells_) + bytesOf(seen_by_) + bytesOf(triangle_nodes_) +
-           bytesOf(static_nodes_) + bytesOf(particle_nodes_);
+    return bytesOf(keys_) + bytesOf(visit_stamp_) + bytesOf(bucket_start_) +
+           bytesOf(bucket_items_) + triangles_.memoryBytes() + bytesOf(cells_) + bytesOf(seen_by_) +
+           bytesOf(triangle_nodes_) + bytesOf(static_nodes_) + bytesOf(particle_nodes_);
 }
 
 }  // namespace tomato::spatial

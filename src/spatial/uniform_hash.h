@@ -18,9 +18,10 @@
 namespace tomato::spatial {
 
 class UniformHash : public NeighbourSearch {
-public:
+  public:
     // cell_size 0: neighbour lists use cells of the search radius (Teschner's choice).
-    explicit UniformHash(Real cell_size = 0, Real epsilon = 1e-6) : cell_(cell_size), epsilon_(epsilon) {}
+    explicit UniformHash(Real cell_size = 0, Real epsilon = 1e-6)
+        : cell_(cell_size), epsilon_(epsilon) {}
 
     void build(const Vec3Array& points, Real radius, NeighbourLists& out) override;
     const char* name() const override { return "uniform"; }
@@ -34,8 +35,10 @@ public:
     }
     void clearStaticTriangles() { triangles_.clearStatic(); }
     void insertTriangles();
-    void collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
-    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end, std::vector<CandidatePair>& out);
+    void collectParticleCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                   std::vector<CandidatePair>& out);
+    void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
+                                 std::vector<CandidatePair>& out);
     // As HierarchicalHash's: a vertex is never paired with a triangle of `mesh` it belongs to.
     void collectVertexCandidates(const Vec3Array& x_start, const Vec3Array& x_end,
                                  const std::vector<TriangleIndices>& mesh, Index first_triangle,
@@ -44,7 +47,7 @@ public:
     Real cellSize() const { return cell_; }
     std::size_t memoryBytes() const;
 
-private:
+  private:
     struct Node {
         Index item, next;
     };
@@ -56,8 +59,8 @@ private:
         Index triangle_head = -1, particle_head = -1, static_head = -1;
     };
     void insertRange(Index begin, Index end, bool is_static);
-    void collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert, const PathFilter& filter,
-                 std::vector<CandidatePair>& out);
+    void collect(const Vec3Array& x_start, const Vec3Array& x_end, bool insert,
+                 const PathFilter& filter, std::vector<CandidatePair>& out);
 
     Real cell_, epsilon_;
     // neighbour lists
