@@ -15,6 +15,7 @@ add_executable(fuzz_scene_parser
   ${PROJECT_SOURCE_DIR}/src/scene/scene_keywords.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene_desc.cpp
   ${PROJECT_SOURCE_DIR}/src/cloth/cloth_settings.cpp
+  ${PROJECT_SOURCE_DIR}/src/fluid/fluid_settings.cpp
   ${PROJECT_SOURCE_DIR}/src/core/error.cpp
   ${TOMATO_GRAMMAR_SOURCES})
 add_dependencies(fuzz_scene_parser tomato_grammar_sources)
