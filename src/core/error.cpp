@@ -29,4 +29,11 @@ InputError::InputError(const std::string& message)
     : std::runtime_error("error: " + message),
       diagnostics_{Diagnostic{SourceLocation{}, message}} {}
 
+InputError InputError::locatedAt(const SourceLocation& at, const std::string& prefix) const {
+    std::vector<Diagnostic> ds;
+    for (const Diagnostic& d : diagnostics_)
+        ds.push_back(d.where.line > 0 ? d : Diagnostic{at, prefix + d.message});
+    return InputError(std::move(ds));
+}
+
 }  // namespace tomato

@@ -30,6 +30,10 @@ class InputError : public std::runtime_error {
     explicit InputError(std::vector<Diagnostic> diagnostics);
     explicit InputError(const std::string& message);  // no location (e.g. a CLI value)
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+    // The same error with each diagnostic that has no location put at `at`, its message
+    // prefixed (what it is about: `cloth "hanky": `); located ones stay as they are. For
+    // errors of modules that know nothing of the scene file.
+    InputError locatedAt(const SourceLocation& at, const std::string& prefix) const;
 
   private:
     std::vector<Diagnostic> diagnostics_;

@@ -6,23 +6,10 @@
 #include "core/error.h"
 
 namespace tomato::fluid {
-namespace {
-const char* kindName(EmitterKind k) {
-    switch (k) {
-        case EmitterKind::Block:
-            return "block";
-        case EmitterKind::Sphere:
-            return "sphere";
-        case EmitterKind::Nozzle:
-            return "nozzle";
-    }
-    return "?";
-}
-}  // namespace
 
 Emitter::Emitter(const EmitterSettings& s, const std::string& fluid_name, int index) : s_(s) {
     label_ = "fluid '" + fluid_name + "': emitter " + std::to_string(index + 1) + " (" +
-             kindName(s.kind) + ")";
+             emitterName(s.kind) + ")";
     const Real sp = s.spacing;
     if (!(sp > 0) || !std::isfinite(sp))
         throw InputError(label_ + ": spacing must be > 0, got " + std::to_string(sp));

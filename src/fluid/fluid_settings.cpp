@@ -24,6 +24,18 @@ const char* solverName(SolverKind kind) {
     return "?";
 }
 
+const char* emitterName(EmitterKind kind) {
+    switch (kind) {
+        case EmitterKind::Block:
+            return "block";
+        case EmitterKind::Sphere:
+            return "sphere";
+        case EmitterKind::Nozzle:
+            return "nozzle";
+    }
+    return "?";
+}
+
 bool solverByName(const std::string& name, SolverKind& kind) {
     for (SolverKind k : kSolvers)
         if (name == solverName(k)) {

@@ -64,6 +64,8 @@ struct FluidSettings {
 
 enum class EmitterKind { Block, Sphere, Nozzle };
 
+const char* emitterName(EmitterKind kind);  // "block", "sphere", "nozzle": the scene keyword
+
 struct EmitterSettings {
     EmitterKind kind = EmitterKind::Block;
     Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // block: particles fill [min, max]

@@ -16,20 +16,6 @@ std::string subject(const ClothDesc& desc) {
     return s;
 }
 
-// Errors from the cloth and mesh modules know nothing of the scene: put each unlocated
-// diagnostic at `at`, prefixed with what it is about. Located ones are kept as they are.
-[[noreturn]] void rethrowLocated(const InputError& e, const SourceLocation& at,
-                                 const std::string& prefix) {
-    std::vector<Diagnostic> ds;
-    for (const auto& d : e.diagnostics()) {
-        if (d.where.line > 0)
-            ds.push_back(d);
-        else
-            ds.push_back({at, prefix + ": " + d.message});
-    }
-    throw InputError(ds);
-}
-
 }  // namespace
 
 cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
@@ -38,7 +24,7 @@ cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
             return cloth::makeGrid(desc.grid_nx, desc.grid_ny, desc.size_x, desc.size_y,
                                    desc.center);
         } catch (const InputError& e) {
-            rethrowLocated(e, desc.where.at("grid"), subject(desc));
+            throw e.locatedAt(desc.where.at("grid"), subject(desc) + ": ");
         }
     }
     const std::string path = resolveScenePath(scene, desc.mesh);
@@ -47,7 +33,7 @@ cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
     try {
         mesh = importMesh(path);  // its messages name the file
     } catch (const InputError& e) {
-        rethrowLocated(e, at, "cloth " + quoted(desc.name));
+        throw e.locatedAt(at, "cloth " + quoted(desc.name) + ": ");
     }
     cloth::ClothMesh out;
     out.rest.reserve(mesh.vertices.size());
@@ -58,7 +44,7 @@ cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
     try {
         cloth::validate(out);
     } catch (const InputError& e) {
-        rethrowLocated(e, at, "cloth " + quoted(desc.name) + ", mesh file " + quoted(path));
+        throw e.locatedAt(at, "cloth " + quoted(desc.name) + ", mesh file " + quoted(path) + ": ");
     }
     return out;
 }
@@ -97,7 +83,7 @@ cloth::Cloth buildCloth(const ClothDesc& desc, cloth::ClothMesh mesh) {
     try {
         return cloth::Cloth(std::move(mesh), desc.material, std::move(pins), desc.integrator);
     } catch (const InputError& e) {
-        rethrowLocated(e, desc.where.loc, subject(desc));
+        throw e.locatedAt(desc.where.loc, subject(desc) + ": ");
     }
 }
 

@@ -2,17 +2,6 @@
 
 namespace tomato {
 
-namespace {
-
-std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at,
-                               const std::string& prefix) {
-    std::vector<Diagnostic> ds;
-    for (const auto& d : e.diagnostics()) ds.push_back({at, prefix + d.message});
-    return ds;
-}
-
-}  // namespace
-
 fluid::FluidSettings fluidSettings(const FluidDesc& d) {
     fluid::FluidSettings s = d.settings;
     s.name = d.name;
@@ -65,10 +54,7 @@ std::unique_ptr<fluid::Fluid> buildFluid(const FluidDesc& desc,
     } catch (const InputError& e) {
         // Errors from the fluid module name the fluid but carry no location: put them at
         // the fluid's name in the scene file.
-        bool located = false;
-        for (const auto& d : e.diagnostics()) located = located || d.where.line > 0;
-        if (located) throw;
-        throw InputError(locate(e, desc.where.loc, ""));
+        throw e.locatedAt(desc.where.loc, "");
     }
 }
 

@@ -10,13 +10,6 @@ namespace tomato {
 
 namespace {
 
-std::vector<Diagnostic> locate(const InputError& e, const SourceLocation& at,
-                               const std::string& prefix) {
-    std::vector<Diagnostic> ds;
-    for (const auto& d : e.diagnostics()) ds.push_back({at, prefix + d.message});
-    return ds;
-}
-
 // The 12 outward-facing triangles of an axis-aligned box.
 void boxTriangles(const Vec3& lo, const Vec3& hi, Vec3Array& v,
                   std::vector<std::array<Index, 3>>& t) {
@@ -86,8 +79,7 @@ std::vector<Obstacle> buildObstacles(const SceneDesc& scene) {
                 try {
                     m = importMesh(resolveScenePath(scene, d.mesh));
                 } catch (const InputError& e) {
-                    throw InputError(
-                        locate(e, d.where.at("mesh"), "obstacle \"" + d.name + "\": "));
+                    throw e.locatedAt(d.where.at("mesh"), "obstacle \"" + d.name + "\": ");
                 }
                 for (const Vec3& p : m.vertices) o.vertices.push_back(d.scale * p + d.translate);
                 for (const auto& t : m.triangles)

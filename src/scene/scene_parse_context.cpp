@@ -152,17 +152,6 @@ const char* shapeWord(ObstacleShape s) {
     }
     return "";
 }
-const char* emitterWord(EmitterKind k) {
-    switch (k) {
-        case EmitterKind::Block:
-            return "block";
-        case EmitterKind::Sphere:
-            return "sphere";
-        case EmitterKind::Nozzle:
-            return "nozzle";
-    }
-    return "";
-}
 }  // namespace
 
 void SceneParseContext::endBlock() {
@@ -217,8 +206,8 @@ void SceneParseContext::endBlock() {
                 if (kind == EmitterKind::Nozzle) required = {"at", "radius", "speed", "to"};
                 for (const char* kw : required)
                     if (!has(e.where, kw))
-                        error_at(e.where.loc,
-                                 std::string(emitterWord(kind)) + " emitter needs '" + kw + "'");
+                        error_at(e.where.loc, std::string(fluid::emitterName(kind)) +
+                                                  " emitter needs '" + kw + "'");
             }
             break;
         }
