@@ -142,3 +142,27 @@ TEST(Study, StiffSheetSlopesAreTheMethodsOrders) {
     }
     EXPECT_EQ(checked, 6);  // forward, symplectic, Verlet, RK4, backward Euler, BDF2
 }
+
+// The same on the default handkerchief (projected damping, compressed springs while it
+// swings): BDF2 stays second order only because its linearised solve takes the exact
+// position Jacobian on the right-hand side; forward Euler's runs near its limit, where
+// its error grows exponentially with dt, are left out of the fit rather than steepening it.
+TEST(Study, HandkerchiefSlopesAreTheMethodsOrders) {
+    const SceneDesc scene =
+        parseSceneFile(std::string(TOMATO_SOURCE_DIR) + "/scenes/handkerchief.tomato");
+    app::StudyOptions opt;
+    opt.duration = 0.03;
+    opt.jobs = 2;
+    const app::StudyResult r = app::studyCloth(scene, scene.cloths[0], opt);
+    int checked = 0;
+    for (const app::StudyCurve& c : r.curves) {
+        const std::string name =
+            std::string(cloth::toString(c.kind)) + (c.lambda != 0 ? " filtered" : "");
+        EXPECT_TRUE(c.monotone) << name << ": " << c.reason;
+        if (c.lambda != 0) continue;
+        ASSERT_GE(c.fitted_points, 2) << name;
+        EXPECT_NEAR(c.slope, c.expected_order, 0.2) << name << ": " << c.reason;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 6);
+}

@@ -66,15 +66,18 @@ void describeCurve(StudyCurve& c, const std::vector<const StudyRun*>& runs, Real
     }
     // A run past the method's stability limit can still finish within the study's
     // duration, with an error that jumps by far more than the order predicts (Verlet on
-    // the stiff sheet: x15000 over one doubling, where 4 is second order). Such runs are
-    // not in the asymptotic range: the fit stops before the first of them, and the reason
-    // says so, since they would otherwise steepen the slope.
+    // the stiff sheet: x15000 over one doubling, where 4 is second order; forward Euler on
+    // the handkerchief: x7.9 where 2 is first order, its growth exp(c w^2 h t) taking
+    // over). Such runs are not in the asymptotic range: the fit stops before the first
+    // of them, and the reason says so, since they would otherwise steepen the slope. Four
+    // times the order's ratio is two more bits lost in one doubling than the order
+    // explains (the asymptotic doublings of the sample scenes stay within 1.1 times it).
     int diverging = 0;
     Real diverging_from = 0;
     for (std::size_t i = 1; i < fit.size(); ++i) {
         const Real ratio = fit[i]->error / fit[i - 1]->error;
         const Real expected = std::pow(fit[i]->dt / fit[i - 1]->dt, Real(c.expected_order));
-        if (ratio > 16 * expected) {
+        if (ratio > 4 * expected) {
             diverging = int(fit.size() - i);
             diverging_from = fit[i]->dt;
             fit.resize(i);

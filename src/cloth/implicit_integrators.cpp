@@ -25,7 +25,11 @@ class ImplicitIntegrator final : public Integrator {
         const bool bdf2 = kind_ == IntegratorKind::BDF2 && s.has_history && h == last_dt_;
         const Real hh = bdf2 ? 2 * h / 3 : h;
         f.computeForces(s.x, s.v, f0_);
-        assembly_.fill(s.x, s.v, 1, -hh, -hh * hh, JacobianMode::Definite, true);
+        // BDF2 takes the exact position Jacobian on the right-hand side (second order);
+        // backward Euler, first order anyway, keeps the definite one there too, which
+        // keeps its step unconditionally stable on compressed cloth.
+        assembly_.fill(s.x, s.v, 1, -hh, -hh * hh, JacobianMode::Definite, true,
+                       kind_ == IntegratorKind::BDF2);
         // w = the velocity-like vector multiplied by df/dx on the right-hand side.
         if (bdf2) {
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)

@@ -66,7 +66,7 @@ void JacobianAssembly::addBlock(int base, int stride, const Mat3& m) {
 }
 
 void JacobianAssembly::fill(const Vec3Array& x, const Vec3Array& v, Real a, Real b, Real c,
-                            JacobianMode mode, bool eliminate_pinned) {
+                            JacobianMode mode, bool eliminate_pinned, bool exact_product) {
     const auto& springs = forces_.springs();
     const Material& mat = forces_.material();
     const DampingModel dm = mat.damping_model;
@@ -84,6 +84,10 @@ void JacobianAssembly::fill(const Vec3Array& x, const Vec3Array& v, Real a, Real
             Mat3 K = springJacobian(xi, xj, sp.stiffness, sp.rest, definite);
             if (!definite) K += dampingPositionJacobian(dm, mat.damping, xi, xj, v[sp.i], v[sp.j]);
             position_block_[s] = K;
+            if (definite && exact_product)
+                position_block_[s] =
+                    springJacobian(xi, xj, sp.stiffness, sp.rest, false) +
+                    dampingPositionJacobian(dm, mat.damping, xi, xj, v[sp.i], v[sp.j]);
             Mat3 B = c * K;
             if (b != 0) B += b * dampingVelocityJacobian(dm, mat.damping, xi, xj);
             spring_block_[s] = B;

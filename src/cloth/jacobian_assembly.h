@@ -30,11 +30,16 @@ enum class JacobianMode {
 class JacobianAssembly {
   public:
     explicit JacobianAssembly(const ForceModel& forces);
+    // exact_product: applyPositionJacobian() uses the Exact derivatives even when the
+    // matrix is Definite. A one-solve (linearised) step then errs only through the
+    // matrix, by O(h^2 dv) = O(h^3) per step, instead of O(h^2) through the right-hand
+    // side, which is what keeps BDF2 second order on compressed, damped cloth.
     void fill(const Vec3Array& x, const Vec3Array& v, Real a, Real b, Real c, JacobianMode mode,
-              bool eliminate_pinned);
+              bool eliminate_pinned, bool exact_product = false);
     const SparseMatrix& matrix() const { return matrix_; }
-    // out = (df/dx) w with the position Jacobian of the last fill() (same mode), computed
-    // spring by spring without a second matrix; pinned rows are not treated specially.
+    // out = (df/dx) w with the position Jacobian of the last fill() (its mode, or Exact
+    // with exact_product), computed spring by spring without a second matrix; pinned rows
+    // are not treated specially.
     void applyPositionJacobian(const Vec3Array& w, Vec3Array& out) const;
 
   private:
