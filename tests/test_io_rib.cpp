@@ -126,6 +126,13 @@ std::string replaced(const std::string& from, const std::string& to) {
     return s;
 }
 
+// st per polygon corner (6 corners of two triangles) instead of per vertex.
+TEST(RibChecker, AcceptsFacevaryingSt) {
+    const rib::Report r = rib::check(replaced(
+        "\"st\" [0 0 1 0 1 1 0 1]", "\"facevarying float[2] st\" [0 0 1 0 1 1 0 0 1 1 0 1]"));
+    EXPECT_TRUE(r.ok()) << r.str();
+}
+
 TEST(RibChecker, RejectsEachKindOfBrokenFile) {
     struct Case {
         const char* rule;
@@ -165,6 +172,9 @@ TEST(RibChecker, RejectsEachKindOfBrokenFile) {
          "\"N\" needs 12 values"},
         {"st: two floats per vertex", replaced("\"st\" [0 0 1 0 1 1 0 1]", "\"st\" [0 0 1 0 1 1]"),
          "\"st\" needs 8 values"},
+        {"facevarying st: two floats per polygon corner",
+         replaced("\"st\" [0 0 1 0 1 1 0 1]", "\"facevarying float[2] st\" [0 0 1 0 1 1 0 1]"),
+         "\"st\" needs 12 values (facevarying float[2])"},
         {"nverts against vertices", replaced("PointsPolygons [3 3]", "PointsPolygons [3 4]"),
          "nverts add up to 7 but vertices has 6"},
         {"polygons of 3 vertices or more",
@@ -292,6 +302,44 @@ TEST(RibWriter, ANanIsNeverWritten) {
     EXPECT_THROW(io::writeRibFile((dir / "frame_0001.rib").string(), w, 1, s), std::runtime_error);
     EXPECT_TRUE(fs::is_empty(dir));  // nor any temporary
     fs::remove_all(dir);
+}
+
+// An imported mesh's own UVs reach the RIB as "facevarying" st, one pair per triangle
+// corner in the order of the vertex indices, s = u and t = 1 - v (RenderMan's t = 0 is
+// the texture's top row, OBJ's v = 0 its bottom row); the seam's two UVs at one vertex
+// survive. A mesh without UVs keeps per-vertex planar st.
+TEST(RibWriter, AnImportedMeshWritesItsUvsAsFacevaryingSt) {
+    const std::string quad = source("tests/data/meshes/uv_seam_quad.obj");
+    World w(parseSceneString("scene \"uv\" {\n  cloth \"c\" { mesh \"" + quad +
+                             "\" }\n  obstacle \"o\" { mesh \"" + quad +
+                             "\" translate 0 0 -1 }\n}\n"));
+    const std::string text = rib(w, 1, settingsFor(w, 64, 48, "x.png"));
+    const rib::Report r = rib::check(text);
+    EXPECT_TRUE(r.ok()) << r.str();
+    // The corners' (u, v) by the file: u = x on the left column, 1.5 - x on the right.
+    std::vector<Real> want;
+    const auto& x = w.cloths()[0].cloth().positions();
+    for (const auto& t : w.cloths()[0].cloth().triangles()) {
+        const Real cx = (x[t[0]].x() + x[t[1]].x() + x[t[2]].x()) / 3;
+        for (Index i : t) {
+            want.push_back(cx < 0.5 ? x[i].x() : 1.5 - x[i].x());
+            want.push_back(1 - x[i].y());
+        }
+    }
+    const std::string key = "\"facevarying float[2] st\" [";
+    std::size_t at = text.find(key);
+    for (const char* object : {"cloth", "obstacle"}) {
+        SCOPED_TRACE(object);
+        ASSERT_NE(at, std::string::npos) << text;
+        const std::size_t from = at + key.size();
+        std::istringstream values(text.substr(from, text.find(']', from) - from));
+        std::vector<Real> got;
+        for (Real v; values >> v;) got.push_back(v);
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], 1e-6) << k;
+        at = text.find(key, from);
+    }
+    EXPECT_EQ(at, std::string::npos) << "more facevarying st than the two meshes";
 }
 
 // ---- rendering with Pixie ---------------------------------------------------------------

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 #include "render/renderer.h"
 #include "scene/scene_parser.h"
@@ -320,4 +321,76 @@ TEST(RenderFrames, ATextureIsDrawnOnTheCloth) {
     const SceneDesc bad = sceneWith("texture \"" + dir + "/tomato_not_a.png\"");
     Renderer r2;
     EXPECT_THROW(r2.loadTextures(bad), InputError);
+}
+
+// An imported mesh shows its texture where its own UVs put it. The square of
+// tests/data/meshes/uv_seam_quad.obj maps a four-colour image upright (red top left,
+// green top right, blue bottom left, yellow bottom right; the right column mirrored
+// across a UV seam keeps its quadrants); the same square without UVs gets the planar
+// mapping, which puts the image's top row at y = 0: the picture upside down.
+TEST(RenderFrames, AnImportedMeshIsTexturedByItsOwnUvs) {
+    const std::string dir = ::testing::TempDir();
+    Image quadrants;
+    quadrants.width = quadrants.height = 16;
+    quadrants.rgb.resize(16 * 16 * 3);
+    const std::uint8_t colours[4][3] = {
+        {230, 30, 30}, {30, 200, 40}, {30, 40, 230}, {230, 210, 30}};
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x)
+            for (int k = 0; k < 3; ++k)
+                quadrants.rgb[3 * (y * 16 + x) + k] = colours[(y >= 8) * 2 + (x >= 8)][k];
+    const std::string tex = dir + "/tomato_quadrants.png";
+    {
+        const auto png = encodePng(quadrants);
+        std::ofstream(tex, std::ios::binary)
+            .write(reinterpret_cast<const char*>(png.data()),
+                   static_cast<std::streamsize>(png.size()));
+    }
+    const std::string with_uvs = kRoot + "/tests/data/meshes/uv_seam_quad.obj";
+    const std::string without_uvs = dir + "/tomato_quad_no_uvs.obj";
+    {
+        std::ifstream in(with_uvs);
+        std::ofstream out(without_uvs);
+        for (std::string line; std::getline(in, line);) {
+            if (line.rfind("vt", 0) == 0) continue;
+            std::istringstream words(line);  // "f 1/1 2/2 5/4" -> "f 1 2 5"
+            for (std::string w; words >> w;) out << w.substr(0, w.find('/')) << ' ';
+            out << "\n";
+        }
+    }
+    enum class Quadrant { Red, Green, Blue, Yellow, Other };
+    auto quadrant = [](const std::uint8_t* p) {
+        const int r = p[0], g = p[1], b = p[2];
+        if (r > g + 60 && r > b + 60) return Quadrant::Red;
+        if (g > r + 60 && g > b + 60) return Quadrant::Green;
+        if (b > r + 60 && b > g + 60) return Quadrant::Blue;
+        if (r > b + 60 && g > b + 60) return Quadrant::Yellow;
+        return Quadrant::Other;
+    };
+    // What the picture shows at the centres of the square's four quarters, as
+    // top left, top right, bottom left, bottom right.
+    auto look = [&](const std::string& object, const std::string& mesh, const std::string& name) {
+        const std::string text =
+            "scene \"t\" { camera { eye 0.5 0.5 2 target 0.5 0.5 0 fov 40 }\n  " + object +
+            " \"q\" { mesh \"" + mesh + "\" texture \"" + tex + "\" }\n}\n";
+        World w(parseSceneString(text));
+        Renderer r;
+        const Image img = r.render(w, small());
+        keep(img, name);
+        std::vector<Quadrant> seen;
+        for (const Vec3& p :
+             {Vec3(0.25, 0.75, 0), Vec3(0.75, 0.75, 0), Vec3(0.25, 0.25, 0), Vec3(0.75, 0.25, 0)}) {
+            double px = 0, py = 0;
+            EXPECT_TRUE(r.lastView().project(p, kW, kH, px, py));
+            seen.push_back(quadrant(img.pixel(int(px), int(py))));
+        }
+        return seen;
+    };
+    using Q = Quadrant;
+    const std::vector<Q> upright = {Q::Red, Q::Green, Q::Blue, Q::Yellow};
+    const std::vector<Q> flipped = {Q::Blue, Q::Yellow, Q::Red, Q::Green};
+    EXPECT_EQ(look("obstacle", with_uvs, "mesh_uvs_obstacle"), upright);
+    EXPECT_EQ(look("cloth", with_uvs, "mesh_uvs_cloth"), upright);
+    EXPECT_EQ(look("obstacle", without_uvs, "mesh_planar_obstacle"), flipped);
+    EXPECT_EQ(look("cloth", without_uvs, "mesh_planar_cloth"), flipped);
 }

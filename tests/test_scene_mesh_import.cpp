@@ -2,10 +2,13 @@
 // of bad file gives an InputError naming the file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <set>
 
 #include "core/error.h"
 #include "scene/mesh_import.h"
@@ -104,6 +107,56 @@ TEST_F(MeshImport, ReadsSampleDisc) {
     EXPECT_EQ(m.vertices.size(), 193u);
     // 24 fan triangles + 7 rings of 24 quads, each split in two.
     EXPECT_EQ(m.triangles.size(), 24u + 7u * 24u * 2u);
+}
+
+// The file's texture coordinates come with the triangle corners, and the seam (two UVs
+// at one position) does not split the vertex: the square stays one connected surface.
+TEST_F(MeshImport, ReadsUvsPerCornerAndWeldsAcrossASeam) {
+    const auto m =
+        importMesh(std::string(TOMATO_SOURCE_DIR) + "/tests/data/meshes/uv_seam_quad.obj");
+    EXPECT_EQ(m.vertices.size(), 6u);
+    ASSERT_EQ(m.triangles.size(), 4u);
+    ASSERT_TRUE(m.hasUvs());
+    ASSERT_EQ(m.corner_uvs.size(), m.triangles.size());
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const auto& tri = m.triangles[t];
+        const Real cx =
+            (m.vertices[tri[0]].x() + m.vertices[tri[1]].x() + m.vertices[tri[2]].x()) / 3;
+        for (int k = 0; k < 3; ++k) {
+            const Vec3& p = m.vertices[tri[k]];
+            // The file: u = x on the left column, u = 1.5 - x (mirrored) on the right; v = y.
+            EXPECT_NEAR(m.corner_uvs[t][k][0], cx < 0.5 ? p.x() : 1.5 - p.x(), 1e-6)
+                << "triangle " << t << " corner " << k;
+            EXPECT_NEAR(m.corner_uvs[t][k][1], p.y(), 1e-6) << "triangle " << t << " corner " << k;
+        }
+    }
+    // The middle vertices are shared by both columns.
+    std::set<Index> left, right;
+    for (const auto& tri : m.triangles) {
+        const Real cx =
+            (m.vertices[tri[0]].x() + m.vertices[tri[1]].x() + m.vertices[tri[2]].x()) / 3;
+        (cx < 0.5 ? left : right).insert(tri.begin(), tri.end());
+    }
+    std::vector<Index> shared;
+    std::set_intersection(left.begin(), left.end(), right.begin(), right.end(),
+                          std::back_inserter(shared));
+    EXPECT_EQ(shared.size(), 2u);
+}
+
+// A file without texture coordinates says so (the renderer then maps it itself).
+TEST_F(MeshImport, AMeshWithoutUvsHasNone) {
+    const auto m = importMesh(write("square.obj", kSquareObj));
+    EXPECT_FALSE(m.hasUvs());
+    EXPECT_TRUE(m.corner_uvs.empty());
+}
+
+// Split normals (a crease) do not split the vertex either.
+TEST_F(MeshImport, WeldsVerticesWhoseNormalsDiffer) {
+    const auto m = importMesh(write("crease.obj",
+                                    "v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 1 1\nvn 0 1 0\nvn 1 0 1\n"
+                                    "f 1//1 2//1 3//1\nf 1//2 3//2 4//2\n"));
+    EXPECT_EQ(m.vertices.size(), 4u);
+    EXPECT_EQ(m.triangles.size(), 2u);
 }
 
 namespace {

@@ -17,6 +17,11 @@ struct ClothMesh {
     int grid_nx = 0;
     int grid_ny = 0;
     bool isGrid() const { return grid_nx > 0 && grid_ny > 0; }
+    // Texture coordinates (u, v) of each triangle's corners, from an imported file that
+    // has them (scene/mesh_import.h); empty for a grid and for a file without UVs. Only
+    // drawing uses them: the physics sees one vertex per position.
+    std::vector<std::array<std::array<Real, 2>, 3>> corner_uvs;
+    bool hasUvs() const { return !corner_uvs.empty(); }
 };
 
 // Horizontal sheet in the XZ plane centred at `center`, nx*ny vertices, x along i, z along

@@ -100,10 +100,12 @@ void beginObject(std::ostream& out, const std::string& kind, const std::string& 
     out << "  Sides 2\n";
 }
 
-// PointsPolygons of n-gons sharing one vertex list; `st` may be empty.
+// PointsPolygons of n-gons sharing one vertex list; `st` may be empty, holds one pair
+// per vertex, or one per polygon corner (in the order of `indices`: "facevarying", for
+// an imported mesh whose UV seams give one vertex two texture coordinates).
 void pointsPolygons(std::ostream& out, int sides, const std::vector<Index>& indices,
                     const Vec3Array& x, const Vec3Array& n,
-                    const std::vector<std::array<Real, 2>>& st) {
+                    const std::vector<std::array<Real, 2>>& st, bool st_per_corner = false) {
     const std::size_t loops = indices.size() / sides;
     out << "  PointsPolygons [";
     for (std::size_t i = 0; i < loops; ++i) out << (i ? " " : "") << sides;
@@ -121,7 +123,7 @@ void pointsPolygons(std::ostream& out, int sides, const std::vector<Index>& indi
     }
     out << "]";
     if (!st.empty()) {
-        out << "\n    \"st\" [";
+        out << (st_per_corner ? "\n    \"facevarying float[2] st\" [" : "\n    \"st\" [");
         for (std::size_t i = 0; i < st.size(); ++i) {
             if (i) out << ' ';
             put(out, st[i][0]);
@@ -138,6 +140,16 @@ std::vector<Index> flatten(const Triangles& t) {
     v.reserve(3 * t.size());
     for (const auto& tri : t) v.insert(v.end(), tri.begin(), tri.end());
     return v;
+}
+
+// An imported mesh's UVs per triangle corner as RenderMan st: s = u, and t = 1 - v,
+// since t = 0 is the top row of a RenderMan texture and v = 0 the bottom row of an OBJ's.
+std::vector<std::array<Real, 2>> cornerSt(const std::vector<CornerUvs>& uvs) {
+    std::vector<std::array<Real, 2>> st;
+    st.reserve(3 * uvs.size());
+    for (const CornerUvs& t : uvs)
+        for (const auto& uv : t) st.push_back({uv[0], 1 - uv[1]});
+    return st;
 }
 
 // Planar texture coordinates over the two longest sides of the bounds of `x`, for
@@ -172,11 +184,14 @@ void writeCloth(std::ostream& out, const ClothObject& c, std::size_t i, const ch
             for (int k = 0; k < mesh.grid_nx; ++k)
                 st[k + mesh.grid_nx * j] = {Real(k) / (mesh.grid_nx - 1),
                                             Real(j) / (mesh.grid_ny - 1)};
-    } else {
+    } else if (!mesh.hasUvs()) {
         st = planarSt(mesh.rest);
+    } else {
+        st = cornerSt(mesh.corner_uvs);
     }
     beginObject(out, "cloth", c.name(), clothMaterial(i), photon);
-    pointsPolygons(out, 3, flatten(cl.triangles()), x, vertexNormals(x, cl.triangles()), st);
+    pointsPolygons(out, 3, flatten(cl.triangles()), x, vertexNormals(x, cl.triangles()), st,
+                   mesh.hasUvs());
     out << "AttributeEnd\n";
 }
 
@@ -249,7 +264,8 @@ void writeObstacle(std::ostream& out, const Obstacle& o, std::size_t i, const Ve
         }
         case ObstacleShape::Mesh:
             pointsPolygons(out, 3, flatten(o.triangles), o.vertices,
-                           vertexNormals(o.vertices, o.triangles), planarSt(o.vertices));
+                           vertexNormals(o.vertices, o.triangles),
+                           o.hasUvs() ? cornerSt(o.corner_uvs) : planarSt(o.vertices), o.hasUvs());
             break;
     }
     out << "AttributeEnd\n";

@@ -5,7 +5,8 @@
 // Display, Format and perspective Projection, the camera transform, the scene's lights
 // (or one key light when it has none) plus an ambient light, and one attribute block per object
 // with its own plastic material: cloths and bounded obstacles as PointsPolygons with per-vertex
-// "P", "N" and "st", planes as a large finite quad, fluids as Points with a "constantwidth" of one
+// "P", "N" and "st" (an imported mesh with UVs: "facevarying" st, one pair per triangle corner,
+// t = 1 - v), planes as a large finite quad, fluids as Points with a "constantwidth" of one
 // particle spacing. Nothing here touches OpenGL; docs/rendering.md "RIB" says how to
 // render the files.
 #include <array>

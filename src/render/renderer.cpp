@@ -123,6 +123,13 @@ Eigen::Vector2f planarUv(const Vec3& p, const Vec3& n) {
     return Eigen::Vector2f(float(p.x()), float(p.y()));
 }
 
+// A file's (u, v) as texture coordinates here. Textures are uploaded top row first
+// (Impl::texture), so t = 0 is the image's top row, as in RenderMan's st and the RIB
+// files (io/rib_writer.h); a mesh file's v = 0 is the image's bottom row (OBJ, PLY).
+Eigen::Vector2f fileUv(const std::array<Real, 2>& uv) {
+    return Eigen::Vector2f(float(uv[0]), float(1 - uv[1]));
+}
+
 // Per-vertex normals: the area-weighted sum of the adjacent faces' normals (the cross
 // product's length is twice the area).
 void vertexNormals(const Vec3Array& x, const std::vector<std::array<Index, 3>>& tris,
@@ -420,7 +427,8 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         }
         vertexNormals(o.vertices, o.triangles, m.normals);
         const Vec3 box_center = 0.5 * (o.min + o.max);
-        for (const auto& t : o.triangles) {
+        for (std::size_t ti = 0; ti < o.triangles.size(); ++ti) {
+            const auto& t = o.triangles[ti];
             const Vec3 fc = (o.vertices[t[0]] + o.vertices[t[1]] + o.vertices[t[2]]) / 3.0;
             // A tank (`box ... inside`) holds what the picture is about: its walls that
             // face the camera are left out, so one looks into it (cutaway).
@@ -430,9 +438,12 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Vec3 fn = (o.vertices[t[1]] - o.vertices[t[0]])
                                 .cross(o.vertices[t[2]] - o.vertices[t[0]])
                                 .normalized();
-            for (Index i : t)
+            for (int k = 0; k < 3; ++k) {
+                const Index i = t[k];
                 tris.add(toF(o.vertices[i]), o.shape == ObstacleShape::Box ? toF(fn) : m.normals[i],
-                         tint, planarUv(o.vertices[i], fn));
+                         tint,
+                         o.hasUvs() ? fileUv(o.corner_uvs[ti][k]) : planarUv(o.vertices[i], fn));
+            }
         }
     }
     float max_cloth_speed = 0;
@@ -453,19 +464,23 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         const auto& u = c.cloth().velocities();
         const auto& mesh = c.cloth().mesh();
         vertexNormals(x, c.cloth().triangles(), m.normals);
-        for (const auto& t : c.cloth().triangles()) {
+        for (std::size_t ti = 0; ti < c.cloth().triangles().size(); ++ti) {
+            const auto& t = c.cloth().triangles()[ti];
             const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
-            for (Index i : t) {
+            for (int k = 0; k < 3; ++k) {
+                const Index i = t[k];
                 const Eigen::Vector3f col =
                     velocity
                         ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
                         : (tris.texture ? Eigen::Vector3f(1, 1, 1) : kClothColor);
-                // A grid carries the whole image once, from its first vertex to its last.
+                // A grid carries the whole image once, from its first vertex to its last;
+                // an imported mesh uses its file's UVs, or planar ones if it has none.
                 const Eigen::Vector2f uv =
                     mesh.isGrid()
                         ? Eigen::Vector2f(float(i % mesh.grid_nx) / float(mesh.grid_nx - 1),
                                           float(i / mesh.grid_nx) / float(mesh.grid_ny - 1))
-                        : planarUv(mesh.rest[i], fn);
+                    : mesh.hasUvs() ? fileUv(mesh.corner_uvs[ti][k])
+                                    : planarUv(mesh.rest[i], fn);
                 tris.add(toF(x[i]), m.normals[i], col, uv);
             }
         }

@@ -39,6 +39,7 @@ cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
     out.rest.reserve(mesh.vertices.size());
     for (const Vec3& p : mesh.vertices) out.rest.push_back(desc.scale * p + desc.translate);
     out.triangles = std::move(mesh.triangles);
+    out.corner_uvs = std::move(mesh.corner_uvs);
     // Checked here rather than first in the Cloth constructor, where the error would no
     // longer know which file it came from.
     try {

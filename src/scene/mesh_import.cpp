@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/error.h"
 
@@ -54,15 +55,25 @@ TriangleMesh importMesh(const std::string& path) {
 
     TriangleMesh out;
     std::size_t non_triangles = 0;
+    bool every_mesh_has_uvs = scene->mNumMeshes > 0;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+        every_mesh_has_uvs = every_mesh_has_uvs && scene->mMeshes[m]->HasTextureCoords(0);
+    // assimp joins only vertices that agree in every attribute, so a UV seam or a split
+    // normal leaves two vertices at one position; those are welded here (by exact
+    // position, across all the file's meshes), and the UVs stay with the corners.
+    std::map<std::array<Real, 3>, Index> by_position;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* mesh = scene->mMeshes[m];
-        const auto base = static_cast<Index>(out.vertices.size());
+        std::vector<Index> welded(mesh->mNumVertices);
         for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
             const aiVector3D& p = mesh->mVertices[v];
             Vec3 q(p.x, p.y, p.z);
             if (!q.allFinite())
                 fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
-            out.vertices.push_back(q);
+            const auto [it, added] = by_position.emplace(std::array<Real, 3>{q.x(), q.y(), q.z()},
+                                                         static_cast<Index>(out.vertices.size()));
+            if (added) out.vertices.push_back(q);
+            welded[v] = it->second;
         }
         for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
             const aiFace& face = mesh->mFaces[f];
@@ -70,8 +81,19 @@ TriangleMesh importMesh(const std::string& path) {
                 ++non_triangles;
                 continue;
             }
-            out.triangles.push_back({base + Index(face.mIndices[0]), base + Index(face.mIndices[1]),
-                                     base + Index(face.mIndices[2])});
+            const unsigned* c = face.mIndices;
+            out.triangles.push_back({welded[c[0]], welded[c[1]], welded[c[2]]});
+            if (every_mesh_has_uvs) {
+                CornerUvs uv;
+                for (int k = 0; k < 3; ++k) {
+                    const aiVector3D& t = mesh->mTextureCoords[0][c[k]];
+                    uv[k] = {t.x, t.y};
+                    if (!std::isfinite(uv[k][0]) || !std::isfinite(uv[k][1]))
+                        fail(path,
+                             "face " + std::to_string(f) + " has a non-finite texture coordinate");
+                }
+                out.corner_uvs.push_back(uv);
+            }
         }
     }
     if (out.triangles.empty()) {

@@ -84,6 +84,7 @@ std::vector<Obstacle> buildObstacles(const SceneDesc& scene) {
                 for (const Vec3& p : m.vertices) o.vertices.push_back(d.scale * p + d.translate);
                 for (const auto& t : m.triangles)
                     o.triangles.push_back({Index(t[0]), Index(t[1]), Index(t[2])});
+                o.corner_uvs = std::move(m.corner_uvs);
                 break;
             }
         }

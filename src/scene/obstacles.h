@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "scene/mesh_import.h"
 #include "scene/scene_desc.h"
 
 namespace tomato {
@@ -27,6 +28,10 @@ struct Obstacle {
     // Triangles in world space; empty for a plane (unbounded).
     Vec3Array vertices;
     std::vector<std::array<Index, 3>> triangles;
+    // An imported mesh's texture coordinates per triangle corner (scene/mesh_import.h);
+    // empty for the analytic shapes and for a file without UVs.
+    std::vector<CornerUvs> corner_uvs;
+    bool hasUvs() const { return !corner_uvs.empty(); }
     Real static_friction = 0, dynamic_friction = 0;
 };
 
