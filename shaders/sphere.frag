@@ -1,14 +1,15 @@
 #version 330 core
-// Ray-sphere intersection per fragment of the point sprite: the true depth and normal
-// of the sphere, so that impostors intersect each other and the cloth correctly.
+// Ray-sphere intersection per fragment of the point sprite: the sphere's normal for
+// lighting, and its silhouette (fragments off the sphere are discarded). The depth is
+// the sprite's, the sphere's nearest point (sphere.vert), so that the depth test runs
+// before the shading; spheres overlap as discs at their front depth.
 in vec3 v_center_view;
 in vec3 v_color;
 uniform mat4 u_projection;
-uniform mat4 u_view;
 uniform float u_radius;
 uniform vec2 u_viewport;
 uniform int u_light_count;
-uniform vec3 u_light_position[8];
+uniform vec3 u_light_view_position[8];  // in view space
 uniform vec3 u_light_color[8];
 uniform float u_ambient;
 out vec4 frag_color;
@@ -20,15 +21,11 @@ void main() {
     float c = dot(v_center_view, v_center_view) - u_radius * u_radius;
     float disc = b * b - c;
     if (disc < 0.0) discard;
-    float t = b - sqrt(disc);
-    vec3 p = t * dir;
-    vec3 n = normalize(p - v_center_view);
-    vec4 clip = u_projection * vec4(p, 1.0);
-    gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+    vec3 p = (b - sqrt(disc)) * dir;
+    vec3 n = (p - v_center_view) / u_radius;
     vec3 col = u_ambient * v_color;
     for (int i = 0; i < u_light_count; ++i) {
-        vec3 lp = (u_view * vec4(u_light_position[i], 1.0)).xyz;
-        vec3 l = normalize(lp - p);
+        vec3 l = normalize(u_light_view_position[i] - p);
         float d = max(dot(n, l), 0.0);
         vec3 h = normalize(l - dir);
         float s = d > 0.0 ? pow(max(dot(n, h), 0.0), 40.0) : 0.0;

@@ -18,6 +18,7 @@
     X(glBindVertexArray)                \
     X(glBlitFramebuffer)                \
     X(glBufferData)                     \
+    X(glBufferSubData)                  \
     X(glCheckFramebufferStatus)         \
     X(glClear)                          \
     X(glClearColor)                     \

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "render/impostor_culling.h"
 #include "render/legend_font.h"
 #include "render/shader_sources.h"
 #include "scene/world.h"
@@ -199,7 +200,14 @@ AABB drawnBounds(const World& world) {
 struct Renderer::Impl {
     std::unique_ptr<GlContext> context;
     GLuint mesh_program = 0, sphere_program = 0, overlay_program = 0;
-    GLuint vao = 0, vbo = 0;
+    GLuint vao = 0;
+    // One vertex buffer per draw of a frame, kept from frame to frame with its size:
+    // refilling a buffer in place (glBufferSubData) costs llvmpipe no new allocation,
+    // and no buffer is refilled while a draw of the same frame may still read it.
+    std::vector<GLuint> vbos;
+    std::vector<std::size_t> vbo_bytes;
+    std::size_t vbos_used = 0;
+    std::vector<std::uint8_t> readback;  // RGBA, bottom row first, kept between frames
     GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0, fbo = 0, color = 0;
     int fbo_w = 0, fbo_h = 0, fbo_samples = -1;
     AABB seen;                               // the union of the drawn bounds so far (default view)
@@ -274,9 +282,20 @@ struct Renderer::Impl {
     }
 
     void upload(const std::vector<float>& data) {
-        glBindBuffer(GL_ARRAY_BUFFER, vbo);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
-                     data.data(), GL_STREAM_DRAW);
+        if (vbos_used == vbos.size()) {
+            vbos.push_back(0);
+            vbo_bytes.push_back(0);
+            glGenBuffers(1, &vbos.back());
+        }
+        const std::size_t k = vbos_used++, bytes = data.size() * sizeof(float);
+        glBindBuffer(GL_ARRAY_BUFFER, vbos[k]);
+        if (bytes <= vbo_bytes[k]) {
+            glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data.data());
+        } else {
+            glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(bytes), data.data(),
+                         GL_DYNAMIC_DRAW);
+            vbo_bytes[k] = bytes;
+        }
     }
     void attributes(std::initializer_list<int> sizes) {
         int stride = 0;
@@ -293,8 +312,11 @@ struct Renderer::Impl {
         }
     }
 
-    void lights(GLuint prog, const SceneDesc& scene, const AABB& b, bool view_space_caller) {
-        (void)view_space_caller;
+    // The scene's lights (world positions), uploaded as u_light_position, or in view
+    // space as u_light_view_position when `view` is given (the impostors shade in view
+    // space, and transforming the lights once here saves it per fragment).
+    void lights(GLuint prog, const SceneDesc& scene, const AABB& b,
+                const Eigen::Matrix4f* view = nullptr) {
         std::vector<Eigen::Vector3f> pos, col;
         for (const auto& l : scene.lights) {
             pos.push_back(toF(l.position));
@@ -312,8 +334,12 @@ struct Renderer::Impl {
             col.push_back(Eigen::Vector3f(0.28f, 0.28f, 0.32f));
         }
         const int n = std::min<int>(8, static_cast<int>(pos.size()));
+        if (view)
+            for (auto& p : pos) p = (*view * p.homogeneous()).head<3>();
         glUniform1i(glGetUniformLocation(prog, "u_light_count"), n);
-        glUniform3fv(glGetUniformLocation(prog, "u_light_position"), n, pos[0].data());
+        glUniform3fv(
+            glGetUniformLocation(prog, view ? "u_light_view_position" : "u_light_position"), n,
+            pos[0].data());
         glUniform3fv(glGetUniformLocation(prog, "u_light_color"), n, col[0].data());
         glUniform1f(glGetUniformLocation(prog, "u_ambient"), 0.22f);
     }
@@ -327,11 +353,13 @@ struct Renderer::Impl {
         glUniformMatrix4fv(glGetUniformLocation(sphere_program, "u_projection"), 1, GL_FALSE,
                            v.projection.data());
         glUniform1f(glGetUniformLocation(sphere_program, "u_radius"), radius);
+        glUniform1f(glGetUniformLocation(sphere_program, "u_sprite_scale"),
+                    ImpostorView{}.sprite_scale);
         glUniform1f(glGetUniformLocation(sphere_program, "u_viewport_height"),
                     static_cast<float>(h));
         glUniform2f(glGetUniformLocation(sphere_program, "u_viewport"), static_cast<float>(w),
                     static_cast<float>(h));
-        lights(sphere_program, scene, b, true);
+        lights(sphere_program, scene, b, &v.view);
         upload(data);
         attributes({3, 3});
         glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(data.size() / 6));
@@ -345,7 +373,6 @@ Renderer::Renderer(GlBackend backend) : impl_(std::make_unique<Impl>()) {
     impl_->overlay_program = program("overlay.vert", "overlay.frag");
     glGenVertexArrays(1, &impl_->vao);
     glBindVertexArray(impl_->vao);
-    glGenBuffers(1, &impl_->vbo);
 }
 
 Renderer::~Renderer() = default;  // the context's destruction frees every GL object
@@ -369,6 +396,7 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     const int w = s.width, h = s.height;
     const Real aspect = static_cast<Real>(w) / h;
     m.ensureTargets(w, h, s.samples);
+    m.vbos_used = 0;
 
     const AABB bounds = drawnBounds(world);
     m.seen.expand(bounds);
@@ -502,7 +530,7 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     glUniform3fv(glGetUniformLocation(m.mesh_program, "u_eye"), 1, eye.data());
     glUniform1f(glGetUniformLocation(m.mesh_program, "u_shininess"), 24.0f);
     glUniform1i(glGetUniformLocation(m.mesh_program, "u_texture"), 0);
-    m.lights(m.mesh_program, scene, frame_bounds, false);
+    m.lights(m.mesh_program, scene, frame_bounds);
     glActiveTexture(GL_TEXTURE0);
     for (const Batch& tris : draws) {
         if (tris.data.empty()) continue;
@@ -550,7 +578,15 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         if (n == 0) continue;
         std::vector<float> data;
         data.reserve(6 * static_cast<std::size_t>(n));
-        for (Index i = 0; i < n; ++i) {
+        // The radius of the sphere of a particle's volume m / rho0 would leave gaps
+        // between neighbours; half the spacing (cube root of the volume) closes them.
+        const float r = 0.5f * std::cbrt(float(fl.particleMass() / fl.settings().rest_density));
+        ImpostorView iv;
+        iv.view = v.view;
+        iv.projection = v.projection;
+        iv.width = w;
+        iv.height = h;
+        for (Index i : visibleImpostors(fl.positions(), r, iv)) {
             float val = 0;
             switch (s.particle_color) {
                 case ParticleColor::Speed:
@@ -567,9 +603,6 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
             const Eigen::Vector3f q = toF(fl.positions()[i]);
             data.insert(data.end(), {q.x(), q.y(), q.z(), col.x(), col.y(), col.z()});
         }
-        // The radius of the sphere of a particle's volume m / rho0 would leave gaps
-        // between neighbours; half the spacing (cube root of the volume) closes them.
-        const float r = 0.5f * std::cbrt(float(fl.particleMass() / fl.settings().rest_density));
         m.drawSpheres(data, r, v, scene, frame_bounds, w, h);
     }
 
@@ -598,7 +631,8 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
-    std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4);
+    std::vector<std::uint8_t>& rgba = m.readback;
+    rgba.resize(static_cast<std::size_t>(w) * h * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
     if (const GLenum e = glGetError(); e != GL_NO_ERROR)
@@ -607,11 +641,15 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     img.width = w;
     img.height = h;
     img.rgb.resize(static_cast<std::size_t>(w) * h * 3);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int k = 0; k < 3; ++k)
-                img.rgb[3 * (static_cast<std::size_t>(y) * w + x) + k] =
-                    rgba[4 * (static_cast<std::size_t>(h - 1 - y) * w + x) + k];
+    for (int y = 0; y < h; ++y) {
+        const std::uint8_t* src = rgba.data() + 4 * static_cast<std::size_t>(h - 1 - y) * w;
+        std::uint8_t* dst = img.rgb.data() + 3 * static_cast<std::size_t>(y) * w;
+        for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+            dst[0] = src[0];
+            dst[1] = src[1];
+            dst[2] = src[2];
+        }
+    }
     return img;
 }
 
@@ -625,6 +663,7 @@ void pngFlush(png_structp) {}
 
 std::vector<std::uint8_t> encodePng(const Image& image) {
     std::vector<std::uint8_t> out;
+    out.reserve(image.rgb.size() / 8);  // rendered frames compress about 20 times
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!info) {
@@ -638,9 +677,12 @@ std::vector<std::uint8_t> encodePng(const Image& image) {
     png_set_write_fn(png, &out, pngWrite, pngFlush);
     png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    // Fast compression: a frame is written every simulated frame, and the default level
-    // costs several times the rendering on large frames for a few per cent of size.
-    png_set_compression_level(png, 3);
+    // Fast compression: a frame is written every simulated frame. libpng's default
+    // adaptive filtering tries all five filters on every row, which costs four times
+    // the deflate at level 1 on a 1920x1080 frame; rendered frames are mostly flat
+    // colour, which deflate compresses as well unfiltered (docs/benchmarks.md, Render).
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_write_info(png, info);
     for (int y = 0; y < image.height; ++y)
         png_write_row(png, const_cast<png_bytep>(image.pixel(0, y)));
