@@ -94,8 +94,8 @@ TEST(ImpostorCulling, NoLeftOutParticleCouldShow) {
                         break;
                     }
                 }
-                ASSERT_TRUE(hidden) << "particle " << i << " could show at pixel " << px << ","
-                                    << py;
+                ASSERT_TRUE(hidden)
+                    << "particle " << i << " could show at pixel " << px << "," << py;
                 ++checked;
             }
     }

@@ -21,7 +21,7 @@ namespace tomato::render {
 struct ImpostorView {
     Eigen::Matrix4f view, projection;  // as in View (renderer.h)
     int width = 0, height = 0;         // pixels
-    float sprite_scale = 1.1f;  // sprite diameter over the projected 2 r f / z (sphere.vert)
+    float sprite_scale = 1.1f;         // sprite diameter over the projected 2 r f / z (sphere.vert)
 };
 
 // Indices of the particles (centres `x`, all of radius `radius`) to draw, nearest first.

@@ -5,9 +5,10 @@
 // later, the studio's viewport.
 //   - Cloths: per-vertex normals, two-sided lighting; optionally coloured by speed
 //     (the thesis' fig. 4.4 shows a cloth's velocities as colours); pinned vertices
-//     marked with small red spheres.
+//     marked with small blue spheres; a texture over grid UVs or a mesh's own UVs.
 //   - Fluids: particles as ray-cast sphere impostors coloured by speed, density or
-//     pressure, with a legend (a colour bar and its range).
+//     pressure, with a legend (a colour bar and its range); hidden particles are left
+//     out before drawing (impostor_culling.h).
 //   - Obstacles: box, sphere and mesh triangles as they are; a plane as a finite quad.
 //   - Camera and lights from the scene; without a camera block a default view frames
 //     the scene's bounds (defaultView).
