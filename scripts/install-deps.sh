@@ -14,6 +14,8 @@ packages=(
   clang libclang-rt-14-dev clang-format
   libbullet-dev
   python3 python3-matplotlib
+  # `tomato sweep --runner parallel|slurm` and the one-node Slurm of tests/test_app_slurm.cpp
+  parallel slurm-wlm munge
   # Pixie (../shared/tools/pixie/build.sh), which renders the RIB files in the tests
   autoconf automake libtool libtiff-dev zlib1g-dev libjpeg-dev
 )

@@ -8,6 +8,7 @@
 #include "app/parallel_jobs.h"
 #include "app/stability_report.h"
 #include "app/study.h"
+#include "app/sweep_command.h"
 #include "core/error.h"
 
 namespace tomato::app {
@@ -26,8 +27,19 @@ int runCommandLine(int argc, char** argv) {
     int frames = 0, threads = 0;
     auto* run =
         app.add_subcommand("run", "Simulate a scene headless, writing frames and report.json");
-    run->add_option("SCENE", run_opt.scene, "scene file")->required();
-    run->add_option("--out", run_opt.out_dir, "output folder (created if missing)")->required();
+    run->add_option("SCENE", run_opt.scene,
+                    "scene file (with --resume: optional, the checkpoint names it)");
+    run->add_option("--out", run_opt.out_dir,
+                    "output folder (created if missing); with --resume: that folder");
+    run->add_option("--checkpoint-every", run_opt.checkpoint_every,
+                    "write checkpoint.bin (the complete state) every N frames, atomically")
+        ->check(CLI::PositiveNumber);
+    run->add_option("--resume", run_opt.resume,
+                    "continue the run in DIR from its checkpoint.bin (frames identical to an "
+                    "uninterrupted run); without one yet, start at frame 1");
+    run->add_option("--confine", run_opt.confine,
+                    "refuse a scene, include, mesh, map, texture or --out outside DIR (after "
+                    "resolving .. and symbolic links)");
     auto* frames_opt = run->add_option("--frames", frames, "stop after N frames");
     auto* threads_opt =
         run->add_option("--threads", threads, "OpenMP threads (default: all cores)");
@@ -79,6 +91,49 @@ int runCommandLine(int argc, char** argv) {
                           "bisections side by side, one thread each (default: all cores); the "
                           "numbers do not depend on it");
 
+    SweepOptions sweep_opt;
+    sweep_opt.jobs = defaultJobs();
+    auto* sweep = app.add_subcommand(
+        "sweep",
+        "Expand a parameter sweep into scene variants and run them (local, GNU parallel, Slurm)");
+    sweep->add_option("SCENE", sweep_opt.scene, "the base scene file");
+    sweep
+        ->add_option("--set", sweep_opt.sets,
+                     "PATH=V1,V2,...: a scene value and its values (repeat for a product), e.g. "
+                     "cloth.hanky.stretch=1000,2000")
+        ->allow_extra_args(false);
+    sweep->add_option("--out", sweep_opt.out_dir, "the sweep folder (must not hold a sweep yet)");
+    sweep
+        ->add_option("--runner", sweep_opt.runner,
+                     "local (this process), parallel (GNU parallel) or slurm")
+        ->check(CLI::IsMember({"local", "parallel", "slurm"}));
+    sweep->add_option("--jobs", sweep_opt.jobs,
+                      "local, parallel: runs side by side (default: all cores)");
+    sweep->add_flag(
+        "--dry-run", sweep_opt.dry_run,
+        "parallel, slurm: write sweep.jobs / sweep.sbatch without running or submitting");
+    sweep->add_option("--checkpoint-every", sweep_opt.checkpoint_every,
+                      "frames between each run's checkpoints (default 10; 0: none)");
+    sweep->add_option("--threads", sweep_opt.threads,
+                      "OpenMP threads per run (slurm: --cpus-per-task; default 1)");
+    sweep->add_option("--time", sweep_opt.time, "slurm: time limit per task (default 01:00:00)");
+    sweep->add_option("--mem", sweep_opt.mem, "slurm: memory per task (default 2G)");
+    sweep->add_option("--partition", sweep_opt.partition,
+                      "slurm: the partition (default: the cluster's)");
+    sweep->add_option(
+        "--tomato", sweep_opt.tomato,
+        "the tomato binary the tasks run (default: this one; give the path on the nodes)");
+    sweep->add_option("--sbatch", sweep_opt.sbatch, "slurm: the submit command (default sbatch)");
+    sweep->add_flag("--quiet", sweep_opt.quiet, "print nothing but errors");
+    CollectOptions collect_opt;
+    auto* collect = sweep->add_subcommand(
+        "collect", "Merge a sweep's reports into DIR/results.csv and DIR/results.json");
+    collect->add_option("DIR", collect_opt.dir, "the sweep folder")->required();
+    collect
+        ->add_option("--plot", collect_opt.plot,
+                     "X Y: also draw Y against X as DIR/plot_Y_vs_X.png")
+        ->expected(2);
+
     BenchCommand bench_cmd;
     auto* bench = addBenchCommand(app, bench_cmd);
 
@@ -97,6 +152,15 @@ int runCommandLine(int argc, char** argv) {
         if (*threads_opt) run_opt.threads = threads;
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
+    }
+    if (*collect) return collectCommand(collect_opt, std::cout, std::cerr);
+    if (*sweep) {
+        if (sweep_opt.scene.empty()) {
+            std::cerr << "error: tomato sweep SCENE --set PATH=V1,V2 --out DIR (or: tomato sweep "
+                         "collect DIR)\n";
+            return kBadInput;
+        }
+        return sweepCommand(sweep_opt, std::cout, std::cerr);
     }
     if (*bench) return runBench(bench_cmd, std::cout, std::cerr, isatty(STDERR_FILENO) != 0);
     if (*stability) {

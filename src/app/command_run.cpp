@@ -15,6 +15,8 @@
 #include "io/report_writer.h"
 #include "io/rib_writer.h"
 #include "render/renderer.h"
+#include "scene/checkpoint.h"
+#include "scene/scene_confinement.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
 
@@ -147,15 +149,91 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
             << *opt.frames << '\n';
         return kBadInput;
     }
+    if (opt.checkpoint_every < 0) {
+        err << "error: --checkpoint-every must be >= 1 (frames between checkpoints), got "
+            << opt.checkpoint_every << '\n';
+        return kBadInput;
+    }
+
+    // --resume DIR: the output folder is DIR, and the scene, unless given, the one the
+    // checkpoint names.
+    std::string out_dir = opt.out_dir, scene_file = opt.scene;
+    std::string checkpoint_bytes;
+    if (!opt.resume.empty()) {
+        if (!out_dir.empty() && fs::weakly_canonical(out_dir) != fs::weakly_canonical(opt.resume)) {
+            err << "error: --resume " << std::quoted(opt.resume) << " and --out "
+                << std::quoted(out_dir)
+                << " differ; a resumed run writes into the folder it resumes (leave out --out)\n";
+            return kBadInput;
+        }
+        out_dir = opt.resume;
+        const fs::path ck = fs::path(opt.resume) / "checkpoint.bin";
+        std::error_code ec;
+        if (fs::exists(ck, ec)) {
+            try {
+                checkpoint_bytes = readCheckpointBytes(ck.string());
+                if (scene_file.empty())
+                    scene_file = checkpointSceneFile(checkpoint_bytes, ck.string());
+            } catch (const CheckpointError& e) {
+                err << "error: " << e.what() << '\n';
+                return kBadInput;
+            }
+        } else if (scene_file.empty()) {
+            err << "error: --resume " << std::quoted(opt.resume)
+                << ": no checkpoint.bin there; give the SCENE too to start the run afresh\n";
+            return kBadInput;
+        } else if (!opt.quiet) {
+            err << "note: no checkpoint in " << opt.resume << " yet; starting at frame 1\n";
+        }
+    }
+    if (scene_file.empty() || out_dir.empty()) {
+        err << "error: give SCENE and --out DIR (or --resume DIR)\n";
+        return kBadInput;
+    }
+    if (!opt.confine.empty()) {
+        std::error_code ec;
+        if (!fs::is_directory(opt.confine, ec)) {
+            err << "error: --confine " << std::quoted(opt.confine) << " is not a folder\n";
+            return kBadInput;
+        }
+        for (const auto& [what, path] :
+             {std::pair<const char*, std::string>{"the scene", scene_file}, {"--out", out_dir}})
+            if (!insideFolder(path, opt.confine)) {
+                err << "error: " << what << " " << std::quoted(path)
+                    << " is outside the confinement folder " << opt.confine
+                    << " (--confine; resolved to "
+                    << fs::weakly_canonical(fs::absolute(path)).string() << ")\n";
+                return kBadInput;
+            }
+    }
 
     // Everything that can reject the input happens before the output folder is touched.
     std::optional<World> world;
     try {
-        world.emplace(parseSceneFile(opt.scene));
+        SceneParseOptions parse_options;
+        parse_options.confine = opt.confine;
+        SceneDesc desc = parseSceneFile(scene_file, parse_options);
+        if (!opt.confine.empty()) confineScene(desc, opt.confine);
+        world.emplace(desc);
     } catch (const InputError& e) {
         err << e.what() << '\n';
         return kBadInput;
     }
+    RunProgress progress;
+    progress.scene_file = scene_file;
+    if (!checkpoint_bytes.empty()) {
+        try {
+            decodeCheckpoint(checkpoint_bytes, (fs::path(out_dir) / "checkpoint.bin").string(),
+                             *world, progress);
+        } catch (const CheckpointError& e) {
+            err << "error: " << e.what() << '\n';
+            return kBadInput;
+        }
+        progress.scene_file = scene_file;
+    }
+    const int checkpoint_every =
+        opt.checkpoint_every > 0 ? opt.checkpoint_every : progress.checkpoint_every;
+    progress.checkpoint_every = checkpoint_every;
     const SceneDesc& scene = world->scene();
     // The OpenGL context too is made before anything is written: without one, --png
     // cannot be honoured, which is an input error (exit 2) with nothing on disk.
@@ -176,10 +254,17 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     }
     const int frames = opt.frames ? std::min(*opt.frames, scene.frameCount()) : scene.frameCount();
 
-    const fs::path dir(opt.out_dir);
+    const fs::path dir(out_dir);
     if (!prepareOutputFolder(dir, err)) return kBadInput;
 
-    RunReport report;
+    // A killed run may have left the temporaries of atomic writes behind; its frames after
+    // the checkpoint are written again.
+    if (!opt.resume.empty()) {
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(dir, ec))
+            if (e.is_regular_file(ec) && e.path().extension() == ".tmp") fs::remove(e.path(), ec);
+    }
+    RunReport& report = progress.report;
     report.scene = scene.name;
     report.threads = omp_get_max_threads();
     Stopwatch wall;
@@ -187,11 +272,16 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     RibOutput rib;
     rib.on = opt.rib || opt.rib_caustics || scene.output.rib;
     rib.caustics = opt.rib_caustics;
+    rib.camera = progress.rib_camera;
+    const int first_frame = world->frame() + 1;
+    // Writing checkpoints is a stage of its own, so report.json shows what they cost.
+    const std::size_t checkpoint_stage =
+        checkpoint_every > 0 ? world->stages().slot("checkpoint") : 0;
     // The render stage exists only when frames are drawn, so report.json lists it only then.
     const std::size_t render_stage = renderer ? world->stages().slot("render") : 0;
     int status = kOk;
     try {
-        for (int f = 1; f <= frames; ++f) {
+        for (int f = first_frame; f <= frames; ++f) {
             report.frames.push_back(world->advanceFrame());
             {
                 ScopedStage stage(world->stages(), output_stage);
@@ -200,6 +290,17 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
             if (renderer) {
                 ScopedStage stage(world->stages(), render_stage);
                 report.frames.back().render_seconds = renderFrame(*renderer, *world, dir, f);
+            }
+            // After the frame's files: a run killed from here on resumes after frame f. The
+            // last frame too, so that a later --resume with a larger --frames continues.
+            if (checkpoint_every > 0 && (f % checkpoint_every == 0 || f == frames)) {
+                ScopedStage stage(world->stages(), checkpoint_stage);
+                progress.rib_camera = rib.camera;
+                const std::string bytes = encodeCheckpoint(*world, progress);
+                io::writeFileAtomically(
+                    (dir / "checkpoint.bin").string(),
+                    [&](std::ostream& o) { o.write(bytes.data(), std::streamsize(bytes.size())); },
+                    true);
             }
             if (opt.progress && !opt.quiet) {
                 err << "\r" << scene.name << ": frame " << f << "/" << frames
@@ -224,6 +325,8 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
         status = kFailure;
     }
     fillReport(report, *world, wall.seconds());
+    if (!opt.resume.empty() && !opt.quiet && first_frame > 1 && status == kOk)
+        err << "resumed at frame " << first_frame << '\n';
     try {
         io::writeReport((dir / "report.json").string(), report);
     } catch (const std::exception& e) {

@@ -24,6 +24,14 @@ struct RunOptions {
     bool progress = false;    // a live progress line (only on a terminal)
     bool png = false;         // --png: PNG frames even when the scene's output omits png
     std::string gl = "auto";  // --gl auto|egl|osmesa: the off-screen OpenGL backend
+    // --checkpoint-every N: checkpoint.bin in the output folder every N frames (0: none).
+    int checkpoint_every = 0;
+    // --resume DIR: continue from DIR/checkpoint.bin (the output folder is DIR); without
+    // a checkpoint there yet, the run starts at frame 1 (so a requeued job's command
+    // line is the same as the first).
+    std::string resume;
+    // --confine DIR: the scene, every file it reads and the output folder inside DIR.
+    std::string confine;
 };
 
 // `tomato run SCENE --out DIR`: simulate and write per-frame files and report.json.

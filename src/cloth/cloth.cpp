@@ -277,3 +277,39 @@ void Cloth::restoreState(const State& s) {
 }
 
 }  // namespace tomato::cloth
+
+namespace tomato::cloth {
+
+void Cloth::saveCheckpoint(BinaryWriter& out) const {
+    out.pod(settings_);
+    out.vec3s(state_.x), out.vec3s(state_.v);
+    out.vec3s(state_.x_prev), out.vec3s(state_.v_prev);
+    out.boolean(state_.has_history);
+    out.real(energy_ref_), out.real(work_since_ref_), out.real(abs_work_since_ref_);
+    out.boolean(forces_->externalForcesUsed());
+    out.vec3s(forces_->externalForces());
+    integrator_->saveState(out);
+}
+
+void Cloth::loadCheckpoint(BinaryReader& in) {
+    const auto settings = in.pod<IntegratorSettings>();
+    if (!(settings == settings_)) setSettings(settings);  // validates; a new integrator
+    ClothState s;
+    s.x = in.vec3s(), s.v = in.vec3s(), s.x_prev = in.vec3s(), s.v_prev = in.vec3s();
+    s.has_history = in.boolean();
+    const std::size_t n = state_.x.size();
+    if (s.x.size() != n || s.v.size() != n ||
+        (s.has_history && (s.x_prev.size() != n || s.v_prev.size() != n)))
+        throw CorruptData("the checkpoint's cloth has " + std::to_string(s.x.size()) +
+                          " vertices, the scene's " + std::to_string(n));
+    state_ = std::move(s);
+    energy_ref_ = in.real(), work_since_ref_ = in.real(), abs_work_since_ref_ = in.real();
+    const bool external_used = in.boolean();
+    Vec3Array external = in.vec3s();
+    if (external.size() != forces_->externalForces().size())
+        throw CorruptData("the checkpoint's external force buffer does not fit the cloth");
+    if (external_used) forces_->externalForces() = std::move(external);
+    integrator_->loadState(in);
+}
+
+}  // namespace tomato::cloth

@@ -15,6 +15,7 @@
 #include "cloth/cloth_state.h"
 #include "cloth/force_model.h"
 #include "cloth/integrator.h"
+#include "core/binary_stream.h"
 
 namespace tomato::cloth {
 
@@ -77,6 +78,13 @@ class Cloth {
     };
     State saveState() const;
     void restoreState(const State& s);
+
+    // Everything a later step depends on, bit for bit (scene/checkpoint.h): the state and
+    // its history, the settings (a policy may have switched the integrator), the energy
+    // balance of the instability check, the integrator's own state and the external
+    // force buffer. loadCheckpoint throws CorruptData when the data does not fit this cloth.
+    void saveCheckpoint(BinaryWriter& out) const;
+    void loadCheckpoint(BinaryReader& in);
 
   private:
     Real freeEnergy() const;  // kinetic + springs + drag (no gravity)

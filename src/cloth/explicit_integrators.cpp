@@ -107,6 +107,23 @@ class ExplicitIntegrator : public Integrator {
         }
         return filter_->strength() > 0;
     }
+
+  public:
+    void saveState(BinaryWriter& out) const override {
+        out.boolean(modes_ready_);
+        out.vector(modes_.modes);
+        out.real(strength_dt_);
+        out.real(filter_ ? filter_->strength() : 0);
+    }
+    void loadState(BinaryReader& in) override {
+        modes_ready_ = in.boolean();
+        modes_.modes = in.vector<FilterMode>();
+        strength_dt_ = in.real();
+        const Real strength = in.real();
+        if (filter_) filter_->setStrength(strength);
+    }
+
+  protected:
     void filter(Vec3Array& v) const {
         if (filter_ && filter_->strength() > 0) filter_->apply(v);
     }

@@ -19,6 +19,20 @@ class ImplicitIntegrator final : public Integrator {
     IntegratorKind kind() const override { return kind_; }
     int lastIterations() const override { return solver_->iterations(); }
     bool lastSolveSucceeded() const override { return ok_; }
+    // dv_ is CG's warm start and last_dt_ decides whether BDF2 may use its history.
+    void saveState(BinaryWriter& out) const override {
+        out.real(last_dt_);
+        out.vector(std::vector<Real>(dv_.data(), dv_.data() + dv_.size()));
+    }
+    void loadState(BinaryReader& in) override {
+        last_dt_ = in.real();
+        const std::vector<Real> dv = in.vector<Real>();
+        if (Index(dv.size()) != Index(dv_.size()))
+            throw CorruptData("the implicit integrator's warm start has " +
+                              std::to_string(dv.size()) + " values, the cloth needs " +
+                              std::to_string(dv_.size()));
+        for (Index k = 0; k < Index(dv.size()); ++k) dv_[k] = dv[std::size_t(k)];
+    }
 
     void step(ClothState& s, const ForceModel& f, Real h) override {
         const Index n = f.vertexCount();

@@ -16,6 +16,7 @@
 #include "cloth/cloth_settings.h"
 #include "cloth/cloth_state.h"
 #include "cloth/force_model.h"
+#include "core/binary_stream.h"
 
 namespace tomato::cloth {
 
@@ -48,6 +49,11 @@ class Integrator {
     // whether it succeeded (false: matrix not positive definite or the solve failed).
     virtual int lastIterations() const { return 0; }
     virtual bool lastSolveSucceeded() const { return true; }
+    // What the integrator carries from one step to the next beyond ClothState (the
+    // filter's measured modes, a warm start), for checkpoints (scene/checkpoint.h): a run
+    // resumed from them takes bitwise the same steps. Stateless integrators write nothing.
+    virtual void saveState(BinaryWriter& /*out*/) const {}
+    virtual void loadState(BinaryReader& /*in*/) {}
 };
 
 std::unique_ptr<Integrator> makeIntegrator(const IntegratorSettings& settings,

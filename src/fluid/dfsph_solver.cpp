@@ -323,4 +323,26 @@ StepResult DfsphSolver::step(const StepContext& c) {
     return result;
 }
 
+// The stiffness of the last density solve is the next step's warm start; the rest is
+// saved too so that nothing a step reads before writing it is left to chance.
+void DfsphSolver::saveState(BinaryWriter& out) const {
+    out.vector(warm_), out.vector(kappa_sum_), out.vector(kappa_v_sum_), out.vector(drho_);
+}
+
+void DfsphSolver::loadState(BinaryReader& in, Index n) {
+    for (std::vector<Real>* v : {&warm_, &kappa_sum_, &kappa_v_sum_, &drho_}) {
+        *v = in.vector<Real>();
+        if (v->size() != std::size_t(n) && !v->empty())
+            throw CorruptData("the DFSPH warm start has " + std::to_string(v->size()) +
+                              " values for " + std::to_string(n) + " particles");
+    }
+    // The other per-particle buffers at the same size (warm_ etc. are kept by resize).
+    const std::vector<Real> warm = warm_, ks = kappa_sum_, kv = kappa_v_sum_, dr = drho_;
+    resize(n);
+    if (!warm.empty()) warm_ = warm;
+    if (!ks.empty()) kappa_sum_ = ks;
+    if (!kv.empty()) kappa_v_sum_ = kv;
+    if (!dr.empty()) drho_ = dr;
+}
+
 }  // namespace tomato::fluid

@@ -37,6 +37,8 @@ class DfsphSolver final : public FluidSolver {
     Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
     void resize(Index n) override;
     void permute(const std::vector<Index>& order) override;
+    void saveState(BinaryWriter& out) const override;
+    void loadState(BinaryReader& in, Index n) override;
 
   private:
     // One Jacobi sweep of either solver: source_i from velocities, kappa_i, velocity

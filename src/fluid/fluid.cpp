@@ -330,4 +330,50 @@ Vec3 Fluid::momentum() const {
     return m;
 }
 
+void Fluid::saveCheckpoint(BinaryWriter& out) const {
+    out.vec3s(p_.x), out.vec3s(p_.v);
+    out.vector(p_.mass), out.vector(p_.density), out.vector(p_.pressure);
+    out.vector(pressure_sum_);
+    out.vec3s(x_old_);
+    out.vector(order_);
+    out.real(emitted_until_), out.real(first_density_error_), out.real(t_);
+    out.i64(steps_);
+    solver_->saveState(out);
+}
+
+void Fluid::loadCheckpoint(BinaryReader& in) {
+    FluidParticles p;
+    p.x = in.vec3s(), p.v = in.vec3s();
+    p.mass = in.vector<Real>(), p.density = in.vector<Real>(), p.pressure = in.vector<Real>();
+    const std::size_t n = p.x.size();
+    Index total = 0;
+    for (const Emitter& e : emitters_) total += e.totalCount();
+    if (p.v.size() != n || p.mass.size() != n || p.density.size() != n || p.pressure.size() != n ||
+        n > std::size_t(total))
+        throw CorruptData("the checkpoint's fluid '" + settings_.name + "' has " +
+                          std::to_string(n) + " particles, which its emitters cannot make (" +
+                          std::to_string(total) + " at most)");
+    std::vector<Real> pressure_sum = in.vector<Real>();
+    Vec3Array x_old = in.vec3s();
+    std::vector<Index> order = in.vector<Index>();
+    for (Index k : order)
+        if (k < 0 || std::size_t(k) >= n)
+            throw CorruptData("a particle order index is out of range");
+    const Real emitted_until = in.real(), first_error = in.real(), t = in.real();
+    const long long steps = in.i64();
+    // Copies into the reserved buffers, so that no step after the resume allocates
+    // where the uninterrupted run did not.
+    p_.x.assign(p.x.begin(), p.x.end()), p_.v.assign(p.v.begin(), p.v.end());
+    p_.mass.assign(p.mass.begin(), p.mass.end());
+    p_.density.assign(p.density.begin(), p.density.end());
+    p_.pressure.assign(p.pressure.begin(), p.pressure.end());
+    pressure_sum_ = std::move(pressure_sum);
+    x_old_.assign(x_old.begin(), x_old.end());
+    order_ = std::move(order);
+    emitted_until_ = emitted_until, first_density_error_ = first_error, t_ = t;
+    steps_ = steps;
+    solver_->resize(Index(n));
+    solver_->loadState(in, Index(n));
+}
+
 }  // namespace tomato::fluid

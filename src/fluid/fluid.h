@@ -84,6 +84,14 @@ class Fluid {
     void setNeighbourSearch(std::unique_ptr<spatial::NeighbourSearch> search);
     const char* neighbourSearchName() const { return search_->name(); }
 
+    // The state between frames that later steps depend on, bit for bit (checkpoints,
+    // scene/checkpoint.h): every particle array, the emission clock, the step count (it
+    // schedules the reordering), the last neighbour build's order and the solver's warm
+    // start. Call between endFrame() and the next beginFrame(). loadCheckpoint throws
+    // CorruptData when the data does not fit this fluid.
+    void saveCheckpoint(BinaryWriter& out) const;
+    void loadCheckpoint(BinaryReader& in);
+
   private:
     void emitUntil(Real t);
     void reorder();

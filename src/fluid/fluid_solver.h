@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 
+#include "core/binary_stream.h"
 #include "fluid/fluid_particles.h"
 #include "fluid/fluid_settings.h"
 #include "fluid/walls.h"
@@ -44,6 +45,11 @@ class FluidSolver {
     // Particle count changed (emission) or order changed: resize / permute own state.
     virtual void resize(Index n) { (void)n; }
     virtual void permute(const std::vector<Index>& order) { (void)order; }
+    // What the solver carries from one step to the next (DFSPH's warm start), for
+    // checkpoints: a resumed run takes bitwise the same steps. Stateless solvers write
+    // nothing; loadState throws CorruptData when the data does not fit n particles.
+    virtual void saveState(BinaryWriter& /*out*/) const {}
+    virtual void loadState(BinaryReader& /*in*/, Index /*n*/) {}
 };
 
 // Throws InputError for pair loops (settings.pair_loops) this processor does not run.

@@ -49,6 +49,17 @@ class ClothObject {
     Real frameDtMax() const { return frame_dt_max_; }
     const Vec3Array& startPositions() const { return x_start_; }
 
+    // The object's clock, dt (halve_dt may have changed it) and the cloth's own state,
+    // for checkpoints between frames (scene/checkpoint.h).
+    void saveCheckpoint(BinaryWriter& out) const {
+        out.real(dt_), out.real(time_), out.i64(steps_);
+        cloth_.saveCheckpoint(out);
+    }
+    void loadCheckpoint(BinaryReader& in) {
+        dt_ = in.real(), time_ = in.real(), steps_ = in.i64();
+        cloth_.loadCheckpoint(in);
+    }
+
   private:
     std::string name_;
     cloth::Cloth cloth_;

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "scene/scene_confinement.h"
 #include "scene/scene_keywords.h"
 #include "scene/scene_writer.h"
 
@@ -277,7 +278,9 @@ int SceneParseContext::toInt(double v, const Span& s) {
     return static_cast<int>(v);
 }
 
-void SceneParseContext::unknownKeyword(const std::string& word, const Span& s) {
+void SceneParseContext::unknownKeyword(const std::string& raw, const Span& s) {
+    // A short excerpt at most: the word may come from a file that is no scene at all.
+    const std::string word = raw.size() > 24 ? raw.substr(0, 24) + "..." : raw;
     static const char* words[] = {"file",   "scene", "cloth",  "fluid",  "obstacle",
                                   "camera", "light", "output", "emitter"};
     const std::string block = words[static_cast<int>(this->block())];
@@ -452,6 +455,13 @@ bool SceneParseContext::enterInclude(const std::string& path, const Span& path_a
         return false;
     }
     const std::string canonical = fs::weakly_canonical(p, ec).string();
+    if (!options_.confine.empty() && !insideFolder(p.string(), options_.confine)) {
+        // Refused before a byte is read: the message names the path, nothing of the file.
+        error(path_at, "include file '" + path + "' is outside the confinement folder " +
+                           options_.confine + " (--confine; resolved to " + canonical +
+                           "); copy what it needs into that folder");
+        return false;
+    }
     if (std::find(file_stack_.begin(), file_stack_.end(), canonical) != file_stack_.end()) {
         std::string chain;
         for (const auto& d : display_stack_) chain += d + " -> ";
@@ -464,6 +474,15 @@ bool SceneParseContext::enterInclude(const std::string& path, const Span& path_a
         return false;
     }
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!looksLikeSceneText(text)) {
+        // A file that is not a scene (`include "/etc/passwd"`) is named, never quoted:
+        // its first word is not echoed as an "unknown keyword".
+        text.clear();
+        error(path_at, "include file '" + path +
+                           "' is not a scene file (it does not begin with a keyword of the scene "
+                           "language); nothing of it is shown");
+        return false;
+    }
     includes_.push_back({canonical, loc});
     file_stack_.push_back(canonical);
     display_stack_.push_back(display);

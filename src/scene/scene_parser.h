@@ -22,6 +22,9 @@ struct SceneParseOptions {
     // maps and friction; scene_validation.h) instead of rejecting them: for editors that
     // load and save scenes, not for runs.
     bool accept_unavailable = false;
+    // Non-empty: `include` may only read files inside this folder, after `..` and
+    // symbolic links are resolved (scene/scene_confinement.h; `tomato run --confine`).
+    std::string confine;
 };
 
 // Reads and parses a scene file; sets SceneDesc::source_file to `path`.

@@ -171,4 +171,38 @@ FrameRecord World::advanceFrame() {
     return record;
 }
 
+void World::saveCheckpoint(BinaryWriter& out) const {
+    out.i64(frame_), out.i64(coupling_steps_);
+    out.u64(events_.size());
+    for (const std::string& e : events_) out.string(e);
+    out.u64(cloths_.size());
+    for (const ClothObject& c : cloths_) out.string(c.name()), c.saveCheckpoint(out);
+    out.u64(fluids_.size());
+    for (const FluidObject& f : fluids_)
+        out.string(f.name), out.i64(f.steps), f.fluid->saveCheckpoint(out);
+}
+
+void World::loadCheckpoint(BinaryReader& in) {
+    const long long frame = in.i64(), coupling = in.i64();
+    if (frame < 0 || frame > scene_.frameCount())
+        throw CorruptData("frame " + std::to_string(frame) + " is outside the scene's 0.." +
+                          std::to_string(scene_.frameCount()));
+    const std::uint64_t events = in.u64();
+    std::vector<std::string> ev;
+    for (std::uint64_t k = 0; k < events; ++k) ev.push_back(in.string());
+    if (in.u64() != cloths_.size()) throw CorruptData("the number of cloths differs");
+    for (ClothObject& c : cloths_) {
+        if (in.string() != c.name()) throw CorruptData("cloth \"" + c.name() + "\" is missing");
+        c.loadCheckpoint(in);
+    }
+    if (in.u64() != fluids_.size()) throw CorruptData("the number of fluids differs");
+    for (FluidObject& f : fluids_) {
+        if (in.string() != f.name) throw CorruptData("fluid \"" + f.name + "\" is missing");
+        f.steps = in.i64();
+        f.fluid->loadCheckpoint(in);
+    }
+    frame_ = int(frame), coupling_steps_ = coupling;
+    events_ = std::move(ev);
+}
+
 }  // namespace tomato

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/binary_stream.h"
 #include "core/step_status.h"
 #include "core/timer.h"
 #include "fluid/fluid.h"
@@ -67,6 +68,13 @@ class World {
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
     const SceneDesc& scene() const { return scene_; }
+
+    // The state between frames, for checkpoints (scene/checkpoint.h owns the format):
+    // counters, events, then each cloth and fluid by name. loadCheckpoint throws
+    // CorruptData when the data does not fit this World's objects. The hash holds nothing
+    // a later step reads (it is rebuilt from the positions every step).
+    void saveCheckpoint(BinaryWriter& out) const;
+    void loadCheckpoint(BinaryReader& in);
 
   private:
     void predictCloths(Real t_end, FrameRecord& record);
