@@ -24,7 +24,7 @@ struct Result {
     std::string output;  // stdout and stderr together
 };
 
-inline Result tomato(const std::string& args) {
+inline Result runTomato(const std::string& args) {
     const std::string cmd = std::string(TOMATO_BINARY) + " " + args + " 2>&1";
     Result r;
     FILE* p = popen(cmd.c_str(), "r");
@@ -73,8 +73,8 @@ class TempDirTest : public ::testing::Test {
   protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() / (std::string("tomato_") + info->test_suite_name() +
-                                            "_" + info->name() + "_" + std::to_string(getpid()));
+        dir_ = fs::temp_directory_path() / (std::string("tomato_") + info->test_suite_name() + "_" +
+                                            info->name() + "_" + std::to_string(getpid()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }

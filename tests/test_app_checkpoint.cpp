@@ -72,12 +72,11 @@ class Checkpoint : public TempDirTest {
         scene_ = (dir_ / "resume.tomato").string();
         writeFile(scene_, kScene);
     }
-    // The uninterrupted run; returns its wall seconds.
-    double reference() {
-        const auto t0 = std::chrono::steady_clock::now();
-        const Result r = tomato("run " + scene_ + " --out " + (dir_ / "ref").string() + " --threads 2 --quiet");
+    // The uninterrupted run, without checkpoints.
+    void reference() {
+        const Result r = runTomato("run " + scene_ + " --out " + (dir_ / "ref").string() +
+                                   " --threads 2 --quiet");
         EXPECT_EQ(r.status, 0) << r.output;
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     void expectSameAsReference(const fs::path& dir) {
         const auto ref = frameFiles(dir_ / "ref");
@@ -94,29 +93,56 @@ class Checkpoint : public TempDirTest {
 
 }  // namespace
 
+// Frames of the first cloth written so far in `dir`.
+int framesWritten(const fs::path& dir) {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+        const std::string name = e.path().filename().string();
+        n += name.rfind("cloth_filtered_", 0) == 0 && e.path().extension() == ".obj";
+    }
+    return n;
+}
+
 TEST_F(Checkpoint, KilledAtRandomMomentsAndResumedWritesIdenticalFrames) {
-    const double wall = reference();
+    reference();
     const fs::path run = dir_ / "killed";
     std::random_device device;
     const unsigned seed = device();
     SCOPED_TRACE("seed " + std::to_string(seed));
     std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> moment(0.05 * wall, 0.9 * wall);
-    const std::vector<std::string> args = {"run", scene_, "--resume", run.string(),
-                                           "--checkpoint-every", "1", "--threads", "2", "--quiet"};
+    // Each run is killed a random 1 to 5 frames past where its predecessor stopped, a
+    // random 0 to 20 ms after that frame's file appeared: inside a frame, inside a file
+    // write or inside a checkpoint write, whatever the machine's speed.
+    std::uniform_int_distribution<int> frames_more(1, 5);
+    std::uniform_int_distribution<int> delay_us(0, 20000);
+    const std::vector<std::string> args = {
+        "run", scene_,      "--resume", run.string(), "--checkpoint-every",
+        "1",   "--threads", "2",        "--quiet"};
     int killed = 0;
     for (int k = 0; k < 5; ++k) {
+        const int target = framesWritten(run) + frames_more(rng);
         const pid_t pid = startTomato(args);
         ASSERT_GT(pid, 0);
-        std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng)));
-        kill(pid, SIGKILL);
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
         int status = 0;
-        waitpid(pid, &status, 0);
+        bool exited = false;
+        while (framesWritten(run) < target && std::chrono::steady_clock::now() < deadline) {
+            if (waitpid(pid, &status, WNOHANG) == pid) {
+                exited = true;
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+        }
+        if (!exited) {
+            std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+        }
         killed += WIFSIGNALED(status);
     }
-    EXPECT_GE(killed, 1) << "no run was killed before it finished; the scene is too quick";
-    // The last resume runs to the end; nothing of the killed runs' partial files remains
-    // visible in the frames (they are rewritten from the checkpoint on).
+    EXPECT_GE(killed, 3) << "most runs should have been killed before they finished";
+    // The last resume runs to the end.
     const pid_t pid = startTomato(args);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -127,24 +153,27 @@ TEST_F(Checkpoint, KilledAtRandomMomentsAndResumedWritesIdenticalFrames) {
 TEST_F(Checkpoint, AFrameRangeRunContinuesExactly) {
     reference();
     const fs::path run = dir_ / "split";
-    Result r = tomato("run " + scene_ + " --out " + run.string() +
-                      " --frames 13 --checkpoint-every 5 --threads 2 --quiet");
+    Result r = runTomato("run " + scene_ + " --out " + run.string() +
+                         " --frames 13 --checkpoint-every 5 --threads 2 --quiet");
     ASSERT_EQ(r.status, 0) << r.output;
     // The second job needs nothing but the folder: the checkpoint names the scene.
-    r = tomato("run --resume " + run.string() + " --threads 2 --quiet");
+    r = runTomato("run --resume " + run.string() + " --threads 2 --quiet");
     ASSERT_EQ(r.status, 0) << r.output;
     expectSameAsReference(run);
 }
 
 TEST_F(Checkpoint, DamagedForeignOrUnknownCheckpointsAreRefused) {
     const fs::path run = dir_ / "run";
-    ASSERT_EQ(tomato("run " + scene_ + " --out " + run.string() + " --frames 3 --checkpoint-every 1 --quiet").status, 0);
+    ASSERT_EQ(runTomato("run " + scene_ + " --out " + run.string() +
+                        " --frames 3 --checkpoint-every 1 --quiet")
+                  .status,
+              0);
     const fs::path ck = run / "checkpoint.bin";
     const std::string good = readFile(ck);
     ASSERT_GT(good.size(), 40u);
     auto refused = [&](const std::string& bytes, const std::string& says) {
         writeFile(ck, bytes);
-        const Result r = tomato("run " + scene_ + " --resume " + run.string() + " --quiet");
+        const Result r = runTomato("run " + scene_ + " --resume " + run.string() + " --quiet");
         EXPECT_EQ(r.status, 2) << r.output;
         EXPECT_NE(r.output.find("checkpoint " + ck.string()), std::string::npos) << r.output;
         EXPECT_NE(r.output.find(says), std::string::npos) << r.output;
@@ -164,13 +193,15 @@ TEST_F(Checkpoint, DamagedForeignOrUnknownCheckpointsAreRefused) {
     const fs::path other_scene = dir_ / "other.tomato";
     writeFile(other_scene, other);
     writeFile(ck, good);
-    const Result r = tomato("run " + other_scene.string() + " --resume " + run.string() + " --quiet");
+    const Result r =
+        runTomato("run " + other_scene.string() + " --resume " + run.string() + " --quiet");
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("another scene"), std::string::npos) << r.output;
     // The good one still resumes.
-    EXPECT_EQ(tomato("run " + scene_ + " --resume " + run.string() + " --frames 4 --quiet").status, 0);
+    EXPECT_EQ(
+        runTomato("run " + scene_ + " --resume " + run.string() + " --frames 4 --quiet").status, 0);
     // --resume without a checkpoint and without a scene says what to do.
-    const Result none = tomato("run --resume " + (dir_ / "empty").string());
+    const Result none = runTomato("run --resume " + (dir_ / "empty").string());
     EXPECT_EQ(none.status, 2);
     EXPECT_NE(none.output.find("no checkpoint.bin"), std::string::npos) << none.output;
 }

@@ -28,10 +28,11 @@ class Confine : public TempDirTest {
     }
     // Writes jail/scene.tomato with `body` inside the scene block; runs it confined.
     Result run(const std::string& body, const std::string& out = "") {
-        writeFile(jail_ / "scene.tomato", "scene \"s\" {\n  duration 0.1 fps 10\n" + body + "\n}\n");
+        writeFile(jail_ / "scene.tomato",
+                  "scene \"s\" {\n  duration 0.1 fps 10\n" + body + "\n}\n");
         const std::string o = out.empty() ? (jail_ / "out").string() : out;
-        return tomato("run " + (jail_ / "scene.tomato").string() + " --out " + o + " --confine " +
-                      jail_.string() + " --quiet");
+        return runTomato("run " + (jail_ / "scene.tomato").string() + " --out " + o +
+                         " --confine " + jail_.string() + " --quiet");
     }
     void expectRefused(const Result& r, const std::string& path_shown) {
         EXPECT_EQ(r.status, 2) << r.output;
@@ -44,13 +45,13 @@ class Confine : public TempDirTest {
     fs::path jail_, secret_;
 };
 
-const char* kCloth = R"(  cloth "c" { grid 3 3 size 0.2 0.2 center 0 1 0 integrator symplectic_euler dt 0.001 })";
+const char* kCloth =
+    R"(  cloth "c" { grid 3 3 size 0.2 0.2 center 0 1 0 integrator symplectic_euler dt 0.001 })";
 
 }  // namespace
 
 TEST_F(Confine, InsideTheFolderEverythingRuns) {
-    const Result r = run(std::string(kCloth) +
-                         "\n  obstacle \"o\" { mesh \"meshes/quad.obj\" }");
+    const Result r = run(std::string(kCloth) + "\n  obstacle \"o\" { mesh \"meshes/quad.obj\" }");
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(fs::exists(jail_ / "out" / "report.json"));
 }
@@ -65,14 +66,17 @@ TEST_F(Confine, IncludesOutsideAreRefusedUnread) {
 }
 
 TEST_F(Confine, MeshesMapsAndTexturesOutsideAreRefused) {
-    expectRefused(run(std::string(kCloth) + "\n  obstacle \"o\" { mesh \"../quad.obj\" }"), "../quad.obj");
-    expectRefused(run(std::string(kCloth) + "\n  obstacle \"o\" { mesh \"" + (dir_ / "quad.obj").string() + "\" }"),
+    expectRefused(run(std::string(kCloth) + "\n  obstacle \"o\" { mesh \"../quad.obj\" }"),
+                  "../quad.obj");
+    expectRefused(run(std::string(kCloth) + "\n  obstacle \"o\" { mesh \"" +
+                      (dir_ / "quad.obj").string() + "\" }"),
                   (dir_ / "quad.obj").string());
     fs::create_symlink(dir_ / "quad.obj", jail_ / "meshes" / "sneaky.obj");
     expectRefused(run(std::string(kCloth) + "\n  obstacle \"o\" { mesh \"meshes/sneaky.obj\" }"),
                   "meshes/sneaky.obj");
-    expectRefused(run("  cloth \"m\" { mesh \"../quad.obj\" integrator symplectic_euler dt 0.001 }"),
-                  "../quad.obj");
+    expectRefused(
+        run("  cloth \"m\" { mesh \"../quad.obj\" integrator symplectic_euler dt 0.001 }"),
+        "../quad.obj");
     expectRefused(run(std::string(kCloth).replace(std::string(kCloth).find("grid"), 0,
                                                   "texture \"../outside.png\" ")),
                   "../outside.png");
@@ -86,30 +90,32 @@ TEST_F(Confine, OutputOutsideIsRefused) {
     EXPECT_FALSE(fs::exists(dir_ / "out2"));
     // The scene itself outside.
     writeFile(dir_ / "outside.tomato", "scene \"s\" {\n" + std::string(kCloth) + "\n}\n");
-    const Result r = tomato("run " + (dir_ / "outside.tomato").string() + " --out " +
-                            (jail_ / "out").string() + " --confine " + jail_.string());
+    const Result r = runTomato("run " + (dir_ / "outside.tomato").string() + " --out " +
+                               (jail_ / "out").string() + " --confine " + jail_.string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("outside the confinement folder"), std::string::npos) << r.output;
 }
 
 TEST_F(Confine, AnIncludedFileThatIsNoSceneIsNamedNotQuoted) {
     // Unconfined, a file that is not a scene is still not echoed.
-    writeFile(jail_ / "scene.tomato", "include \"" + secret_.string() + "\"\nscene \"s\" {\n" + kCloth + "\n}\n");
-    const Result r = tomato("check " + (jail_ / "scene.tomato").string());
+    writeFile(jail_ / "scene.tomato",
+              "include \"" + secret_.string() + "\"\nscene \"s\" {\n" + kCloth + "\n}\n");
+    const Result r = runTomato("check " + (jail_ / "scene.tomato").string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("is not a scene file"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(secret_.string()), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("s3cr3t"), std::string::npos) << r.output;
     if (fs::exists("/etc/passwd")) {
-        writeFile(jail_ / "passwd.tomato", "include \"/etc/passwd\"\nscene \"s\" {\n" + std::string(kCloth) + "\n}\n");
-        const Result p = tomato("check " + (jail_ / "passwd.tomato").string());
+        writeFile(jail_ / "passwd.tomato",
+                  "include \"/etc/passwd\"\nscene \"s\" {\n" + std::string(kCloth) + "\n}\n");
+        const Result p = runTomato("check " + (jail_ / "passwd.tomato").string());
         EXPECT_EQ(p.status, 2);
         EXPECT_EQ(p.output.find("'root'"), std::string::npos) << p.output;
         EXPECT_NE(p.output.find("is not a scene file"), std::string::npos) << p.output;
     }
     // A long unknown word in a scene is quoted as a short excerpt only.
     writeFile(jail_ / "long.tomato", "scene \"s\" {\n  " + std::string(200, 'q') + " 1\n}\n");
-    const Result l = tomato("check " + (jail_ / "long.tomato").string());
+    const Result l = runTomato("check " + (jail_ / "long.tomato").string());
     EXPECT_EQ(l.status, 2);
     EXPECT_EQ(l.output.find(std::string(25, 'q')), std::string::npos) << l.output;
 }

@@ -75,10 +75,11 @@ TEST_F(Slurm, ASweepOfEightVariantsRunsAsAJobArray) {
     const fs::path scene = dir_ / "sheet.tomato";
     writeFile(scene, kScene);
     const fs::path out = dir_ / "sweep";
-    const Result r = tomato("sweep " + scene.string() +
-                            " --set cloth.sheet.stretch=300,400,500,600 --set cloth.sheet.bend=2,4"
-                            " --out " + out.string() +
-                            " --runner slurm --time 00:05:00 --mem 100M --checkpoint-every 1");
+    const Result r =
+        runTomato("sweep " + scene.string() +
+                  " --set cloth.sheet.stretch=300,400,500,600 --set cloth.sheet.bend=2,4"
+                  " --out " +
+                  out.string() + " --runner slurm --time 00:05:00 --mem 100M --checkpoint-every 1");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto manifest = nlohmann::json::parse(readFile(out / "sweep.json"));
     ASSERT_TRUE(manifest.contains("slurm_job")) << manifest.dump(2);
@@ -99,11 +100,12 @@ TEST_F(Slurm, ASweepOfEightVariantsRunsAsAJobArray) {
         std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
 
-    const Result c = tomato("sweep collect " + out.string());
+    const Result c = runTomato("sweep collect " + out.string());
     ASSERT_EQ(c.status, 0) << c.output;
     const auto results = nlohmann::json::parse(readFile(out / "results.json"));
     ASSERT_EQ(results["rows"].size(), 8u);
-    EXPECT_EQ(results["complete"], 8) << c.output << shell("cat " + (out / "runs").string() + "/*/log.txt");
+    EXPECT_EQ(results["complete"], 8)
+        << c.output << shell("cat " + (out / "runs").string() + "/*/log.txt");
     for (std::size_t k = 0; k < 8; ++k) {
         const auto& row = results["rows"][k];
         EXPECT_EQ(row["status"], "ok") << row.dump();
@@ -111,10 +113,16 @@ TEST_F(Slurm, ASweepOfEightVariantsRunsAsAJobArray) {
         EXPECT_EQ(row["parameters"]["cloth.sheet.bend"], k % 2 ? "4" : "2");
         EXPECT_GT(row["steps"].get<long long>(), 0);
     }
-    // Each task ran its own variant: a stiffer sheet stretches less.
-    const auto strain = [&](const char* id) {
-        const auto rep = nlohmann::json::parse(readFile(out / "runs" / id / "report.json"));
-        return rep["frames"].back()["max_strain"].get<double>();
-    };
-    EXPECT_GT(strain("0001"), strain("0007"));
+    // Each task ran its own variant: its last frame is that variant's, run here.
+    for (const char* id : {"0001", "0006"}) {
+        ASSERT_EQ(runTomato("run " + (out / "variants" / (std::string(id) + ".tomato")).string() +
+                            " --out " + (dir_ / "here" / id).string() + " --threads 1 --quiet")
+                      .status,
+                  0);
+        EXPECT_EQ(readFile(out / "runs" / id / "cloth_sheet_0003.obj"),
+                  readFile(dir_ / "here" / id / "cloth_sheet_0003.obj"))
+            << id;
+    }
+    EXPECT_NE(readFile(out / "runs" / "0001" / "cloth_sheet_0003.obj"),
+              readFile(out / "runs" / "0006" / "cloth_sheet_0003.obj"));
 }

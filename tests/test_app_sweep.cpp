@@ -65,8 +65,11 @@ TEST(SweepExpansion, PathsReachEveryKindOfValue) {
     EXPECT_EQ(set("fluid.water.viscosity", "0.02").fluids[0].settings.viscosity, 0.02);
     EXPECT_EQ(set("fluid.water.radius", "0.06").fluids[0].settings.radius, 0.06);
     EXPECT_EQ(set("fluid.water.solver", "sph").fluids[0].settings.solver, fluid::SolverKind::SPH);
-    EXPECT_EQ(set("fluid.water.emitter1.spacing", "0.02").fluids[0].emitters[0].settings.spacing, 0.02);
-    EXPECT_EQ(set("fluid.water.emitter2.radius", "0.04").fluids[0].emitters[1].settings.radius, 0.04);
+    EXPECT_EQ(
+        set("fluid.water.emitter1.velocity", "0 -1 0").fluids[0].emitters[0].settings.velocity,
+        Vec3(0, -1, 0));
+    EXPECT_EQ(set("fluid.water.emitter2.radius", "0.04").fluids[0].emitters[1].settings.radius,
+              0.04);
     // The fluid's radius is not the sphere emitter's.
     EXPECT_EQ(set("fluid.water.emitter2.radius", "0.04").fluids[0].settings.radius, 0.05);
     EXPECT_EQ(set("obstacle.tank.max", "1 2 1").obstacles[0].max, Vec3(1, 2, 1));
@@ -105,10 +108,12 @@ TEST(SweepExpansion, BadPathsAndValuesAreRefusedNamingThePath) {
         }
         return std::string();
     };
-    for (const auto& [path, value, says] : std::vector<std::tuple<std::string, std::string, std::string>>{
+    for (const auto& [path, value, says] :
+         std::vector<std::tuple<std::string, std::string, std::string>>{
              {"cloth.hanky.stretch", "1", "no cloth named 'hanky' (it has: sheet)"},
              {"cloth.sheet.stiffness", "1", "has no value 'stiffness'"},
              {"fluid.water.emitter3.spacing", "0.1", "2 emitter(s), not 3"},
+             {"fluid.water.emitter1.spacing", "0.02", "the same spacing"},
              {"planet.x", "1", "unknown kind 'planet'"},
              {"cloth.sheet.stretch", "abc", "refused"},
              {"cloth.sheet.stretch", "-5", "refused"},
@@ -131,9 +136,11 @@ TEST_F(Sweep, CommandWritesVariantsManifestAndRunsLocally) {
     const fs::path scene = dir_ / "kinds.tomato";
     writeFile(scene, kScene);
     const fs::path out = dir_ / "sweep";
-    const Result r = tomato("sweep " + scene.string() +
-                            " --set cloth.sheet.stretch=400,800 --set fluid.water.viscosity=0.01,0.02"
-                            " --out " + out.string() + " --jobs 2 --checkpoint-every 1");
+    const Result r =
+        runTomato("sweep " + scene.string() +
+                  " --set cloth.sheet.stretch=400,800 --set fluid.water.viscosity=0.01,0.02"
+                  " --out " +
+                  out.string() + " --jobs 2 --checkpoint-every 1");
     ASSERT_EQ(r.status, 0) << r.output;
     const auto manifest = nlohmann::json::parse(readFile(out / "sweep.json"));
     ASSERT_EQ(manifest["variants"].size(), 4u);
@@ -142,21 +149,21 @@ TEST_F(Sweep, CommandWritesVariantsManifestAndRunsLocally) {
     for (int i = 1; i <= 4; ++i) {
         const std::string id = variantId(i);
         const fs::path variant = out / "variants" / (id + ".tomato");
-        EXPECT_EQ(tomato("check " + variant.string()).status, 0) << id;
+        EXPECT_EQ(runTomato("check " + variant.string()).status, 0) << id;
         const auto report = nlohmann::json::parse(readFile(out / "runs" / id / "report.json"));
         EXPECT_EQ(report["status"], "ok") << id;
         EXPECT_EQ(report["frames"].size(), 2u);
         EXPECT_TRUE(fs::exists(out / "runs" / id / "cloth_sheet_0002.obj"));
     }
     // The same variant run by hand gives the same cloth as the sweep's run.
-    EXPECT_EQ(tomato("run " + (out / "variants" / "0003.tomato").string() + " --out " +
-                     (dir_ / "by_hand").string() + " --threads 1 --quiet")
+    EXPECT_EQ(runTomato("run " + (out / "variants" / "0003.tomato").string() + " --out " +
+                        (dir_ / "by_hand").string() + " --threads 1 --quiet")
                   .status,
               0);
     EXPECT_EQ(readFile(dir_ / "by_hand" / "cloth_sheet_0002.obj"),
               readFile(out / "runs" / "0003" / "cloth_sheet_0002.obj"));
 
-    const Result c = tomato("sweep collect " + out.string());
+    const Result c = runTomato("sweep collect " + out.string());
     ASSERT_EQ(c.status, 0) << c.output;
     const auto results = nlohmann::json::parse(readFile(out / "results.json"));
     ASSERT_EQ(results["rows"].size(), 4u);
@@ -177,7 +184,8 @@ TEST_F(Sweep, CommandWritesVariantsManifestAndRunsLocally) {
     EXPECT_NE(csv.find("\n0004,800,0.02,ok,"), std::string::npos) << csv;
 
     // A second sweep into the same folder is refused.
-    EXPECT_EQ(tomato("sweep " + scene.string() + " --set duration=1 --out " + out.string()).status, 2);
+    EXPECT_EQ(
+        runTomato("sweep " + scene.string() + " --set duration=1 --out " + out.string()).status, 2);
 }
 
 TEST_F(Sweep, CollectListsMissingAndFailedRunsWithTheirReason) {
@@ -185,58 +193,62 @@ TEST_F(Sweep, CollectListsMissingAndFailedRunsWithTheirReason) {
     writeFile(scene, kScene);
     const fs::path out = dir_ / "sweep";
     // dt 0.05 on the stiff sheet goes unstable (exit 3, status "unstable").
-    ASSERT_EQ(tomato("sweep " + scene.string() + " --set cloth.sheet.dt=0.001,0.05,0.002 --out " +
-                     out.string() + " --runner slurm --dry-run")
-                  .status,
-              0);
+    ASSERT_EQ(
+        runTomato("sweep " + scene.string() + " --set cloth.sheet.dt=0.001,0.05,0.002 --out " +
+                  out.string() + " --runner slurm --dry-run")
+            .status,
+        0);
     // Nothing ran yet: all missing.
-    ASSERT_EQ(tomato("sweep collect " + out.string()).status, 0);
+    ASSERT_EQ(runTomato("sweep collect " + out.string()).status, 0);
     auto results = nlohmann::json::parse(readFile(out / "results.json"));
     EXPECT_EQ(results["missing"].size(), 3u);
     EXPECT_EQ(results["rows"][0]["status"], "missing");
     // Run the first two by hand, as their tasks would; the third stays missing.
     for (const std::string id : {"0001", "0002"})
-        tomato("run " + (out / "variants" / (id + ".tomato")).string() + " --resume " +
-               (out / "runs" / id).string() + " --confine " + out.string() + " --quiet");
-    const Result c = tomato("sweep collect " + out.string());
+        runTomato("run " + (out / "variants" / (id + ".tomato")).string() + " --resume " +
+                  (out / "runs" / id).string() + " --confine " + out.string() + " --quiet");
+    const Result c = runTomato("sweep collect " + out.string());
     ASSERT_EQ(c.status, 0) << c.output;
     results = nlohmann::json::parse(readFile(out / "results.json"));
     EXPECT_EQ(results["complete"], 1);
     EXPECT_EQ(results["failed"], nlohmann::json::array({"0002"}));
     EXPECT_EQ(results["missing"], nlohmann::json::array({"0003"}));
     EXPECT_EQ(results["rows"][1]["status"], "unstable");
-    EXPECT_NE(results["rows"][1]["reason"].get<std::string>().find("cloth \"sheet\""), std::string::npos);
+    EXPECT_NE(results["rows"][1]["reason"].get<std::string>().find("cloth \"sheet\""),
+              std::string::npos);
     EXPECT_NE(c.output.find("0003 missing"), std::string::npos) << c.output;
     // A task that failed before writing a report (its log says why) is failed, not missing.
     writeFile(out / "runs" / "0003" / "log.txt", "error: something the task said\n");
-    ASSERT_EQ(tomato("sweep collect " + out.string()).status, 0);
+    ASSERT_EQ(runTomato("sweep collect " + out.string()).status, 0);
     results = nlohmann::json::parse(readFile(out / "results.json"));
     EXPECT_EQ(results["rows"][2]["status"], "failed");
     EXPECT_EQ(results["rows"][2]["reason"], "error: something the task said");
     // Not a sweep folder.
-    EXPECT_EQ(tomato("sweep collect " + dir_.string()).status, 2);
+    EXPECT_EQ(runTomato("sweep collect " + dir_.string()).status, 2);
 }
 
 TEST_F(Sweep, SlurmDryRunWritesAJobArrayOfOneTaskPerVariant) {
     const fs::path scene = dir_ / "kinds.tomato";
     writeFile(scene, kScene);
     const fs::path out = dir_ / "sweep";
-    ASSERT_EQ(tomato("sweep " + scene.string() + " --set fps=10,20,30 --set duration=0.1,0.2 --out " +
-                     out.string() + " --runner slurm --dry-run --time 00:10:00 --mem 1G --threads 2")
-                  .status,
-              0);
+    ASSERT_EQ(
+        runTomato("sweep " + scene.string() + " --set fps=10,20,30 --set duration=0.1,0.2 --out " +
+                  out.string() + " --runner slurm --dry-run --time 00:10:00 --mem 1G --threads 2")
+            .status,
+        0);
     const std::string script = readFile(out / "sweep.sbatch");
-    for (const char* line : {"#SBATCH --array=1-6\n", "#SBATCH --time=00:10:00\n", "#SBATCH --mem=1G\n",
-                             "#SBATCH --cpus-per-task=2\n", "#SBATCH --requeue\n", " --resume ",
-                             " --confine ", " --checkpoint-every 10"})
+    for (const char* line :
+         {"#SBATCH --array=1-6\n", "#SBATCH --time=00:10:00\n", "#SBATCH --mem=1G\n",
+          "#SBATCH --cpus-per-task=2\n", "#SBATCH --requeue\n", " --resume ", " --confine ",
+          " --checkpoint-every 10"})
         EXPECT_NE(script.find(line), std::string::npos) << line << "\n" << script;
     EXPECT_FALSE(fs::exists(out / "runs" / "0001" / "report.json"));  // nothing submitted
     // The script's task for index 4 runs the right variant: execute it as Slurm would.
-    const Result r = tomato("--version");  // the binary the script names
+    const Result r = runTomato("--version");  // the binary the script names
     ASSERT_EQ(r.status, 0);
-    const int rc = std::system(("SLURM_ARRAY_TASK_ID=4 SLURM_CPUS_PER_TASK=1 bash " +
-                                (out / "sweep.sbatch").string())
-                                   .c_str());
+    const int rc = std::system(
+        ("SLURM_ARRAY_TASK_ID=4 SLURM_CPUS_PER_TASK=1 bash " + (out / "sweep.sbatch").string())
+            .c_str());
     EXPECT_EQ(rc, 0);
     const auto report = nlohmann::json::parse(readFile(out / "runs" / "0004" / "report.json"));
     EXPECT_EQ(report["frames"].size(), 4u);  // fps 20, duration 0.2
@@ -249,12 +261,12 @@ TEST_F(Sweep, ParallelRunnerHandsTheTasksToGnuParallel) {
     const fs::path scene = dir_ / "kinds.tomato";
     writeFile(scene, kScene);
     const fs::path out = dir_ / "sweep";
-    const Result r = tomato("sweep " + scene.string() + " --set cloth.sheet.bend=1,2,3 --out " +
-                            out.string() + " --runner parallel --jobs 2");
+    const Result r = runTomato("sweep " + scene.string() + " --set cloth.sheet.bend=1,2,3 --out " +
+                               out.string() + " --runner parallel --jobs 2");
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string jobs = readFile(out / "sweep.jobs");
     EXPECT_EQ(std::count(jobs.begin(), jobs.end(), '\n'), 3);
-    ASSERT_EQ(tomato("sweep collect " + out.string()).status, 0);
+    ASSERT_EQ(runTomato("sweep collect " + out.string()).status, 0);
     const auto results = nlohmann::json::parse(readFile(out / "results.json"));
     EXPECT_EQ(results["complete"], 3);
 }
@@ -263,11 +275,12 @@ TEST_F(Sweep, BadInputWritesNothing) {
     const fs::path scene = dir_ / "kinds.tomato";
     writeFile(scene, kScene);
     const fs::path out = dir_ / "sweep";
-    Result r = tomato("sweep " + scene.string() + " --set cloth.sheet.mass=1,-1 --out " + out.string());
+    Result r =
+        runTomato("sweep " + scene.string() + " --set cloth.sheet.mass=1,-1 --out " + out.string());
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.output.find("--set cloth.sheet.mass"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
-    r = tomato("sweep " + scene.string() + " --set nothing.here=1 --out " + out.string());
+    r = runTomato("sweep " + scene.string() + " --set nothing.here=1 --out " + out.string());
     EXPECT_EQ(r.status, 2);
     EXPECT_FALSE(fs::exists(out));
 }

@@ -29,8 +29,10 @@ int runProgram(const std::vector<std::string>& argv, std::string* captured) {
         char buf[4096];
         for (;;) {
             const ssize_t n = read(fds[0], buf, sizeof buf);
-            if (n > 0) captured->append(buf, std::size_t(n));
-            else if (n == 0 || errno != EINTR) break;
+            if (n > 0)
+                captured->append(buf, std::size_t(n));
+            else if (n == 0 || errno != EINTR)
+                break;
         }
         close(fds[0]);
     }

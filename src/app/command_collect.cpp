@@ -60,9 +60,8 @@ int collectCommand(const CollectOptions& o, std::ostream& out, std::ostream& err
         if (!manifest.contains("variants") || !manifest["variants"].is_array())
             throw std::runtime_error("no variants array");
     } catch (const std::exception& e) {
-        err << "error: " << (dir / "sweep.json").string()
-            << " is missing or not a sweep manifest (" << e.what()
-            << "); give the --out folder of `tomato sweep`\n";
+        err << "error: " << (dir / "sweep.json").string() << " is missing or not a sweep manifest ("
+            << e.what() << "); give the --out folder of `tomato sweep`\n";
         return kBadInput;
     }
     if (o.plot.size() != 0 && o.plot.size() != 2) {
@@ -104,7 +103,8 @@ int collectCommand(const CollectOptions& o, std::ostream& out, std::ostream& err
                 const auto& last = frames.back();
                 const auto ke = last.value("kinetic_energy", nlohmann::json());
                 const auto pe = last.value("potential_energy", nlohmann::json());
-                if (ke.is_number() && pe.is_number()) row["final_energy"] = ke.get<double>() + pe.get<double>();
+                if (ke.is_number() && pe.is_number())
+                    row["final_energy"] = ke.get<double>() + pe.get<double>();
             }
             double max_err = -1;
             long long leaks = 0;
@@ -122,11 +122,13 @@ int collectCommand(const CollectOptions& o, std::ostream& out, std::ostream& err
             if (leaks_reported) row["leaks"] = leaks;
             if (row["status"] != "ok") row["reason"] = report.value("message", "");
         } else if (!row.contains("status")) {
-            const std::string log = fs::exists(run / "log.txt", ec) ? lastLogLine(run / "log.txt") : "";
+            const std::string log =
+                fs::exists(run / "log.txt", ec) ? lastLogLine(run / "log.txt") : "";
             if (fs::exists(run / "checkpoint.bin", ec)) {
                 row["status"] = "missing";
-                row["reason"] = "no report.json yet; checkpoint.bin present (still running, or "
-                                "interrupted: resume it)";
+                row["reason"] =
+                    "no report.json yet; checkpoint.bin present (still running, or "
+                    "interrupted: resume it)";
             } else if (log.find("error") != std::string::npos ||
                        log.find("unstable") != std::string::npos) {
                 row["status"] = "failed";
@@ -137,8 +139,10 @@ int collectCommand(const CollectOptions& o, std::ostream& out, std::ostream& err
             }
         }
         const std::string status = row["status"];
-        if (status == "missing") missing.push_back(id);
-        else if (status != "ok") failed.push_back(id);
+        if (status == "missing")
+            missing.push_back(id);
+        else if (status != "ok")
+            failed.push_back(id);
         rows.push_back(row);
     }
 
@@ -164,20 +168,21 @@ int collectCommand(const CollectOptions& o, std::ostream& out, std::ostream& err
     results["missing"] = missing;
     results["failed"] = failed;
     try {
-        io::writeFileAtomically((dir / "results.csv").string(), [&](std::ostream& f) { f << csv.str(); });
+        io::writeFileAtomically((dir / "results.csv").string(),
+                                [&](std::ostream& f) { f << csv.str(); });
         io::writeFileAtomically((dir / "results.json").string(),
                                 [&](std::ostream& f) { f << results.dump(2) << "\n"; });
     } catch (const std::exception& e) {
         err << "error: cannot write the results: " << e.what() << '\n';
         return kFailure;
     }
-    out << "collect: " << rows.size() << " variant(s): " << results["complete"].get<int>() << " ok, "
-        << failed.size() << " failed, " << missing.size() << " missing -> "
+    out << "collect: " << rows.size() << " variant(s): " << results["complete"].get<int>()
+        << " ok, " << failed.size() << " failed, " << missing.size() << " missing -> "
         << (dir / "results.csv").string() << '\n';
     for (const auto& r : rows)
         if (r["status"] != "ok")
-            out << "  " << r["id"].get<std::string>() << " " << r["status"].get<std::string>() << ": "
-                << r["reason"].get<std::string>() << '\n';
+            out << "  " << r["id"].get<std::string>() << " " << r["status"].get<std::string>()
+                << ": " << r["reason"].get<std::string>() << '\n';
 
     if (o.plot.size() == 2) {
         auto safe = [](std::string s) {
@@ -188,8 +193,8 @@ int collectCommand(const CollectOptions& o, std::ostream& out, std::ostream& err
         const fs::path png = dir / ("plot_" + safe(o.plot[1]) + "_vs_" + safe(o.plot[0]) + ".png");
         const std::string script = std::string(TOMATO_SCRIPT_DIR) + "/plot_sweep.py";
         const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-        const int rc = runProgram({python, script, (dir / "results.json").string(), o.plot[0],
-                                   o.plot[1], png.string()});
+        const int rc = runProgram(
+            {python, script, (dir / "results.json").string(), o.plot[0], o.plot[1], png.string()});
         if (rc != 0) {
             err << "error: plotting failed (status " << rc
                 << "); is python3-matplotlib installed, and are " << o.plot[0] << " and "

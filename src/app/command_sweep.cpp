@@ -52,7 +52,8 @@ std::vector<std::string*> assetFields(SceneDesc& s) {
 // absolute path to its name under DIR/assets.
 SceneDesc absoluteAssets(SceneDesc s, std::map<std::string, std::string>& assets) {
     for (std::string* f : assetFields(s)) {
-        const std::string abs = fs::weakly_canonical(fs::absolute(resolveScenePath(s, *f))).string();
+        const std::string abs =
+            fs::weakly_canonical(fs::absolute(resolveScenePath(s, *f))).string();
         if (!assets.count(abs)) {
             // Distinct names even for two files of one name in different folders.
             std::string name = fs::path(abs).filename().string();
@@ -95,10 +96,9 @@ std::string sbatchScript(const SweepOptions& o, const fs::path& dir, int count) 
     s << "set -u\n"
       << "id=$(printf '%04d' \"$SLURM_ARRAY_TASK_ID\")\n"
       << "mkdir -p " << shellQuote((dir / "runs").string()) << "/\"$id\"\n"
-      << "exec " << shellQuote(o.tomato) << " run "
-      << shellQuote((dir / "variants").string()) << "/\"$id.tomato\" --resume "
-      << shellQuote((dir / "runs").string()) << "/\"$id\" --confine " << shellQuote(dir.string())
-      << " --threads \"${SLURM_CPUS_PER_TASK:-1}\" --quiet";
+      << "exec " << shellQuote(o.tomato) << " run " << shellQuote((dir / "variants").string())
+      << "/\"$id.tomato\" --resume " << shellQuote((dir / "runs").string()) << "/\"$id\" --confine "
+      << shellQuote(dir.string()) << " --threads \"${SLURM_CPUS_PER_TASK:-1}\" --quiet";
     if (o.checkpoint_every > 0) s << " --checkpoint-every " << o.checkpoint_every;
     s << " >>" << shellQuote((dir / "runs").string()) << "/\"$id/log.txt\" 2>&1\n";
     return s.str();
@@ -117,7 +117,8 @@ int sweepCommand(const SweepOptions& opt_in, std::ostream& out, std::ostream& er
         return kBadInput;
     }
     if (o.sets.empty()) {
-        err << "error: give at least one --set PATH=V1,V2,... (e.g. --set cloth.hanky.stretch=1000,2000)\n";
+        err << "error: give at least one --set PATH=V1,V2,... (e.g. --set "
+               "cloth.hanky.stretch=1000,2000)\n";
         return kBadInput;
     }
     if (o.out_dir.empty()) {
@@ -212,8 +213,9 @@ int sweepCommand(const SweepOptions& opt_in, std::ostream& out, std::ostream& er
         int failed = 0;
         for (int s : status) failed += s != kOk;
         if (!o.quiet)
-            out << "sweep: " << count - failed << " of " << count << " run(s) ok; `tomato sweep collect "
-                << dir.string() << "` merges their reports\n";
+            out << "sweep: " << count - failed << " of " << count
+                << " run(s) ok; `tomato sweep collect " << dir.string()
+                << "` merges their reports\n";
         return failed ? kFailure : kOk;
     }
     if (o.runner == "parallel") {
@@ -228,16 +230,18 @@ int sweepCommand(const SweepOptions& opt_in, std::ostream& out, std::ostream& er
             if (!o.quiet) out << "sweep: wrote " << (dir / "sweep.jobs").string() << " (not run)\n";
             return kOk;
         }
-        const int rc = runProgram({"parallel", "--will-cite", "--jobs", std::to_string(o.jobs), "--joblog",
-                                   (dir / "parallel.joblog").string(), "-a",
-                                   (dir / "sweep.jobs").string()});
+        const int rc =
+            runProgram({"parallel", "--will-cite", "--jobs", std::to_string(o.jobs), "--joblog",
+                        (dir / "parallel.joblog").string(), "-a", (dir / "sweep.jobs").string()});
         if (rc == 127) {
-            err << "error: cannot run GNU parallel (Debian package `parallel`); the task lines are in "
+            err << "error: cannot run GNU parallel (Debian package `parallel`); the task lines are "
+                   "in "
                 << (dir / "sweep.jobs").string() << '\n';
             return kFailure;
         }
         if (!o.quiet)
-            out << "sweep: parallel finished (" << (rc == 0 ? "all ok" : std::to_string(rc) + " failed")
+            out << "sweep: parallel finished ("
+                << (rc == 0 ? "all ok" : std::to_string(rc) + " failed")
                 << "); `tomato sweep collect " << dir.string() << "` merges their reports\n";
         return rc == 0 ? kOk : kFailure;
     }
@@ -245,15 +249,17 @@ int sweepCommand(const SweepOptions& opt_in, std::ostream& out, std::ostream& er
     writeText(dir / "sweep.sbatch", sbatchScript(o, dir, count));
     fs::permissions(dir / "sweep.sbatch", fs::perms::owner_exec, fs::perm_options::add, ec);
     if (o.dry_run) {
-        if (!o.quiet) out << "sweep: wrote " << (dir / "sweep.sbatch").string() << " (not submitted)\n";
+        if (!o.quiet)
+            out << "sweep: wrote " << (dir / "sweep.sbatch").string() << " (not submitted)\n";
         return kOk;
     }
     std::string reply;
     const int rc = runProgram({o.sbatch, "--parsable", (dir / "sweep.sbatch").string()}, &reply);
     while (!reply.empty() && (reply.back() == '\n' || reply.back() == '\r')) reply.pop_back();
     if (rc != 0) {
-        err << "error: " << o.sbatch << " failed (status " << rc << ")" << (reply.empty() ? "" : ": " + reply)
-            << "; the job array is in " << (dir / "sweep.sbatch").string() << '\n';
+        err << "error: " << o.sbatch << " failed (status " << rc << ")"
+            << (reply.empty() ? "" : ": " + reply) << "; the job array is in "
+            << (dir / "sweep.sbatch").string() << '\n';
         return kFailure;
     }
     // --parsable prints "jobid" or "jobid;cluster".
@@ -261,8 +267,9 @@ int sweepCommand(const SweepOptions& opt_in, std::ostream& out, std::ostream& er
     manifest["slurm_job"] = job;
     writeText(dir / "sweep.json", manifest.dump(2) + "\n");
     if (!o.quiet)
-        out << "sweep: submitted job array " << job << " (" << count << " tasks); `squeue -j " << job
-            << "` shows it, `tomato sweep collect " << dir.string() << "` merges the reports\n";
+        out << "sweep: submitted job array " << job << " (" << count << " tasks); `squeue -j "
+            << job << "` shows it, `tomato sweep collect " << dir.string()
+            << "` merges the reports\n";
     return kOk;
 }
 

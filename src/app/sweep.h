@@ -39,7 +39,7 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
 struct SweepVariant {
     int index = 0;  // 1-based: variants/NNNN.tomato, runs/NNNN, Slurm's array index
     std::vector<std::pair<std::string, std::string>> parameters;  // path -> value, in --set order
-    std::string text;                                              // the scene, written
+    std::string text;                                             // the scene, written
 };
 
 // Every combination, the last --set varying fastest. `text` is the base scene as the

@@ -20,11 +20,11 @@ struct SweepOptions {
     std::string scene;
     std::vector<std::string> sets;  // "PATH=V1,V2,..."
     std::string out_dir;
-    std::string runner = "local";  // local | parallel | slurm
-    int jobs = 1;                  // local and parallel: tasks side by side
-    bool dry_run = false;          // parallel, slurm: write the job file, run nothing
-    int checkpoint_every = 10;     // frames between each task's checkpoints (0: none)
-    int threads = 1;               // OpenMP threads of each task (slurm: --cpus-per-task)
+    std::string runner = "local";   // local | parallel | slurm
+    int jobs = 1;                   // local and parallel: tasks side by side
+    bool dry_run = false;           // parallel, slurm: write the job file, run nothing
+    int checkpoint_every = 10;      // frames between each task's checkpoints (0: none)
+    int threads = 1;                // OpenMP threads of each task (slurm: --cpus-per-task)
     std::string time = "01:00:00";  // slurm: --time of each task
     std::string mem = "2G";         // slurm: --mem of each task
     std::string partition;          // slurm: --partition (empty: the cluster's default)

@@ -120,15 +120,18 @@ std::string variantId(int index) {
 SweepSetting parseSweepSetting(const std::string& arg) {
     const std::size_t eq = arg.find('=');
     if (eq == std::string::npos || eq == 0)
-        throw InputError("--set " + arg + ": expected PATH=V1,V2,... (e.g. cloth.hanky.stretch=1000,2000)");
+        throw InputError("--set " + arg +
+                         ": expected PATH=V1,V2,... (e.g. cloth.hanky.stretch=1000,2000)");
     SweepSetting s;
     s.path = arg.substr(0, eq);
     std::string rest = arg.substr(eq + 1);
     std::size_t start = 0;
     for (;;) {
         const std::size_t comma = rest.find(',', start);
-        std::string v = rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (words(v).empty()) throw InputError("--set " + s.path + ": an empty value in '" + rest + "'");
+        std::string v =
+            rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (words(v).empty())
+            throw InputError("--set " + s.path + ": an empty value in '" + rest + "'");
         s.values.push_back(v);
         if (comma == std::string::npos) break;
         start = comma + 1;
@@ -173,7 +176,8 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
             if (t[k].kind == Token::Open) ++depth;
             if (t[k].kind == Token::Close) --depth;
             if (depth != 0 || t[k].kind != Token::Word || t[k].text != kind) continue;
-            if (k + 2 < t.size() && t[k + 1].kind == Token::String && t[k + 2].kind == Token::Open) {
+            if (k + 2 < t.size() && t[k + 1].kind == Token::String &&
+                t[k + 2].kind == Token::Open) {
                 seen.push_back(t[k + 1].text);
                 if (t[k + 1].text == name) return k + 2;
             }
@@ -198,14 +202,16 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
                                   " block");
     };
     if (kind == "scene") {
-        if (parts.size() != 2) throw pathError(path, "a scene value is scene.KEY (e.g. scene.duration)");
+        if (parts.size() != 2)
+            throw pathError(path, "a scene value is scene.KEY (e.g. scene.duration)");
     } else if (kind == "cloth" || kind == "fluid" || kind == "obstacle") {
         if (parts.size() < 3)
             throw pathError(path, "expected " + kind + ".NAME.KEY (e.g. cloth.hanky.stretch)");
         // An emitter: fluid.NAME.emitterK.KEY.
         std::size_t emitter = 0;
         std::size_t name_end = parts.size() - 1;
-        if (kind == "fluid" && parts.size() >= 4 && parts[parts.size() - 2].rfind("emitter", 0) == 0) {
+        if (kind == "fluid" && parts.size() >= 4 &&
+            parts[parts.size() - 2].rfind("emitter", 0) == 0) {
             const std::string n = parts[parts.size() - 2].substr(7);
             if (n.empty() || !std::all_of(n.begin(), n.end(), ::isdigit) || std::stoul(n) == 0)
                 throw pathError(path, "an emitter is named emitterK, K = 1, 2, ...");
@@ -250,9 +256,10 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
         const std::size_t open = findUnnamed(std::stoul(parts[1]));
         first = open + 1, last = closing(t, open), block = kind, what = "light " + parts[1];
     } else {
-        throw pathError(path, "unknown kind '" + kind +
-                                  "'; a path starts with scene, cloth, fluid, obstacle, camera, "
-                                  "light or output (or is a scene keyword: duration, fps, gravity)");
+        throw pathError(path,
+                        "unknown kind '" + kind +
+                            "'; a path starts with scene, cloth, fluid, obstacle, camera, "
+                            "light or output (or is a scene keyword: duration, fps, gravity)");
     }
     if (!isKeyword(block, key) || (block == "scene" && isKeyword("file", key)) ||
         (block == "scene" && (key == "cloth" || key == "fluid" || key == "obstacle" ||
@@ -277,7 +284,8 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
     if (at == last) {
         // Not written (an empty texture, a flag that is off): added at the block's end.
         const std::size_t insert = t[last].kind == Token::Close ? t[last].begin : t[last - 1].end;
-        const bool path_value = key == "mesh" || key == "texture" || key == "maps" || key == "height_map";
+        const bool path_value =
+            key == "mesh" || key == "texture" || key == "maps" || key == "height_map";
         out = text.substr(0, insert) + " " + key + " " + spelled(value, path_value) + " " +
               text.substr(insert);
     } else {
@@ -291,9 +299,11 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
         const bool numeric = std::all_of(v.begin(), v.end(), isNumber);
         const bool wordy = std::none_of(v.begin(), v.end(), isNumber);
         std::vector<std::size_t> numbers, others;
-        for (std::size_t k : span) (t[k].kind == Token::Word && isNumber(t[k].text) ? numbers : others).push_back(k);
+        for (std::size_t k : span)
+            (t[k].kind == Token::Word && isNumber(t[k].text) ? numbers : others).push_back(k);
         std::vector<std::size_t> replace = span;
-        if (numeric && numbers.size() == v.size() && numbers.size() != span.size()) replace = numbers;
+        if (numeric && numbers.size() == v.size() && numbers.size() != span.size())
+            replace = numbers;
         if (wordy && others.size() == v.size() && others.size() != span.size()) replace = others;
         if (replace.empty()) {
             // A flag (`inside`, `obj`): its value is its presence.

@@ -289,6 +289,14 @@ void Cloth::saveCheckpoint(BinaryWriter& out) const {
     out.boolean(forces_->externalForcesUsed());
     out.vec3s(forces_->externalForces());
     integrator_->saveState(out);
+    // The step-doubling estimator has state of its own (the filter modes it measured at
+    // its first use): the error estimates after a resume depend on it.
+    out.boolean(estimator_ != nullptr);
+    if (estimator_) estimator_->saveState(out);
+    // The cached spectra: the predicted dt in an instability message is the one measured
+    // at the first call, not at the resumed state.
+    out.real(k0_), out.real(k0_filtered_), out.real(k0_filter_lambda_), out.real(filter_factor_);
+    out.real(predicted_dt_);
 }
 
 void Cloth::loadCheckpoint(BinaryReader& in) {
@@ -310,6 +318,13 @@ void Cloth::loadCheckpoint(BinaryReader& in) {
         throw CorruptData("the checkpoint's external force buffer does not fit the cloth");
     if (external_used) forces_->externalForces() = std::move(external);
     integrator_->loadState(in);
+    estimator_.reset();
+    if (in.boolean()) {
+        estimator_ = makeIntegrator(settings_, *forces_);
+        estimator_->loadState(in);
+    }
+    k0_ = in.real(), k0_filtered_ = in.real(), k0_filter_lambda_ = in.real();
+    filter_factor_ = in.real(), predicted_dt_ = in.real();
 }
 
 }  // namespace tomato::cloth

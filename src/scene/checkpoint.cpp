@@ -35,7 +35,8 @@ void writeFrame(BinaryWriter& w, const FrameRecord& f) {
 // A count read back before the items it counts: each item takes at least `least` bytes.
 std::uint64_t itemCount(BinaryReader& r, std::size_t least, std::size_t left) {
     const std::uint64_t n = r.u64();
-    if (n > left / least) throw CorruptData("a count field (" + std::to_string(n) + ") is too large");
+    if (n > left / least)
+        throw CorruptData("a count field (" + std::to_string(n) + ") is too large");
     return n;
 }
 
@@ -127,8 +128,9 @@ std::string_view verifiedPayload(const std::string& bytes, const std::string& na
     const std::string_view payload(bytes.data() + kHeaderSize, size);
     if (fnv1a64(payload) != checksum) throw fail("damaged: the checksum does not match");
     if (scene_hash != 0 && hash != scene_hash)
-        throw fail("it belongs to another scene (or the scene was edited since); resume with the "
-                   "scene it was written for, or start the run afresh");
+        throw fail(
+            "it belongs to another scene (or the scene was edited since); resume with the "
+            "scene it was written for, or start the run afresh");
     return payload;
 }
 

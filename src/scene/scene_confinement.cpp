@@ -32,12 +32,14 @@ void confineScene(const SceneDesc& scene, const std::string& dir) {
         if (insideFolder(resolved, dir)) return;
         std::error_code ec;
         const std::string canonical = fs::weakly_canonical(fs::absolute(resolved), ec).string();
-        issues.push_back({where.at(key), what + " '" + written + "' is outside the confinement folder " +
-                                             dir + " (--confine; resolved to " + canonical +
+        issues.push_back({where.at(key), what + " '" + written +
+                                             "' is outside the confinement folder " + dir +
+                                             " (--confine; resolved to " + canonical +
                                              "); copy the file into that folder"});
     };
     for (const ClothDesc& c : scene.cloths) {
-        if (c.shape == ClothShape::Mesh) check(c.mesh, "cloth \"" + c.name + "\": mesh", c.where, "mesh");
+        if (c.shape == ClothShape::Mesh)
+            check(c.mesh, "cloth \"" + c.name + "\": mesh", c.where, "mesh");
         check(c.texture, "cloth \"" + c.name + "\": texture", c.where, "texture");
     }
     for (const ObstacleDesc& o : scene.obstacles) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "scene/scene_confinement.h"
 #include "scene/scene_parse_context.h"
 #include "scene/scene_validation.h"
 
@@ -25,6 +26,16 @@ SceneDesc parseText(const std::string& text, const std::string& filename,
     if (filename != "<string>") scene.source_file = filename;
     // Values are checked only once the text parsed cleanly: after a syntax error the
     // desc is partial and would draw false alarms.
+    // Confinement before validation: a file outside the folder is refused before anything
+    // (even whether it exists) is looked up.
+    if (!options.confine.empty() && !ctx.hadSyntaxError() && ctx.scene.where.loc.line > 0) {
+        try {
+            confineScene(scene, options.confine);
+        } catch (const InputError& e) {
+            diagnostics.insert(diagnostics.end(), e.diagnostics().begin(), e.diagnostics().end());
+            throw InputError(std::move(diagnostics));
+        }
+    }
     if (!ctx.hadSyntaxError() && ctx.scene.where.loc.line > 0) {
         auto more = validateScene(
             scene, options.accept_unavailable ? Unavailable::Accept : Unavailable::Reject);
