@@ -239,8 +239,10 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
             block = t[at].text;
             what += " emitter " + std::to_string(emitter) + " (" + block + ")";
             first = at + 1;
+            // The writer puts the emitters last: this one ends at the next.
             for (std::size_t k = first; k < last; ++k)
-                if (isKeyword("fluid", t[k].text) && t[k].kind == Token::Word) {
+                if (t[k].kind == Token::Word &&
+                    (t[k].text == "block" || t[k].text == "sphere" || t[k].text == "nozzle")) {
                     last = k;
                     break;
                 }
