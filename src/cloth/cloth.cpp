@@ -308,8 +308,7 @@ void Cloth::loadCheckpoint(BinaryReader& in) {
     const std::size_t n = state_.x.size();
     if (s.x.size() != n || s.v.size() != n ||
         (s.has_history && (s.x_prev.size() != n || s.v_prev.size() != n)))
-        throw CorruptData("the checkpoint's cloth has " + std::to_string(s.x.size()) +
-                          " vertices, the scene's " + std::to_string(n));
+        throw corruptData("the checkpoint's cloth has ", s.x.size(), " vertices, the scene's ", n);
     state_ = std::move(s);
     energy_ref_ = in.real(), work_since_ref_ = in.real(), abs_work_since_ref_ = in.real();
     const bool external_used = in.boolean();

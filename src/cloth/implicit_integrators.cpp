@@ -28,9 +28,8 @@ class ImplicitIntegrator final : public Integrator {
         last_dt_ = in.real();
         const std::vector<Real> dv = in.vector<Real>();
         if (Index(dv.size()) != Index(dv_.size()))
-            throw CorruptData("the implicit integrator's warm start has " +
-                              std::to_string(dv.size()) + " values, the cloth needs " +
-                              std::to_string(dv_.size()));
+            throw corruptData("the implicit integrator's warm start has ", dv.size(),
+                              " values, the cloth needs ", dv_.size());
         for (Index k = 0; k < Index(dv.size()); ++k) dv_[k] = dv[std::size_t(k)];
     }
 

@@ -6,6 +6,7 @@
 // throws CorruptData rather than reading garbage or allocating without bound.
 #include <cstdint>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -22,13 +23,21 @@ class CorruptData : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// A CorruptData whose message is the parts streamed one after the other (numbers as
+// numbers), without chains of std::string concatenation.
+template <class... Parts>
+CorruptData corruptData(const Parts&... parts) {
+    std::ostringstream s;
+    (s << ... << parts);
+    return CorruptData(s.str());
+}
+
 class BinaryWriter {
   public:
     template <class T>
     void pod(const T& v) {
         static_assert(std::is_trivially_copyable_v<T>);
-        const auto* p = reinterpret_cast<const char*>(&v);
-        bytes_.insert(bytes_.end(), p, p + sizeof(T));
+        bytes_.append(reinterpret_cast<const char*>(&v), sizeof(T));
     }
     void real(Real v) { pod(v); }
     void i64(std::int64_t v) { pod(v); }
@@ -36,14 +45,14 @@ class BinaryWriter {
     void boolean(bool v) { pod(std::uint8_t(v ? 1 : 0)); }
     void string(const std::string& s) {
         u64(s.size());
-        bytes_.insert(bytes_.end(), s.begin(), s.end());
+        bytes_.append(s);
     }
     template <class T>
     void vector(const std::vector<T>& v) {
         static_assert(std::is_trivially_copyable_v<T>);
         u64(v.size());
-        const auto* p = reinterpret_cast<const char*>(v.data());
-        bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(T));
+        if (!v.empty())
+            bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
     void vec3s(const Vec3Array& v) {
         u64(v.size());
@@ -73,12 +82,13 @@ class BinaryReader {
     std::uint64_t u64() { return pod<std::uint64_t>(); }
     bool boolean() {
         const auto b = pod<std::uint8_t>();
-        if (b > 1) throw CorruptData("a boolean field holds " + std::to_string(b));
+        if (b > 1) throw corruptData("a boolean field holds ", int(b));
         return b == 1;
     }
     std::string string() {
         const std::uint64_t n = count(1);
-        std::string s(data_.substr(pos_, n));
+        std::string s(std::size_t(n), '\0');
+        if (n) std::memcpy(s.data(), data_.data() + pos_, std::size_t(n));
         pos_ += n;
         return s;
     }
@@ -105,13 +115,13 @@ class BinaryReader {
 
   private:
     void need(std::size_t n) const {
-        if (data_.size() - pos_ < n) throw CorruptData("the data ends early");
+        if (data_.size() - pos_ < n) throw corruptData("the data ends early");
     }
     // A length prefix, checked against what is left before anything is allocated.
     std::uint64_t count(std::size_t element) {
         const std::uint64_t n = u64();
         if (element && n > (data_.size() - pos_) / element)
-            throw CorruptData("a length field (" + std::to_string(n) + ") runs past the end");
+            throw corruptData("a length field (", n, ") runs past the end");
         return n;
     }
     std::string_view data_;

@@ -333,8 +333,8 @@ void DfsphSolver::loadState(BinaryReader& in, Index n) {
     for (std::vector<Real>* v : {&warm_, &kappa_sum_, &kappa_v_sum_, &drho_}) {
         *v = in.vector<Real>();
         if (v->size() != std::size_t(n) && !v->empty())
-            throw CorruptData("the DFSPH warm start has " + std::to_string(v->size()) +
-                              " values for " + std::to_string(n) + " particles");
+            throw corruptData("the DFSPH warm start has ", v->size(), " values for ", n,
+                              " particles");
     }
     // The other per-particle buffers at the same size (warm_ etc. are kept by resize).
     const std::vector<Real> warm = warm_, ks = kappa_sum_, kv = kappa_v_sum_, dr = drho_;

@@ -350,9 +350,8 @@ void Fluid::loadCheckpoint(BinaryReader& in) {
     for (const Emitter& e : emitters_) total += e.totalCount();
     if (p.v.size() != n || p.mass.size() != n || p.density.size() != n || p.pressure.size() != n ||
         n > std::size_t(total))
-        throw CorruptData("the checkpoint's fluid '" + settings_.name + "' has " +
-                          std::to_string(n) + " particles, which its emitters cannot make (" +
-                          std::to_string(total) + " at most)");
+        throw corruptData("the checkpoint's fluid '", settings_.name, "' has ", n,
+                          " particles, which its emitters cannot make (", total, " at most)");
     std::vector<Real> pressure_sum = in.vector<Real>();
     Vec3Array x_old = in.vec3s();
     std::vector<Index> order = in.vector<Index>();

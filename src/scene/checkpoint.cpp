@@ -35,8 +35,7 @@ void writeFrame(BinaryWriter& w, const FrameRecord& f) {
 // A count read back before the items it counts: each item takes at least `least` bytes.
 std::uint64_t itemCount(BinaryReader& r, std::size_t least, std::size_t left) {
     const std::uint64_t n = r.u64();
-    if (n > left / least)
-        throw CorruptData("a count field (" + std::to_string(n) + ") is too large");
+    if (n > left / least) throw corruptData("a count field (", n, ") is too large");
     return n;
 }
 
@@ -165,10 +164,10 @@ void decodeCheckpoint(const std::string& bytes, const std::string& name, World& 
         if (camera) p.rib_camera = cam;
         p.checkpoint_every = int(r.i64());
         p.scene_file = std::move(scene_file);
-        if (!r.atEnd()) throw CorruptData("unexpected bytes after the last field");
+        if (!r.atEnd()) throw corruptData("unexpected bytes after the last field");
         if (int(p.report.frames.size()) != world.frame())
-            throw CorruptData("the report has " + std::to_string(p.report.frames.size()) +
-                              " frames, the state is at frame " + std::to_string(world.frame()));
+            throw corruptData("the report has ", p.report.frames.size(),
+                              " frames, the state is at frame ", world.frame());
         progress = std::move(p);
     } catch (const CorruptData& e) {
         throw fail(std::string("inconsistent: ") + e.what());

@@ -185,19 +185,18 @@ void World::saveCheckpoint(BinaryWriter& out) const {
 void World::loadCheckpoint(BinaryReader& in) {
     const long long frame = in.i64(), coupling = in.i64();
     if (frame < 0 || frame > scene_.frameCount())
-        throw CorruptData("frame " + std::to_string(frame) + " is outside the scene's 0.." +
-                          std::to_string(scene_.frameCount()));
+        throw corruptData("frame ", frame, " is outside the scene's 0..", scene_.frameCount());
     const std::uint64_t events = in.u64();
     std::vector<std::string> ev;
     for (std::uint64_t k = 0; k < events; ++k) ev.push_back(in.string());
-    if (in.u64() != cloths_.size()) throw CorruptData("the number of cloths differs");
+    if (in.u64() != cloths_.size()) throw corruptData("the number of cloths differs");
     for (ClothObject& c : cloths_) {
-        if (in.string() != c.name()) throw CorruptData("cloth \"" + c.name() + "\" is missing");
+        if (in.string() != c.name()) throw corruptData("cloth \"", c.name(), "\" is missing");
         c.loadCheckpoint(in);
     }
-    if (in.u64() != fluids_.size()) throw CorruptData("the number of fluids differs");
+    if (in.u64() != fluids_.size()) throw corruptData("the number of fluids differs");
     for (FluidObject& f : fluids_) {
-        if (in.string() != f.name) throw CorruptData("fluid \"" + f.name + "\" is missing");
+        if (in.string() != f.name) throw corruptData("fluid \"", f.name, "\" is missing");
         f.steps = in.i64();
         f.fluid->loadCheckpoint(in);
     }
