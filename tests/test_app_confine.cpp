@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "app_process.h"
+#include "scene/scene_confinement.h"
 
 using namespace tomato_test;
 
@@ -118,4 +119,17 @@ TEST_F(Confine, AnIncludedFileThatIsNoSceneIsNamedNotQuoted) {
     const Result l = runTomato("check " + (jail_ / "long.tomato").string());
     EXPECT_EQ(l.status, 2);
     EXPECT_EQ(l.output.find(std::string(25, 'q')), std::string::npos) << l.output;
+}
+
+TEST_F(Confine, InsideMeansComponentByComponent) {
+    fs::create_directories(dir_ / "run");
+    fs::create_directories(dir_ / "run2");
+    EXPECT_TRUE(tomato::insideFolder((dir_ / "run" / "a.obj").string(), (dir_ / "run").string()));
+    EXPECT_TRUE(tomato::insideFolder((dir_ / "run").string(), (dir_ / "run").string()));
+    EXPECT_TRUE(
+        tomato::insideFolder((dir_ / "run" / "x" / ".." / "a").string(), (dir_ / "run/").string()));
+    EXPECT_FALSE(tomato::insideFolder((dir_ / "run2" / "a.obj").string(), (dir_ / "run").string()));
+    EXPECT_FALSE(
+        tomato::insideFolder((dir_ / "run" / ".." / "a.obj").string(), (dir_ / "run").string()));
+    EXPECT_FALSE(tomato::insideFolder("/etc/passwd", (dir_ / "run").string()));
 }

@@ -183,6 +183,16 @@ TEST_F(Sweep, CommandWritesVariantsManifestAndRunsLocally) {
               "max_error_estimate,leaks,reason");
     EXPECT_NE(csv.find("\n0004,800,0.02,ok,"), std::string::npos) << csv;
 
+    // --plot X Y draws a PNG of Y against X; an unknown column is bad input.
+    if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+        const Result p =
+            runTomato("sweep collect " + out.string() + " --plot cloth.sheet.stretch final_energy");
+        ASSERT_EQ(p.status, 0) << p.output;
+        const std::string png = readFile(out / "plot_final_energy_vs_cloth_sheet_stretch.png");
+        EXPECT_EQ(png.substr(0, 4), "\x89PNG");
+        EXPECT_EQ(
+            runTomato("sweep collect " + out.string() + " --plot nothing final_energy").status, 2);
+    }
     // A second sweep into the same folder is refused.
     EXPECT_EQ(
         runTomato("sweep " + scene.string() + " --set duration=1 --out " + out.string()).status, 2);

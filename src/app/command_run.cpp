@@ -160,7 +160,9 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
     std::string out_dir = opt.out_dir, scene_file = opt.scene;
     std::string checkpoint_bytes;
     if (!opt.resume.empty()) {
-        if (!out_dir.empty() && fs::weakly_canonical(out_dir) != fs::weakly_canonical(opt.resume)) {
+        std::error_code ec1, ec2;
+        if (!out_dir.empty() && fs::weakly_canonical(fs::absolute(out_dir), ec1) !=
+                                    fs::weakly_canonical(fs::absolute(opt.resume), ec2)) {
             err << "error: --resume " << std::quoted(opt.resume) << " and --out "
                 << std::quoted(out_dir)
                 << " differ; a resumed run writes into the folder it resumes (leave out --out)\n";
@@ -202,7 +204,7 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
                 err << "error: " << what << " " << std::quoted(path)
                     << " is outside the confinement folder " << opt.confine
                     << " (--confine; resolved to "
-                    << fs::weakly_canonical(fs::absolute(path)).string() << ")\n";
+                    << fs::weakly_canonical(fs::absolute(path), ec).string() << ")\n";
                 return kBadInput;
             }
     }
