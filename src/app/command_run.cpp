@@ -232,7 +232,13 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
             return kBadInput;
         }
         progress.scene_file = scene_file;
+        if (progress.threads != omp_get_max_threads() && !opt.quiet)
+            err << "note: the checkpoint was written by a run with " << progress.threads
+                << " thread(s), this one has " << omp_get_max_threads()
+                << "; frames are byte-identical to an uninterrupted run only with the same "
+                   "--threads\n";
     }
+    progress.threads = omp_get_max_threads();
     const int checkpoint_every =
         opt.checkpoint_every > 0 ? opt.checkpoint_every : progress.checkpoint_every;
     progress.checkpoint_every = checkpoint_every;

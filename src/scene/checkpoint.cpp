@@ -86,6 +86,7 @@ std::string encodeCheckpoint(const World& world, const RunProgress& progress) {
     const CameraDesc cam = progress.rib_camera.value_or(CameraDesc{});
     w.vec3(cam.eye), w.vec3(cam.target), w.vec3(cam.up), w.real(cam.fov);
     w.i64(progress.checkpoint_every);
+    w.i64(progress.threads);
 
     const std::string& payload = w.bytes();
     std::string out(kMagic, sizeof kMagic);
@@ -163,6 +164,7 @@ void decodeCheckpoint(const std::string& bytes, const std::string& name, World& 
         cam.eye = r.vec3(), cam.target = r.vec3(), cam.up = r.vec3(), cam.fov = r.real();
         if (camera) p.rib_camera = cam;
         p.checkpoint_every = int(r.i64());
+        p.threads = int(r.i64());
         p.scene_file = std::move(scene_file);
         if (!r.atEnd()) throw corruptData("unexpected bytes after the last field");
         if (int(p.report.frames.size()) != world.frame())

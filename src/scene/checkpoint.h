@@ -36,6 +36,7 @@ struct RunProgress {
     RunReport report;  // frames, events so far (stages and wall times are not kept)
     std::optional<CameraDesc> rib_camera;
     int checkpoint_every = 0;
+    int threads = 0;         // OpenMP threads of the run that wrote it
     std::string scene_file;  // the scene as the run was given it (`--resume DIR` alone)
 };
 
