@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   clang libclang-rt-14-dev clang-format
   libbullet-dev
+  libgmp-dev  # the exact rational oracle of tests/test_contact_ccd.cpp
   python3 python3-matplotlib
   # Pixie (../shared/tools/pixie/build.sh), which renders the RIB files in the tests
   autoconf automake libtool libtiff-dev zlib1g-dev libjpeg-dev

@@ -79,6 +79,19 @@ int runCommandLine(int argc, char** argv) {
                           "bisections side by side, one thread each (default: all cores); the "
                           "numbers do not depend on it");
 
+    CcdOptions ccd_opt;
+    auto* ccd = app.add_subcommand(
+        "ccd", "Vertex-face continuous collision detection on queries, one per line");
+    ccd->add_option("FILE", ccd_opt.file,
+                    "queries: 24 numbers a line, the point and the triangle's three corners at "
+                    "the step's start, then the same four at its end")
+        ->required();
+    ccd->add_flag("--json", ccd_opt.json, "print only a summary: queries, hits, seconds");
+    ccd->add_option("--eps", ccd_opt.eps,
+                    "enlargement of the triangle (eq. 6.11), relative to its size")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+
     BenchCommand bench_cmd;
     auto* bench = addBenchCommand(app, bench_cmd);
 
@@ -98,6 +111,7 @@ int runCommandLine(int argc, char** argv) {
         run_opt.progress = isatty(STDERR_FILENO) != 0;
         return runScene(run_opt, std::cout, std::cerr);
     }
+    if (*ccd) return ccdCommand(ccd_opt, std::cout, std::cerr);
     if (*bench) return runBench(bench_cmd, std::cout, std::cerr, isatty(STDERR_FILENO) != 0);
     if (*stability) {
         stab_opt.progress = isatty(STDERR_FILENO) != 0;

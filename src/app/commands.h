@@ -29,6 +29,16 @@ struct RunOptions {
 // `tomato run SCENE --out DIR`: simulate and write per-frame files and report.json.
 int runScene(const RunOptions& options, std::ostream& out, std::ostream& err);
 
+struct CcdOptions {
+    std::string file;   // queries, one per line: 24 numbers (point, a, b, c at t = 0, then t = 1)
+    bool json = false;  // print only the summary {"queries", "hits", "seconds"}
+    double eps = 1e-6;  // the triangle's enlargement (thesis eq. 6.11), relative to its size
+};
+
+// `tomato ccd FILE [--json]`: the vertex-face CCD on every query of FILE, one result line
+// per query ("1 TOI" or "0"). A bad line is an error naming FILE:line; nothing is printed.
+int ccdCommand(const CcdOptions& options, std::ostream& out, std::ostream& err);
+
 // Builds the CLI11 application and runs it on argv.
 int runCommandLine(int argc, char** argv);
 
