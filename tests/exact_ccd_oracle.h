@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -243,7 +244,9 @@ inline PVec linear(const Vec3& x0, const Vec3& x1) {
     for (int i = 0; i < 3; ++i) v[i] = Poly({Q(x0[i]), Q(x1[i]) - Q(x0[i])});
     return v;
 }
-inline PVec operator-(const PVec& a, const PVec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline PVec operator-(const PVec& a, const PVec& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 inline PVec cross(const PVec& a, const PVec& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -252,7 +255,9 @@ inline Poly dot(const PVec& a, const PVec& b) { return a[0] * b[0] + a[1] * b[1]
 class Oracle {
   public:
     explicit Oracle(const contact::VertexFaceMotion& m)
-        : p_(linear(m.p0, m.p1)), a_(linear(m.a0, m.a1)), b_(linear(m.b0, m.b1)),
+        : p_(linear(m.p0, m.p1)),
+          a_(linear(m.a0, m.a1)),
+          b_(linear(m.b0, m.b1)),
           c_(linear(m.c0, m.c1)) {
         n_ = cross(b_ - a_, c_ - a_);
         f_ = dot(n_, p_ - a_);
@@ -322,6 +327,168 @@ class Oracle {
     Poly f_, nn_, ga_, gb_, gc_;
 };
 
+// The common case in integers, much faster than the rationals above: the coordinates,
+// doubles, are scaled by one power of two to integers (signs of the homogeneous
+// polynomials f, g are unchanged), times are dyadic m / 2^k, and a polynomial's sign at
+// such a time is that of the integer sum_i c_i m^i 2^(k (d - i)). Decides the queries whose
+// f has one simple root in (0, 1) (one sign change of its Bernstein coefficients) or none;
+// says "undecided" for the others, which go to the general rational procedure.
+class IntegerOracle {
+  public:
+    enum Answer { kNo = 0, kYes = 1, kUndecided = -1 };
+
+    explicit IntegerOracle(const contact::VertexFaceMotion& m) {
+        const Vec3* pts[8] = {&m.p0, &m.a0, &m.b0, &m.c0, &m.p1, &m.a1, &m.b1, &m.c1};
+        exponent_ = 0;
+        bool any = false;
+        for (const Vec3* x : pts)
+            for (int i = 0; i < 3; ++i)
+                if ((*x)[i] != 0) {
+                    int e;
+                    std::frexp((*x)[i], &e);
+                    exponent_ = any ? std::min(exponent_, e - 53) : e - 53;
+                    any = true;
+                }
+        p_ = linear(m.p0, m.p1), a_ = linear(m.a0, m.a1), b_ = linear(m.b0, m.b1),
+        c_ = linear(m.c0, m.c1);
+        n_ = cross(b_ - a_, c_ - a_);
+        f_ = dot(n_, p_ - a_);
+    }
+
+    Answer decide() {
+        // 3 x the Bernstein coefficients of f on [0, 1].
+        mpz_class c[4];
+        for (int k = 0; k < f_.n && k < 4; ++k) c[k] = f_.c[k];
+        const mpz_class b[4] = {3 * c[0], 3 * c[0] + c[1], 3 * c[0] + 2 * c[1] + c[2],
+                                3 * (c[0] + c[1] + c[2] + c[3])};
+        int sign[4], changes = 0;
+        bool zero = false;
+        for (int k = 0; k < 4; ++k) sign[k] = sgn(b[k]), zero |= sign[k] == 0;
+        for (int k = 0; k < 3; ++k) changes += sign[k] != sign[k + 1];
+        if (!zero && changes == 0) return kNo;
+        if (zero || changes != 1) return kUndecided;
+        s_hi_ = sign[3];
+        lo_ = 0, hi_ = 1, level_ = 0, exact_ = false;
+        const ZPoly areas[3] = {dot(n_, cross(b_ - p_, c_ - p_)), dot(n_, cross(c_ - p_, a_ - p_)),
+                                dot(n_, cross(a_ - p_, b_ - p_))};
+        bool all_positive = true;
+        for (const ZPoly& g : areas) {
+            const int s = signAtRoot(g);
+            if (s == 2) return kUndecided;
+            if (s < 0) return kNo;
+            all_positive &= s > 0;
+        }
+        // All areas >= 0; > 0 means n != 0, so the point is inside. A zero area with a
+        // degenerate triangle is left to the general procedure.
+        if (all_positive) return kYes;
+        const int s_nn = signAtRoot(dot(n_, n_));
+        return s_nn > 0 ? kYes : kUndecided;
+    }
+
+  private:
+    struct ZPoly {
+        std::array<mpz_class, 5> c;
+        int n = 0;  // coefficients used (degree + 1)
+    };
+    using ZVec = std::array<ZPoly, 3>;
+
+    mpz_class integer(double x) const {
+        if (x == 0) return 0;
+        int e;
+        const double mant = std::ldexp(std::frexp(x, &e), 53);
+        mpz_class z(static_cast<long>(mant));
+        mpz_mul_2exp(z.get_mpz_t(), z.get_mpz_t(), e - 53 - exponent_);
+        return z;
+    }
+    ZVec linear(const Vec3& x0, const Vec3& x1) const {
+        ZVec v;
+        for (int i = 0; i < 3; ++i) {
+            v[i].n = 2;
+            v[i].c[0] = integer(x0[i]);
+            v[i].c[1] = integer(x1[i]) - v[i].c[0];
+        }
+        return v;
+    }
+    static ZPoly sub(const ZPoly& a, const ZPoly& b) {
+        ZPoly r;
+        r.n = std::max(a.n, b.n);
+        for (int k = 0; k < r.n; ++k) r.c[k] = a.c[k] - b.c[k];
+        return r;
+    }
+    static ZPoly add(const ZPoly& a, const ZPoly& b) {
+        ZPoly r;
+        r.n = std::max(a.n, b.n);
+        for (int k = 0; k < r.n; ++k) r.c[k] = a.c[k] + b.c[k];
+        return r;
+    }
+    static ZPoly mul(const ZPoly& a, const ZPoly& b) {
+        ZPoly r;
+        r.n = a.n + b.n - 1;
+        for (int i = 0; i < a.n; ++i)
+            for (int j = 0; j < b.n; ++j) r.c[i + j] += a.c[i] * b.c[j];
+        return r;
+    }
+    friend ZVec operator-(const ZVec& a, const ZVec& b) {
+        return {sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2])};
+    }
+    static ZVec cross(const ZVec& a, const ZVec& b) {
+        return {sub(mul(a[1], b[2]), mul(a[2], b[1])), sub(mul(a[2], b[0]), mul(a[0], b[2])),
+                sub(mul(a[0], b[1]), mul(a[1], b[0]))};
+    }
+    static ZPoly dot(const ZVec& a, const ZVec& b) {
+        return add(add(mul(a[0], b[0]), mul(a[1], b[1])), mul(a[2], b[2]));
+    }
+    // sum_i c_i m^i 2^(k (d - i)), d = P.n - 1: 2^(k d) P(m / 2^k).
+    static mpz_class homogeneous(const ZPoly& P, const mpz_class& m, unsigned long k) {
+        if (P.n == 0) return 0;
+        mpz_class v = P.c[P.n - 1], term;
+        for (int i = P.n - 2, j = 1; i >= 0; --i, ++j) {
+            v *= m;
+            mpz_mul_2exp(term.get_mpz_t(), P.c[i].get_mpz_t(), k * j);
+            v += term;
+        }
+        return v;
+    }
+    // Sign of g at the root of f in (lo, hi) / 2^level, bisecting until g's value at the
+    // middle exceeds what g can change over half the interval; 2 when that fails.
+    int signAtRoot(const ZPoly& g) {
+        if (exact_) return sgn(homogeneous(g, lo_, level_));
+        const int d = g.n - 1;
+        if (d <= 0) return g.n == 0 ? 0 : sgn(g.c[0]);
+        mpz_class slope = 0;  // >= |g'| on [0, 1]
+        for (int i = 1; i < g.n; ++i) slope += i * abs(g.c[i]);
+        mpz_class bound;
+        for (int it = 0; it < 64; ++it) {
+            const mpz_class mid = lo_ + hi_;
+            const unsigned long k = level_ + 1;
+            const mpz_class value = homogeneous(g, mid, k);
+            bound = slope * (hi_ - lo_);
+            mpz_mul_2exp(bound.get_mpz_t(), bound.get_mpz_t(), k * (d - 1));
+            if (abs(value) > bound) return sgn(value);
+            const int s_mid = sgn(homogeneous(f_, mid, k));
+            lo_ *= 2, hi_ *= 2, level_ = k;
+            if (s_mid == 0) {
+                lo_ = hi_ = mid;
+                exact_ = true;
+                return sgn(value);
+            }
+            if (s_mid == s_hi_)
+                hi_ = mid;
+            else
+                lo_ = mid;
+        }
+        return 2;
+    }
+
+    int exponent_ = 0;
+    ZVec p_, a_, b_, c_, n_;
+    ZPoly f_;
+    int s_hi_ = 0;
+    mpz_class lo_, hi_;
+    unsigned long level_ = 0;
+    bool exact_ = false;
+};
+
 // Exact filters first (the boxes, and the Bernstein coefficients of f, all exact), then
 // the full decision.
 inline bool touches(const contact::VertexFaceMotion& m) {
@@ -331,6 +498,9 @@ inline bool touches(const contact::VertexFaceMotion& m) {
         const double thi = std::max({m.a0[i], m.b0[i], m.c0[i], m.a1[i], m.b1[i], m.c1[i]});
         if (plo > thi || phi < tlo) return false;
     }
+    IntegerOracle fast(m);
+    const IntegerOracle::Answer a = fast.decide();
+    if (a != IntegerOracle::kUndecided) return a == IntegerOracle::kYes;
     Oracle oracle(m);
     return oracle.touches();
 }
