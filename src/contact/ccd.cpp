@@ -77,9 +77,13 @@ struct Query {
         return squaredDistanceToTriangle(p, a, b, c) <= reach * reach;
     }
 
-    void fill(Real t, VertexFaceHit* hit) const {
+    // The hit at time of impact t; the barycentric coordinates are those at `contact`,
+    // the best estimate of the contact time (t is never later, by up to the resolution),
+    // so that a contact on an edge or a vertex is seen there (fig. 6.3).
+    void fill(Real t, Real contact, VertexFaceHit* hit) const {
         if (!hit) return;
-        const Vec3 p = m.p0 + t * vp, a = m.a0 + t * va, b = m.b0 + t * vb, c = m.c0 + t * vc;
+        const Real s = contact;
+        const Vec3 p = m.p0 + s * vp, a = m.a0 + s * va, b = m.b0 + s * vb, c = m.c0 + s * vc;
         const TrianglePoint q = closestPointOnTriangle(p, a, b, c);
         *hit = {t, q.u, q.v, q.w};
     }
@@ -90,7 +94,8 @@ struct Query {
 // on the cubic finds it and two certified sign evaluations bracket it in a small
 // interval [*lo, *hi] of times. False when the bracket cannot be certified (the cubic is
 // too flat there); the caller then splits the interval instead.
-bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo, Real* hi) {
+bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo, Real* hi,
+                       Real* root) {
     int signs[4];
     for (int k = 0; k < 4; ++k) {
         signs[k] = certainSign(iv.b[k], q.coeff_bound);
@@ -125,7 +130,7 @@ bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo,
     const Real fr = tr == iv.r ? iv.b[3] : bernsteinValue(iv.b, (tr - iv.l) / len);
     if (certainSign(fl, q.eval_bound) != signs[0] || certainSign(fr, q.eval_bound) != signs[3])
         return false;
-    *lo = tl, *hi = tr;
+    *lo = tl, *hi = tr, *root = t;
     return true;
 }
 
@@ -134,8 +139,10 @@ bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo,
 bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, VertexFaceHit* hit) {
     // Box filter: the point's path against the box of the triangle's two positions, which
     // holds the triangle at every time (convex hull), enlarged by the tolerance.
-    const Vec3 tri_lo = m.a0.cwiseMin(m.b0).cwiseMin(m.c0).cwiseMin(m.a1.cwiseMin(m.b1).cwiseMin(m.c1));
-    const Vec3 tri_hi = m.a0.cwiseMax(m.b0).cwiseMax(m.c0).cwiseMax(m.a1.cwiseMax(m.b1).cwiseMax(m.c1));
+    const Vec3 tri_lo =
+        m.a0.cwiseMin(m.b0).cwiseMin(m.c0).cwiseMin(m.a1.cwiseMin(m.b1).cwiseMin(m.c1));
+    const Vec3 tri_hi =
+        m.a0.cwiseMax(m.b0).cwiseMax(m.c0).cwiseMax(m.a1.cwiseMax(m.b1).cwiseMax(m.c1));
     const Vec3 p_lo = m.p0.cwiseMin(m.p1), p_hi = m.p0.cwiseMax(m.p1);
     const Real scale = std::max({tri_lo.cwiseAbs().maxCoeff(), tri_hi.cwiseAbs().maxCoeff(),
                                  p_lo.cwiseAbs().maxCoeff(), p_hi.cwiseAbs().maxCoeff()});
@@ -175,8 +182,9 @@ bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, Verte
         256 * kUnitRoundoff * magnitude + 16 * std::numeric_limits<Real>::denorm_min();
     if (noRootIn(root.b, coeff_bound)) return false;
 
-    Query q{m, m.p1 - m.p0, m.a1 - m.a0, m.b1 - m.b0, m.c1 - m.c0, 0, tolerance, coeff_bound,
-            coeff_bound + 16 * kUnitRoundoff * magnitude};
+    Query q{m,           m.p1 - m.p0, m.a1 - m.a0,
+            m.b1 - m.b0, m.c1 - m.c0, 0,
+            tolerance,   coeff_bound, coeff_bound + 16 * kUnitRoundoff * magnitude};
     // The distance is unchanged by a common translation, so only the motions relative to
     // the triangle's mean motion count.
     const Vec3 mean = (q.va + q.vb + q.vc) / 3;
@@ -197,14 +205,14 @@ bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, Verte
         if (noRootIn(iv.b, coeff_bound)) continue;
         if (!q.mayTouch(iv.l, iv.r)) continue;
         if (iv.r - iv.l <= width || ++examined > settings.max_intervals || top + 2 > kStack) {
-            q.fill(iv.l, hit);
+            q.fill(iv.l, 0.5 * (iv.l + iv.r), hit);
             return true;
         }
-        Real lo, hi;
-        if (bracketSingleRoot(iv, q, width, &lo, &hi)) {
+        Real lo, hi, estimate;
+        if (bracketSingleRoot(iv, q, width, &lo, &hi, &estimate)) {
             // The one root of this interval lies in [lo, hi]; the rest holds none.
             if (q.mayTouch(lo, hi)) {
-                q.fill(lo, hit);
+                q.fill(lo, estimate, hit);
                 return true;
             }
             continue;

@@ -36,9 +36,11 @@ struct VertexFaceMotion {
     Vec3 p1, a1, b1, c1;
 };
 
-// A contact: time of impact t in [0, 1], never later than the true first contact, and
-// the barycentric coordinates (u, v, w) of the triangle point closest to the point at
-// that time (u a + v b + w c, u + v + w = 1, each in [0, 1]).
+// A contact: time of impact t in [0, 1], never later than the true first contact (by
+// at most the time resolution, for a simple crossing), and the barycentric coordinates
+// (u, v, w) of the triangle point closest to the point at the estimated contact time
+// (the root of eq. 6.9 within rounding, for a simple crossing): u a + v b + w c,
+// u + v + w = 1, each in [0, 1].
 struct VertexFaceHit {
     Real t = 0;
     Real u = 1, v = 0, w = 0;
