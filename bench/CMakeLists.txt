@@ -4,7 +4,7 @@
 file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp)
 add_library(tomato_bench STATIC ${harness_sources})
 target_include_directories(tomato_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tomato_bench PUBLIC tomato_cloth tomato_spatial tomato_fluid tomato_render nlohmann_json::nlohmann_json)
+target_link_libraries(tomato_bench PUBLIC tomato_cloth tomato_spatial tomato_fluid tomato_contact tomato_render nlohmann_json::nlohmann_json)
 
 if(NOT TOMATO_BUILD_BENCH)
   return()

@@ -67,9 +67,10 @@ TEST(ContactRig, MeshesAreClosedAndOutward) {
         EXPECT_NEAR(windingNumber(m, Vec3(0.1, -0.2, 0.3)), 1.0, 1e-12);
         EXPECT_NEAR(windingNumber(m, Vec3(3, 0.5, -2)), 0.0, 1e-12);
         for (Index t = 0; t < static_cast<Index>(m.triangles().size()); ++t) {
-            const Vec3 centre = (m.vertices()[m.triangles()[t][0]] + m.vertices()[m.triangles()[t][1]] +
-                                 m.vertices()[m.triangles()[t][2]]) /
-                                3;
+            const Vec3 centre =
+                (m.vertices()[m.triangles()[t][0]] + m.vertices()[m.triangles()[t][1]] +
+                 m.vertices()[m.triangles()[t][2]]) /
+                3;
             EXPECT_GT(m.faceNormal(t).dot(centre), 0) << "triangle " << t << " winds inwards";
         }
     }
@@ -123,7 +124,8 @@ TEST(ContactRig, ParticleAimedAtAnEdgeComesStraightBack) {
     const ContactMesh mesh = box();
     StaticResponseSettings settings;
     const Vec3 v(1, 1, 0);
-    const ParticleMotion m = moveParticleAmongStaticTriangles(mesh, {}, Vec3::Zero(), v, 1.5, settings);
+    const ParticleMotion m =
+        moveParticleAmongStaticTriangles(mesh, {}, Vec3::Zero(), v, 1.5, settings);
     EXPECT_EQ(m.impacts, 1);
     EXPECT_NEAR((m.velocity + v).norm(), 0, 1e-9) << m.velocity.transpose();
     // Hit at t = 1 (the edge at (1, 1, 0)), then half a second back towards the centre.
@@ -163,13 +165,15 @@ TEST(ContactNormal, AveragesTheTrianglesAtTheFeature) {
     for (Index t = 0; t < static_cast<Index>(mesh.triangles().size()); ++t) {
         if (mesh.faceNormal(t).x() < 0.5) continue;
         const Triangle& tri = mesh.triangles()[t];
-        const Vec3 a = mesh.vertices()[tri[0]], b = mesh.vertices()[tri[1]], c = mesh.vertices()[tri[2]];
+        const Vec3 a = mesh.vertices()[tri[0]], b = mesh.vertices()[tri[1]],
+                   c = mesh.vertices()[tri[2]];
         EXPECT_NEAR((mesh.contactNormal(t, 0.3, 0.3, 0.4, 1e-6) - Vec3(1, 0, 0)).norm(), 0, 1e-12);
         for (int k = 0; k < 3; ++k) {
             const Vec3 corner = k == 0 ? a : (k == 1 ? b : c);
             const Real w[3] = {k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0};
-            EXPECT_NEAR((mesh.contactNormal(t, w[0], w[1], w[2], 1e-6) - corner / std::sqrt(3.0)).norm(),
-                        0, 1e-12);
+            EXPECT_NEAR(
+                (mesh.contactNormal(t, w[0], w[1], w[2], 1e-6) - corner / std::sqrt(3.0)).norm(), 0,
+                1e-12);
             // The middle of the edge opposite corner k: on the cube's edge when both its
             // ends are there (normal between two faces), or the face's diagonal.
             const Vec3 p = k == 0 ? b : (k == 1 ? c : a), q = k == 0 ? c : (k == 1 ? a : b);

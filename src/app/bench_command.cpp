@@ -112,6 +112,15 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
         ->check(CLI::Range(1, 4096));
     cloth->add_flag("!--no-stiff", c.cloth.stiff, "leave out the stiff 128^2 backward-Euler rows");
 
+    auto* contact = bench->add_subcommand(
+        "contact",
+        "Contact (thesis ch. 6): vertex-face CCD per query on random and near-contact sets");
+    contact->callback([&c] { c.what = "contact"; });
+    addCommonFlags(contact, c.contact.quick);
+    contact->add_option("--queries", c.contact.queries, "CCD queries per set")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
     render->callback([&c] { c.what = "render"; });
@@ -143,11 +152,14 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
         } else if (c.what == "cloth") {
             c.cloth.progress = hook;
             report = bench::benchCloth(c.cloth);
+        } else if (c.what == "contact") {
+            c.contact.progress = hook;
+            report = bench::benchContact(c.contact);
         } else if (c.what == "render") {
             c.render.progress = hook;
             report = bench::benchRender(c.render);
         } else {
-            err << "error: bench: give hash, sph, cloth or render\n";
+            err << "error: bench: give hash, sph, cloth, contact or render\n";
             return kBadInput;
         }
         if (line) line->finish();

@@ -1,10 +1,11 @@
 #pragma once
-// `tomato bench hash|sph|cloth|render`: the wiring of the benchmark harness (bench/harness, the
-// tomato_bench library) into the tool. The flags are documented in bench/README.md.
+// `tomato bench hash|sph|cloth|contact|render`: the wiring of the benchmark harness (bench/harness,
+// the tomato_bench library) into the tool. The flags are documented in bench/README.md.
 #include <iosfwd>
 #include <string>
 
 #include "harness/bench_cloth.h"
+#include "harness/bench_contact.h"
 #include "harness/bench_hash.h"
 #include "harness/bench_render.h"
 #include "harness/bench_sph.h"
@@ -21,6 +22,7 @@ struct BenchCommand {
     bench::BenchSphOptions sph;
     bench::BenchClothOptions cloth;
     bench::BenchRenderOptions render;
+    bench::BenchContactOptions contact;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.

@@ -22,6 +22,15 @@ contact::VertexFaceMotion motionFrom(const Real x[24]) {
     return {at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7)};
 }
 
+Diagnostic lineError(const std::string& path, int line, int column, std::string message) {
+    Diagnostic d;
+    d.where.file = path;
+    d.where.line = line;
+    d.where.column = column;
+    d.message = std::move(message);
+    return d;
+}
+
 // Reads every query of the file, or throws InputError naming each bad line (file:line:col).
 std::vector<contact::VertexFaceMotion> readQueries(const std::string& path) {
     std::ifstream in(path);
@@ -36,7 +45,8 @@ std::vector<contact::VertexFaceMotion> readQueries(const std::string& path) {
         std::size_t i = 0;
         const std::size_t n = line.size();
         while (i < n && !bad) {
-            while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == ','))
+            while (i < n &&
+                   (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == ','))
                 ++i;
             if (i >= n) break;
             if (line[i] == '#') break;  // the rest of the line is a comment
@@ -47,8 +57,8 @@ std::vector<contact::VertexFaceMotion> readQueries(const std::string& path) {
             const char* first = line.data() + i + (line[i] == '+' ? 1 : 0);
             const auto [end, ec] = std::from_chars(first, line.data() + j, value);
             if (ec != std::errc() || end != line.data() + j || !std::isfinite(value)) {
-                errors.push_back({{path, line_no, static_cast<int>(i) + 1},
-                                  "not a finite number: '" + line.substr(i, j - i) + "'"});
+                errors.push_back(lineError(path, line_no, static_cast<int>(i) + 1,
+                                           "not a finite number: '" + line.substr(i, j - i) + "'"));
                 bad = true;
             } else if (count < 24) {
                 x[count++] = value;
@@ -59,9 +69,10 @@ std::vector<contact::VertexFaceMotion> readQueries(const std::string& path) {
         }
         if (bad || count == 0) continue;  // blank and comment lines are allowed
         if (count != 24) {
-            errors.push_back({{path, line_no, 1},
-                              "expected 24 numbers (point and triangle at the start, then at the "
-                              "end), got " + std::to_string(count)});
+            errors.push_back(lineError(path, line_no, 1,
+                                       "expected 24 numbers (point and triangle at the start, "
+                                       "then at the end), got " +
+                                           std::to_string(count)));
             continue;
         }
         queries.push_back(motionFrom(x));
@@ -92,9 +103,12 @@ int ccdCommand(const CcdOptions& options, std::ostream& out, std::ostream& err) 
     long n_hits = 0;
     for (char h : hit) n_hits += h;
     if (options.json) {
-        out << nlohmann::json{{"queries", queries.size()}, {"hits", n_hits}, {"seconds", seconds}}
-                   .dump()
-            << '\n';
+        // In this order: queries, hits, seconds.
+        nlohmann::ordered_json summary;
+        summary["queries"] = queries.size();
+        summary["hits"] = n_hits;
+        summary["seconds"] = seconds;
+        out << summary.dump() << '\n';
         return kOk;
     }
     char buf[64];

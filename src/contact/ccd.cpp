@@ -113,6 +113,7 @@ bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo,
     Real s = iv.b[0] / (iv.b[0] - iv.b[3]);  // the chord's root
     for (int it = 0; it < 12; ++it) {
         const Real fs = f.value(s);
+        if (fs == 0) break;  // on the root (as far as rounding tells)
         if ((fs > 0) == (signs[0] > 0))
             sl = s;
         else

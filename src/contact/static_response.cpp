@@ -3,8 +3,8 @@
 namespace tomato::contact {
 
 ParticleMotion moveParticleAmongStaticTriangles(const ContactMesh& mesh,
-                                                const std::vector<Index>& candidates,
-                                                const Vec3& x, const Vec3& v, Real dt,
+                                                const std::vector<Index>& candidates, const Vec3& x,
+                                                const Vec3& v, Real dt,
                                                 const StaticResponseSettings& settings) {
     ParticleMotion out{x, v, 0, false};
     const Index n_all = static_cast<Index>(mesh.triangles().size());

@@ -39,8 +39,8 @@ struct ParticleMotion {
 // it came from along the contact normal, its velocity reflected about that normal, and
 // the rest of the step goes on from there with a new CCD over the candidates.
 ParticleMotion moveParticleAmongStaticTriangles(const ContactMesh& mesh,
-                                                const std::vector<Index>& candidates,
-                                                const Vec3& x, const Vec3& v, Real dt,
+                                                const std::vector<Index>& candidates, const Vec3& x,
+                                                const Vec3& v, Real dt,
                                                 const StaticResponseSettings& settings);
 
 }  // namespace tomato::contact
