@@ -1,6 +1,7 @@
 #include "harness/bench_contact.h"
 
-#include <chrono>
+#include <time.h>
+
 #include <cmath>
 #include <random>
 #include <vector>
@@ -27,7 +28,8 @@ QuerySet randomSet(long n, std::mt19937_64& rng) {
     QuerySet s{"random", {}, {}};
     for (long i = 0; i < n; ++i) {
         const Vec3 p = vec(at), a = vec(at), b = vec(at), c = vec(at);
-        s.queries.push_back({p, a, b, c, p + vec(move), a + vec(move), b + vec(move), c + vec(move)});
+        s.queries.push_back(
+            {p, a, b, c, p + vec(move), a + vec(move), b + vec(move), c + vec(move)});
         s.must_hit.push_back(0);
     }
     return s;
@@ -77,19 +79,25 @@ QuerySet nearContactSet(long n, std::mt19937_64& rng) {
     return s;
 }
 
+// CPU time of this thread: robust on a machine shared with other work.
+double threadSeconds() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 template <class Test>
 double bestNsPerQuery(const QuerySet& s, Test&& test, long* hits, long* misses_of_must) {
     double best = 1e300;
     for (int pass = 0; pass < 3; ++pass) {
         long h = 0, miss = 0;
-        const auto start = std::chrono::steady_clock::now();
+        const double start = threadSeconds();
         for (std::size_t k = 0; k < s.queries.size(); ++k) {
             const bool hit = test(s.queries[k]);
             h += hit;
             miss += !hit && s.must_hit[k];
         }
-        const double sec =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double sec = threadSeconds() - start;
         best = std::min(best, sec);
         *hits = h, *misses_of_must = miss;
     }
@@ -107,12 +115,14 @@ nlohmann::json benchContact(const BenchContactOptions& o) {
     nlohmann::json rows = nlohmann::json::array();
     const contact::CcdSettings settings;
     for (const QuerySet& s : sets) {
-        if (o.progress) o.progress("ccd " + s.name + " " + countLabel(n), static_cast<int>(sets.size()));
+        if (o.progress)
+            o.progress("ccd " + s.name + " " + countLabel(n), static_cast<int>(sets.size()));
         long must = 0;
         for (char m : s.must_hit) must += m;
         long hits = 0, fn = 0, base_hits = 0, base_fn = 0;
         const double ns = bestNsPerQuery(
-            s, [&](const VertexFaceMotion& m) { return contact::vertexFaceCcd(m, settings, nullptr); },
+            s,
+            [&](const VertexFaceMotion& m) { return contact::vertexFaceCcd(m, settings, nullptr); },
             &hits, &fn);
         const double base_ns = bestNsPerQuery(
             s,

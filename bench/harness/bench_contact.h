@@ -14,7 +14,7 @@
 //             "ratio_to_baseline"}]}
 // must_hit: the queries built to cross the triangle's interior, well inside (a cheap
 // reference); false_negatives: those of them reported as misses (0 for the CCD).
-// ns_per_query: the best of 3 timed passes over the whole set.
+// ns_per_query: the best of 3 passes over the whole set, in CPU time of the thread.
 #include <nlohmann/json.hpp>
 
 #include "harness/bench_progress.h"
@@ -22,7 +22,7 @@
 namespace tomato::bench {
 
 struct BenchContactOptions {
-    bool quick = false;     // 2e4 queries a set: for tests
+    bool quick = false;      // 2e4 queries a set: for tests
     long queries = 1000000;  // per set
     ProgressHook progress;
 };

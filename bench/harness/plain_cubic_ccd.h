@@ -60,8 +60,10 @@ inline bool plainCubicCcd(const contact::VertexFaceMotion& m, Real eps, Real* to
         if ((flo > 0 && fhi > 0) || (flo < 0 && fhi < 0)) continue;
         for (int it = 0; it < 50 && hi - lo > 1e-12; ++it) {
             const Real mid = 0.5 * (lo + hi), fm = f(mid);
-            if ((fm > 0) == (flo > 0)) lo = mid, flo = fm;
-            else hi = mid;
+            if ((fm > 0) == (flo > 0))
+                lo = mid, flo = fm;
+            else
+                hi = mid;
         }
         const Real t = 0.5 * (lo + hi);
         // Eq. 6.11 at the root.

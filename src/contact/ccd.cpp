@@ -204,19 +204,19 @@ bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, Verte
     while (top > 0) {
         const Interval iv = stack[--top];
         if (noRootIn(iv.b, coeff_bound)) continue;
-        if (!q.mayTouch(iv.l, iv.r)) continue;
-        if (iv.r - iv.l <= width || ++examined > settings.max_intervals || top + 2 > kStack) {
-            q.fill(iv.l, 0.5 * (iv.l + iv.r), hit);
-            return true;
-        }
         Real lo, hi, estimate;
-        if (bracketSingleRoot(iv, q, width, &lo, &hi, &estimate)) {
+        if (iv.r - iv.l > width && bracketSingleRoot(iv, q, width, &lo, &hi, &estimate)) {
             // The one root of this interval lies in [lo, hi]; the rest holds none.
             if (q.mayTouch(lo, hi)) {
                 q.fill(lo, estimate, hit);
                 return true;
             }
             continue;
+        }
+        if (!q.mayTouch(iv.l, iv.r)) continue;
+        if (iv.r - iv.l <= width || ++examined > settings.max_intervals || top + 2 > kStack) {
+            q.fill(iv.l, 0.5 * (iv.l + iv.r), hit);
+            return true;
         }
         Interval left{iv.l, 0.5 * (iv.l + iv.r), {}}, right{left.r, iv.r, {}};
         deCasteljau(iv.b, 0.5, left.b, right.b);
