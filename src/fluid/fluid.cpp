@@ -142,14 +142,50 @@ void Fluid::reorder() {
 void Fluid::buildNeighbours() {
     const Index n = p_.size();
     const BoundarySamples& bs = meshes_.samples();
-    const Vec3Array* pts = &p_.x;
-    if (bs.size() > 0) {
-        combined_.resize(n + bs.size());
-        std::copy(p_.x.begin(), p_.x.end(), combined_.begin());
-        std::copy(bs.x.begin(), bs.x.end(), combined_.begin() + n);
-        pts = &combined_;
+    if (bs.size() > 0 && sample_grid_.build(bs.x, settings_.radius)) {
+        // The fluid alone through the search (the samples need no lists of their own),
+        // then each list completed with the samples within the radius (index n + j):
+        // room for every candidate sample, the lists written in parallel, then closed up.
+        search_->build(p_.x, settings_.radius, fluid_lists_);
+        std::vector<Index>& count = sample_counts_;
+        count.resize(std::size_t(n));
+        lists_.offsets.resize(std::size_t(n) + 1);
+        lists_.offsets[0] = 0;
+        for (Index i = 0; i < n; ++i)
+            lists_.offsets[i + 1] = lists_.offsets[i] +
+                                    (fluid_lists_.end(i) - fluid_lists_.begin(i)) +
+                                    sample_grid_.candidates(p_.x[i]);
+        lists_.indices.resize(std::size_t(lists_.offsets[n]));
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Index* out = lists_.indices.data() + lists_.offsets[i];
+            Index* const first = out;
+            for (Index k = fluid_lists_.begin(i); k < fluid_lists_.end(i); ++k)
+                *out++ = fluid_lists_.indices[k];
+            sample_grid_.forEachNear(p_.x[i], [&](Index j) { *out++ = n + j; });
+            count[i] = Index(out - first);
+        }
+        Index at = 0;
+        for (Index i = 0; i < n; ++i) {
+            const Index from = lists_.offsets[i];
+            if (at != from)
+                std::copy(lists_.indices.begin() + from, lists_.indices.begin() + from + count[i],
+                          lists_.indices.begin() + at);
+            lists_.offsets[i] = at;
+            at += count[i];
+        }
+        lists_.offsets[n] = at;
+        lists_.indices.resize(std::size_t(at));
+    } else {
+        const Vec3Array* pts = &p_.x;
+        if (bs.size() > 0) {
+            combined_.resize(n + bs.size());
+            std::copy(p_.x.begin(), p_.x.end(), combined_.begin());
+            std::copy(bs.x.begin(), bs.x.end(), combined_.begin() + n);
+            pts = &combined_;
+        }
+        search_->build(*pts, settings_.radius, lists_);
     }
-    search_->build(*pts, settings_.radius, lists_);
     order_.clear();
     const std::vector<Index>* order = nullptr;
     if (auto* hh = dynamic_cast<spatial::HierarchicalHash*>(search_)) order = &hh->order();

@@ -21,6 +21,7 @@
 #include "fluid/fluid_settings.h"
 #include "fluid/fluid_solver.h"
 #include "fluid/mesh_boundary.h"
+#include "fluid/sample_grid.h"
 #include "fluid/walls.h"
 #include "spatial/neighbour_lists.h"
 
@@ -101,6 +102,9 @@ class Fluid {
     spatial::NeighbourSearch* search_ = nullptr;
     FluidParticles p_;
     spatial::NeighbourLists lists_;
+    spatial::NeighbourLists fluid_lists_;  // the fluid particles alone (mesh samples apart)
+    SampleGrid sample_grid_;               // the mesh samples, for the particles' lists
+    std::vector<Index> sample_counts_;
     Vec3Array combined_, x_old_;
     Real spacing_ = 0, mass_ = 0;
     Real emitted_until_ = -1;

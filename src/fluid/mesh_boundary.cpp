@@ -57,15 +57,29 @@ MeshBoundary::MeshBoundary(const std::vector<Boundary>& boundaries, Real spacing
             if (n.norm() <= 0) continue;  // degenerate: covers nothing
             tri.n = n.normalized();
             triangles_.push_back(tri);
-            // Boundary particles on a barycentric grid about spacing apart.
-            const Real longest =
-                std::max({(tri.b - tri.a).norm(), (tri.c - tri.b).norm(), (tri.a - tri.c).norm()});
-            const int m = std::max(1, int(std::ceil(longest / spacing)));
-            for (int i = 0; i <= m; ++i)
-                for (int j = 0; i + j <= m; ++j) {
-                    const Real u = Real(i) / m, w = Real(j) / m;
-                    samples_.x.push_back(tri.a + u * (tri.b - tri.a) + w * (tri.c - tri.a));
+            // Boundary particles about spacing apart: a grid along the two edges that meet
+            // at the corner opposite the longest edge (the legs of a right triangle; a
+            // grid sized by the longest edge would put them 1/sqrt(2) spacing apart on
+            // each half of a square, twice as many samples), plus the longest edge itself.
+            const Vec3 corner[3] = {tri.a, tri.b, tri.c};
+            int o = 0;  // the corner opposite the longest edge
+            Real longest = 0;
+            for (int k = 0; k < 3; ++k) {
+                const Real len = (corner[(k + 1) % 3] - corner[(k + 2) % 3]).norm();
+                if (len > longest) longest = len, o = k;
+            }
+            const Vec3 origin = corner[o], e1 = corner[(o + 1) % 3] - origin,
+                       e2 = corner[(o + 2) % 3] - origin;
+            const int m1 = std::max(1, int(std::ceil(e1.norm() / spacing)));
+            const int m2 = std::max(1, int(std::ceil(e2.norm() / spacing)));
+            for (int i = 0; i <= m1; ++i)
+                for (int j = 0; j <= m2; ++j) {
+                    const Real u = Real(i) / m1, w = Real(j) / m2;
+                    if (u + w <= 1 + 1e-12) samples_.x.push_back(origin + u * e1 + w * e2);
                 }
+            const int m3 = std::max(1, int(std::ceil(longest / spacing)));
+            for (int k = 1; k < m3; ++k)
+                samples_.x.push_back(origin + e1 + (Real(k) / m3) * (e2 - e1));
         }
     }
     // Drop samples shared by neighbouring triangles (edges, vertices).
