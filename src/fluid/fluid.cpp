@@ -145,37 +145,36 @@ void Fluid::buildNeighbours() {
     if (bs.size() > 0 && sample_grid_.build(bs.x, settings_.radius)) {
         // The fluid alone through the search (the samples need no lists of their own),
         // then each list completed with the samples within the radius (index n + j):
-        // room for every candidate sample, the lists written in parallel, then closed up.
+        // each row written in parallel with room for every candidate, then packed.
         search_->build(p_.x, settings_.radius, fluid_lists_);
         std::vector<Index>& count = sample_counts_;
         count.resize(std::size_t(n));
-        lists_.offsets.resize(std::size_t(n) + 1);
-        lists_.offsets[0] = 0;
+        // Rows first go to a scratch array with room for every candidate sample (it only
+        // grows, so it is never zero-filled again), then are packed into the lists.
+        std::vector<Index>& room = sample_room_;
+        room.resize(std::size_t(n) + 1);
+        room[0] = 0;
         for (Index i = 0; i < n; ++i)
-            lists_.offsets[i + 1] = lists_.offsets[i] +
-                                    (fluid_lists_.end(i) - fluid_lists_.begin(i)) +
-                                    sample_grid_.candidates(p_.x[i]);
-        lists_.indices.resize(std::size_t(lists_.offsets[n]));
+            room[i + 1] = room[i] + (fluid_lists_.end(i) - fluid_lists_.begin(i)) +
+                          sample_grid_.candidates(p_.x[i]);
+        if (sample_rows_.size() < std::size_t(room[n])) sample_rows_.resize(std::size_t(room[n]));
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            Index* out = lists_.indices.data() + lists_.offsets[i];
-            Index* const first = out;
+            Index* const first = sample_rows_.data() + room[i];
+            Index* out = first;
             for (Index k = fluid_lists_.begin(i); k < fluid_lists_.end(i); ++k)
                 *out++ = fluid_lists_.indices[k];
             sample_grid_.forEachNear(p_.x[i], [&](Index j) { *out++ = n + j; });
             count[i] = Index(out - first);
         }
-        Index at = 0;
-        for (Index i = 0; i < n; ++i) {
-            const Index from = lists_.offsets[i];
-            if (at != from)
-                std::copy(lists_.indices.begin() + from, lists_.indices.begin() + from + count[i],
-                          lists_.indices.begin() + at);
-            lists_.offsets[i] = at;
-            at += count[i];
-        }
-        lists_.offsets[n] = at;
-        lists_.indices.resize(std::size_t(at));
+        lists_.offsets.resize(std::size_t(n) + 1);
+        lists_.offsets[0] = 0;
+        for (Index i = 0; i < n; ++i) lists_.offsets[i + 1] = lists_.offsets[i] + count[i];
+        lists_.indices.resize(std::size_t(lists_.offsets[n]));
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i)
+            std::copy(sample_rows_.begin() + room[i], sample_rows_.begin() + room[i] + count[i],
+                      lists_.indices.begin() + lists_.offsets[i]);
     } else {
         const Vec3Array* pts = &p_.x;
         if (bs.size() > 0) {

@@ -104,7 +104,7 @@ class Fluid {
     spatial::NeighbourLists lists_;
     spatial::NeighbourLists fluid_lists_;  // the fluid particles alone (mesh samples apart)
     SampleGrid sample_grid_;               // the mesh samples, for the particles' lists
-    std::vector<Index> sample_counts_;
+    std::vector<Index> sample_counts_, sample_room_, sample_rows_;
     Vec3Array combined_, x_old_;
     Real spacing_ = 0, mass_ = 0;
     Real emitted_until_ = -1;
