@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   clang libclang-rt-14-dev clang-format
   libbullet-dev
+  libgmp-dev  # the exact rational oracle of tests/test_contact_ccd.cpp
   python3 python3-matplotlib
   # `tomato sweep --runner parallel|slurm` and the one-node Slurm of tests/test_app_slurm.cpp
   parallel slurm-wlm munge
