@@ -85,6 +85,9 @@ class HierarchicalHash : public NeighbourSearch {
     const char* name() const override { return "hierarchical"; }
     // Caller index of the p-th particle in the structure's (cell) order, from the last build().
     const std::vector<Index>& order() const { return grid_.order(); }
+    // Sorts the points into the particle cells without neighbour lists (the surface
+    // extraction's queries, ch. 7); particlesNearBox then answers for these points.
+    void sortParticles(const Vec3Array& points, Real radius) { grid_.sort(points, radius); }
     // Caller indices of the particles of the last build() within `radius` of the box.
     void particlesNearBox(const AABB& box, Real radius, std::vector<Index>& out) const {
         grid_.particlesNearBox(box, radius, out);
