@@ -151,6 +151,7 @@ using tomato::Vec3;
 %token <std::string> SURFACE "surface"
 %token <std::string> RESOLUTION "resolution"
 %token <std::string> VISIBILITY "visibility"
+%token <std::string> FIELD "field"
 
 %type <double> num
 %type <int> int
@@ -357,6 +358,7 @@ output_stmt:
   | "surface"                   { if (KEY(OUT, "surface", @1)) OUT.surface = true; }
   | "resolution" num            { if (KEY(OUT, "resolution", @1)) OUT.surface_resolution = $2; }
   | "visibility" word           { if (KEY(OUT, "visibility", @1)) ctx.setVisibility($2, @2); }
+  | "field" word                { if (KEY(OUT, "field", @1)) ctx.setSurfaceField($2, @2); }
   | "color" word                { if (KEY(OUT, "color", @1)) ctx.setClothColor($2, @2); }
   | "particles" word            { if (KEY(OUT, "particles", @1)) ctx.setParticleColor($2, @2); }
   | unknown
@@ -464,6 +466,7 @@ kw:
   | "surface" { $$ = std::move($1); }
   | "resolution" { $$ = std::move($1); }
   | "visibility" { $$ = std::move($1); }
+  | "field" { $$ = std::move($1); }
   ;
 
 %%
@@ -555,7 +558,8 @@ int keywordToken(std::string_view word) {
         {"texture", SceneParser::token::TOK_TEXTURE},
         {"surface", SceneParser::token::TOK_SURFACE},
         {"resolution", SceneParser::token::TOK_RESOLUTION},
-        {"visibility", SceneParser::token::TOK_VISIBILITY}
+        {"visibility", SceneParser::token::TOK_VISIBILITY},
+        {"field", SceneParser::token::TOK_FIELD}
     };
     auto it = table.find(word);
     return it == table.end() ? -1 : it->second;

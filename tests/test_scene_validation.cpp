@@ -1,7 +1,7 @@
 // Scene validation (scene/scene_validation.h) of fluids and of statements this build
 // cannot honour: the fluid module's own checks (fluid::validateFluid) put at the
-// keyword that set the value, the solvers the language offers, and png/surface
-// output, obstacle maps, height maps and friction rejected at their keyword.
+// keyword that set the value, the solvers the language offers, obstacle maps, height
+// maps and friction rejected at their keyword, and the surface output accepted.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -162,11 +162,7 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
         std::string what;
     };
     const std::string obstacle = "scene \"u\" { obstacle \"o\" { plane ";  // 33 characters
-    const std::string output = "scene \"u\" { output { obj ";              // 25 characters
     const std::vector<Case> cases = {
-        {output + "surface } }", 26, "surface output"},
-        {output + "resolution 0.01 } }", 26, "'resolution'"},
-        {output + "visibility on } }", 26, "'visibility'"},
         {obstacle + "maps \"" + kMap + "\" } }", 34, "friction maps"},
         {obstacle + "height_map \"" + kMap + "\" } }", 34, "height maps"},
         {obstacle + "friction 0.3 } }", 34, "obstacle friction"},
@@ -183,6 +179,18 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
         // An editor keeps them.
         EXPECT_TRUE(errorsOf(c.text, true).empty()) << dump(errorsOf(c.text, true));
     }
+}
+
+// The fluid surface exists (src/surface): its statements are plain input.
+TEST(SceneValidationOutput, SurfaceStatementsAreAccepted) {
+    for (const char* text : {"scene \"u\" { output { obj surface } }",
+                             "scene \"u\" { output { surface resolution 0.01 visibility off } }",
+                             "scene \"u\" { output { surface field thesis } }",
+                             "scene \"u\" { output { surface field zhu_bridson } }"})
+        EXPECT_TRUE(errorsOf(text).empty()) << text << dump(errorsOf(text));
+    const auto ds = errorsOf("scene \"u\" { output { surface resolution 0 } }");
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("resolution must be > 0"));
 }
 
 // RIB export exists (io/rib_writer.h): `rib` is accepted like obj and ply.
@@ -219,26 +227,23 @@ TEST(SceneValidationFiles, AMissingTextureNamesTheObjectAndTheKeyword) {
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
-    const auto ds =
-        errorsOf("scene \"u\" {\n  output { ply surface resolution 0.01 visibility off }\n}\n");
-    ASSERT_EQ(ds.size(), 3u) << dump(ds);
-    EXPECT_EQ(ds[0].where.str(), "v.tomato:2:16");
-    EXPECT_EQ(ds[1].where.str(), "v.tomato:2:24");
-    EXPECT_EQ(ds[2].where.str(), "v.tomato:2:40");
+    const std::string line = "  obstacle \"o\" { plane friction 0.3 height_map \"" + kMap + "\" }";
+    const auto ds = errorsOf("scene \"u\" {\n" + line + "\n}\n");
+    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    EXPECT_EQ(ds[0].where.str(), "v.tomato:2:" + std::to_string(line.find("height_map") + 1));
+    EXPECT_EQ(ds[1].where.str(), "v.tomato:2:" + std::to_string(line.find("friction") + 1));
 }
 
 TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
     SceneDesc s;
     s.name = "built";
-    s.output.surface = true;
     ObstacleDesc o;
     o.name = "floor";
     o.static_friction = 0.2;
     s.obstacles.push_back(o);
     const auto ds = validateScene(s);
-    ASSERT_EQ(ds.size(), 2u) << dump(ds);
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
     EXPECT_THAT(ds[0].message, HasSubstr("obstacle friction is not available"));
-    EXPECT_THAT(ds[1].message, HasSubstr("surface output (marching cubes) is not available"));
     EXPECT_TRUE(validateScene(s, Unavailable::Accept).empty());
     // The defaults use nothing unavailable.
     SceneDesc plain;

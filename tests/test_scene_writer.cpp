@@ -229,6 +229,25 @@ TEST(SceneWriter, RoundTripsEveryColourMode) {
         }
 }
 
+// The fluid surface's settings survive the writer, each field and visibility setting.
+TEST(SceneWriter, RoundTripsTheSurfaceOutput) {
+    for (SurfaceField f : {SurfaceField::ZhuBridson, SurfaceField::Thesis})
+        for (bool visibility : {true, false})
+            for (bool on : {true, false}) {
+                SceneDesc s = parseSceneString("scene \"s\" { output { obj } }");
+                s.output.surface = on;
+                s.output.surface_field = f;
+                s.output.visibility = visibility;
+                s.output.surface_resolution = 0.0037;
+                const SceneDesc back = parseSceneString(writeScene(s));
+                EXPECT_TRUE(back == s) << writeScene(s);
+                EXPECT_EQ(back.output.surface_field, f);
+            }
+    const SceneDesc t = parseSceneString("scene \"s\" { output { surface field thesis } }");
+    EXPECT_EQ(t.output.surface_field, SurfaceField::Thesis);
+    EXPECT_TRUE(t.output.surface);
+}
+
 TEST(SceneWriter, FormatsNumbersShortestAndExact) {
     EXPECT_EQ(formatReal(0.1), "0.1");
     EXPECT_EQ(formatReal(-0.0), "-0");

@@ -43,16 +43,21 @@ TEST(SurfaceField, SharedListsGiveTheNaiveValues) {
         long long compared = 0;
         for (Index blk = 0; blk < g1.blockCount(); ++blk) {
             const Index other = g2.findBlock(g1.block(blk));
-            ASSERT_GE(other, 0);
+            if (other < 0) {  // past the naive box: nothing there
+                for (int l = 0; l < g1.samplesPerBlock(); ++l)
+                    EXPECT_LE(g1.value[std::size_t(g1.flat(blk, l))], 0);
+                continue;
+            }
             for (int l = 0; l < g1.samplesPerBlock(); ++l) {
                 const Real v1 = g1.evaluated[std::size_t(blk)]
                                     ? g1.value[std::size_t(g1.flat(blk, l))]
                                     : g1.outside();
                 const Real v2 = g2.value[std::size_t(g2.flat(other, l))];
                 EXPECT_NEAR(v1, v2, 1e-12 * (1 + std::abs(v2)));
-                if (g1.evaluated[std::size_t(blk)])
+                if (g1.evaluated[std::size_t(blk)]) {
                     EXPECT_EQ(g1.nearest[std::size_t(g1.flat(blk, l))],
                               g2.nearest[std::size_t(g2.flat(other, l))]);
+                }
                 ++compared;
             }
         }

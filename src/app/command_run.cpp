@@ -66,6 +66,13 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
         for (const auto& c : world.cloths())
             io::writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(),
                          c.cloth().positions(), c.cloth().triangles(), true, c.name());
+    if (const surface::SurfaceMesh* m = world.surfaceMesh()) {
+        io::writeObj((dir / frameName("surface_", frame, ".obj")).string(), m->positions,
+                     m->normals, m->triangles, "surface");
+        if (scene.output.ply)
+            io::writeMeshPly((dir / frameName("surface_", frame, ".ply")).string(), m->positions,
+                             m->normals, m->triangles);
+    }
     if (scene.output.ply)
         for (const auto& f : world.fluids())
             io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(),

@@ -29,14 +29,15 @@ void put(std::ostream& out, Real v) {
 }
 }  // namespace
 
-void writeObj(const std::string& path, const Vec3Array& x,
-              const std::vector<std::array<Index, 3>>& triangles, bool with_normals,
-              const std::string& object_name) {
+namespace {
+void writeObjWith(const std::string& path, const Vec3Array& x, const Vec3Array& normals,
+                  const std::vector<std::array<Index, 3>>& triangles,
+                  const std::string& object_name) {
+    const bool with_normals = !normals.empty();
     for (std::size_t i = 0; i < x.size(); ++i)
         if (!x[i].allFinite())
             throw std::runtime_error("refusing to write " + path + ": vertex " + std::to_string(i) +
                                      " is not finite");
-    const Vec3Array normals = with_normals ? vertexNormals(x, triangles) : Vec3Array{};
     writeFileAtomically(path, [&](std::ostream& out) {
         out << "# Tomato\n";
         if (!object_name.empty()) out << "o " << object_name << '\n';
@@ -67,6 +68,28 @@ void writeObj(const std::string& path, const Vec3Array& x,
             out << '\n';
         }
     });
+}
+
+}  // namespace
+
+void writeObj(const std::string& path, const Vec3Array& x,
+              const std::vector<std::array<Index, 3>>& triangles, bool with_normals,
+              const std::string& object_name) {
+    writeObjWith(path, x, with_normals ? vertexNormals(x, triangles) : Vec3Array{}, triangles,
+                 object_name);
+}
+
+void writeObj(const std::string& path, const Vec3Array& x, const Vec3Array& normals,
+              const std::vector<std::array<Index, 3>>& triangles, const std::string& object_name) {
+    if (normals.size() != x.size())
+        throw std::runtime_error("refusing to write " + path + ": " +
+                                 std::to_string(normals.size()) + " normals for " +
+                                 std::to_string(x.size()) + " vertices");
+    for (std::size_t i = 0; i < normals.size(); ++i)
+        if (!normals[i].allFinite())
+            throw std::runtime_error("refusing to write " + path + ": normal " + std::to_string(i) +
+                                     " is not finite");
+    writeObjWith(path, x, normals, triangles, object_name);
 }
 
 }  // namespace tomato::io

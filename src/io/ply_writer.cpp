@@ -58,4 +58,46 @@ void writeFluidPly(const std::string& path, const Vec3Array& x, const Vec3Array&
         true);
 }
 
+void writeMeshPly(const std::string& path, const Vec3Array& x, const Vec3Array& normals,
+                  const std::vector<std::array<Index, 3>>& triangles) {
+    const std::size_t n = x.size();
+    if (normals.size() != n)
+        throw InputError("PLY '" + path + "': " + std::to_string(normals.size()) + " normals for " +
+                         std::to_string(n) + " vertices");
+    std::string body;
+    body.reserve(n * 24 + triangles.size() * 13);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Real vals[6] = {x[i].x(),       x[i].y(),       x[i].z(),
+                              normals[i].x(), normals[i].y(), normals[i].z()};
+        for (Real r : vals) {
+            if (!std::isfinite(r) || std::abs(r) > 3.0e38)
+                throw InputError("PLY '" + path + "': vertex " + std::to_string(i) +
+                                 " has a non-finite value; nothing written");
+            putFloat(body, r);
+        }
+    }
+    for (const auto& t : triangles) {
+        body.push_back(char(3));
+        for (Index k : t) {
+            std::uint32_t u = std::uint32_t(k);
+            if constexpr (std::endian::native == std::endian::big) u = __builtin_bswap32(u);
+            char b[4];
+            std::memcpy(b, &u, 4);
+            body.append(b, 4);
+        }
+    }
+    writeFileAtomically(
+        path,
+        [&](std::ostream& os) {
+            os << "ply\nformat binary_little_endian 1.0\ncomment Tomato fluid surface\n"
+               << "element vertex " << n << "\n"
+               << "property float x\nproperty float y\nproperty float z\n"
+               << "property float nx\nproperty float ny\nproperty float nz\n"
+               << "element face " << triangles.size() << "\n"
+               << "property list uchar int vertex_indices\nend_header\n";
+            os.write(body.data(), std::streamsize(body.size()));
+        },
+        true);
+}
+
 }  // namespace tomato::io

@@ -54,6 +54,14 @@ nlohmann::json toJson(const RunReport& r) {
                                {"fluids", fluids}});
         // Only when the frame was rendered (PNG), so reports without frames keep their shape.
         if (f.render_seconds) j["frames"].back()["render_seconds"] = number(*f.render_seconds);
+        // Only when the fluid surface was extracted (output { surface }).
+        if (f.surface)
+            j["frames"].back()["surface"] = {
+                {"triangles", f.surface->triangles},
+                {"volume", number(f.surface->volume)},
+                {"volume_uncorrected", number(f.surface->volume_uncorrected)},
+                {"samples_evaluated", f.surface->samples_evaluated},
+                {"samples_corrected", f.surface->samples_corrected}};
     }
     j["events"] = r.events;
     return j;

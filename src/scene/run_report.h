@@ -26,6 +26,15 @@ struct ClothFrameRecord {
     Real dt_min = 0, dt_max = 0;
 };
 
+// The fluid surface of a frame (output { surface }, thesis ch. 7; docs/surface.md).
+struct SurfaceFrameRecord {
+    int triangles = 0;
+    Real volume = 0;              // enclosed by surface_<frame>.obj, m^3
+    Real volume_uncorrected = 0;  // before the visibility correction, m^3
+    long long samples_evaluated = 0;
+    long long samples_corrected = 0;
+};
+
 struct FrameRecord {
     int index = 0;  // 1-based
     Real time = 0;  // simulated seconds at the end of the frame
@@ -39,6 +48,7 @@ struct FrameRecord {
     std::optional<Real> render_seconds;
     std::vector<ClothFrameRecord> cloths;
     std::vector<FluidFrameRecord> fluids;
+    std::optional<SurfaceFrameRecord> surface;  // only when the surface is extracted
 };
 
 struct StageRecord {

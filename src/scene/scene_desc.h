@@ -131,6 +131,9 @@ struct LightDesc {
 // How PNG frames colour cloths: their material colour, or each vertex's speed (the
 // thesis shows a cloth's velocities as colours, fig. 4.4 and 4.5).
 enum class ClothColor { Plain, Velocity };
+// The scalar field of the fluid surface (docs/surface.md): Zhu & Bridson 2005 (flat
+// where the liquid is flat) or the thesis' eq. 7.1.
+enum class SurfaceField { ZhuBridson, Thesis };
 // How PNG frames colour fluid particles.
 enum class ParticleColor { Speed, Density, Pressure };
 
@@ -145,6 +148,7 @@ struct OutputDesc {
     bool surface = false;                                 // surface_<frame>.obj (marching cubes)
     Real surface_resolution = 0.005;                      // voxel size, m
     bool visibility = true;  // visibility correction against membranes (ch. 7)
+    SurfaceField surface_field = SurfaceField::ZhuBridson;  // `field zhu_bridson|thesis`
     Provenance where;
     bool operator==(const OutputDesc&) const = default;
 };

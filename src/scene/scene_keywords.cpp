@@ -43,7 +43,8 @@ const std::vector<KeywordBlock>& sceneKeywordBlocks() {
         {"camera", {"eye", "target", "up", "fov"}},
         {"light", {"position", "intensity", "color"}},
         {"output",
-         {"obj", "ply", "png", "rib", "surface", "resolution", "visibility", "color", "particles"}},
+         {"obj", "ply", "png", "rib", "surface", "resolution", "visibility", "field", "color",
+          "particles"}},
     };
     return blocks;
 }

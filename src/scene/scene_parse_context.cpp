@@ -388,6 +388,12 @@ void SceneParseContext::setVisibility(const std::string& word, const Span& s) {
     choose(*this, "visibility setting", word, s, c, output().visibility);
 }
 
+void SceneParseContext::setSurfaceField(const std::string& word, const Span& s) {
+    static const std::pair<const char*, SurfaceField> c[] = {
+        {"zhu_bridson", SurfaceField::ZhuBridson}, {"thesis", SurfaceField::Thesis}};
+    choose(*this, "surface field", word, s, c, output().surface_field);
+}
+
 void SceneParseContext::setClothColor(const std::string& word, const Span& s) {
     static const std::pair<const char*, ClothColor> c[] = {{"plain", ClothColor::Plain},
                                                            {"velocity", ClothColor::Velocity}};

@@ -18,7 +18,7 @@ struct SceneParseOptions {
     bool allow_includes = true;
     int max_include_depth = 16;
     std::size_t max_file_bytes = 64u << 20;  // per file, included or not
-    // Keep statements this build cannot honour yet (png, rib, surface output, obstacle
+    // Keep statements this build cannot honour yet (obstacle
     // maps and friction; scene_validation.h) instead of rejecting them: for editors that
     // load and save scenes, not for runs.
     bool accept_unavailable = false;

@@ -250,23 +250,6 @@ void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
                         ": no solver reads it; remove 'friction' (a fluid's friction at "
                         "walls is its own 'wall_friction')");
     }
-    const OutputDesc& o = s.output;
-    const OutputDesc defaults;
-    Findings f(out, o.where);
-    const auto given = [&](const char* key, bool set) {
-        return set || o.where.keys.count(key) > 0;
-    };
-    if (given("surface", o.surface))
-        f.error("surface", "surface output (marching cubes) is" + not_yet + "; remove 'surface'");
-    if (given("resolution", !(o.surface_resolution == defaults.surface_resolution)))
-        f.error("resolution",
-                "'resolution' sets the surface output's voxel size, and surface output is" +
-                    not_yet + "; remove 'resolution'");
-    if (given("visibility", o.visibility != defaults.visibility))
-        f.error(
-            "visibility",
-            "'visibility' sets the surface output's visibility correction, and surface output is" +
-                not_yet + "; remove 'visibility'");
 }
 
 }  // namespace

@@ -181,13 +181,13 @@ std::string writeScene(const SceneDesc& s) {
                                                               : "speed");
     if (out.rib) o << " rib";
     if (out.surface) o << " surface";
-    // The surface's settings only when they are in use or differ from the defaults: a
-    // statement this build cannot honour is an input error (scene_validation.h).
+    // The surface's settings only when they are in use or differ from the defaults.
     const OutputDesc defaults;
     if (out.surface || !(out.surface_resolution == defaults.surface_resolution) ||
-        out.visibility != defaults.visibility)
+        out.visibility != defaults.visibility || out.surface_field != defaults.surface_field)
         o << " resolution " << num(out.surface_resolution) << " visibility "
-          << (out.visibility ? "on" : "off");
+          << (out.visibility ? "on" : "off") << " field "
+          << (out.surface_field == SurfaceField::Thesis ? "thesis" : "zhu_bridson");
     o << " }\n";
     o << "}\n";
     return o.str();

@@ -45,6 +45,55 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
         neighbour_stage_ = stages_.slot("neighbours");
         fluid_stage_ = stages_.slot("fluid");
     }
+    if (scene_.output.surface && !fluids_.empty()) {
+        surface::SurfaceSettings s;
+        s.voxel = scene_.output.surface_resolution;
+        s.visibility = scene_.output.visibility;
+        s.field = scene_.output.surface_field == SurfaceField::Thesis
+                      ? surface::FieldKind::Thesis
+                      : surface::FieldKind::ZhuBridson;
+        // One surface for every fluid: the widest support, the first fluid's spacing.
+        for (const FluidDesc& d : scene_.fluids) s.support = std::max(s.support, d.settings.radius);
+        s.spacing = scene_.fluids.front().emitters.empty()
+                        ? s.support / 2
+                        : scene_.fluids.front().emitters.front().settings.spacing;
+        surface_ = std::make_unique<surface::SurfaceExtractor>(s);
+        surface_stage_ = stages_.slot("surface");
+    }
+}
+
+void World::extractSurface(FrameRecord& record) {
+    ScopedStage stage(stages_, surface_stage_);
+    surface_particles_.clear();
+    for (const FluidObject& f : fluids_)
+        surface_particles_.insert(surface_particles_.end(), f.fluid->positions().begin(),
+                                  f.fluid->positions().end());
+    // Membranes as triangle views: every cloth and every bounded obstacle; a plane as a
+    // square reaching past the liquid by twice the support on every side.
+    static const std::vector<spatial::TriangleIndices> kQuad = {{0, 1, 2}, {0, 2, 3}};
+    std::vector<surface::TriangleView> membranes;
+    for (const ClothObject& c : cloths_)
+        membranes.push_back({&c.cloth().positions(), &c.cloth().triangles()});
+    AABB box;
+    for (const Vec3& p : surface_particles_) box.expand(p);
+    plane_quads_.clear();
+    for (const Obstacle& o : obstacles_) {
+        if (!o.triangles.empty()) {
+            membranes.push_back({&o.vertices, &o.triangles});
+        } else if (o.shape == ObstacleShape::Plane && !box.empty()) {
+            const Vec3 n = o.normal.normalized();
+            const Vec3 u = n.unitOrthogonal(), w = n.cross(u);
+            const Vec3 c = box.center() - n.dot(box.center() - o.point) * n;
+            const Real half = 0.5 * box.size().norm() + 2 * surface_->settings().support;
+            plane_quads_.push_back({c - half * u - half * w, c + half * u - half * w,
+                                    c + half * u + half * w, c - half * u + half * w});
+        }
+    }
+    for (const Vec3Array& q : plane_quads_) membranes.push_back({&q, &kQuad});
+    const surface::SurfaceStats& st =
+        surface_->extract(*hash_, surface_particles_, membranes, surface_mesh_);
+    record.surface = SurfaceFrameRecord{st.triangles, st.volume, st.volume_uncorrected,
+                                        st.samples_evaluated, st.samples_corrected};
 }
 
 long long World::steps() const {
@@ -165,6 +214,7 @@ FrameRecord World::advanceFrame() {
         record.potential_energy += c.cloth().potentialEnergy(g);
         record.max_strain = std::max(record.max_strain, c.cloth().maxStrain());
     }
+    if (surface_) extractSurface(record);
     ++frame_;
     record.time = t_end;
     record.wall_seconds = wall.seconds();

@@ -9,6 +9,9 @@
 //   [3. broad and narrow phase, response: corrects the predictions (contact stage)]
 //   4. commit: every object accepts its prediction, or reports a failed StepStatus
 //      to the one failure policy (applyPolicy).
+// After the frame's last step, when the scene asks for `output { surface }` and has a
+// fluid: the fluid surface (thesis ch. 7, surface/surface_extractor.h), from the World's
+// hash, with the cloths and obstacles as membranes.
 // Each stage is timed into stages().
 //
 // The World owns the scene's one hierarchical hash, made only when the scene has a
@@ -30,6 +33,7 @@
 #include "scene/run_report.h"
 #include "scene/scene_desc.h"
 #include "spatial/hierarchical_hash.h"
+#include "surface/surface_extractor.h"
 
 namespace tomato {
 
@@ -66,12 +70,15 @@ class World {
     const StageTimes& stages() const { return stages_; }
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
+    // The fluid surface of the last frame; null when the scene extracts none.
+    const surface::SurfaceMesh* surfaceMesh() const { return surface_ ? &surface_mesh_ : nullptr; }
     const SceneDesc& scene() const { return scene_; }
 
   private:
     void predictCloths(Real t_end, FrameRecord& record);
     void predictFluids(Real h);
     void commit();
+    void extractSurface(FrameRecord& record);
     // The one failure policy: throws InstabilityError for `stop` (and for fluids, which
     // have no other), or changes the cloth (halved dt, implicit integrator) and records
     // an event so that the failed sub-step can be taken again.
@@ -88,6 +95,12 @@ class World {
     StageTimes stages_;
     std::size_t cloth_stage_ = 0, fluid_stage_ = 0, neighbour_stage_ = 0;
     std::vector<std::string> events_;
+    std::unique_ptr<surface::SurfaceExtractor> surface_;  // only with output { surface }
+    surface::SurfaceMesh surface_mesh_;
+    std::size_t surface_stage_ = 0;
+    Vec3Array surface_particles_;
+    // Planes as membranes: a square under the liquid, rebuilt each frame.
+    std::vector<Vec3Array> plane_quads_;
 };
 
 }  // namespace tomato
