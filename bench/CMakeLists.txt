@@ -4,7 +4,22 @@
 file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp)
 add_library(tomato_bench STATIC ${harness_sources})
 target_include_directories(tomato_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tomato_bench PUBLIC tomato_cloth tomato_spatial tomato_fluid tomato_render nlohmann_json::nlohmann_json)
+target_link_libraries(tomato_bench PUBLIC tomato_cloth tomato_spatial tomato_fluid tomato_surface tomato_render nlohmann_json::nlohmann_json)
+# OpenVDB (libopenvdb-dev), the peer of `tomato bench surface`: linked here only, and
+# optional (the bench leaves its runs out without it).
+# Found by hand: Debian's FindOpenVDB.cmake also wants Boost components the bench does
+# not use.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_library(OPENVDB_LIBRARY openvdb)
+find_library(TBB_LIBRARY tbb)
+find_library(IMATH_LIBRARY NAMES Imath Imath-3_1)
+if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY AND TBB_LIBRARY AND IMATH_LIBRARY)
+  target_include_directories(tomato_bench SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(tomato_bench PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+  target_compile_definitions(tomato_bench PRIVATE TOMATO_HAVE_OPENVDB)
+else()
+  message(STATUS "OpenVDB not found: tomato bench surface runs without its OpenVDB peer")
+endif()
 
 if(NOT TOMATO_BUILD_BENCH)
   return()

@@ -13,6 +13,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   clang libclang-rt-14-dev clang-format
   libbullet-dev
+  # OpenVDB, the peer of `tomato bench surface` (optional: the bench leaves it out without it)
+  libopenvdb-dev
   python3 python3-matplotlib
   # Pixie (../shared/tools/pixie/build.sh), which renders the RIB files in the tests
   autoconf automake libtool libtiff-dev zlib1g-dev libjpeg-dev

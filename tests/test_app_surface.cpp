@@ -34,7 +34,9 @@ std::string scene(const std::string& output_block) {
            "    solver sph rest_density 1000 stiffness 200 viscosity 0.05 radius 0.02 dt 0.001\n"
            "  }\n"
            "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n"
-           "  output { " + output_block + " }\n"
+           "  output { " +
+           output_block +
+           " }\n"
            "}\n";
 }
 

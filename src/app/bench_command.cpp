@@ -112,6 +112,24 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
         ->check(CLI::Range(1, 4096));
     cloth->add_flag("!--no-stiff", c.cloth.stiff, "leave out the stiff 128^2 backward-Euler rows");
 
+    auto* surface = bench->add_subcommand(
+        "surface",
+        "Fluid surface (ch. 7): naive, hash reuse, visibility, OpenVDB on a settled dam break");
+    surface->callback([&c] { c.what = "surface"; });
+    addCommonFlags(surface, c.surface.quick);
+    surface->add_flag("--large", c.surface.large, "add the 1e6-particle runs (minutes)");
+    surface->add_option("--sizes", c.surface.sizes, "particle counts (default 100000)")
+        ->check(CLI::PositiveNumber);
+    surface->add_option("--threads", c.surface.threads, "thread counts (default 1 2)")
+        ->check(CLI::PositiveNumber);
+    surface
+        ->add_option("--methods", c.surface.methods,
+                     "naive hash hash_visibility openvdb (default all)")
+        ->check(CLI::IsMember({"naive", "hash", "hash_visibility", "openvdb"}));
+    surface->add_option("--repeats", c.surface.repeats, "timed runs per case; the best is kept")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
     render->callback([&c] { c.what = "render"; });
@@ -143,11 +161,14 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
         } else if (c.what == "cloth") {
             c.cloth.progress = hook;
             report = bench::benchCloth(c.cloth);
+        } else if (c.what == "surface") {
+            c.surface.progress = hook;
+            report = bench::benchSurface(c.surface);
         } else if (c.what == "render") {
             c.render.progress = hook;
             report = bench::benchRender(c.render);
         } else {
-            err << "error: bench: give hash, sph, cloth or render\n";
+            err << "error: bench: give hash, sph, cloth, surface or render\n";
             return kBadInput;
         }
         if (line) line->finish();

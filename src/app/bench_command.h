@@ -8,6 +8,7 @@
 #include "harness/bench_hash.h"
 #include "harness/bench_render.h"
 #include "harness/bench_sph.h"
+#include "harness/bench_surface.h"
 
 namespace CLI {
 class App;
@@ -21,6 +22,7 @@ struct BenchCommand {
     bench::BenchSphOptions sph;
     bench::BenchClothOptions cloth;
     bench::BenchRenderOptions render;
+    bench::BenchSurfaceOptions surface;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.

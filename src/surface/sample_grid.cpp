@@ -28,7 +28,8 @@ spatial::Voxel unpackKey(std::uint64_t k) {
             std::int64_t((k >> 42) & m) - kBias};
 }
 
-std::uint64_t slotHash(std::uint64_t k) { return (k * 0x9E3779B97F4A7C15ULL) >> 17; }
+// Fibonacci hashing: the top bits of the product, which every bit of the key reaches.
+std::uint64_t slotHash(std::uint64_t k, int shift) { return (k * 0x9E3779B97F4A7C15ULL) >> shift; }
 
 void checkRange(std::int64_t v) {
     if (v <= -kBias || v >= kBias - 1)
@@ -109,11 +110,12 @@ void SampleGrid::finish(std::vector<std::uint64_t>& keys, Real voxel, int block_
     coords_.resize(n);
     for (std::size_t i = 0; i < n; ++i) coords_[i] = unpackKey(keys[i]);
     std::size_t size = 16;
-    while (size < 2 * n) size *= 2;
+    slot_shift_ = 60;
+    while (size < 2 * n) size *= 2, --slot_shift_;
     slots_.assign(size, kEmpty);
     slot_block_.assign(size, -1);
     for (std::size_t i = 0; i < n; ++i) {
-        std::size_t s = slotHash(keys[i]) & (size - 1);
+        std::size_t s = slotHash(keys[i], slot_shift_);
         while (slots_[s] != kEmpty) s = (s + 1) & (size - 1);
         slots_[s] = keys[i];
         slot_block_[s] = Index(i);
@@ -139,7 +141,7 @@ void SampleGrid::finish(std::vector<std::uint64_t>& keys, Real voxel, int block_
 
 Index SampleGrid::find(std::uint64_t key) const {
     const std::size_t mask = slots_.size() - 1;
-    for (std::size_t s = slotHash(key) & mask;; s = (s + 1) & mask) {
+    for (std::size_t s = slotHash(key, slot_shift_);; s = (s + 1) & mask) {
         if (slots_[s] == key) return slot_block_[s];
         if (slots_[s] == kEmpty) return -1;
     }

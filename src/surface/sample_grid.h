@@ -88,6 +88,7 @@ class SampleGrid {
     std::vector<Index> neighbours_;     // 27 per block
     std::vector<std::uint64_t> slots_;  // open-addressing table of block keys
     std::vector<Index> slot_block_;
+    int slot_shift_ = 60;  // 64 - log2(slots_.size())
     std::vector<std::uint8_t> has_moved_;
     std::unordered_map<std::int64_t, Vec3> moved_;
 };

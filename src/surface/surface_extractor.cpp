@@ -113,16 +113,33 @@ void SurfaceExtractor::restoreVolume(const Vec3Array& particles) {
     };
     // g is a distance (Zhu-Bridson) or a sum of terms <= 1 per particle (eq. 7.1): a
     // raise of h, or of alpha + 1, is more than any contact removes.
+    // The volume grows with d: regula falsi with the Illinois rule (a few volume passes
+    // over the region), to a relative error of 1e-5 or 30 passes.
     Real lo = 0, hi = field_.kind == FieldKind::ZhuBridson ? field_.support : field_.iso + 1;
-    if (volume(lo) >= target) return;
-    if (volume(hi) > target) {
-        for (int it = 0; it < 40; ++it) {
-            const Real mid = (lo + hi) / 2;
-            (volume(mid) < target ? lo : hi) = mid;
+    Real f_lo = volume(lo) - target;
+    if (f_lo >= 0) return;
+    Real f_hi = volume(hi) - target;
+    Real d = hi;
+    if (f_hi > 0) {
+        int side = 0;
+        for (int it = 0; it < 30; ++it) {
+            d = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+            if (!(d > lo && d < hi)) d = (lo + hi) / 2;
+            const Real f = volume(d) - target;
+            if (std::abs(f) <= 1e-5 * target) break;
+            if (f < 0) {
+                lo = d, f_lo = f;
+                if (side == -1) f_hi /= 2;
+                side = -1;
+            } else {
+                hi = d, f_hi = f;
+                if (side == 1) f_lo /= 2;
+                side = 1;
+            }
         }
     }
-    stats_.volume_raise = hi;
-    for (std::int64_t i : raised) g.value[std::size_t(i)] += hi;
+    stats_.volume_raise = d;
+    for (std::int64_t i : raised) g.value[std::size_t(i)] += d;
 }
 
 }  // namespace tomato::surface
