@@ -27,6 +27,12 @@ long long evaluateSharedLists(SampleGrid& grid, const spatial::HierarchicalHash&
             if (list.empty()) continue;
             std::fill(sums.begin(), sums.end(), FieldSums{});
             const std::int64_t base[3] = {k0.x, k0.y, k0.z};
+            // The samples' coordinates, as latticePosition gives them, and per particle
+            // the squared distance along each axis: d2 = (dx^2 + dy^2) + dz^2 is then the
+            // naive evaluation's (p - x).squaredNorm() to the bit.
+            Real axis[3][64], d2_axis[3][64];
+            for (int a = 0; a < 3; ++a)
+                for (int l = 0; l < B; ++l) axis[a][l] = Real(base[a] + l) * v;
             for (Index j : list) {
                 const Vec3& p = particles[std::size_t(j)];
                 int lo[3], hi[3];
@@ -40,16 +46,24 @@ long long evaluateSharedLists(SampleGrid& grid, const spatial::HierarchicalHash&
                     empty |= lo[a] > hi[a];
                 }
                 if (empty) continue;
-                for (int lz = lo[2]; lz <= hi[2]; ++lz)
-                    for (int ly = lo[1]; ly <= hi[1]; ++ly)
+                for (int a = 0; a < 3; ++a)
+                    for (int l = lo[a]; l <= hi[a]; ++l) {
+                        const Real d = p[a] - axis[a][l];
+                        d2_axis[a][l] = d * d;
+                    }
+                for (int lz = lo[2]; lz <= hi[2]; ++lz) {
+                    const Real dz2 = d2_axis[2][lz];
+                    if (dz2 >= h2) continue;
+                    for (int ly = lo[1]; ly <= hi[1]; ++ly) {
+                        const Real dy2 = d2_axis[1][ly];
+                        if (dy2 + dz2 >= h2) continue;
+                        FieldSums* row = sums.data() + grid.local(0, ly, lz);
                         for (int lx = lo[0]; lx <= hi[0]; ++lx) {
-                            const Vec3 x =
-                                grid.latticePosition({base[0] + lx, base[1] + ly, base[2] + lz});
-                            const Real d2 = (p - x).squaredNorm();
-                            if (d2 < h2)
-                                sums[std::size_t(grid.local(lx, ly, lz))].add(field, inv_h2, d2, p,
-                                                                              j);
+                            const Real d2 = d2_axis[0][lx] + dy2 + dz2;
+                            if (d2 < h2) row[lx].add(field, inv_h2, d2, p, j);
                         }
+                    }
+                }
             }
             for (int lz = 0; lz < B; ++lz)
                 for (int ly = 0; ly < B; ++ly)
