@@ -79,7 +79,8 @@ double bestOf(int repeats, F&& run) {
     for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         run();
-        best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        best = std::min(
+            best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     return best;
 }
@@ -91,7 +92,8 @@ Result runOurs(const Vec3Array& x, Real voxel, const std::string& method, const 
     s.support = kRadius;
     s.spacing = kSpacing;
     s.visibility = method == "hash_visibility";
-    s.evaluation = method == "naive" ? surface::Evaluation::Naive : surface::Evaluation::SharedLists;
+    s.evaluation =
+        method == "naive" ? surface::Evaluation::Naive : surface::Evaluation::SharedLists;
     spatial::HierarchicalHash hash;
     surface::SurfaceExtractor ex(s);
     surface::SurfaceMesh mesh;
@@ -111,7 +113,9 @@ struct VdbParticles {
     const Vec3Array& x;
     Real radius;
     std::size_t size() const { return x.size(); }
-    void getPos(std::size_t n, openvdb::Vec3R& p) const { p = openvdb::Vec3R(x[n].x(), x[n].y(), x[n].z()); }
+    void getPos(std::size_t n, openvdb::Vec3R& p) const {
+        p = openvdb::Vec3R(x[n].x(), x[n].y(), x[n].z());
+    }
     void getPosRad(std::size_t n, openvdb::Vec3R& p, openvdb::Real& r) const {
         getPos(n, p);
         r = radius;
@@ -144,7 +148,8 @@ Result runOpenVdb(const Vec3Array& x, Real voxel, int threads, int repeats) {
     r.triangles = (long long)(tris.size() + 2 * quads.size());
     r.samples = 0;
     r.peak_bytes = grid_bytes + points.capacity() * sizeof(openvdb::Vec3s) +
-                   tris.capacity() * sizeof(openvdb::Vec3I) + quads.capacity() * sizeof(openvdb::Vec4I);
+                   tris.capacity() * sizeof(openvdb::Vec3I) +
+                   quads.capacity() * sizeof(openvdb::Vec4I);
     return r;
 }
 #endif
@@ -162,7 +167,8 @@ nlohmann::json benchSurface(const BenchSurfaceOptions& o) {
     methods.erase(std::remove(methods.begin(), methods.end(), "openvdb"), methods.end());
 #endif
     const int repeats = o.quick ? 1 : o.repeats;
-    const std::vector<std::pair<std::string, Real>> voxels = {{"r/2", kRadius / 2}, {"r/4", kRadius / 4}};
+    const std::vector<std::pair<std::string, Real>> voxels = {{"r/2", kRadius / 2},
+                                                              {"r/4", kRadius / 4}};
     const int total = int(sizes.size() * voxels.size() * methods.size() * threads.size());
     nlohmann::json runs = nlohmann::json::array();
     const int saved_threads = omp_get_max_threads();
@@ -172,17 +178,26 @@ nlohmann::json benchSurface(const BenchSurfaceOptions& o) {
         for (const auto& [label, voxel] : voxels)
             for (const std::string& m : methods)
                 for (int t : threads) {
-                    if (o.progress) o.progress(m + " " + countLabel(n) + " " + label + " " + std::to_string(t) + "t", total);
+                    if (o.progress)
+                        o.progress(
+                            m + " " + countLabel(n) + " " + label + " " + std::to_string(t) + "t",
+                            total);
                     omp_set_num_threads(t);
                     Result r;
 #ifdef TOMATO_HAVE_OPENVDB
-                    if (m == "openvdb") r = runOpenVdb(x, voxel, t, repeats);
+                    if (m == "openvdb")
+                        r = runOpenVdb(x, voxel, t, repeats);
                     else
 #endif
                         r = runOurs(x, voxel, m, membrane, repeats);
-                    runs.push_back({{"particles", x.size()}, {"voxel", voxel}, {"voxel_label", label},
-                                    {"method", m}, {"threads", t}, {"seconds", r.seconds},
-                                    {"triangles", r.triangles}, {"samples_evaluated", r.samples},
+                    runs.push_back({{"particles", x.size()},
+                                    {"voxel", voxel},
+                                    {"voxel_label", label},
+                                    {"method", m},
+                                    {"threads", t},
+                                    {"seconds", r.seconds},
+                                    {"triangles", r.triangles},
+                                    {"samples_evaluated", r.samples},
                                     {"peak_bytes", r.peak_bytes}});
                 }
     }

@@ -26,10 +26,10 @@
 namespace tomato::bench {
 
 struct BenchSurfaceOptions {
-    bool quick = false;            // 5e3 particles, one repeat: for tests
-    bool large = false;            // add the 1e6 runs (minutes)
-    std::vector<int> sizes;        // particle counts; empty: 1e5 (and 1e6 with large)
-    std::vector<int> threads;      // empty: 1 and 2
+    bool quick = false;                // 5e3 particles, one repeat: for tests
+    bool large = false;                // add the 1e6 runs (minutes)
+    std::vector<int> sizes;            // particle counts; empty: 1e5 (and 1e6 with large)
+    std::vector<int> threads;          // empty: 1 and 2
     std::vector<std::string> methods;  // empty: all
     int repeats = 3;
     ProgressHook progress;
