@@ -114,7 +114,7 @@ void SurfaceExtractor::restoreVolume(const Vec3Array& particles) {
     // g is a distance (Zhu-Bridson) or a sum of terms <= 1 per particle (eq. 7.1): a
     // raise of h, or of alpha + 1, is more than any contact removes.
     // The volume grows with d: regula falsi with the Illinois rule (a few volume passes
-    // over the region), to a relative error of 1e-5 or 30 passes.
+    // over the region), to a relative error of 1e-4 or 16 passes.
     Real lo = 0, hi = field_.kind == FieldKind::ZhuBridson ? field_.support : field_.iso + 1;
     Real f_lo = volume(lo) - target;
     if (f_lo >= 0) return;
@@ -122,11 +122,11 @@ void SurfaceExtractor::restoreVolume(const Vec3Array& particles) {
     Real d = hi;
     if (f_hi > 0) {
         int side = 0;
-        for (int it = 0; it < 30; ++it) {
+        for (int it = 0; it < 16; ++it) {
             d = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
             if (!(d > lo && d < hi)) d = (lo + hi) / 2;
             const Real f = volume(d) - target;
-            if (std::abs(f) <= 1e-5 * target) break;
+            if (std::abs(f) <= 1e-4 * target) break;
             if (f < 0) {
                 lo = d, f_lo = f;
                 if (side == -1) f_hi /= 2;
