@@ -168,10 +168,7 @@ TEST(SurfaceMarchingCubes, EveryCaseUsesExactlyTheCrossingEdges) {
             for (int e = 0; e < 12; ++e) {
                 const int a = kCubeEdgeCorner[e], b = a | (1 << kCubeEdgeAxis[e]);
                 const bool crossing = ((config >> a) & 1) != ((config >> b) & 1);
-                if (!crossing)
-                    EXPECT_EQ(uses[e], 0) << config;
-                else
-                    EXPECT_GT(uses[e], 0) << config;
+                EXPECT_EQ(uses[e] > 0, crossing) << config << " edge " << e;
             }
         }
 }
