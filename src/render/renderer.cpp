@@ -18,7 +18,8 @@ namespace {
 
 constexpr float kPi = 3.14159265358979f;
 const Eigen::Vector3f kBackground(0.92f, 0.93f, 0.95f);
-const Eigen::Vector3f kClothColor(0.80f, 0.22f, 0.16f);  // a tomato red
+const Eigen::Vector3f kClothColor(0.80f, 0.22f, 0.16f);    // a tomato red
+const Eigen::Vector3f kSurfaceColor(0.18f, 0.42f, 0.80f);  // water
 const Eigen::Vector3f kObstacleColor(0.62f, 0.63f, 0.66f);
 const Eigen::Vector3f kPlaneColor(0.74f, 0.75f, 0.77f);
 const Eigen::Vector3f kPinColor(0.10f, 0.35f, 0.95f);
@@ -480,6 +481,15 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
                              {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
         }
     }
+    // The fluid surface (output { surface }), opaque; its particles are not drawn then.
+    if (const surface::SurfaceMesh* sm = world.surfaceMesh()) {
+        draws.emplace_back();
+        Batch& tris = draws.back();
+        for (const auto& t : sm->triangles)
+            for (Index i : t)
+                tris.add(toF(sm->positions[std::size_t(i)]), toF(sm->normals[std::size_t(i)]),
+                         kSurfaceColor);
+    }
     glUseProgram(m.mesh_program);
     glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE,
                        vp.data());
@@ -502,7 +512,10 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     // ---- fluids: one impostor per particle
     float lo = 0, hi = 0;
     bool any_particles = false;
-    for (const auto& f : world.fluids()) {
+    // With a fluid surface, the liquid is the surface: no particles, no legend for them.
+    static const std::vector<World::FluidObject> kNone;
+    const auto& particle_fluids = world.surfaceMesh() ? kNone : world.fluids();
+    for (const auto& f : particle_fluids) {
         const auto& fl = *f.fluid;
         const Index n = fl.particleCount();
         if (n == 0) continue;
@@ -529,7 +542,7 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         hi = std::max(hi, *mx);
         any_particles = true;
     }
-    for (const auto& f : world.fluids()) {
+    for (const auto& f : particle_fluids) {
         const auto& fl = *f.fluid;
         const Index n = fl.particleCount();
         if (n == 0) continue;
