@@ -104,7 +104,8 @@ Vec3 edgeNormal(const BlockView& v, const BlockView& raw, int lx, int ly, int lz
     if (len > 0 && std::isfinite(len)) return n / len;
     // A flat field: from the inside sample toward the outside one.
     n = (ga > 0 ? 1 : -1) * (v.position(x2, y2, z2) - v.position(lx, ly, lz));
-    return n.normalized();
+    const Real l2 = n.norm();
+    return l2 > 0 ? Vec3(n / l2) : Vec3(0, 1, 0);  // both samples moved onto one point
 }
 
 // The owner block offset and local sample of cube edge e of the cube at l.
@@ -219,7 +220,8 @@ void MarchingCubes::extract(const SampleGrid& grid, SurfaceMesh& out) {
                                 edgeNormal(v, raw, lx + cornerOffset(k, 0), ly + cornerOffset(k, 1),
                                            lz + cornerOffset(k, 2), kCubeEdgeAxis[e], grid.voxel());
                         }
-                    out.normals[std::size_t(i)] = n.normalized();
+                    const Real len = n.norm();
+                    out.normals[std::size_t(i)] = len > 0 ? Vec3(n / len) : Vec3(0, 1, 0);
                     vertex_code_[std::size_t(i)] = -1;
                     ++i;
                 }
