@@ -35,6 +35,7 @@ TEST(BenchSurface, QuickReportHasEveryRunAndField) {
         if (r["method"] != "hash") continue;
         const std::string v = std::to_string(r["voxel"].get<double>());
         EXPECT_EQ(triangles["naive " + v], triangles["hash " + v]);
-        EXPECT_GT(triangles["hash_visibility " + v], triangles["hash " + v]);  // lids on the membrane
+        EXPECT_GT(triangles["hash_visibility " + v],
+                  triangles["hash " + v]);  // lids on the membrane
     }
 }
