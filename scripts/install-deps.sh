@@ -14,6 +14,8 @@ packages=(
   clang libclang-rt-14-dev clang-format
   libbullet-dev
   libgmp-dev  # the exact rational oracle of tests/test_contact_ccd.cpp
+  # OpenVDB, the peer of `tomato bench surface` (optional: the bench leaves it out without it)
+  libopenvdb-dev
   python3 python3-matplotlib
   # `tomato sweep --runner parallel|slurm` and the one-node Slurm of tests/test_app_slurm.cpp
   parallel slurm-wlm munge

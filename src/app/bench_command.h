@@ -9,6 +9,7 @@
 #include "harness/bench_hash.h"
 #include "harness/bench_render.h"
 #include "harness/bench_sph.h"
+#include "harness/bench_surface.h"
 
 namespace CLI {
 class App;
@@ -23,6 +24,7 @@ struct BenchCommand {
     bench::BenchClothOptions cloth;
     bench::BenchRenderOptions render;
     bench::BenchContactOptions contact;
+    bench::BenchSurfaceOptions surface;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.
