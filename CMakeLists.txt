@@ -4,7 +4,19 @@ project(Tomato VERSION 0.1.0 LANGUAGES C CXX)
 # Tomato: liquids interacting with thin deformable shells. See README.md and
 # docs/ for the user side; docs/architecture.md for the architecture.
 
-option(TOMATO_BUILD_STUDIO "Build the Qt studio (ui/)" OFF)
+# The studio (ui/) is built by default when Qt 6 Widgets and OpenGLWidgets are there; the
+# command line never links Qt, and src/ never includes it.
+find_package(Qt6 6.2 QUIET COMPONENTS Widgets OpenGLWidgets)
+if(Qt6_FOUND)
+  set(tomato_studio_default ON)
+else()
+  set(tomato_studio_default OFF)
+endif()
+option(TOMATO_BUILD_STUDIO "Build the Qt studio tomato-studio (ui/)" ${tomato_studio_default})
+if(NOT Qt6_FOUND AND NOT TOMATO_BUILD_STUDIO)
+  message(STATUS "tomato-studio not built: Qt 6 Widgets/OpenGLWidgets not found "
+                 "(scripts/install-deps.sh installs them)")
+endif()
 option(TOMATO_BUILD_BENCH "Build the Google Benchmark programs (bench/bench_*.cpp)" ON)
 option(TOMATO_BUILD_TESTS "Build the GoogleTest suite (tests/)" ON)
 option(TOMATO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
@@ -55,8 +67,5 @@ if(TOMATO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(TOMATO_BUILD_STUDIO)
-  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/ui/CMakeLists.txt)
-    message(FATAL_ERROR "TOMATO_BUILD_STUDIO: this version of Tomato has no studio yet (see ui/README.md)")
-  endif()
   add_subdirectory(ui)
 endif()

@@ -14,6 +14,8 @@ packages=(
   clang libclang-rt-14-dev clang-format
   libbullet-dev
   python3 python3-matplotlib
+  # tomato-studio (ui/): Qt 6 Widgets + OpenGLWidgets, Charts; Xvfb hosts its tests
+  qt6-base-dev libqt6opengl6-dev qt6-charts-dev xvfb xauth
   # Pixie (../shared/tools/pixie/build.sh), which renders the RIB files in the tests
   autoconf automake libtool libtiff-dev zlib1g-dev libjpeg-dev
 )

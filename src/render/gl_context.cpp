@@ -239,7 +239,24 @@ std::unique_ptr<GlContext> createOsMesa(std::string& why) {
     return holder;
 }
 
+// A context made current by its owner (the studio's widget): nothing to make or free.
+class AdoptedContext final : public GlContext {
+  public:
+    GlBackend backend() const override { return GlBackend::Auto; }
+    void makeCurrent() override {}
+};
+
 }  // namespace
+
+std::unique_ptr<GlContext> GlContext::adoptCurrent() {
+    if (!glGetString(GL_VERSION))
+        throw GlUnavailableError("no OpenGL context is current to draw into");
+    if (epoxy_gl_version() < 33)
+        throw GlUnavailableError(
+            "the current OpenGL context is " + std::to_string(epoxy_gl_version() / 10) + "." +
+            std::to_string(epoxy_gl_version() % 10) + "; the renderer needs 3.3 or later");
+    return std::make_unique<AdoptedContext>();
+}
 
 std::unique_ptr<GlContext> GlContext::create(GlBackend requested) {
     std::string egl_why, osmesa_why;

@@ -2,6 +2,8 @@
 // An off-screen OpenGL 3.3 core context with no display and no X server: EGL on Mesa's
 // surfaceless platform first, OSMesa as the fallback, chosen at run time. The renderer
 // draws into its own framebuffer objects, so the context needs no window surface.
+// The studio (ui/) instead hands the renderer the context its window system made
+// current (adoptCurrent), which the renderer uses but does not own.
 #include <memory>
 #include <string>
 
@@ -37,6 +39,11 @@ class GlContext {
     // Makes a context current on the calling thread, or throws GlUnavailableError whose
     // message says what each backend tried answered and what to do.
     static std::unique_ptr<GlContext> create(GlBackend requested);
+    // The context current on the calling thread, made and owned by someone else (a Qt
+    // QOpenGLWidget's, reached through libepoxy's GLX/EGL dispatch). makeCurrent does
+    // nothing: the owner makes it current before each draw. backend() answers Auto.
+    // Throws GlUnavailableError when no context is current or it is older than 3.3.
+    static std::unique_ptr<GlContext> adoptCurrent();
 };
 
 }  // namespace tomato::render

@@ -245,6 +245,9 @@ struct Renderer::Impl {
     View last;
     std::vector<Eigen::Vector3f> normals;
 
+    // Draws a frame into ms_fbo (the body of render and renderToFramebuffer).
+    void draw(const World& world, const RenderSettings& s);
+
     void ensureTargets(int w, int h, int samples) {
         GLint max_samples = 0;
         glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
@@ -366,8 +369,12 @@ struct Renderer::Impl {
     }
 };
 
-Renderer::Renderer(GlBackend backend) : impl_(std::make_unique<Impl>()) {
-    impl_->context = GlContext::create(backend);
+Renderer::Renderer(GlBackend backend) : Renderer(GlContext::create(backend)) {}
+
+Renderer::Renderer(CurrentContext) : Renderer(GlContext::adoptCurrent()) {}
+
+Renderer::Renderer(std::unique_ptr<GlContext> context) : impl_(std::make_unique<Impl>()) {
+    impl_->context = std::move(context);
     impl_->mesh_program = program("mesh.vert", "mesh.frag");
     impl_->sphere_program = program("sphere.vert", "sphere.frag");
     impl_->overlay_program = program("overlay.vert", "overlay.frag");
@@ -389,9 +396,13 @@ void Renderer::loadTextures(const SceneDesc& scene) {
 GlBackend Renderer::backend() const { return impl_->context->backend(); }
 std::string Renderer::rendererName() const { return impl_->context->rendererName(); }
 
-Image Renderer::render(const World& world, const RenderSettings& s) {
-    Impl& m = *impl_;
-    m.context->makeCurrent();
+void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
+    Impl& m = *this;
+    // A context shared with a window system (the studio's) may carry an error of its
+    // owner's and another vertex array: neither is ours to report or to draw with.
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    glBindVertexArray(m.vao);
     const SceneDesc& scene = world.scene();
     const int w = s.width, h = s.height;
     const Real aspect = static_cast<Real>(w) / h;
@@ -403,7 +414,9 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
     const AABB& frame_bounds = m.seen.empty() ? bounds : m.seen;
     const Real radius =
         std::max<Real>(frame_bounds.empty() ? 1.0 : 0.5 * frame_bounds.size().norm(), 0.05);
-    if (scene.camera) {
+    if (s.view) {
+        m.last = *s.view;
+    } else if (scene.camera) {
         const Real d = (frame_bounds.empty() ? Vec3(Vec3::Zero())
                                              : Vec3(frame_bounds.center() - scene.camera->eye))
                            .norm();
@@ -625,7 +638,13 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 5));
         glEnable(GL_DEPTH_TEST);
     }
+}
 
+Image Renderer::render(const World& world, const RenderSettings& s) {
+    Impl& m = *impl_;
+    m.context->makeCurrent();
+    m.draw(world, s);
+    const int w = s.width, h = s.height;
     // ---- resolve the samples and read back, bottom row first in GL
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.ms_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
@@ -651,6 +670,23 @@ Image Renderer::render(const World& world, const RenderSettings& s) {
         }
     }
     return img;
+}
+
+void Renderer::renderToFramebuffer(const World& world, const RenderSettings& s,
+                                   unsigned framebuffer) {
+    Impl& m = *impl_;
+    m.context->makeCurrent();
+    m.draw(world, s);
+    // Resolve the samples straight into the caller's framebuffer, which stays bound.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.ms_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
+    glBlitFramebuffer(0, 0, s.width, s.height, 0, 0, s.width, s.height, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glBindVertexArray(0);
+    glUseProgram(0);
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+        throw std::runtime_error("OpenGL error " + std::to_string(e) + " while rendering a frame");
 }
 
 namespace {

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,12 +63,19 @@ struct RenderSettings {
     ClothColor cloth_color = ClothColor::Plain;
     ParticleColor particle_color = ParticleColor::Speed;
     bool legend = true;  // the colour bar, when a colour mode is in use
+    // A view chosen by the caller (the studio's orbit camera) instead of the scene's
+    // camera or the default view.
+    std::optional<View> view;
 };
 
 class Renderer {
   public:
     // Creates the off-screen context and compiles the shaders; throws GlUnavailableError.
     explicit Renderer(GlBackend backend = GlBackend::Auto);
+    // Draws with the context current on the calling thread (the studio's QOpenGLWidget),
+    // which must be current again at each call and when the renderer is destroyed.
+    struct CurrentContext {};
+    explicit Renderer(CurrentContext);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -76,6 +84,10 @@ class Renderer {
     // the union of the bounds of every frame this renderer drew so far: it widens when
     // something leaves the picture and never narrows, so a video does not pump.
     Image render(const World& world, const RenderSettings& settings);
+    // The same frame resolved into `framebuffer` of the current context (the studio's
+    // widget framebuffer, settings.width x settings.height), with no read-back.
+    void renderToFramebuffer(const World& world, const RenderSettings& settings,
+                             unsigned framebuffer);
     // Loads every texture the scene names, so that a file libpng cannot read is an
     // InputError before a run writes anything (render() loads them too, lazily).
     void loadTextures(const SceneDesc& scene);
@@ -84,6 +96,7 @@ class Renderer {
     std::string rendererName() const;
 
   private:
+    explicit Renderer(std::unique_ptr<GlContext> context);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,158 @@
+#include "simulation.h"
+
+#include <QMetaObject>
+
+#include "core/error.h"
+
+namespace tomato::studio {
+
+Simulation::Simulation(QObject* parent) : QObject(parent) {
+    context_ = new QObject;
+    context_->moveToThread(&thread_);
+    connect(&thread_, &QThread::finished, context_, &QObject::deleteLater);
+    thread_.setObjectName("tomato-simulation");
+    thread_.start();
+}
+
+Simulation::~Simulation() {
+    thread_.quit();
+    thread_.wait();
+}
+
+Simulation::Access Simulation::lockWorld(bool try_only) const {
+    Access a;
+    a.lock = try_only ? std::unique_lock<std::mutex>(mutex_, std::try_to_lock)
+                      : std::unique_lock<std::mutex>(mutex_);
+    if (a.lock.owns_lock()) a.world = world_.get();
+    return a;
+}
+
+void Simulation::load(const SceneDesc& scene) {
+    scene_ = scene;
+    pause();
+    const int gen = ++generation_;
+    busy_ = true;
+    has_world_ = false;
+    QMetaObject::invokeMethod(context_, [this, scene, gen] {
+        QString error;
+        try {
+            auto w = std::make_unique<World>(scene);
+            std::lock_guard lock(mutex_);
+            world_ = std::move(w);
+            stopped_ = false;
+        } catch (const std::exception& e) {
+            std::lock_guard lock(mutex_);
+            world_.reset();
+            error = QString::fromStdString(e.what());
+        }
+        QMetaObject::invokeMethod(this, [this, gen, error] {
+            if (gen != generation_) return;
+            busy_ = false;
+            frame_ = 0;
+            time_ = 0;
+            if (!error.isEmpty()) {
+                onFailed(error, true);
+                return;
+            }
+            has_world_ = true;
+            Q_EMIT loaded();
+            Q_EMIT frameDone(0, 0.0);
+        });
+    });
+}
+
+void Simulation::reset() { load(scene_); }
+
+void Simulation::step() {
+    if (busy_ || !has_world_) return;
+    requestFrame();
+}
+
+void Simulation::play() {
+    if (playing_ || !has_world_) return;
+    playing_ = true;
+    Q_EMIT playingChanged(true);
+    if (!busy_) requestFrame();
+}
+
+void Simulation::pause() {
+    if (!playing_) return;
+    playing_ = false;
+    Q_EMIT playingChanged(false);
+}
+
+void Simulation::requestFrame() {
+    busy_ = true;
+    const int gen = generation_;
+    QMetaObject::invokeMethod(context_, [this, gen] {
+        QString error;
+        bool lost = false;
+        int frame = 0;
+        double time = 0;
+        bool at_end = false;
+        {
+            std::lock_guard lock(mutex_);
+            if (!world_ || stopped_) {
+                error = "the simulation stopped: reset to run it again";
+            } else {
+                try {
+                    world_->advanceFrame();
+                } catch (const InstabilityError& e) {
+                    stopped_ = true;
+                    error = QString("unstable: ") + e.what();
+                } catch (const std::exception& e) {
+                    stopped_ = true;
+                    lost = true;
+                    error = QString::fromStdString(e.what());
+                }
+                frame = world_->frame();
+                time = world_->time();
+                at_end = frame >= world_->scene().frameCount();
+            }
+        }
+        QMetaObject::invokeMethod(this, [this, gen, error, lost, frame, time, at_end] {
+            if (gen != generation_) return;
+            busy_ = false;
+            if (!error.isEmpty())
+                onFailed(error, lost);
+            else
+                onFrameDone(frame, time, at_end);
+        });
+    });
+}
+
+void Simulation::onFrameDone(int frame, double time, bool at_end) {
+    frame_ = frame;
+    time_ = time;
+    ++frames_done_;
+    Q_EMIT frameDone(frame, time);
+    if (at_end) pause();
+    if (playing_) requestFrame();
+}
+
+void Simulation::onFailed(const QString& message, bool world_lost) {
+    pause();
+    if (world_lost) has_world_ = false;
+    Q_EMIT failed(message);
+}
+
+void Simulation::setDrag(int cloth, Index vertex, const Vec3& target, Real k) {
+    QMetaObject::invokeMethod(context_, [this, cloth, vertex, target, k] {
+        std::lock_guard lock(mutex_);
+        if (!world_ || cloth < 0 || cloth >= int(world_->cloths().size())) return;
+        auto& c = world_->cloths()[cloth].cloth();
+        if (vertex < 0 || vertex >= c.vertexCount()) return;
+        c.clearDrag();
+        c.setDragForce(vertex, target, k);
+    });
+}
+
+void Simulation::clearDrag() {
+    QMetaObject::invokeMethod(context_, [this] {
+        std::lock_guard lock(mutex_);
+        if (!world_) return;
+        for (auto& c : world_->cloths()) c.cloth().clearDrag();
+    });
+}
+
+}  // namespace tomato::studio

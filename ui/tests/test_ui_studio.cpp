@@ -1,0 +1,244 @@
+// The studio end to end, under Xvfb: the property editor's edits reach the core and
+// undo, save/reload round trips, a broken file keeps the open scene, the viewport
+// draws, and a vertex grabbed at its screen position is pulled toward the cursor.
+// Every wait is on a condition with a generous timeout (2-core machines under load).
+#include <gtest/gtest.h>
+
+#include <QComboBox>
+#include <QLineEdit>
+#include <QTemporaryDir>
+#include <QTest>
+#include <fstream>
+
+#include "main_window.h"
+#include "scene/scene_parser.h"
+#include "scene/world.h"
+
+using namespace tomato;
+using namespace tomato::studio;
+
+namespace {
+
+constexpr int kTimeoutMs = 60000;
+const QString kScene = TOMATO_SOURCE_DIR "/scenes/handkerchief.tomato";
+
+class StudioTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        window_ = std::make_unique<MainWindow>();
+        window_->resize(1000, 700);
+        window_->show();
+        ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get(), kTimeoutMs));
+        ASSERT_TRUE(window_->openFile(kScene)) << window_->messageText().toStdString();
+        waitIdle();
+    }
+    void TearDown() override {
+        // No prompt about unsaved changes on the way out.
+        window_->document()->undoStack()->setClean();
+        window_.reset();
+    }
+    Simulation* sim() { return window_->simulation(); }
+    void waitIdle() {
+        ASSERT_TRUE(
+            QTest::qWaitFor([&] { return sim()->hasWorld() && !sim()->isBusy(); }, kTimeoutMs))
+            << window_->messageText().toStdString();
+    }
+    void stepFrames(int n) {
+        for (int i = 0; i < n; ++i) {
+            const long long before = sim()->framesDone();
+            sim()->step();
+            ASSERT_TRUE(QTest::qWaitFor([&] { return sim()->framesDone() > before; }, kTimeoutMs))
+                << window_->messageText().toStdString();
+        }
+        waitIdle();
+    }
+    QLineEdit* edit(const std::string& label) {
+        auto* e = qobject_cast<QLineEdit*>(window_->propertyEditor()->field(label));
+        EXPECT_NE(e, nullptr) << label;
+        return e;
+    }
+    void type(QLineEdit* e, const QString& text) {
+        e->setFocus();
+        e->setText(text);
+        QTest::keyClick(e, Qt::Key_Return);
+    }
+    std::unique_ptr<MainWindow> window_;
+};
+
+TEST_F(StudioTest, PropertyEditorEditReachesTheCoreAndUndoRestoresIt) {
+    window_->select(ObjectRef{ObjectKind::Cloth, 0});
+    QLineEdit* mass = edit("mass (kg)");
+    ASSERT_NE(mass, nullptr);
+    EXPECT_EQ(mass->text(), "0.2");
+    type(mass, "0.45");
+    EXPECT_EQ(window_->document()->scene().cloths[0].material.mass, 0.45);
+    EXPECT_TRUE(window_->document()->isModified());
+    waitIdle();
+    stepFrames(1);
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        EXPECT_EQ(access.world->cloths()[0].cloth().material().mass, 0.45);
+        EXPECT_EQ(access.world->frame(), 1);
+    }
+    // The integrator too: a choice field.
+    auto* integrator = qobject_cast<QComboBox*>(window_->propertyEditor()->field("integrator"));
+    ASSERT_NE(integrator, nullptr);
+    const int rk4 = integrator->findText("rk4");
+    ASSERT_GE(rk4, 0);
+    integrator->setCurrentIndex(rk4);
+    Q_EMIT integrator->activated(rk4);
+    waitIdle();
+    stepFrames(1);
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        EXPECT_EQ(access.world->cloths()[0].cloth().settings().kind, cloth::IntegratorKind::RK4);
+    }
+
+    QUndoStack* undo = window_->document()->undoStack();
+    ASSERT_EQ(undo->count(), 2);
+    undo->undo();
+    undo->undo();
+    EXPECT_EQ(window_->document()->scene().cloths[0].material.mass, 0.2);
+    EXPECT_EQ(mass->text(), "0.2");
+    EXPECT_FALSE(window_->document()->isModified());
+    waitIdle();
+    stepFrames(1);
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        EXPECT_EQ(access.world->cloths()[0].cloth().material().mass, 0.2);
+        EXPECT_EQ(access.world->cloths()[0].cloth().settings().kind,
+                  cloth::IntegratorKind::SymplecticEuler);
+    }
+    undo->redo();
+    EXPECT_EQ(window_->document()->scene().cloths[0].material.mass, 0.45);
+}
+
+TEST_F(StudioTest, InvalidValueIsShownNextToItsFieldAndNotTaken) {
+    window_->select(ObjectRef{ObjectKind::Cloth, 0});
+    QLineEdit* dt = edit("dt (s)");
+    ASSERT_NE(dt, nullptr);
+    type(dt, "-0.001");
+    const QString error = window_->propertyEditor()->errorText("dt (s)");
+    EXPECT_TRUE(error.contains("dt must be > 0")) << error.toStdString();
+    EXPECT_EQ(window_->document()->scene().cloths[0].integrator.dt, 0.00015);
+    EXPECT_EQ(window_->document()->undoStack()->count(), 0);
+    type(dt, "abc");
+    EXPECT_EQ(window_->propertyEditor()->errorText("dt (s)"), "not a number");
+    type(dt, "0.0001");
+    EXPECT_TRUE(window_->propertyEditor()->errorText("dt (s)").isEmpty());
+    EXPECT_EQ(window_->document()->scene().cloths[0].integrator.dt, 0.0001);
+}
+
+TEST_F(StudioTest, SaveAndReloadGiveAnEqualScene) {
+    window_->select(ObjectRef{ObjectKind::Cloth, 0});
+    type(edit("stretch (N/m)"), "3100");
+    type(edit("filter lambda"), "0.25");
+    ASSERT_EQ(window_->document()->undoStack()->count(), 2);
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString path = dir.filePath("saved.tomato");
+    ASSERT_TRUE(window_->saveAs(path)) << window_->messageText().toStdString();
+    EXPECT_FALSE(window_->document()->isModified());
+    const SceneDesc edited = window_->document()->scene();
+    EXPECT_EQ(parseSceneFile(path.toStdString()), edited);
+    EXPECT_EQ(edited.cloths[0].material.stretch, 3100);
+
+    ASSERT_TRUE(window_->openFile(kScene));
+    EXPECT_NE(window_->document()->scene(), edited);
+    ASSERT_TRUE(window_->openFile(path));
+    EXPECT_EQ(window_->document()->scene(), edited);
+    EXPECT_EQ(window_->document()->path(), path);
+    waitIdle();
+}
+
+TEST_F(StudioTest, BrokenFileShowsTheErrorAndKeepsTheOpenScene) {
+    const SceneDesc before = window_->document()->scene();
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString broken = dir.filePath("broken.tomato");
+    std::ofstream(broken.toStdString())
+        << "scene \"broken\" {\n  cloth \"c\" { grid 4 4 size 1 1 mass -2 }\n}\n";
+    EXPECT_FALSE(window_->openFile(broken));
+    const QString msg = window_->messageText();
+    EXPECT_TRUE(msg.contains("broken.tomato:2:")) << msg.toStdString();
+    EXPECT_TRUE(msg.contains("mass must be > 0")) << msg.toStdString();
+    EXPECT_EQ(window_->document()->scene(), before);
+    EXPECT_EQ(window_->document()->path(), kScene);
+    auto access = sim()->lockWorld();
+    ASSERT_TRUE(access);
+    ASSERT_EQ(access.world->cloths().size(), 1u);
+    EXPECT_EQ(access.world->cloths()[0].name(), "hanky");
+}
+
+TEST_F(StudioTest, ViewportDrawsTheCloth) {
+    stepFrames(1);
+    ViewportWidget* v = window_->viewport();
+    ASSERT_TRUE(v->glError().isEmpty()) << v->glError().toStdString();
+    const QImage img = v->grabFramebuffer();
+    ASSERT_FALSE(img.isNull());
+    // The cloth is tomato red on a light grey background: count reddish pixels.
+    long long red = 0;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) {
+            const QColor c = img.pixelColor(x, y);
+            if (c.red() > c.green() + 40 && c.red() > c.blue() + 40) ++red;
+        }
+    EXPECT_GT(red, img.width() * img.height() / 200) << "the cloth is not in the picture";
+    EXPECT_GT(v->framesDrawn(), 0);
+}
+
+TEST_F(StudioTest, DraggedVertexIsPulledTowardTheCursorAndItsNeighboursFollow) {
+    ViewportWidget* v = window_->viewport();
+    const int nx = window_->document()->scene().cloths[0].grid_nx;
+    const Index grabbed = nx * (nx / 2) + nx / 2;  // near the middle, away from the pins
+    Vec3 anchor;
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        anchor = access.world->cloths()[0].cloth().positions()[grabbed];
+    }
+    double px = 0, py = 0;
+    ASSERT_TRUE(v->currentView().project(anchor, v->width(), v->height(), px, py));
+    const QPoint at(static_cast<int>(std::lround(px)), static_cast<int>(std::lround(py)));
+    ASSERT_TRUE(v->rect().contains(at));
+    QTest::mousePress(v, Qt::LeftButton, {}, at);
+    ASSERT_TRUE(v->grabbed().has_value()) << "no vertex under the cursor";
+    EXPECT_EQ(v->grabbed()->cloth, 0);
+    EXPECT_EQ(v->grabbed()->vertex, grabbed);
+    const QPoint to = at + QPoint(60, -40);
+    QTest::mouseMove(v, to);
+    const Vec3 target =
+        pointUnderCursor(v->currentView(), v->width(), v->height(), to.x(), to.y(), anchor);
+    ASSERT_GT((target - anchor).norm(), 0.02);
+
+    const int frames = 4;
+    stepFrames(frames);
+    // The same scene run without the drag: what gravity alone does.
+    World reference(window_->document()->scene());
+    for (int f = 0; f < frames; ++f) reference.advanceFrame();
+    const Vec3Array& free = reference.cloths()[0].cloth().positions();
+    Vec3Array pulled;
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        pulled = access.world->cloths()[0].cloth().positions();
+        ASSERT_EQ(access.world->cloths()[0].cloth().forceModel().drags().size(), 1u);
+    }
+    const Vec3 dir = (target - anchor).normalized();
+    EXPECT_LT((pulled[grabbed] - target).norm(), 0.5 * (free[grabbed] - target).norm());
+    for (Index n : {grabbed - 1, grabbed + 1, grabbed - nx, grabbed + nx})
+        EXPECT_GT((pulled[n] - free[n]).dot(dir), 0.3 * (target - anchor).norm())
+            << "neighbour " << n << " did not follow";
+
+    QTest::mouseRelease(v, Qt::LeftButton, {}, to);
+    EXPECT_FALSE(v->grabbed().has_value());
+    stepFrames(1);
+    auto access = sim()->lockWorld();
+    ASSERT_TRUE(access);
+    EXPECT_TRUE(access.world->cloths()[0].cloth().forceModel().drags().empty());
+}
+
+}  // namespace
