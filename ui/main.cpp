@@ -46,8 +46,8 @@ int main(int argc, char** argv) {
             // failure, which stop the playing).
             if (!sim->hasWorld() && sim->framesDone() == 0 && window.messageText().isEmpty())
                 return;
-            if (sim->isBusy() || (sim->isPlaying() && sim->frame() < wanted)) return;
-            sim->pause();
+            if (sim->isPlaying() && sim->frame() < wanted) return;
+            sim->pause();  // the frame under way, if any, still ends
             if (sim->isBusy()) return;
             poll->stop();
             window.viewport()->update();

@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -70,11 +71,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                                  .arg(time, 0, 'f', 3)
                                  .arg(frame)
                                  .arg(s.frameCount()));
+        stage_label_->setText(simulation_.stageText());
     });
     connect(&simulation_, &Simulation::failed, this,
             [this](const QString& m) { showMessage(m, true); });
     connect(&simulation_, &Simulation::loaded, this, [this] {
-        if (message_->property("kind").toString() == "simulation") message_->setVisible(false);
+        if (message_->property("kind").toString() == "simulation") showMessage({}, false);
     });
     connect(&simulation_, &Simulation::playingChanged, this,
             [this](bool playing) { play_action_->setText(playing ? "Pause" : "Play"); });
@@ -124,6 +126,22 @@ void MainWindow::buildActions() {
     QAction* frame =
         sim->addAction("Frame the scene", Qt::Key_F, this, [this] { viewport_->frameScene(); });
 
+    QMenu* view = menuBar()->addMenu("&View");
+    auto modes = [&](const QString& title, const QStringList& names, auto apply) {
+        QMenu* m = view->addMenu(title);
+        auto* group = new QActionGroup(m);
+        for (int i = 0; i < names.size(); ++i) {
+            QAction* a = m->addAction(names[i], this, [apply, i] { apply(i); });
+            a->setCheckable(true);
+            a->setChecked(i == 0);
+            group->addAction(a);
+        }
+    };
+    modes("Cloth colour", {"plain", "velocity"},
+          [this](int i) { viewport_->setClothColor(static_cast<ClothColor>(i)); });
+    modes("Particle colour", {"speed", "density", "pressure"},
+          [this](int i) { viewport_->setParticleColor(static_cast<ParticleColor>(i)); });
+
     QToolBar* bar = addToolBar("Simulation");
     bar->setObjectName("simulation-toolbar");
     bar->addAction(play_action_);
@@ -137,6 +155,9 @@ void MainWindow::buildActions() {
     time_label_ = new QLabel("t = 0.000 s", bar);
     time_label_->setObjectName("time");
     bar->addWidget(time_label_);
+    stage_label_ = new QLabel(this);
+    stage_label_->setObjectName("stages");
+    statusBar()->addPermanentWidget(stage_label_);
     updateRecentMenu();
 }
 
@@ -192,7 +213,7 @@ bool MainWindow::openFile(const QString& path) {
         message_->setProperty("kind", "file");
         return false;
     }
-    message_->setVisible(false);
+    showMessage({}, false);
     addRecent(QFileInfo(path).absoluteFilePath());
     return true;
 }

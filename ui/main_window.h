@@ -58,6 +58,7 @@ class MainWindow : public QMainWindow {
     PropertyEditor* editor_ = nullptr;
     QLabel* message_ = nullptr;
     QLabel* time_label_ = nullptr;
+    QLabel* stage_label_ = nullptr;
     QMenu* recent_menu_ = nullptr;
     QAction* play_action_ = nullptr;
 };

@@ -1,6 +1,7 @@
 #include "simulation.h"
 
 #include <QMetaObject>
+#include <QStringList>
 
 #include "core/error.h"
 
@@ -40,6 +41,7 @@ void Simulation::load(const SceneDesc& scene) {
             std::lock_guard lock(mutex_);
             world_ = std::move(w);
             stopped_ = false;
+            stage_seconds_.clear();
         } catch (const std::exception& e) {
             std::lock_guard lock(mutex_);
             world_.reset();
@@ -50,6 +52,7 @@ void Simulation::load(const SceneDesc& scene) {
             busy_ = false;
             frame_ = 0;
             time_ = 0;
+            stage_text_.clear();
             if (!error.isEmpty()) {
                 onFailed(error, true);
                 return;
@@ -90,6 +93,7 @@ void Simulation::requestFrame() {
         int frame = 0;
         double time = 0;
         bool at_end = false;
+        QStringList stages;
         {
             std::lock_guard lock(mutex_);
             if (!world_ || stopped_) {
@@ -107,21 +111,32 @@ void Simulation::requestFrame() {
                 }
                 frame = world_->frame();
                 time = world_->time();
+                const auto& entries = world_->stages().entries();
+                stage_seconds_.resize(entries.size(), 0.0);
+                for (std::size_t i = 0; i < entries.size(); ++i) {
+                    const double d = entries[i].seconds - stage_seconds_[i];
+                    stage_seconds_[i] = entries[i].seconds;
+                    stages << QString("%1 %2 ms")
+                                  .arg(QString::fromStdString(entries[i].name))
+                                  .arg(1e3 * d, 0, 'f', 1);
+                }
                 at_end = frame >= world_->scene().frameCount();
             }
         }
-        QMetaObject::invokeMethod(this, [this, gen, error, lost, frame, time, at_end] {
+        const QString stage_text = stages.join("   ");
+        QMetaObject::invokeMethod(this, [this, gen, error, lost, frame, time, at_end, stage_text] {
             if (gen != generation_) return;
             busy_ = false;
             if (!error.isEmpty())
                 onFailed(error, lost);
             else
-                onFrameDone(frame, time, at_end);
+                onFrameDone(frame, time, at_end, stage_text);
         });
     });
 }
 
-void Simulation::onFrameDone(int frame, double time, bool at_end) {
+void Simulation::onFrameDone(int frame, double time, bool at_end, const QString& stages) {
+    stage_text_ = stages;
     frame_ = frame;
     time_ = time;
     ++frames_done_;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #include "scene/scene_desc.h"
 #include "scene/world.h"
@@ -35,6 +36,8 @@ class Simulation : public QObject {
     int frame() const { return frame_; }
     double time() const { return time_; }
     long long framesDone() const { return frames_done_; }  // since construction
+    // The time each stage of the World took in the last frame ("cloth 12.1 ms ...").
+    const QString& stageText() const { return stage_text_; }
 
     // A spring pulling `vertex` of cloth `cloth` toward `target`, stiffness k (N/m), in
     // the steps of the next frames (cloth::DragForce): the vertex is pulled, never moved.
@@ -58,7 +61,7 @@ class Simulation : public QObject {
 
   private:
     void requestFrame();
-    void onFrameDone(int frame, double time, bool at_end);
+    void onFrameDone(int frame, double time, bool at_end, const QString& stages);
     void onFailed(const QString& message, bool world_lost);
 
     QThread thread_;
@@ -72,6 +75,8 @@ class Simulation : public QObject {
     double time_ = 0;
     long long frames_done_ = 0;
     int generation_ = 0;  // load count: results of an older World are ignored
+    QString stage_text_;
+    std::vector<double> stage_seconds_;  // worker thread: the stages' totals so far
 };
 
 }  // namespace tomato::studio

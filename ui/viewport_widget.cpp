@@ -41,6 +41,16 @@ void ViewportWidget::frameScene() {
     update();
 }
 
+void ViewportWidget::setClothColor(ClothColor c) {
+    cloth_color_ = c;
+    update();
+}
+
+void ViewportWidget::setParticleColor(ParticleColor c) {
+    particle_color_ = c;
+    update();
+}
+
 render::View ViewportWidget::currentView() const {
     return camera_.view(static_cast<Real>(std::max(width(), 1)) / std::max(height(), 1));
 }
@@ -65,7 +75,8 @@ void ViewportWidget::paintGL() {
     s.width = std::max(1, static_cast<int>(width() * dpr));
     s.height = std::max(1, static_cast<int>(height() * dpr));
     s.view = currentView();
-    s.legend = false;
+    s.cloth_color = cloth_color_;
+    s.particle_color = particle_color_;
     try {
         renderer_->renderToFramebuffer(*access.world, s, defaultFramebufferObject());
         ++frames_drawn_;

@@ -23,6 +23,9 @@ class ViewportWidget : public QOpenGLWidget {
     ~ViewportWidget() override;
 
     OrbitCamera& camera() { return camera_; }
+    // How cloths and particles are coloured (the modes of `tomato run --png`).
+    void setClothColor(ClothColor c);
+    void setParticleColor(ParticleColor c);
     // The view of the last frame drawn, in pixels of this widget (logical pixels).
     render::View currentView() const;
     const std::optional<PickedVertex>& grabbed() const { return grabbed_; }
@@ -59,6 +62,8 @@ class ViewportWidget : public QOpenGLWidget {
     Vec3 grab_anchor_ = Vec3::Zero();
     Real drag_stiffness_ = 0;
     long long frames_drawn_ = 0;
+    ClothColor cloth_color_ = ClothColor::Plain;
+    ParticleColor particle_color_ = ParticleColor::Speed;
     bool frame_next_load_ = true;
 };
 

@@ -9,7 +9,11 @@
 #include <cstdlib>
 
 int main(int argc, char** argv) {
-    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+    auto set = [](const char* name) {
+        const char* v = std::getenv(name);
+        return v && *v;
+    };
+    if (!set("DISPLAY") && !set("WAYLAND_DISPLAY")) {
         std::printf(
             "SKIPPED: no display for the studio's QOpenGLWidget (Qt's offscreen platform "
             "cannot host one); install xvfb (scripts/install-deps.sh) so ctest runs this "

@@ -241,4 +241,24 @@ TEST_F(StudioTest, DraggedVertexIsPulledTowardTheCursorAndItsNeighboursFollow) {
     EXPECT_TRUE(access.world->cloths()[0].cloth().forceModel().drags().empty());
 }
 
+TEST_F(StudioTest, InstabilityIsAMessageAndResetRunsAgain) {
+    // Symplectic Euler at 100x the scene's dt is far past the stretch springs' limit
+    // (k/m ~ 1e7 per vertex): the first frame blows up.
+    window_->select(ObjectRef{ObjectKind::Cloth, 0});
+    type(edit("dt (s)"), "0.015");
+    waitIdle();
+    const long long before = sim()->framesDone();
+    sim()->step();
+    ASSERT_TRUE(
+        QTest::qWaitFor([&] { return window_->messageText().contains("unstable"); }, kTimeoutMs))
+        << window_->messageText().toStdString();
+    EXPECT_EQ(sim()->framesDone(), before);
+    EXPECT_FALSE(sim()->isPlaying());
+    window_->document()->undoStack()->undo();  // back to the stable dt; reloads
+    waitIdle();
+    stepFrames(1);
+    EXPECT_EQ(sim()->frame(), 1);
+    EXPECT_FALSE(window_->messageText().contains("unstable")) << "the message outlived the reset";
+}
+
 }  // namespace
