@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
             sim->pause();  // the frame under way, if any, still ends
             if (sim->isBusy()) return;
             poll->stop();
-            window.viewport()->update();
+            window.viewport()->frameScene();  // what the scene shows now, not at frame 0
             QTimer::singleShot(300, &window, [&window, out] {
                 const bool ok = window.grab().save(out);
                 std::fprintf(ok ? stdout : stderr, "%s %s\n", ok ? "wrote" : "could not write",

@@ -26,7 +26,7 @@ void OrbitCamera::frame(const AABB& bounds, Real fov_degrees) {
     const Real r = std::max<Real>(bounds.empty() ? 1.0 : 0.5 * bounds.size().norm(), 0.05);
     target_ = c;
     distance_ = r / std::sin(0.5 * fov_ * kPi / 180) * 1.1;
-    yaw_ = 0;
+    yaw_ = 0.5;  // three-quarter view: folds show better than face on
     pitch_ = 0.35;
 }
 
