@@ -140,7 +140,7 @@ void Simulation::onFrameDone(int frame, double time, bool at_end, const QString&
     frame_ = frame;
     time_ = time;
     ++frames_done_;
-    Q_EMIT frameDone(frame, time);
+    Q_EMIT frameDone(frame, time);  // the viewport draws it before the next is asked for
     if (at_end) pause();
     if (playing_) requestFrame();
 }

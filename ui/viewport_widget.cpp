@@ -15,7 +15,16 @@ ViewportWidget::ViewportWidget(Simulation* simulation, QWidget* parent)
     : QOpenGLWidget(parent), simulation_(simulation) {
     setMinimumSize(320, 240);
     setFocusPolicy(Qt::StrongFocus);
-    connect(simulation_, &Simulation::frameDone, this, [this] { update(); });
+    // Keep the picture when a paint finds the World busy (an orbit while playing).
+    setUpdateBehavior(QOpenGLWidget::PartialUpdate);
+    // Draw each frame now, while the worker waits for its next request: a later paint
+    // would find it inside the next frame and could not read the World.
+    connect(simulation_, &Simulation::frameDone, this, [this] {
+        if (isVisible())
+            repaint();
+        else
+            update();
+    });
     connect(simulation_, &Simulation::loaded, this, [this] {
         if (!frame_next_load_) return;
         frame_next_load_ = false;

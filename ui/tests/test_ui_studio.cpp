@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QLineEdit>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
+#include <cstdio>
 #include <fstream>
 
 #include "main_window.h"
@@ -259,6 +262,36 @@ TEST_F(StudioTest, InstabilityIsAMessageAndResetRunsAgain) {
     stepFrames(1);
     EXPECT_EQ(sim()->frame(), 1);
     EXPECT_FALSE(window_->messageText().contains("unstable")) << "the message outlived the reset";
+}
+
+TEST_F(StudioTest, EventLoopRunsWhilePlaying) {
+    // While the worker computes frames the GUI thread keeps serving its event loop: a
+    // zero-interval timer ticks during frames under way (counted, not timed, so a
+    // loaded machine slows it but cannot fail it).
+    long long ticks = 0, ticks_while_busy = 0;
+    QTimer timer;
+    QObject::connect(&timer, &QTimer::timeout, [&] {
+        ++ticks;
+        if (sim()->isBusy()) ++ticks_while_busy;
+    });
+    timer.start(0);
+    QElapsedTimer clock;
+    clock.start();
+    const long long start = sim()->framesDone();
+    const long long drawn = window_->viewport()->framesDrawn();
+    sim()->play();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return sim()->framesDone() - start >= 100; }, kTimeoutMs))
+        << window_->messageText().toStdString();
+    sim()->pause();
+    timer.stop();
+    waitIdle();
+    std::printf("event loop: %lld ticks in %.2f s (%lld while a frame was under way)\n", ticks,
+                clock.elapsed() / 1e3, ticks_while_busy);
+    EXPECT_GE(ticks_while_busy, 50);
+    EXPECT_GE(sim()->frame(), 100);
+    // And the viewport kept showing new frames (a paint may miss one when Qt folds
+    // two together, never most of them).
+    EXPECT_GE(window_->viewport()->framesDrawn() - drawn, 50);
 }
 
 }  // namespace
