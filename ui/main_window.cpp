@@ -80,6 +80,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     });
     connect(&simulation_, &Simulation::playingChanged, this,
             [this](bool playing) { play_action_->setText(playing ? "Pause" : "Play"); });
+    connect(viewport_, &ViewportWidget::pinToggleRequested, &document_, &SceneDocument::togglePin);
     connect(viewport_, &ViewportWidget::message, this,
             [this](const QString& m) { statusBar()->showMessage(m, 4000); });
 

@@ -1,6 +1,7 @@
 #include "scene_document.h"
 
 #include <QUndoCommand>
+#include <algorithm>
 
 #include "io/atomic_file.h"
 #include "scene/scene_parser.h"
@@ -26,6 +27,26 @@ class SetPropertyCommand : public QUndoCommand {
     ObjectRef ref_;
     const PropertySpec& spec_;  // an entry of the static propertiesOf table
     double before_, after_;
+};
+
+// One change of a cloth's pins.
+class SetPinsCommand : public QUndoCommand {
+  public:
+    struct Pins {
+        PinMode mode;
+        std::vector<int> pins;
+    };
+    SetPinsCommand(SceneDocument* doc, int cloth, Pins before, Pins after, const QString& text)
+        : doc_(doc), cloth_(cloth), before_(std::move(before)), after_(std::move(after)) {
+        setText(text);
+    }
+    void redo() override { doc_->applyPins(cloth_, after_.mode, after_.pins); }
+    void undo() override { doc_->applyPins(cloth_, before_.mode, before_.pins); }
+
+  private:
+    SceneDocument* doc_;
+    int cloth_;
+    Pins before_, after_;
 };
 
 }  // namespace
@@ -93,6 +114,42 @@ void SceneDocument::applyProperty(const ObjectRef& ref, const PropertySpec& spec
     if (!exists(scene_, ref)) return;
     spec.set(scene_, ref.index, value);
     Q_EMIT propertyChanged(ref, QString::fromStdString(spec.key));
+}
+
+}  // namespace tomato::studio
+
+namespace tomato::studio {
+
+void SceneDocument::togglePin(int cloth, int vertex) {
+    if (cloth < 0 || cloth >= int(scene_.cloths.size()) || vertex < 0) return;
+    const ClothDesc& c = scene_.cloths[cloth];
+    std::vector<int> pins;
+    if (c.pin_mode == PinMode::Indices) pins = c.pins;
+    if (c.pin_mode == PinMode::Corners && c.shape == ClothShape::Grid) {
+        const int nx = c.grid_nx, ny = c.grid_ny;  // vertex (i, j) is i + nx j
+        pins = {0, nx - 1, nx * (ny - 1), nx * ny - 1};
+    }
+    const auto it = std::find(pins.begin(), pins.end(), vertex);
+    const bool pin = it == pins.end();
+    if (pin)
+        pins.push_back(vertex);
+    else
+        pins.erase(it);
+    SetPinsCommand::Pins before{c.pin_mode, c.pins};
+    SetPinsCommand::Pins after{pins.empty() ? PinMode::None : PinMode::Indices, pins};
+    const QString text =
+        QString("%1 vertex %2 of %3")
+            .arg(pin ? "pin" : "unpin")
+            .arg(vertex)
+            .arg(QString::fromStdString(displayName(scene_, ObjectRef{ObjectKind::Cloth, cloth})));
+    undo_.push(new SetPinsCommand(this, cloth, std::move(before), std::move(after), text));
+}
+
+void SceneDocument::applyPins(int cloth, PinMode mode, const std::vector<int>& pins) {
+    if (cloth < 0 || cloth >= int(scene_.cloths.size())) return;
+    scene_.cloths[cloth].pin_mode = mode;
+    scene_.cloths[cloth].pins = pins;
+    Q_EMIT propertyChanged(ObjectRef{ObjectKind::Cloth, cloth}, "pin");
 }
 
 }  // namespace tomato::studio

@@ -35,6 +35,11 @@ class SceneDocument : public QObject {
     void editProperty(const ObjectRef& ref, const PropertySpec& spec, double value);
     // Used by the undo commands: sets the value and says so.
     void applyProperty(const ObjectRef& ref, const PropertySpec& spec, double value);
+    // Pins `vertex` of cloth `cloth`, or unpins it when it is pinned: an undoable edit
+    // of the cloth's `pin` list (`pin corners` becomes the corners' indices).
+    void togglePin(int cloth, int vertex);
+    // Used by the undo commands: the cloth's pins as given.
+    void applyPins(int cloth, PinMode mode, const std::vector<int>& pins);
 
   Q_SIGNALS:
     void sceneReplaced();  // a new scene (open, reset)

@@ -104,6 +104,19 @@ void ViewportWidget::mousePressEvent(QMouseEvent* e) {
         gesture_ = Gesture::Pan;
         return;
     }
+    if (e->button() == Qt::RightButton) {
+        std::optional<PickedVertex> pick;
+        {
+            auto access = simulation_->lockWorld();
+            if (!access) return;
+            std::vector<const Vec3Array*> cloths;
+            for (const auto& c : access.world->cloths()) cloths.push_back(&c.cloth().positions());
+            pick = pickVertex(currentView(), width(), height(), cloths, e->position().x(),
+                              e->position().y(), kPickRadiusPx);
+        }
+        if (pick) Q_EMIT pinToggleRequested(pick->cloth, pick->vertex);
+        return;
+    }
     if (e->button() != Qt::LeftButton) return;
     gesture_ = Gesture::Orbit;
     auto access = simulation_->lockWorld();

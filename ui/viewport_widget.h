@@ -3,7 +3,7 @@
 // QOpenGLWidget's framebuffer (Renderer::CurrentContext), through the orbit camera.
 // Mouse: left drag on a cloth vertex pulls it (vertex_picking.h, a drag spring the
 // worker integrates), left drag elsewhere orbits, middle or shift+left pans, wheel
-// zooms.
+// zooms; a right click on a cloth vertex pins or unpins it.
 #include <QOpenGLWidget>
 #include <memory>
 #include <optional>
@@ -39,6 +39,8 @@ class ViewportWidget : public QOpenGLWidget {
 
   Q_SIGNALS:
     void message(const QString& text);
+    // A right click on a cloth vertex: pin it, or unpin it.
+    void pinToggleRequested(int cloth, int vertex);
 
   protected:
     void initializeGL() override;

@@ -244,6 +244,42 @@ TEST_F(StudioTest, DraggedVertexIsPulledTowardTheCursorAndItsNeighboursFollow) {
     EXPECT_TRUE(access.world->cloths()[0].cloth().forceModel().drags().empty());
 }
 
+TEST_F(StudioTest, RightClickPinsAVertexAndUndoUnpinsIt) {
+    ViewportWidget* v = window_->viewport();
+    const int nx = window_->document()->scene().cloths[0].grid_nx;
+    const int vertex = nx * (nx / 2) + nx / 2;
+    Vec3 start;
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        start = access.world->cloths()[0].cloth().positions()[vertex];
+    }
+    double px = 0, py = 0;
+    ASSERT_TRUE(v->currentView().project(start, v->width(), v->height(), px, py));
+    QTest::mouseClick(v, Qt::RightButton, {},
+                      QPoint(static_cast<int>(std::lround(px)), static_cast<int>(std::lround(py))));
+    const ClothDesc& c = window_->document()->scene().cloths[0];
+    EXPECT_EQ(c.pin_mode, PinMode::Indices);
+    EXPECT_EQ(c.pins, (std::vector<int>{0, 31, vertex}));
+    waitIdle();
+    stepFrames(3);
+    {
+        auto access = sim()->lockWorld();
+        ASSERT_TRUE(access);
+        const auto& cloth = access.world->cloths()[0].cloth();
+        EXPECT_EQ(cloth.pinned().size(), 3u);
+        EXPECT_EQ(cloth.positions()[vertex], start) << "a pinned vertex does not move";
+        EXPECT_LT(cloth.positions()[vertex + 3].y(), start.y() - 1e-3) << "its neighbours fall";
+    }
+    window_->document()->undoStack()->undo();
+    EXPECT_EQ(c.pins, (std::vector<int>{0, 31}));
+    waitIdle();
+    stepFrames(3);
+    auto access = sim()->lockWorld();
+    ASSERT_TRUE(access);
+    EXPECT_LT(access.world->cloths()[0].cloth().positions()[vertex].y(), start.y() - 1e-3);
+}
+
 TEST_F(StudioTest, InstabilityIsAMessageAndResetRunsAgain) {
     // Symplectic Euler at 100x the scene's dt is far past the stretch springs' limit
     // (k/m ~ 1e7 per vertex): the first frame blows up.
