@@ -19,6 +19,8 @@ packages=(
   python3 python3-matplotlib
   # `tomato sweep --runner parallel|slurm` and the one-node Slurm of tests/test_app_slurm.cpp
   parallel slurm-wlm munge
+  # tomato-studio (ui/): Qt 6 Widgets + OpenGLWidgets, Charts; Xvfb hosts its tests
+  qt6-base-dev libqt6opengl6-dev qt6-charts-dev xvfb xauth
   # Pixie (../shared/tools/pixie/build.sh), which renders the RIB files in the tests
   autoconf automake libtool libtiff-dev zlib1g-dev libjpeg-dev
 )
