@@ -226,6 +226,8 @@ cloth_stmt:
   | "damping" num               { if (KEY(C, "damping", @1)) C.material.damping = $2; }
   | "air_friction" num          { if (KEY(C, "air_friction", @1)) C.material.air_friction = $2; }
   | "wind" vec3                 { if (KEY(C, "wind", @1)) C.material.wind = $2; }
+  | "friction" num              { if (KEY(C, "friction", @1)) { C.static_friction = $2; C.dynamic_friction = $2; } }
+  | "friction" num num          { if (KEY(C, "friction", @1)) { C.static_friction = $2; C.dynamic_friction = $3; } }
   | "pin" word                  { if (KEY(C, "pin", @1)) ctx.setPinWord($2, @2); }
   | "pin" pins                  { if (KEY(C, "pin", @1)) { C.pin_mode = tomato::PinMode::Indices; C.pins = std::move($2); } }
   | "integrator" word           { if (KEY(C, "integrator", @1)) ctx.setIntegrator($2, @2); }

@@ -1,7 +1,7 @@
 // Scene validation (scene/scene_validation.h) of fluids and of statements this build
 // cannot honour: the fluid module's own checks (fluid::validateFluid) put at the
 // keyword that set the value, the solvers the language offers, and png/surface
-// output, obstacle maps, height maps and friction rejected at their keyword.
+// output, obstacle maps and height maps rejected at their keyword.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -169,8 +169,6 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
         {output + "visibility on } }", 26, "'visibility'"},
         {obstacle + "maps \"" + kMap + "\" } }", 34, "friction maps"},
         {obstacle + "height_map \"" + kMap + "\" } }", 34, "height maps"},
-        {obstacle + "friction 0.3 } }", 34, "obstacle friction"},
-        {obstacle + "friction 0 0 } }", 34, "obstacle friction"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.text);
@@ -233,12 +231,11 @@ TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
     s.output.surface = true;
     ObstacleDesc o;
     o.name = "floor";
-    o.static_friction = 0.2;
+    o.static_friction = 0.2;  // read by the contact response: available
     s.obstacles.push_back(o);
     const auto ds = validateScene(s);
-    ASSERT_EQ(ds.size(), 2u) << dump(ds);
-    EXPECT_THAT(ds[0].message, HasSubstr("obstacle friction is not available"));
-    EXPECT_THAT(ds[1].message, HasSubstr("surface output (marching cubes) is not available"));
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("surface output (marching cubes) is not available"));
     EXPECT_TRUE(validateScene(s, Unavailable::Accept).empty());
     // The defaults use nothing unavailable.
     SceneDesc plain;

@@ -55,6 +55,10 @@ class Fluid {
     FrameStats endFrame();
     Real time() const { return t_; }                            // the fluid's clock
     const Vec3Array& startPositions() const { return x_old_; }  // the step's x(t)
+    // The predicted x(t + dt), v(t + dt), for the contact stage to correct between
+    // predict() and commit() (and only then).
+    Vec3Array& predictedPositions() { return p_.x; }
+    Vec3Array& predictedVelocities() { return p_.v; }
     long long steps() const { return steps_; }
     // Seconds spent building neighbour lists since the fluid was made (the World's
     // "neighbours" stage).

@@ -54,6 +54,9 @@ nlohmann::json toJson(const RunReport& r) {
                                {"fluids", fluids}});
         // Only when the frame was rendered (PNG), so reports without frames keep their shape.
         if (f.render_seconds) j["frames"].back()["render_seconds"] = number(*f.render_seconds);
+        // Only when the scene has a contact stage (a fluid and something to collide with).
+        if (f.contacts) j["frames"].back()["contacts"] = *f.contacts;
+        if (f.leaks) j["frames"].back()["leaks"] = *f.leaks;
     }
     j["events"] = r.events;
     return j;

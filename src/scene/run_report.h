@@ -37,6 +37,10 @@ struct FrameRecord {
     Real wall_seconds = 0;    // wall time spent on this frame
     // Drawing the frame and encoding its PNG; absent when no PNG frames were written.
     std::optional<Real> render_seconds;
+    // The contact stage's impacts resolved in this frame and its leaks: particles whose
+    // final path over a coupling step crossed a membrane triangle (contact/leak_check.h).
+    // Absent when the scene has no contact stage.
+    std::optional<long long> contacts, leaks;
     std::vector<ClothFrameRecord> cloths;
     std::vector<FluidFrameRecord> fluids;
 };

@@ -54,6 +54,8 @@ struct ClothDesc {
     // A PNG drawn on the cloth in PNG frames (grid UVs: the whole image over the grid),
     // resolved like `mesh`; empty: the plain colour.
     std::string texture;
+    // Coulomb friction of particles sliding on the cloth (contact response, eq. 6.13).
+    Real static_friction = 0, dynamic_friction = 0;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;

@@ -85,6 +85,8 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
     f.nonNegative("bend", "bend", m.bend);
     f.nonNegative("damping", "damping", m.damping);
     f.nonNegative("air_friction", "air_friction", m.air_friction);
+    f.nonNegative("friction", "static friction", c.static_friction);
+    f.nonNegative("friction", "dynamic friction", c.dynamic_friction);
     f.finite("wind", "wind", m.wind);
 
     if (c.pin_mode == PinMode::Corners && c.shape == ClothShape::Mesh)
@@ -244,11 +246,6 @@ void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
         if (given("height_map", !o.height_map.empty()))
             f.error("height_map",
                     "height maps are" + not_yet + ": nothing reads them; remove 'height_map'");
-        if (given("friction", o.static_friction != 0 || o.dynamic_friction != 0))
-            f.error("friction",
-                    "obstacle friction is" + not_yet +
-                        ": no solver reads it; remove 'friction' (a fluid's friction at "
-                        "walls is its own 'wall_friction')");
     }
     const OutputDesc& o = s.output;
     const OutputDesc defaults;

@@ -11,7 +11,7 @@
 namespace tomato {
 
 // Statements the language has but this build cannot honour yet: `output { png,
-// surface, resolution, visibility }` and obstacle `maps`, `height_map`, `friction`.
+// surface, resolution, visibility }` and obstacle `maps`, `height_map`.
 // Reject: each is an error at its keyword (the command line). Accept: they are kept
 // (an editor that loads and saves scenes for a later build, the writer's round trip).
 enum class Unavailable { Reject, Accept };

@@ -62,6 +62,8 @@ void writeCloth(std::ostringstream& o, const ClothDesc& c) {
       << " bend " << num(m.bend) << "\n";
     o << "    damping " << cloth::toString(m.damping_model) << " " << num(m.damping) << "\n";
     o << "    air_friction " << num(m.air_friction) << " wind " << vec(m.wind) << "\n";
+    if (c.static_friction != 0 || c.dynamic_friction != 0)
+        o << "    friction " << num(c.static_friction) << " " << num(c.dynamic_friction) << "\n";
     if (c.pin_mode == PinMode::Indices && !c.pins.empty()) {
         o << "    pin";
         for (int p : c.pins) o << " " << p;
@@ -138,8 +140,8 @@ void writeObstacle(std::ostringstream& o, const ObstacleDesc& b) {
     if (!b.friction_map.empty()) o << "    maps " << quoteString(b.friction_map) << "\n";
     if (!b.texture.empty()) o << "    texture " << quoteString(b.texture) << "\n";
     if (!b.height_map.empty()) o << "    height_map " << quoteString(b.height_map) << "\n";
-    // Friction, maps and height maps are not honoured by this build (scene_validation.h):
-    // written only when set, so a scene without them stays valid once written.
+    // Maps and height maps are not honoured by this build (scene_validation.h): written
+    // only when set, so a scene without them stays valid once written; friction too.
     if (b.static_friction != 0 || b.dynamic_friction != 0)
         o << "    friction " << num(b.static_friction) << " " << num(b.dynamic_friction) << "\n";
     o << "  }\n";

@@ -26,12 +26,18 @@ constexpr Real kSmallestDt = 1e-9;
 
 World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps) {
     obstacles_ = buildObstacles(scene_);
-    // The hash serves the fluids' neighbour lists (and, with the contact stage, the broad
-    // phase of whatever collides): a scene without a fluid builds none.
+    // The hash serves the fluids' neighbour lists and, with the contact stage, the broad
+    // phase of whatever collides: a scene without a fluid builds none.
+    std::vector<Index> obstacle_first(obstacles_.size(), -1);
+    bool has_triangles = !scene_.cloths.empty();
     if (!scene_.fluids.empty()) {
         hash_ = std::make_unique<spatial::HierarchicalHash>();
-        for (const Obstacle& o : obstacles_)
-            if (!o.triangles.empty()) hash_->addStaticTriangles(o.vertices, o.triangles);
+        for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+            const Obstacle& o = obstacles_[k];
+            if (o.triangles.empty()) continue;
+            obstacle_first[k] = hash_->addStaticTriangles(o.vertices, o.triangles);
+            has_triangles = true;
+        }
     }
     cloths_.reserve(scene_.cloths.size());
     for (const ClothDesc& d : scene_.cloths)
@@ -44,6 +50,16 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
     if (!fluids_.empty()) {
         neighbour_stage_ = stages_.slot("neighbours");
         fluid_stage_ = stages_.slot("fluid");
+    }
+    for (FluidObject& f : fluids_) fluid_views_.push_back(f.fluid.get());
+    // Something to collide: a fluid and a cloth or an obstacle with triangles. The
+    // particle class of the hash (sec. 5.3.3.2) is the largest SPH radius.
+    if (hash_ && has_triangles) {
+        Real r = 0;
+        for (const FluidDesc& d : scene_.fluids) r = std::max(r, d.settings.radius);
+        hash_->setParticleRadius(r);
+        contact_ = std::make_unique<ContactStage>(*hash_, obstacles_, obstacle_first, scene_.cloths,
+                                                  stages_);
     }
 }
 
@@ -144,9 +160,12 @@ FrameRecord World::advanceFrame() {
             }
         }
         const Real t1 = t + h;
+        if (contact_) contact_->applyImpulses(cloths_, h);
         if (!cloths_.empty()) predictCloths(t1 >= end - tolerance ? t_end : t1, record);
+        if (contact_) contact_->restoreForces(cloths_);
         if (!fluids_.empty()) predictFluids(h);
-        // The contact stage corrects the predicted states here, before they are committed.
+        // The contact stage corrects the predicted states, before they are committed.
+        if (contact_) contact_->run(cloths_, fluid_views_, h);
         commit();
         t = t1;
         ++coupling_steps_;
@@ -164,6 +183,11 @@ FrameRecord World::advanceFrame() {
         record.kinetic_energy += c.cloth().kineticEnergy();
         record.potential_energy += c.cloth().potentialEnergy(g);
         record.max_strain = std::max(record.max_strain, c.cloth().maxStrain());
+    }
+    if (contact_) {
+        long long contacts = 0, leaks = 0;
+        contact_->takeFrameCounts(contacts, leaks);
+        record.contacts = contacts, record.leaks = leaks;
     }
     ++frame_;
     record.time = t_end;

@@ -6,13 +6,16 @@
 // contact stage's step limit joins that minimum when it exists. Inside each h:
 //   1. each cloth predicts: its own sub-steps to t + h (ClothObject::predict);
 //   2. each fluid predicts its step (Fluid::predict);
-//   [3. broad and narrow phase, response: corrects the predictions (contact stage)]
+//   3. the contact stage, when the scene has one (scene/contact_stage.h): broad phase,
+//      CCD and response correct the fluids' predictions; the cloths' shares of the
+//      impulses act on them over the next coupling step; a leak check counts what got
+//      through;
 //   4. commit: every object accepts its prediction, or reports a failed StepStatus
 //      to the one failure policy (applyPolicy).
 // Each stage is timed into stages().
 //
 // The World owns the scene's one hierarchical hash, made only when the scene has a
-// fluid (its neighbour lists; the broad phase of the contact stage will use it too),
+// fluid (its neighbour lists; the broad phase of the contact stage uses it too),
 // and the obstacles, static geometry every cloth and fluid sees; their triangles are
 // registered in the hash as static triangles.
 //
@@ -26,6 +29,7 @@
 #include "core/timer.h"
 #include "fluid/fluid.h"
 #include "scene/cloth_object.h"
+#include "scene/contact_stage.h"
 #include "scene/obstacles.h"
 #include "scene/run_report.h"
 #include "scene/scene_desc.h"
@@ -63,6 +67,8 @@ class World {
     const std::vector<Obstacle>& obstacles() const { return obstacles_; }
     // The scene's hierarchical hash; null when the scene has nothing that needs it.
     const spatial::HierarchicalHash* hash() const { return hash_.get(); }
+    // The contact stage; null when the scene has nothing to collide.
+    const ContactStage* contactStage() const { return contact_.get(); }
     const StageTimes& stages() const { return stages_; }
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
@@ -86,6 +92,8 @@ class World {
     std::vector<ClothObject> cloths_;
     std::vector<FluidObject> fluids_;
     StageTimes stages_;
+    std::unique_ptr<ContactStage> contact_;  // after stages_ and hash_: it points at them
+    std::vector<fluid::Fluid*> fluid_views_;
     std::size_t cloth_stage_ = 0, fluid_stage_ = 0, neighbour_stage_ = 0;
     std::vector<std::string> events_;
 };

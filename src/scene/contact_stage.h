@@ -1,0 +1,65 @@
+#pragma once
+// The World's contact stage (docs/architecture.md "The pipeline", stages 4-5; thesis
+// ch. 5-6), made only when a scene has a fluid and something it can hit (a cloth or an
+// obstacle with triangles). Each coupling step [t, t + h], between predict and commit:
+//   broad phase: the World's hierarchical hash holds every cloth's triangles swept from
+//     its vertices at t to its predicted vertices at t + h, and the obstacles' static
+//     triangles (registered once by the World); each particle path x(t) -> predicted
+//     x(t + h) gets its candidate triangles;
+//   contact: contact::ContactSolver corrects the predicted particles and accumulates the
+//     cloths' shares of the impulses, which act as forces on the cloths over the next
+//     coupling step (applyImpulses / restoreForces around the cloths' predict); then
+//     contact::LeakCheck counts the particles whose final path still crosses a triangle.
+// Both are timed into the stages "broad_phase" and "contact".
+#include <vector>
+
+#include "contact/contact_solver.h"
+#include "contact/leak_check.h"
+#include "core/timer.h"
+#include "fluid/fluid.h"
+#include "scene/cloth_object.h"
+#include "scene/obstacles.h"
+#include "spatial/hierarchical_hash.h"
+
+namespace tomato {
+
+class ContactStage {
+  public:
+    // obstacle_first[k]: the hash id of obstacle k's first static triangle (-1: none).
+    ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
+                 const std::vector<Index>& obstacle_first, const std::vector<ClothDesc>& cloths,
+                 StageTimes& stages);
+
+    // Before the cloths predict a step of length h: last step's impulses become forces
+    // I / h added to each cloth's external forces (so the momentum passed on is exactly I).
+    void applyImpulses(std::vector<ClothObject>& cloths, Real h);
+    // After the cloths predicted: their external forces as the caller had them.
+    void restoreForces(std::vector<ClothObject>& cloths);
+    // Broad phase, response and leak check of the step of length h (fluids predicted).
+    void run(std::vector<ClothObject>& cloths, const std::vector<fluid::Fluid*>& fluids, Real h);
+
+    // Totals since the last takeFrameCounts() (one frame's `contacts` and `leaks`).
+    void takeFrameCounts(long long& contacts, long long& leaks) {
+        contacts = frame_contacts_, leaks = frame_leaks_;
+        frame_contacts_ = frame_leaks_ = 0;
+    }
+    long long totalContacts() const { return total_contacts_; }
+    long long totalLeaks() const { return total_leaks_; }
+    // The last step's cloth impulses (N s per vertex), before applyImpulses uses them.
+    const std::vector<Vec3Array>& clothImpulses() const { return impulses_; }
+
+  private:
+    spatial::HierarchicalHash& hash_;
+    StageTimes& stages_;
+    std::size_t broad_slot_, contact_slot_;
+    std::vector<contact::Membrane> static_membranes_;
+    std::vector<Real> cloth_static_friction_, cloth_dynamic_friction_;
+    std::vector<Vec3Array> impulses_, saved_forces_;
+    std::vector<char> applied_;
+    std::vector<spatial::CandidatePair> pairs_;
+    contact::ContactSolver solver_;
+    contact::LeakCheck leaks_;
+    long long frame_contacts_ = 0, frame_leaks_ = 0, total_contacts_ = 0, total_leaks_ = 0;
+};
+
+}  // namespace tomato
