@@ -153,6 +153,8 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
     s.output.png_width = 1;
     s.output.png_height = 16384;
     s.cloths[0].texture = kRoot + "/tests/data/scenes/maps/friction.png";
+    s.cloths[0].static_friction = 0.3;
+    s.cloths[0].dynamic_friction = 0.125;
     s.obstacles[0].texture = kRoot + "/tests/data/scenes/maps/friction.png";
     s.output.cloth_color = ClothColor::Velocity;
     s.output.particle_color = ParticleColor::Pressure;
