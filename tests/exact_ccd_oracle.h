@@ -243,7 +243,9 @@ inline PVec linear(const Vec3& x0, const Vec3& x1) {
     for (int i = 0; i < 3; ++i) v[i] = Poly({Q(x0[i]), Q(x1[i]) - Q(x0[i])});
     return v;
 }
-inline PVec operator-(const PVec& a, const PVec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline PVec operator-(const PVec& a, const PVec& b) {
+    return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 inline PVec cross(const PVec& a, const PVec& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -252,7 +254,9 @@ inline Poly dot(const PVec& a, const PVec& b) { return a[0] * b[0] + a[1] * b[1]
 class Oracle {
   public:
     explicit Oracle(const contact::VertexFaceMotion& m)
-        : p_(linear(m.p0, m.p1)), a_(linear(m.a0, m.a1)), b_(linear(m.b0, m.b1)),
+        : p_(linear(m.p0, m.p1)),
+          a_(linear(m.a0, m.a1)),
+          b_(linear(m.b0, m.b1)),
           c_(linear(m.c0, m.c1)) {
         n_ = cross(b_ - a_, c_ - a_);
         f_ = dot(n_, p_ - a_);

@@ -89,7 +89,8 @@ TEST_F(CcdCommand, OneLinePerQuery) {
 }
 
 TEST_F(CcdCommand, JsonSummary) {
-    const std::string file = write(fall(0.25, 0.25, 1, -1) + fall(2, 2, 1, -1) + fall(0.5, 0.1, 1, -1));
+    const std::string file =
+        write(fall(0.25, 0.25, 1, -1) + fall(2, 2, 1, -1) + fall(0.5, 0.1, 1, -1));
     const Result r = tomato("ccd " + file + " --json", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);

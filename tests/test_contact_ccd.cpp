@@ -20,12 +20,16 @@ namespace {
 class Generator {
   public:
     explicit Generator(std::uint64_t seed) : rng_(seed) {}
-    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+    double uniform(double lo, double hi) {
+        return std::uniform_real_distribution<double>(lo, hi)(rng_);
+    }
     Vec3 vec(double lo, double hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
     int pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
     bool coin() { return pick(2) == 1; }
     // A multiple of 2^-bits: sums and halvings of a few of these are exact in doubles.
-    static double dyadic(double x, int bits) { return std::ldexp(std::round(std::ldexp(x, bits)), -bits); }
+    static double dyadic(double x, int bits) {
+        return std::ldexp(std::round(std::ldexp(x, bits)), -bits);
+    }
     Vec3 dyadicVec(double lo, double hi, int bits) {
         const Vec3 v = vec(lo, hi);
         return {dyadic(v.x(), bits), dyadic(v.y(), bits), dyadic(v.z(), bits)};
@@ -35,9 +39,9 @@ class Generator {
     std::mt19937_64 rng_;
 };
 
-VertexFaceMotion fromStartAndDisplacement(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
-                                          const Vec3& dp, const Vec3& da, const Vec3& db,
-                                          const Vec3& dc) {
+VertexFaceMotion fromStartAndDisplacement(const Vec3& p, const Vec3& a, const Vec3& b,
+                                          const Vec3& c, const Vec3& dp, const Vec3& da,
+                                          const Vec3& db, const Vec3& dc) {
     return {p, a, b, c, p + dp, a + da, b + db, c + dc};
 }
 
@@ -91,13 +95,13 @@ SetResult runSet(const std::string& name, const std::vector<VertexFaceMotion>& q
             }
         }
     }
-    std::printf("%-12s eps %-6g queries %7ld hits %7ld touching %7ld false negatives %ld, false "
-                "positives %ld of %ld hits checked (%.3g %% of queries)\n",
-                name.c_str(), eps, r.queries, r.hits, r.touching, r.false_negatives,
-                r.false_positives, r.checked_hits,
-                r.checked_hits ? 100.0 * r.false_positives * (double(r.hits) / r.checked_hits) /
-                                     r.queries
-                               : 0.0);
+    std::printf(
+        "%-12s eps %-6g queries %7ld hits %7ld touching %7ld false negatives %ld, false "
+        "positives %ld of %ld hits checked (%.3g %% of queries)\n",
+        name.c_str(), eps, r.queries, r.hits, r.touching, r.false_negatives, r.false_positives,
+        r.checked_hits,
+        r.checked_hits ? 100.0 * r.false_positives * (double(r.hits) / r.checked_hits) / r.queries
+                       : 0.0);
     EXPECT_EQ(r.false_negatives, 0) << name;
     return r;
 }
@@ -115,7 +119,8 @@ std::vector<VertexFaceMotion> randomSet(Generator& g, int n, double scale, const
 
 // The point passes at time t* through a point of the triangle's plane near the triangle
 // (barycentric coordinates a little outside [0, 1] too), or just off the plane.
-std::vector<VertexFaceMotion> nearContactSet(Generator& g, int n, double scale, const Vec3& offset) {
+std::vector<VertexFaceMotion> nearContactSet(Generator& g, int n, double scale,
+                                             const Vec3& offset) {
     std::vector<VertexFaceMotion> qs;
     for (int i = 0; i < n; ++i) {
         const Vec3 a0 = offset + scale * g.vec(0, 1), b0 = offset + scale * g.vec(0, 1),
@@ -161,7 +166,8 @@ std::vector<VertexFaceMotion> coplanarSet(Generator& g, int n) {
 std::vector<VertexFaceMotion> edgeVertexSet(Generator& g, int n) {
     std::vector<VertexFaceMotion> qs;
     for (int i = 0; i < n; ++i) {
-        const Vec3 a0 = g.dyadicVec(0, 1, 10), b0 = g.dyadicVec(0, 1, 10), c0 = g.dyadicVec(0, 1, 10);
+        const Vec3 a0 = g.dyadicVec(0, 1, 10), b0 = g.dyadicVec(0, 1, 10),
+                   c0 = g.dyadicVec(0, 1, 10);
         const bool moving = g.coin();
         const Vec3 da = moving ? g.dyadicVec(-0.25, 0.25, 10) : Vec3::Zero();
         const Vec3 db = moving ? g.dyadicVec(-0.25, 0.25, 10) : Vec3::Zero();
@@ -253,8 +259,10 @@ TEST(VertexFaceCcd, NoFalseNegativesAgainstExactArithmetic) {
         fn += runSet("static", staticSet(g, 5000), eps, 1).false_negatives;
         fn += runSet("endpoints", endpointSet(g, 10000), eps, 1).false_negatives;
         fn += runSet("random_1e3", randomSet(g, 20000, 1e3, Vec3::Zero()), eps, 20).false_negatives;
-        fn += runSet("near_1e3", nearContactSet(g, 10000, 1e3, Vec3::Zero()), eps, 5).false_negatives;
-        fn += runSet("near_1e-3", nearContactSet(g, 10000, 1e-3, Vec3::Zero()), eps, 5).false_negatives;
+        fn +=
+            runSet("near_1e3", nearContactSet(g, 10000, 1e3, Vec3::Zero()), eps, 5).false_negatives;
+        fn += runSet("near_1e-3", nearContactSet(g, 10000, 1e-3, Vec3::Zero()), eps, 5)
+                  .false_negatives;
         fn += runSet("near_at_1e3", nearContactSet(g, 10000, 1, Vec3::Constant(1e3)), eps, 5)
                   .false_negatives;
     }

@@ -4,8 +4,7 @@
 // the water, the same result for 1 and 2 threads, and the stages only where they ran.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
+#include <cmath>
 
 #include "scene/scene_parser.h"
 #include "scene/world.h"
@@ -65,14 +64,14 @@ TEST(WorldContact, ParticlesRestingOnAClothKeepTheRunAdvancing) {
         "  cloth \"sheet\" { grid 5 5 size 0.3 0.3 center 0 0.5 0 mass 0.1 stretch 500 "
         "shear 50 bend 1 damping projected 0.05 pin corners integrator symplectic_euler dt "
         "0.0005 }\n"
-        "  fluid \"w\" { block min -0.02 0.5005 -0.02 max 0.02 0.51 0.02 spacing 0.02\n"
+        "  fluid \"w\" { block min -0.02 0.501 -0.02 max 0.02 0.522 0.02 spacing 0.02\n"
         "    solver sph rest_density 1000 stiffness 100 viscosity 0.1 radius 0.04 dt 0.004 }\n"
         "}\n"));
     for (int f = 1; f <= 6; ++f) {
         const FrameRecord r = w.advanceFrame();
         EXPECT_NEAR(r.time, 0.1 * f, 1e-12);
-        EXPECT_EQ(r.coupling_steps, 25);  // 0.1 s / 0.004 s: never a smaller step
-        EXPECT_GT(*r.contacts, 0);
+        EXPECT_EQ(r.coupling_steps, 25);       // 0.1 s / 0.004 s: never a smaller step
+        if (f > 1) EXPECT_GT(*r.contacts, 0);  // the sheet sags away first
         EXPECT_EQ(*r.leaks, 0);
     }
     // Still on the cloth's upper side: above the lowest vertex of the sagging sheet.
@@ -91,7 +90,24 @@ struct PourResult {
     long long contacts = 0, leaks = 0;
     Real centre_y = 0;
     Vec3Array particles, cloth;
+    std::vector<std::array<Index, 3>> triangles;
 };
+
+// The height of the cloth under (or over) p: the triangle whose projection on the
+// horizontal plane holds p, interpolated; NaN outside the cloth.
+Real clothHeightUnder(const Vec3Array& x, const std::vector<std::array<Index, 3>>& tris,
+                      const Vec3& p) {
+    for (const auto& t : tris) {
+        const Vec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
+        const Real d = (b.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (b.z() - a.z());
+        if (d == 0) continue;
+        const Real v = ((p.x() - a.x()) * (c.z() - a.z()) - (c.x() - a.x()) * (p.z() - a.z())) / d;
+        const Real w = ((b.x() - a.x()) * (p.z() - a.z()) - (p.x() - a.x()) * (b.z() - a.z())) / d;
+        if (v >= 0 && w >= 0 && v + w <= 1)
+            return a.y() + v * (b.y() - a.y()) + w * (c.y() - a.y());
+    }
+    return std::nan("");
+}
 
 PourResult runPour(const SceneDesc& s, int frames) {
     World w(s);
@@ -103,6 +119,7 @@ PourResult runPour(const SceneDesc& s, int frames) {
     const Vec3Array& x = w.cloths()[0].cloth().positions();
     r.centre_y = x[x.size() / 2].y();
     r.cloth = x;
+    r.triangles = w.cloths()[0].cloth().triangles();
     if (!w.fluids().empty()) r.particles = w.fluids()[0].fluid->positions();
     return r;
 }
@@ -118,10 +135,15 @@ TEST(WorldContact, PourOnThePinnedHandkerchiefLeaksNothingAtDtAndFourTimesDtAndS
         EXPECT_EQ(r.leaks, 0);
         // The water weighs the cloth down below where it hangs alone.
         EXPECT_LT(r.centre_y, without.centre_y - 0.005);
-        // And it stays above it.
-        Real lowest = 1e9;
-        for (const Vec3& x : r.cloth) lowest = std::min(lowest, x.y());
-        for (const Vec3& p : r.particles) EXPECT_GT(p.y(), lowest);
+        // And the water over the cloth is on its upper side (some splashes over the edge).
+        int over = 0;
+        for (const Vec3& p : r.particles) {
+            const Real y = clothHeightUnder(r.cloth, r.triangles, p);
+            if (std::isnan(y)) continue;
+            ++over;
+            EXPECT_GT(p.y(), y);
+        }
+        EXPECT_GT(over, 100);
     }
 }
 

@@ -25,11 +25,11 @@ std::string pourText(long n, Real dt) {
       << "  cloth \"hanky\" { grid 32 32 size 0.6 0.6 center 0 1 0 mass 0.2 stretch 2000 "
          "shear 200 bend 20 damping projected 0.05 air_friction 0.002 friction 0.2 0.1 pin "
          "corners integrator symplectic_euler dt 0.00015 }\n"
-      << "  fluid \"water\" { block min " << -side / 2 << " " << y0 << " " << -side / 2
-      << " max " << side / 2 - 1e-9 << " " << y1 - 1e-9 << " " << side / 2 - 1e-9
-      << " spacing " << s << " velocity 0 -1 0\n"
-      << "    solver dfsph rest_density 1000 viscosity 0.05 radius " << 2 * s
-      << " xsph 0.05 dt " << dt << " }\n}\n";
+      << "  fluid \"water\" { block min " << -side / 2 << " " << y0 << " " << -side / 2 << " max "
+      << side / 2 - 1e-9 << " " << y1 - 1e-9 << " " << side / 2 - 1e-9 << " spacing " << s
+      << " velocity 0 -1 0\n"
+      << "    solver dfsph rest_density 1000 viscosity 0.05 radius " << 2 * s << " xsph 0.05 dt "
+      << dt << " }\n}\n";
     return o.str();
 }
 
@@ -60,7 +60,8 @@ PourRun runPour(long n, Real dt, int warmup, int steps) {
 
 nlohmann::json benchPour(const BenchPourOptions& options) {
     std::vector<long> sizes = options.sizes;
-    if (sizes.empty()) sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000};
+    if (sizes.empty())
+        sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000};
     const int warmup = options.quick ? 1 : options.warmup;
     const int steps = options.quick ? 2 : options.steps;
     nlohmann::json out = nlohmann::json::array();

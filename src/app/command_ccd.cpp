@@ -36,7 +36,8 @@ std::vector<contact::VertexFaceMotion> readQueries(const std::string& path) {
         std::size_t i = 0;
         const std::size_t n = line.size();
         while (i < n && !bad) {
-            while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == ','))
+            while (i < n &&
+                   (line[i] == ' ' || line[i] == '\t' || line[i] == '\r' || line[i] == ','))
                 ++i;
             if (i >= n) break;
             if (line[i] == '#') break;  // the rest of the line is a comment
@@ -61,7 +62,8 @@ std::vector<contact::VertexFaceMotion> readQueries(const std::string& path) {
         if (count != 24) {
             errors.push_back({{path, line_no, 1},
                               "expected 24 numbers (point and triangle at the start, then at the "
-                              "end), got " + std::to_string(count)});
+                              "end), got " +
+                                  std::to_string(count)});
             continue;
         }
         queries.push_back(motionFrom(x));

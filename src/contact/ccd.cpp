@@ -134,8 +134,10 @@ bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo,
 bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, VertexFaceHit* hit) {
     // Box filter: the point's path against the box of the triangle's two positions, which
     // holds the triangle at every time (convex hull), enlarged by the tolerance.
-    const Vec3 tri_lo = m.a0.cwiseMin(m.b0).cwiseMin(m.c0).cwiseMin(m.a1.cwiseMin(m.b1).cwiseMin(m.c1));
-    const Vec3 tri_hi = m.a0.cwiseMax(m.b0).cwiseMax(m.c0).cwiseMax(m.a1.cwiseMax(m.b1).cwiseMax(m.c1));
+    const Vec3 tri_lo =
+        m.a0.cwiseMin(m.b0).cwiseMin(m.c0).cwiseMin(m.a1.cwiseMin(m.b1).cwiseMin(m.c1));
+    const Vec3 tri_hi =
+        m.a0.cwiseMax(m.b0).cwiseMax(m.c0).cwiseMax(m.a1.cwiseMax(m.b1).cwiseMax(m.c1));
     const Vec3 p_lo = m.p0.cwiseMin(m.p1), p_hi = m.p0.cwiseMax(m.p1);
     const Real scale = std::max({tri_lo.cwiseAbs().maxCoeff(), tri_hi.cwiseAbs().maxCoeff(),
                                  p_lo.cwiseAbs().maxCoeff(), p_hi.cwiseAbs().maxCoeff()});
@@ -175,8 +177,9 @@ bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, Verte
         256 * kUnitRoundoff * magnitude + 16 * std::numeric_limits<Real>::denorm_min();
     if (noRootIn(root.b, coeff_bound)) return false;
 
-    Query q{m, m.p1 - m.p0, m.a1 - m.a0, m.b1 - m.b0, m.c1 - m.c0, 0, tolerance, coeff_bound,
-            coeff_bound + 16 * kUnitRoundoff * magnitude};
+    Query q{m,           m.p1 - m.p0, m.a1 - m.a0,
+            m.b1 - m.b0, m.c1 - m.c0, 0,
+            tolerance,   coeff_bound, coeff_bound + 16 * kUnitRoundoff * magnitude};
     // The distance is unchanged by a common translation, so only the motions relative to
     // the triangle's mean motion count.
     const Vec3 mean = (q.va + q.vb + q.vc) / 3;

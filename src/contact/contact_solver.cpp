@@ -77,7 +77,7 @@ void ContactSolver::earliestHits(const Vec3& a, const Vec3& b, std::size_t begin
 }
 
 void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x, Vec3& v,
-                            Real mass, Real h, std::vector<VertexImpulse>& out) const {
+                            Real mass, Real h, Real offset, std::vector<VertexImpulse>& out) const {
     // The earliest of the simultaneous hits places the particle.
     std::size_t primary = 0;
     for (std::size_t j = 1; j < hits.size(); ++j)
@@ -114,8 +114,10 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
         if (m.inverse_masses) {
             const auto& tri = (*m.triangles)[std::size_t(hit.triangle)];
             const std::vector<Real>& im = *m.inverse_masses;
-            inv_tri += (hit.u * hit.u * im[tri[0]] + hit.v * hit.v * im[tri[1]] +
-                        hit.w * hit.w * im[tri[2]]) /
+            const std::vector<int>& load = load_[std::size_t(hit.membrane)];
+            const auto share = [&](Index q) { return im[q] * Real(std::max(1, load[q])); };
+            inv_tri += (hit.u * hit.u * share(tri[0]) + hit.v * hit.v * share(tri[1]) +
+                        hit.w * hit.w * share(tri[2])) /
                        (k * k);
         }
         mu_s = std::max(mu_s, m.static_friction);
@@ -155,7 +157,7 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
     // the side it came from.
     const Hit& p = hits[primary];
     const TrianglePoints tp = pointsOf(membranes_[std::size_t(p.membrane)], p.triangle);
-    x = p.u * tp.a1 + p.v * tp.b1 + p.w * tp.c1 + settings_.offset * n1;
+    x = p.u * tp.a1 + p.v * tp.b1 + p.w * tp.c1 + offset * n1;
 }
 
 long long ContactSolver::resolve(const ParticlePaths& p,
@@ -180,11 +182,44 @@ long long ContactSolver::resolve(const ParticlePaths& p,
     thread_impulses_.resize(std::size_t(threads));
     for (auto& t : thread_impulses_) t.clear();
     long long contacts = 0, unresolved = 0;
+    const Real offset = p.offset >= 0 ? p.offset : settings_.offset;
     const Vec3Array& x0 = *p.x_start;
     Vec3Array& x1 = *p.x_end;
     Vec3Array& v1 = *p.v;
-    // Contiguous blocks of particles per thread (schedule static), each thread's impulses in
-    // particle order: concatenated in thread order they are in particle order.
+    // First hits of every particle with candidates (kept for the response), then the load
+    // of each vertex: how many particles hit a triangle around it in this step. Each
+    // particle then meets the triangle point with the vertex masses divided by their load
+    // (mass splitting): k particles landing together on a triangle share its mass and end
+    // with the velocity of one inelastic collision of all of them, instead of each pushing
+    // the whole triangle (which would pass it k times the momentum the first one does).
+    active_.clear();
+    for (Index i = 0; i < n; ++i)
+        if (first[std::size_t(i) + 1] > first[std::size_t(i)]) active_.push_back(i);
+    const Index n_active = Index(active_.size());
+    first_hits_.assign(std::size_t(n_active), {});
+#pragma omp parallel num_threads(threads)
+    {
+        std::vector<Hit> none;
+#pragma omp for schedule(static)
+        for (Index k = 0; k < n_active; ++k) {
+            const Index i = active_[std::size_t(k)];
+            earliestHits(x0[i], x1[i], first[std::size_t(i)], first[std::size_t(i) + 1], none,
+                         first_hits_[std::size_t(k)]);
+        }
+    }
+    load_.resize(membranes_.size());
+    for (std::size_t m = 0; m < membranes_.size(); ++m)
+        load_[m].assign(membranes_[m].inverse_masses ? membranes_[m].inverse_masses->size() : 0, 0);
+    for (const std::vector<Hit>& hits : first_hits_)
+        for (const Hit& hit : hits) {
+            std::vector<int>& load = load_[std::size_t(hit.membrane)];
+            if (load.empty()) continue;
+            const auto& tri =
+                (*membranes_[std::size_t(hit.membrane)].triangles)[std::size_t(hit.triangle)];
+            for (Index q : tri) ++load[q];
+        }
+        // Contiguous blocks of particles per thread (schedule static), each thread's impulses in
+        // particle order: concatenated in thread order they are in particle order.
 #pragma omp parallel num_threads(threads) reduction(+ : contacts, unresolved)
     {
         int tid = 0;
@@ -194,19 +229,20 @@ long long ContactSolver::resolve(const ParticlePaths& p,
         std::vector<VertexImpulse>& out = thread_impulses_[std::size_t(tid)];
         std::vector<Hit> hits, done;
 #pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) {
+        for (Index k = 0; k < n_active; ++k) {
+            const Index i = active_[std::size_t(k)];
             const std::size_t b = first[std::size_t(i)], e = first[std::size_t(i) + 1];
-            if (b == e) continue;
             done.clear();
+            hits = first_hits_[std::size_t(k)];
             for (int pass = 0;; ++pass) {
-                earliestHits(x0[i], x1[i], b, e, done, hits);
+                if (pass > 0) earliestHits(x0[i], x1[i], b, e, done, hits);
                 if (hits.empty()) break;
                 if (pass == settings_.passes) {
                     x1[i] = x0[i];  // still blocked: stays where it was at t
                     ++unresolved;
                     break;
                 }
-                respond(hits, x0[i], x1[i], v1[i], p.mass, h, out);
+                respond(hits, x0[i], x1[i], v1[i], p.mass, h, offset, out);
                 ++contacts;
                 done.insert(done.end(), hits.begin(), hits.end());
             }

@@ -9,8 +9,10 @@
 //     more contact, never a smaller step);
 //   - exchanges momentum with the triangle point (eq. 6.12), whose mass comes from the
 //     barycentric weights of the vertex masses (1/m = sum w_i^2 / m_i; pinned vertices
-//     and obstacles are immovable). The normal part keeps `restitution` of the approach
-//     speed (1: the elastic collision of eq. 6.12, 0: a liquid parcel that does not
+//     and obstacles are immovable), each vertex mass split between the particles that
+//     hit it in this step (so k particles landing together on a triangle end as one
+//     inelastic collision of all of them would leave them). The normal part keeps `restitution` of
+//     the approach speed (1: the elastic collision of eq. 6.12, 0: a liquid parcel that does not
 //     bounce); the tangential part is eq. 6.13's friction, as a Coulomb cone: the
 //     tangential slip is removed when it needs less than static friction times the normal
 //     impulse, else reduced by dynamic friction times it;
@@ -51,6 +53,7 @@ struct ParticlePaths {
     Vec3Array* x_end = nullptr;          // predicted x(t + h), corrected in place
     Vec3Array* v = nullptr;              // predicted v(t + h), corrected in place
     Real mass = 0;                       // every particle's mass
+    Real offset = -1;                    // distance kept from a triangle hit; < 0: the settings'
 };
 
 struct ContactSettings {
@@ -102,13 +105,16 @@ class ContactSolver {
                       const std::vector<Hit>& skip, std::vector<Hit>& out) const;
     // Applies one contact to particle (x, v); appends the triangles' impulses.
     void respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x, Vec3& v, Real mass, Real h,
-                 std::vector<VertexImpulse>& out) const;
+                 Real offset, std::vector<VertexImpulse>& out) const;
 
     ContactSettings settings_;
     std::vector<Membrane> membranes_;
     std::vector<std::pair<Index, int>> ranges_;  // (first global id, membrane), sorted
     std::vector<spatial::CandidatePair> sorted_;
     std::vector<std::vector<VertexImpulse>> thread_impulses_;
+    std::vector<Index> active_;                 // particles with candidates
+    std::vector<std::vector<Hit>> first_hits_;  // per active particle
+    std::vector<std::vector<int>> load_;        // per membrane vertex: particles hitting it
     long long unresolved_ = 0;
 };
 

@@ -25,26 +25,53 @@ constexpr std::int64_t kMostCellsPerTriangle = 4096;
 
 bool pathCrossesTriangle(const Vec3& p0, const Vec3& p1, const Vec3& a0, const Vec3& b0,
                          const Vec3& c0, const Vec3& a1, const Vec3& b1, const Vec3& c1) {
+    const auto at = [&](Real t, Vec3& p, Vec3& a, Vec3& b, Vec3& c) {
+        p = p0 + t * (p1 - p0), a = a0 + t * (a1 - a0), b = b0 + t * (b1 - b0),
+        c = c0 + t * (c1 - c0);
+        return orient(a, b, c, p);
+    };
+    Vec3 p, a, b, c;
     const Real f0 = orient(a0, b0, c0, p0), f1 = orient(a1, b1, c1, p1);
     if (!((f0 > 0 && f1 < 0) || (f0 < 0 && f1 > 0))) return false;
-    const Real s = f0 / (f0 - f1);
-    const Vec3 a = a0 + s * (a1 - a0), b = b0 + s * (b1 - b0), c = c0 + s * (c1 - c0);
-    const Vec3 p = p0 + s * (p1 - p0);
-    // Barycentric coordinates of p projected on the triangle's plane.
-    const Vec3 e1 = b - a, e2 = c - a, d = p - a;
-    const Real d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
-    const Real d1 = d.dot(e1), d2 = d.dot(e2);
-    const Real den = d11 * d22 - d12 * d12;
-    if (!(den > 0)) return false;
-    const Real v = (d22 * d1 - d12 * d2) / den, w = (d11 * d2 - d12 * d1) / den;
-    constexpr Real tol = 1e-9;
-    return v >= -tol && w >= -tol && v + w <= 1 + tol;
+    // Every sign change of the volume on a grid of times, each narrowed by bisection to
+    // where the point passes the plane; a passage inside the triangle is a crossing.
+    constexpr int kSamples = 32;
+    Real t_lo = 0, f_lo = f0;
+    for (int k = 1; k <= kSamples; ++k) {
+        const Real t_hi = Real(k) / kSamples;
+        const Real f_hi = k == kSamples ? f1 : at(t_hi, p, a, b, c);
+        if ((f_lo > 0) != (f_hi > 0)) {
+            Real lo = t_lo, hi = t_hi, fl = f_lo;
+            for (int it = 0; it < 50; ++it) {
+                const Real mid = 0.5 * (lo + hi);
+                const Real fm = at(mid, p, a, b, c);
+                if ((fm > 0) == (fl > 0))
+                    lo = mid, fl = fm;
+                else
+                    hi = mid;
+            }
+            at(0.5 * (lo + hi), p, a, b, c);
+            // Barycentric coordinates of p projected on the triangle's plane.
+            const Vec3 e1 = b - a, e2 = c - a, d = p - a;
+            const Real d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2);
+            const Real d1 = d.dot(e1), d2 = d.dot(e2);
+            const Real den = d11 * d22 - d12 * d12;
+            if (den > 0) {
+                const Real v = (d22 * d1 - d12 * d2) / den, w = (d11 * d2 - d12 * d1) / den;
+                constexpr Real tol = 1e-9;
+                if (v >= -tol && w >= -tol && v + w <= 1 + tol) return true;
+            }
+        }
+        t_lo = t_hi, f_lo = f_hi;
+    }
+    return false;
 }
 
 long long LeakCheck::count(const Vec3Array& x_start, const Vec3Array& x_end,
                            const std::vector<Membrane>& membranes) {
     tris_.clear();
     cells_.clear();
+    leaked_.clear();
     large_.clear();
     std::vector<AABB> boxes;
     for (std::size_t m = 0; m < membranes.size(); ++m) {
@@ -92,6 +119,7 @@ long long LeakCheck::count(const Vec3Array& x_start, const Vec3Array& x_end,
     };
     long long leaks = 0;
     const Index n = Index(x_start.size());
+    leak_flag_.assign(std::size_t(n), 0);
 #pragma omp parallel for schedule(static) reduction(+ : leaks)
     for (Index i = 0; i < n; ++i) {
         const Vec3 pmin = x_start[i].cwiseMin(x_end[i]), pmax = x_start[i].cwiseMax(x_end[i]);
@@ -115,7 +143,11 @@ long long LeakCheck::count(const Vec3Array& x_start, const Vec3Array& x_end,
                     }
         }
         leaks += leak ? 1 : 0;
+        leak_flag_[std::size_t(i)] = leak;
     }
+    if (leaks > 0)
+        for (Index i = 0; i < n; ++i)
+            if (leak_flag_[std::size_t(i)]) leaked_.push_back(i);
     return leaks;
 }
 

@@ -5,13 +5,12 @@
 // triangles' swept boxes and a plain segment-triangle crossing test, never the CCD of
 // ccd.h nor the hierarchical hash.
 //
-// The crossing test: the signed volume f = ((b - a) x (c - a)) . (p - a) of the point
-// against its triangle at t (start positions) and at t + h (end positions); a strict
-// change of sign is a net passage through the triangle's plane, and the passage point,
-// interpolated at the time where f changes sign linearly, must lie in the triangle
-// (barycentric coordinates >= -1e-9). For a static triangle this is the exact segment-
-// triangle crossing; for a moving one it is the crossing in the triangle's frame to first
-// order in the motion over one step.
+// The crossing test: the signed volume f(t) = ((b - a) x (c - a)) . (p - a) of the point
+// against its triangle, all moving linearly over the step, has a strict change of sign
+// between t and t + h: the point ends on the other side of the triangle's plane. Each
+// sign change on a grid of 32 times is narrowed by bisection to the passage time, and a
+// passage whose point lies in the triangle there (barycentric coordinates >= -1e-9) is a
+// crossing. A particle touching the triangle and leaving on its own side is none.
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +23,8 @@ class LeakCheck {
     // Particles of p (start -> end) whose path crosses a triangle of `membranes`.
     long long count(const Vec3Array& x_start, const Vec3Array& x_end,
                     const std::vector<Membrane>& membranes);
+    // The particles the last count() found, in increasing order.
+    const std::vector<Index>& leaked() const { return leaked_; }
 
   private:
     struct Tri {
@@ -33,6 +34,8 @@ class LeakCheck {
     std::vector<Tri> tris_;
     std::vector<std::pair<std::uint64_t, Index>> cells_;  // (cell key, index in tris_), sorted
     std::vector<Index> large_;                            // triangles over too many cells
+    std::vector<char> leak_flag_;
+    std::vector<Index> leaked_;
 };
 
 // The crossing test above, exposed for tests.

@@ -4,8 +4,16 @@ namespace tomato {
 
 ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
                            const std::vector<Index>& obstacle_first,
-                           const std::vector<ClothDesc>& cloths, StageTimes& stages)
+                           const std::vector<ClothDesc>& cloths,
+                           const std::vector<FluidDesc>& fluids, StageTimes& stages)
     : hash_(hash), stages_(stages) {
+    // Sec. 6.4: the membranes are thickened for the particles, which are put back half
+    // a particle spacing from the triangle they hit. Flush on the triangle, the layer that
+    // landed would be packed into the cloth's plane by the pressure above it, with no
+    // fluid below to hold it (the liquid piling up at membranes that the thesis notes), and
+    // the solver's density error runs away.
+    for (const FluidDesc& f : fluids)
+        offsets_.push_back(f.emitters.empty() ? 0 : 0.5 * f.emitters.front().settings.spacing);
     broad_slot_ = stages_.slot("broad_phase");
     contact_slot_ = stages_.slot("contact");
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
@@ -74,7 +82,8 @@ void ContactStage::run(std::vector<ClothObject>& cloths, const std::vector<fluid
         hash_.insertTriangles();
     }
     solver_.setMembranes(membranes);
-    for (fluid::Fluid* f : fluids) {
+    for (std::size_t k = 0; k < fluids.size(); ++k) {
+        fluid::Fluid* f = fluids[k];
         {
             ScopedStage stage(stages_, broad_slot_);
             pairs_.clear();
@@ -86,6 +95,7 @@ void ContactStage::run(std::vector<ClothObject>& cloths, const std::vector<fluid
         p.x_end = &f->predictedPositions();
         p.v = &f->predictedVelocities();
         p.mass = f->particleMass();
+        if (k < offsets_.size() && offsets_[k] > 0) p.offset = offsets_[k];
         const long long hits = solver_.resolve(p, pairs_, h);
         const long long leaks = leaks_.count(f->startPositions(), f->positions(), membranes);
         frame_contacts_ += hits, total_contacts_ += hits;

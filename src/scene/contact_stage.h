@@ -28,7 +28,7 @@ class ContactStage {
     // obstacle_first[k]: the hash id of obstacle k's first static triangle (-1: none).
     ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
                  const std::vector<Index>& obstacle_first, const std::vector<ClothDesc>& cloths,
-                 StageTimes& stages);
+                 const std::vector<FluidDesc>& fluids, StageTimes& stages);
 
     // Before the cloths predict a step of length h: last step's impulses become forces
     // I / h added to each cloth's external forces (so the momentum passed on is exactly I).
@@ -53,6 +53,7 @@ class ContactStage {
     StageTimes& stages_;
     std::size_t broad_slot_, contact_slot_;
     std::vector<contact::Membrane> static_membranes_;
+    std::vector<Real> offsets_;  // per fluid: distance kept from a triangle hit, m
     std::vector<Real> cloth_static_friction_, cloth_dynamic_friction_;
     std::vector<Vec3Array> impulses_, saved_forces_;
     std::vector<char> applied_;

@@ -59,7 +59,7 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
         for (const FluidDesc& d : scene_.fluids) r = std::max(r, d.settings.radius);
         hash_->setParticleRadius(r);
         contact_ = std::make_unique<ContactStage>(*hash_, obstacles_, obstacle_first, scene_.cloths,
-                                                  stages_);
+                                                  scene_.fluids, stages_);
     }
 }
 
