@@ -247,6 +247,48 @@ std::vector<VertexFaceMotion> endpointSet(Generator& g, int n) {
     return qs;
 }
 
+// The oracle itself: hand cases, and its integer fast path against its general rational
+// procedure wherever the fast path decides.
+TEST(ExactOracle, HandCases) {
+    const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+    auto still = [&](const Vec3& p) { return VertexFaceMotion{p, a, b, c, p, a, b, c}; };
+    EXPECT_TRUE(exact::touches(still({0.25, 0.25, 0})));
+    EXPECT_TRUE(exact::touches(still({0.5, 0.5, 0})));  // on the hypotenuse
+    EXPECT_TRUE(exact::touches(still({0, 0, 0})));      // a vertex
+    EXPECT_FALSE(exact::touches(still({0.5, std::nextafter(0.5, 1.0), 0})));
+    EXPECT_FALSE(exact::touches(still({0.25, 0.25, 1e-300})));
+    // Falling through the interior, and past the hypotenuse by one ulp.
+    EXPECT_TRUE(exact::touches({{0.25, 0.25, 1}, a, b, c, {0.25, 0.25, -1}, a, b, c}));
+    const double y = std::nextafter(0.5, 1.0);
+    EXPECT_FALSE(exact::touches({{0.5, y, 1}, a, b, c, {0.5, y, -1}, a, b, c}));
+    // Touching at t = 1 only, and a triangle sweeping over a still point.
+    EXPECT_TRUE(exact::touches({{0.25, 0.25, 1}, a, b, c, {0.25, 0.25, 0}, a, b, c}));
+    const Vec3 up(0, 0, 2);
+    EXPECT_TRUE(exact::touches({{0.2, 0.2, 1}, a, b, c, {0.2, 0.2, 1}, a + up, b + up, c + up}));
+    EXPECT_FALSE(exact::touches({{0.6, 0.6, 1}, a, b, c, {0.6, 0.6, 1}, a + up, b + up, c + up}));
+    // Coplanar: the point slides into the triangle, or past it.
+    EXPECT_TRUE(exact::touches({{-1, 0.25, 0}, a, b, c, {0.1, 0.25, 0}, a, b, c}));
+    EXPECT_FALSE(exact::touches({{-1, 0.25, 0}, a, b, c, {-0.1, 0.25, 0}, a, b, c}));
+}
+
+TEST(ExactOracle, FastPathAgreesWithRationalProcedure) {
+    Generator g(7);
+    std::vector<VertexFaceMotion> qs = nearContactSet(g, 1500, 1, Vec3::Zero());
+    for (const VertexFaceMotion& m : randomSet(g, 1500, 1, Vec3::Zero())) qs.push_back(m);
+    for (const VertexFaceMotion& m : edgeVertexSet(g, 500)) qs.push_back(m);
+    int decided = 0;
+    for (const VertexFaceMotion& m : qs) {
+        exact::IntegerOracle fast(m);
+        const auto answer = fast.decide();
+        if (answer == exact::IntegerOracle::kUndecided) continue;
+        ++decided;
+        exact::Oracle general(m);
+        ASSERT_EQ(answer == exact::IntegerOracle::kYes, general.touches())
+            << "p0 " << m.p0.transpose() << " p1 " << m.p1.transpose();
+    }
+    EXPECT_GT(decided, 2000);
+}
+
 TEST(VertexFaceCcd, NoFalseNegativesAgainstExactArithmetic) {
     Generator g(20261218);
     long fn = 0;

@@ -77,9 +77,13 @@ struct Query {
         return squaredDistanceToTriangle(p, a, b, c) <= reach * reach;
     }
 
-    void fill(Real t, VertexFaceHit* hit) const {
+    // The hit at time of impact t; the barycentric coordinates are those at `contact`,
+    // the best estimate of the contact time (t is never later, by up to the resolution),
+    // so that a contact on an edge or a vertex is seen there (fig. 6.3).
+    void fill(Real t, Real contact, VertexFaceHit* hit) const {
         if (!hit) return;
-        const Vec3 p = m.p0 + t * vp, a = m.a0 + t * va, b = m.b0 + t * vb, c = m.c0 + t * vc;
+        const Real s = contact;
+        const Vec3 p = m.p0 + s * vp, a = m.a0 + s * va, b = m.b0 + s * vb, c = m.c0 + s * vc;
         const TrianglePoint q = closestPointOnTriangle(p, a, b, c);
         *hit = {t, q.u, q.v, q.w};
     }
@@ -90,7 +94,8 @@ struct Query {
 // on the cubic finds it and two certified sign evaluations bracket it in a small
 // interval [*lo, *hi] of times. False when the bracket cannot be certified (the cubic is
 // too flat there); the caller then splits the interval instead.
-bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo, Real* hi) {
+bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo, Real* hi,
+                       Real* root) {
     int signs[4];
     for (int k = 0; k < 4; ++k) {
         signs[k] = certainSign(iv.b[k], q.coeff_bound);
@@ -108,6 +113,7 @@ bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo,
     Real s = iv.b[0] / (iv.b[0] - iv.b[3]);  // the chord's root
     for (int it = 0; it < 12; ++it) {
         const Real fs = f.value(s);
+        if (fs == 0) break;  // on the root (as far as rounding tells)
         if ((fs > 0) == (signs[0] > 0))
             sl = s;
         else
@@ -125,7 +131,7 @@ bool bracketSingleRoot(const Interval& iv, const Query& q, Real width, Real* lo,
     const Real fr = tr == iv.r ? iv.b[3] : bernsteinValue(iv.b, (tr - iv.l) / len);
     if (certainSign(fl, q.eval_bound) != signs[0] || certainSign(fr, q.eval_bound) != signs[3])
         return false;
-    *lo = tl, *hi = tr;
+    *lo = tl, *hi = tr, *root = t;
     return true;
 }
 
@@ -198,19 +204,19 @@ bool vertexFaceCcd(const VertexFaceMotion& m, const CcdSettings& settings, Verte
     while (top > 0) {
         const Interval iv = stack[--top];
         if (noRootIn(iv.b, coeff_bound)) continue;
-        if (!q.mayTouch(iv.l, iv.r)) continue;
-        if (iv.r - iv.l <= width || ++examined > settings.max_intervals || top + 2 > kStack) {
-            q.fill(iv.l, hit);
-            return true;
-        }
-        Real lo, hi;
-        if (bracketSingleRoot(iv, q, width, &lo, &hi)) {
+        Real lo, hi, estimate;
+        if (iv.r - iv.l > width && bracketSingleRoot(iv, q, width, &lo, &hi, &estimate)) {
             // The one root of this interval lies in [lo, hi]; the rest holds none.
             if (q.mayTouch(lo, hi)) {
-                q.fill(lo, hit);
+                q.fill(lo, estimate, hit);
                 return true;
             }
             continue;
+        }
+        if (!q.mayTouch(iv.l, iv.r)) continue;
+        if (iv.r - iv.l <= width || ++examined > settings.max_intervals || top + 2 > kStack) {
+            q.fill(iv.l, 0.5 * (iv.l + iv.r), hit);
+            return true;
         }
         Interval left{iv.l, 0.5 * (iv.l + iv.r), {}}, right{left.r, iv.r, {}};
         deCasteljau(iv.b, 0.5, left.b, right.b);
