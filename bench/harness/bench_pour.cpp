@@ -18,7 +18,7 @@ std::string pourText(long n, Real dt) {
     const Real s = side / std::round(std::cbrt(Real(n)));  // a column as tall as wide
     const long per_layer = long(std::floor(side / s + 1e-9)) * long(std::floor(side / s + 1e-9));
     const long layers = std::max<long>(1, long(std::round(Real(n) / Real(per_layer))));
-    const Real y0 = 1 + 0.5 * s, y1 = y0 + layers * s;
+    const Real y0 = 1 + 0.1 * s, y1 = y0 + layers * s;
     std::ostringstream o;
     o.precision(17);
     o << "scene \"pour_bench\" {\n  duration 10 fps " << 1 / dt << " gravity 0 -9.81 0\n"
@@ -62,7 +62,7 @@ nlohmann::json benchPour(const BenchPourOptions& options) {
     std::vector<long> sizes = options.sizes;
     if (sizes.empty())
         sizes = options.quick ? std::vector<long>{2000} : std::vector<long>{10000, 100000};
-    const int warmup = options.quick ? 1 : options.warmup;
+    const int warmup = options.quick ? 6 : options.warmup;
     const int steps = options.quick ? 2 : options.steps;
     nlohmann::json out = nlohmann::json::array();
     for (long n : sizes) {

@@ -23,7 +23,7 @@ namespace tomato::bench {
 struct BenchPourOptions {
     bool quick = false;         // 2e3 particles, 2 steps: for tests
     std::vector<long> sizes;    // particles; empty: 1e4 and 1e5
-    int warmup = 3, steps = 5;  // coupling steps
+    int warmup = 8, steps = 5;  // coupling steps
     ProgressHook progress;
 };
 

@@ -120,6 +120,15 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
     contact->add_option("--queries", c.contact.queries, "CCD queries per set")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
+    contact
+        ->add_option("--pour-sizes", c.pour.sizes,
+                     "pour scene particle counts (default 10000 100000)")
+        ->delimiter(',')
+        ->check(CLI::PositiveNumber);
+    contact->add_option("--pour-steps", c.pour.steps, "timed coupling steps per pour run")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    contact->add_flag("!--no-pour", c.pour_enabled, "only the CCD rows, not the pour scene");
 
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
@@ -155,6 +164,11 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
         } else if (c.what == "contact") {
             c.contact.progress = hook;
             report = bench::benchContact(c.contact);
+            if (c.pour_enabled) {
+                c.pour.progress = hook;
+                c.pour.quick = c.contact.quick;
+                report["pour"] = bench::benchPour(c.pour);
+            }
         } else if (c.what == "render") {
             c.render.progress = hook;
             report = bench::benchRender(c.render);

@@ -7,6 +7,7 @@
 #include "harness/bench_cloth.h"
 #include "harness/bench_contact.h"
 #include "harness/bench_hash.h"
+#include "harness/bench_pour.h"
 #include "harness/bench_render.h"
 #include "harness/bench_sph.h"
 
@@ -23,6 +24,8 @@ struct BenchCommand {
     bench::BenchClothOptions cloth;
     bench::BenchRenderOptions render;
     bench::BenchContactOptions contact;
+    bench::BenchPourOptions pour;  // the "pour" rows of `bench contact`
+    bool pour_enabled = true;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.
