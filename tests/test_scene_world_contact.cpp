@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "scene/scene_parser.h"
 #include "scene/world.h"
@@ -161,6 +162,43 @@ TEST(WorldContact, OneAndTwoThreadsGiveTheSameResult) {
 #else
     GTEST_SKIP() << "built without OpenMP";
 #endif
+}
+
+TEST(WorldContact, WaterRestingInAPinnedSheetIsCarriedByIt) {
+    // A small pool settles in a sheet pinned at its corners; then, over half a second at
+    // rest, the force the contacts pass to the sheet is the water's weight.
+    World w(parseSceneString(
+        "scene \"pool\" {\n  duration 3 fps 20 gravity 0 -9.81 0\n"
+        "  cloth \"sheet\" { grid 12 12 size 0.3 0.3 center 0 0.5 0 mass 0.1 stretch 400 "
+        "shear 40 bend 2 damping projected 0.05 pin corners integrator symplectic_euler dt "
+        "0.0005 }\n"
+        "  fluid \"w\" { block min -0.04 0.51 -0.04 max 0.04 0.55 0.04 spacing 0.01\n"
+        "    solver dfsph rest_density 1000 viscosity 0.2 radius 0.02 dt 0.002 }\n}\n"));
+    const fluid::Fluid& f = *w.fluids()[0].fluid;
+    for (int k = 0; k < 30; ++k) EXPECT_EQ(*w.advanceFrame().leaks, 0);  // 1.5 s to settle
+    Real seconds = 0;
+    ContactStage& stage = const_cast<ContactStage&>(*w.contactStage());
+    stage.takeClothImpulse(seconds);
+    Vec3 com0 = Vec3::Zero();
+    for (const Vec3& x : f.positions()) com0 += x / Real(f.particleCount());
+    for (int k = 0; k < 10; ++k) EXPECT_EQ(*w.advanceFrame().leaks, 0);
+    const Vec3 impulse = stage.takeClothImpulse(seconds);
+    EXPECT_NEAR(seconds, 0.5, 1e-9);
+    // All the water is in the sheet (none spilled) and at rest on average: its centre of
+    // mass stays put over the window (the landed layer hops within the membrane's
+    // thickness, docs/contact.md, so single particles do not rest).
+    Real lowest = 1e9;
+    for (const Vec3& x : w.cloths()[0].cloth().positions()) lowest = std::min(lowest, x.y());
+    Vec3 com1 = Vec3::Zero();
+    for (const Vec3& x : f.positions()) {
+        ASSERT_GT(x.y(), lowest);
+        com1 += x / Real(f.particleCount());
+    }
+    EXPECT_LT((com1 - com0).norm(), 0.005);
+    const Real weight = f.mass() * 9.81;
+    std::printf("carried %.4f N, weight %.4f N, centre of mass moved %.2g m\n",
+                -impulse.y() / seconds, weight, (com1 - com0).norm());
+    EXPECT_NEAR(-impulse.y() / seconds, weight, 0.05 * weight);
 }
 
 TEST(WorldContact, StagesOnlyWhereSomethingCollides) {

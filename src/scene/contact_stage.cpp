@@ -101,6 +101,9 @@ void ContactStage::run(std::vector<ClothObject>& cloths, const std::vector<fluid
         frame_contacts_ += hits, total_contacts_ += hits;
         frame_leaks_ += leaks, total_leaks_ += leaks;
     }
+    for (const Vec3Array& imp : impulses_)
+        for (const Vec3& i : imp) impulse_sum_ += i;
+    impulse_seconds_ += h;
 }
 
 }  // namespace tomato

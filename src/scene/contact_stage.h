@@ -43,6 +43,13 @@ class ContactStage {
         contacts = frame_contacts_, leaks = frame_leaks_;
         frame_contacts_ = frame_leaks_ = 0;
     }
+    // The impulse passed to all cloths since the last call (N s), and the time it spans.
+    Vec3 takeClothImpulse(Real& seconds) {
+        const Vec3 i = impulse_sum_;
+        seconds = impulse_seconds_;
+        impulse_sum_ = Vec3::Zero(), impulse_seconds_ = 0;
+        return i;
+    }
     long long totalContacts() const { return total_contacts_; }
     long long totalLeaks() const { return total_leaks_; }
     // The last step's cloth impulses (N s per vertex), before applyImpulses uses them.
@@ -60,6 +67,8 @@ class ContactStage {
     std::vector<spatial::CandidatePair> pairs_;
     contact::ContactSolver solver_;
     contact::LeakCheck leaks_;
+    Vec3 impulse_sum_ = Vec3::Zero();
+    Real impulse_seconds_ = 0;
     long long frame_contacts_ = 0, frame_leaks_ = 0, total_contacts_ = 0, total_leaks_ = 0;
 };
 
