@@ -1,0 +1,72 @@
+// `tomato run` end to end on a scene with contact: report.json lists the broad_phase and
+// contact stages and every frame's contacts and leaks (zero); a cloth-only scene has
+// neither the stages nor the keys (docs/contact.md, docs/user-guide.md).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int tomato(const std::string& args) {
+    const std::string cmd = std::string(TOMATO_BINARY) + " " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return -1;
+    std::array<char, 4096> buf;
+    while (fread(buf.data(), 1, buf.size(), p) > 0) {
+    }
+    const int raw = pclose(p);
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+nlohmann::json runReport(const std::string& scene, const std::string& name, int frames) {
+    const fs::path dir = fs::temp_directory_path() / ("tomato_contact_" + name);
+    fs::remove_all(dir);
+    EXPECT_EQ(tomato("run " + scene + " --out " + dir.string() + " --frames " +
+                     std::to_string(frames) + " --quiet"),
+              0);
+    std::ifstream in(dir / "report.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    fs::remove_all(dir);
+    return j;
+}
+
+bool hasStage(const nlohmann::json& j, const std::string& name) {
+    for (const auto& s : j["stages"])
+        if (s["name"] == name) return true;
+    return false;
+}
+
+}  // namespace
+
+TEST(RunContact, PourReportsContactsAndNoLeaks) {
+    const nlohmann::json j =
+        runReport(std::string(TOMATO_SOURCE_DIR) + "/tests/data/scenes/pour_short.tomato", "pour", 5);
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_TRUE(hasStage(j, "broad_phase"));
+    EXPECT_TRUE(hasStage(j, "contact"));
+    long long contacts = 0;
+    for (const auto& f : j["frames"]) {
+        ASSERT_TRUE(f.contains("contacts")) << f;
+        ASSERT_TRUE(f.contains("leaks")) << f;
+        EXPECT_EQ(f["leaks"], 0);
+        contacts += f["contacts"].get<long long>();
+    }
+    EXPECT_GT(contacts, 0);
+}
+
+TEST(RunContact, ClothOnlySceneHasNoContactStage) {
+    const nlohmann::json j =
+        runReport(std::string(TOMATO_SOURCE_DIR) + "/scenes/handkerchief.tomato", "cloth", 2);
+    EXPECT_FALSE(hasStage(j, "broad_phase"));
+    EXPECT_FALSE(hasStage(j, "contact"));
+    for (const auto& f : j["frames"]) {
+        EXPECT_FALSE(f.contains("contacts"));
+        EXPECT_FALSE(f.contains("leaks"));
+    }
+}
