@@ -12,9 +12,9 @@ TEST(BenchPour, QuickRowHasEveryStageContactsAndNoLeaks) {
     const nlohmann::json j = tomato::bench::benchPour(o);
     ASSERT_EQ(j.size(), 1u);
     const auto& r = j[0];
-    for (const char* k : {"particles", "cloth_vertices", "dt", "steps", "us_per_step",
-                          "contacts_per_step", "us_per_contact", "contact_over_fluid",
-                          "leaks_dt", "leaks_4dt"})
+    for (const char* k :
+         {"particles", "cloth_vertices", "dt", "steps", "us_per_step", "contacts_per_step",
+          "us_per_contact", "contact_over_fluid", "leaks_dt", "leaks_4dt"})
         EXPECT_TRUE(r.contains(k)) << k;
     for (const char* s : {"cloth", "neighbours", "fluid", "broad_phase", "contact"})
         EXPECT_GT(r["us_per_step"][s].get<double>(), 0.0) << s;

@@ -45,8 +45,8 @@ bool hasStage(const nlohmann::json& j, const std::string& name) {
 }  // namespace
 
 TEST(RunContact, PourReportsContactsAndNoLeaks) {
-    const nlohmann::json j =
-        runReport(std::string(TOMATO_SOURCE_DIR) + "/tests/data/scenes/pour_short.tomato", "pour", 5);
+    const nlohmann::json j = runReport(
+        std::string(TOMATO_SOURCE_DIR) + "/tests/data/scenes/pour_short.tomato", "pour", 5);
     EXPECT_EQ(j["status"], "ok");
     EXPECT_TRUE(hasStage(j, "broad_phase"));
     EXPECT_TRUE(hasStage(j, "contact"));
