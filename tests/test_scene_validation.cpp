@@ -1,7 +1,7 @@
 // Scene validation (scene/scene_validation.h) of fluids and of statements this build
 // cannot honour: the fluid module's own checks (fluid::validateFluid) put at the
-// keyword that set the value, the solvers the language offers, obstacle maps, height
-// maps and friction rejected at their keyword, and the surface output accepted.
+// keyword that set the value, the solvers the language offers, obstacle maps and height
+// maps rejected at their keyword, and the surface output and friction accepted.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -165,8 +165,6 @@ TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
     const std::vector<Case> cases = {
         {obstacle + "maps \"" + kMap + "\" } }", 34, "friction maps"},
         {obstacle + "height_map \"" + kMap + "\" } }", 34, "height maps"},
-        {obstacle + "friction 0.3 } }", 34, "obstacle friction"},
-        {obstacle + "friction 0 0 } }", 34, "obstacle friction"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.text);
@@ -227,11 +225,12 @@ TEST(SceneValidationFiles, AMissingTextureNamesTheObjectAndTheKeyword) {
 }
 
 TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
-    const std::string line = "  obstacle \"o\" { plane friction 0.3 height_map \"" + kMap + "\" }";
+    const std::string line =
+        "  obstacle \"o\" { plane friction 0.3 maps \"" + kMap + "\" height_map \"" + kMap + "\" }";
     const auto ds = errorsOf("scene \"u\" {\n" + line + "\n}\n");
     ASSERT_EQ(ds.size(), 2u) << dump(ds);
-    EXPECT_EQ(ds[0].where.str(), "v.tomato:2:" + std::to_string(line.find("height_map") + 1));
-    EXPECT_EQ(ds[1].where.str(), "v.tomato:2:" + std::to_string(line.find("friction") + 1));
+    EXPECT_EQ(ds[0].where.str(), "v.tomato:2:" + std::to_string(line.find("maps") + 1));
+    EXPECT_EQ(ds[1].where.str(), "v.tomato:2:" + std::to_string(line.find("height_map") + 1));
 }
 
 TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
@@ -239,11 +238,12 @@ TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
     s.name = "built";
     ObstacleDesc o;
     o.name = "floor";
-    o.static_friction = 0.2;
+    o.static_friction = 0.2;  // read by the contact response: available
+    o.friction_map = kMap;    // read by nothing yet
     s.obstacles.push_back(o);
     const auto ds = validateScene(s);
     ASSERT_EQ(ds.size(), 1u) << dump(ds);
-    EXPECT_THAT(ds[0].message, HasSubstr("obstacle friction is not available"));
+    EXPECT_THAT(ds[0].message, HasSubstr("friction maps"));
     EXPECT_TRUE(validateScene(s, Unavailable::Accept).empty());
     // The defaults use nothing unavailable.
     SceneDesc plain;

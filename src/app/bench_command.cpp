@@ -137,6 +137,15 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
     surface->add_option("--repeats", c.surface.repeats, "timed runs per case; the best is kept")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+    contact
+        ->add_option("--pour-sizes", c.pour.sizes,
+                     "pour scene particle counts (default 10000 100000)")
+        ->delimiter(',')
+        ->check(CLI::PositiveNumber);
+    contact->add_option("--pour-steps", c.pour.steps, "timed coupling steps per pour run")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    contact->add_flag("!--no-pour", c.pour_enabled, "only the CCD rows, not the pour scene");
 
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
@@ -172,6 +181,11 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
         } else if (c.what == "contact") {
             c.contact.progress = hook;
             report = bench::benchContact(c.contact);
+            if (c.pour_enabled) {
+                c.pour.progress = hook;
+                c.pour.quick = c.contact.quick;
+                report["pour"] = bench::benchPour(c.pour);
+            }
         } else if (c.what == "surface") {
             c.surface.progress = hook;
             report = bench::benchSurface(c.surface);

@@ -62,6 +62,9 @@ nlohmann::json toJson(const RunReport& r) {
                 {"volume_uncorrected", number(f.surface->volume_uncorrected)},
                 {"samples_evaluated", f.surface->samples_evaluated},
                 {"samples_corrected", f.surface->samples_corrected}};
+        // Only when the scene has a contact stage (a fluid and something to collide with).
+        if (f.contacts) j["frames"].back()["contacts"] = *f.contacts;
+        if (f.leaks) j["frames"].back()["leaks"] = *f.leaks;
     }
     j["events"] = r.events;
     return j;
