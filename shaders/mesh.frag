@@ -13,6 +13,7 @@ uniform vec3 u_light_position[8];
 uniform vec3 u_light_color[8];  // colour times intensity
 uniform float u_ambient;
 uniform float u_shininess;
+uniform float u_alpha;  // 1 but for the see-through fluid surface
 out vec4 frag_color;
 void main() {
     vec3 n = normalize(v_normal);
@@ -27,5 +28,5 @@ void main() {
         float s = d > 0.0 ? pow(max(dot(n, h), 0.0), u_shininess) : 0.0;
         c += u_light_color[i] * (d * base + 0.15 * s);
     }
-    frag_color = vec4(min(c, vec3(1.0)), 1.0);
+    frag_color = vec4(min(c, vec3(1.0)), u_alpha);
 }

@@ -36,9 +36,10 @@ const char* kScene = R"(scene "resume" {
   }
   fluid "water" {
     block min -0.1 0.02 -0.05 max 0.05 0.15 0.05 spacing 0.02
+    block min 0.2 0.86 -0.04 max 0.3 0.92 0.04 spacing 0.02
     solver dfsph rest_density 1000 viscosity 0.01 radius 0.04 cfl 0.3 dt 0.005 reorder_interval 4
   }
-  obstacle "tank" { box min -0.3 0 -0.15 max 0.3 0.5 0.15 inside }
+  obstacle "tank" { box min -0.3 0 -0.15 max 0.4 1.2 0.15 inside }
   output { obj ply }
 }
 )";
@@ -77,6 +78,12 @@ class Checkpoint : public TempDirTest {
         const Result r = runTomato("run " + scene_ + " --out " + (dir_ / "ref").string() +
                                    " --threads 2 --quiet");
         EXPECT_EQ(r.status, 0) << r.output;
+        // The upper block lands on the implicit cloth: the contact stage's impulses, carried
+        // from one coupling step to the next, are part of what a checkpoint must keep.
+        const auto j = nlohmann::json::parse(readFile(dir_ / "ref" / "report.json"));
+        long long contacts = 0;
+        for (const auto& f : j["frames"]) contacts += f.value("contacts", 0LL);
+        EXPECT_GT(contacts, 0);
     }
     void expectSameAsReference(const fs::path& dir) {
         const auto ref = frameFiles(dir_ / "ref");

@@ -258,6 +258,29 @@ TEST(RibWriter, EveryRibOfEverySampleScenePassesTheChecker) {
     }
 }
 
+// With output { surface } the liquid is written as its surface mesh, with normals, in
+// place of the particles, and the file passes the checker.
+TEST(RibWriter, TheFluidSurfaceIsWrittenInPlaceOfTheParticles) {
+    World w(
+        parseSceneString("scene \"s\" {\n"
+                         "  fluid \"water\" { block min -0.05 0.1 -0.05 max 0.05 0.2 0.05 "
+                         "spacing 0.02 solver sph radius 0.04 dt 0.002 }\n"
+                         "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n"
+                         "  output { surface resolution 0.01 }\n}\n",
+                         "surface.tomato"));
+    w.advanceFrame();
+    ASSERT_NE(w.surfaceMesh(), nullptr);
+    ASSERT_FALSE(w.surfaceMesh()->triangles.empty());
+    const std::string text = rib(w, 1, settingsFor(w, 320, 240, "x.png"));
+    const rib::Report r = rib::check(text);
+    EXPECT_TRUE(r.ok()) << r.str();
+    EXPECT_EQ(r.count("Points"), 0);          // no particles
+    EXPECT_EQ(r.count("PointsPolygons"), 2);  // the plane and the surface
+    EXPECT_NE(text.find("# fluid \"surface\""), std::string::npos);
+    const std::size_t at = text.find("# fluid \"surface\"");
+    EXPECT_NE(text.find("\"N\"", at), std::string::npos);
+}
+
 TEST(RibWriter, WithoutACameraTheViewFramesTheScene) {
     for (const fs::path& scene : sampleScenes()) {
         SCOPED_TRACE(scene.filename().string());

@@ -394,3 +394,29 @@ TEST(RenderFrames, AnImportedMeshIsTexturedByItsOwnUvs) {
     EXPECT_EQ(look("obstacle", without_uvs, "mesh_planar_obstacle"), flipped);
     EXPECT_EQ(look("cloth", without_uvs, "mesh_planar_cloth"), flipped);
 }
+
+// The fluid surface is see-through: a cloth under the liquid shows through it. Drawn
+// opaque, the pixels over the cloth would be the same with and without the cloth.
+TEST(RenderFrames, TheFluidSurfaceIsSeeThrough) {
+    const std::string liquid =
+        "  fluid \"w\" { block min -0.1 1.06 -0.1 max 0.1 1.14 0.1 spacing 0.02 solver sph "
+        "radius 0.04 dt 0.002 }\n  output { surface resolution 0.01 }\n";
+    const std::string camera = "  camera { eye 0 2.5 0.001 target 0 1 0 }\n";
+    World with_cloth(parseSceneString("scene \"s\" {\n  gravity 0 0 0\n" + camera +
+                                      "  cloth \"c\" { grid 8 8 size 0.8 0.8 center 0 1 0 }\n" +
+                                      liquid + "}\n"));
+    World alone(parseSceneString("scene \"s\" {\n  gravity 0 0 0\n" + camera + liquid + "}\n"));
+    with_cloth.advanceFrame(), alone.advanceFrame();
+    ASSERT_NE(alone.surfaceMesh(), nullptr);
+    ASSERT_FALSE(alone.surfaceMesh()->triangles.empty());
+    Renderer r;
+    const Image a = r.render(with_cloth, small()), b = r.render(alone, small());
+    keep(a, "surface_over_cloth"), keep(b, "surface_alone");
+    const std::uint8_t* bg = b.pixel(0, 0);
+    EXPECT_FALSE(isBackground(b, kW / 2, kH / 2, bg)) << "no surface at the centre";
+    const std::uint8_t *pa = a.pixel(kW / 2, kH / 2), *pb = b.pixel(kW / 2, kH / 2);
+    EXPECT_GT(std::abs(int(pa[0]) - int(pb[0])) + std::abs(int(pa[1]) - int(pb[1])) +
+                  std::abs(int(pa[2]) - int(pb[2])),
+              30)
+        << "the cloth does not show through the surface";
+}

@@ -349,6 +349,16 @@ void writeObjects(std::ostream& out, const World& world, const Vec3& eye, const 
         writeCloth(out, world.cloths()[i], i, receiver);
     for (std::size_t i = 0; i < world.obstacles().size(); ++i)
         writeObstacle(out, world.obstacles()[i], i, eye, bounds, receiver);
+    // With output { surface } the liquid is its extracted surface (thesis ch. 7), as in the
+    // OpenGL frames: one mesh for every fluid, with the field's normals, and no particles.
+    if (const surface::SurfaceMesh* sm = world.surfaceMesh()) {
+        if (sm->triangles.empty()) return;
+        requireFinite(sm->positions, "the fluid surface");
+        beginObject(out, "fluid", "surface", fluidMaterial(0), photon_pass ? "water" : nullptr);
+        pointsPolygons(out, 3, flatten(sm->triangles), sm->positions, sm->normals, {});
+        out << "AttributeEnd\n";
+        return;
+    }
     for (std::size_t i = 0; i < world.fluids().size(); ++i)
         writeFluid(out, world.fluids()[i], i, world.scene(), photon_pass);
 }

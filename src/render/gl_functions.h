@@ -16,6 +16,7 @@
     X(glBindFramebuffer)                \
     X(glBindRenderbuffer)               \
     X(glBindVertexArray)                \
+    X(glBlendFuncSeparate)              \
     X(glBlitFramebuffer)                \
     X(glBufferData)                     \
     X(glBufferSubData)                  \
@@ -27,6 +28,7 @@
     X(glCreateProgram)                  \
     X(glCreateShader)                   \
     X(glDeleteFramebuffers)             \
+    X(glDepthMask)                      \
     X(glDeleteRenderbuffers)            \
     X(glDeleteShader)                   \
     X(glDisable)                        \

@@ -21,6 +21,7 @@ constexpr float kPi = 3.14159265358979f;
 const Eigen::Vector3f kBackground(0.92f, 0.93f, 0.95f);
 const Eigen::Vector3f kClothColor(0.80f, 0.22f, 0.16f);    // a tomato red
 const Eigen::Vector3f kSurfaceColor(0.18f, 0.42f, 0.80f);  // water
+constexpr float kSurfaceAlpha = 0.6f;
 const Eigen::Vector3f kObstacleColor(0.62f, 0.63f, 0.66f);
 const Eigen::Vector3f kPlaneColor(0.74f, 0.75f, 0.77f);
 const Eigen::Vector3f kPinColor(0.10f, 0.35f, 0.95f);
@@ -537,15 +538,14 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
                              {q.x(), q.y(), q.z(), kPinColor.x(), kPinColor.y(), kPinColor.z()});
         }
     }
-    // The fluid surface (output { surface }), opaque; its particles are not drawn then.
-    if (const surface::SurfaceMesh* sm = world.surfaceMesh()) {
-        draws.emplace_back();
-        Batch& tris = draws.back();
+    // The fluid surface (output { surface }), drawn last and see-through, so that what
+    // the liquid covers (a cloth under water) still shows; its particles are not drawn.
+    Batch surface_tris;
+    if (const surface::SurfaceMesh* sm = world.surfaceMesh())
         for (const auto& t : sm->triangles)
             for (Index i : t)
-                tris.add(toF(sm->positions[std::size_t(i)]), toF(sm->normals[std::size_t(i)]),
-                         kSurfaceColor);
-    }
+                surface_tris.add(toF(sm->positions[std::size_t(i)]),
+                                 toF(sm->normals[std::size_t(i)]), kSurfaceColor);
     glUseProgram(m.mesh_program);
     glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "u_view_projection"), 1, GL_FALSE,
                        vp.data());
@@ -553,6 +553,7 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
     glUniform3fv(glGetUniformLocation(m.mesh_program, "u_eye"), 1, eye.data());
     glUniform1f(glGetUniformLocation(m.mesh_program, "u_shininess"), 24.0f);
     glUniform1i(glGetUniformLocation(m.mesh_program, "u_texture"), 0);
+    glUniform1f(glGetUniformLocation(m.mesh_program, "u_alpha"), 1.0f);
     m.lights(m.mesh_program, scene, frame_bounds);
     glActiveTexture(GL_TEXTURE0);
     for (const Batch& tris : draws) {
@@ -564,6 +565,23 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
         glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(tris.data.size() / 11));
     }
     m.drawSpheres(pins.data, pin_radius, v, scene, frame_bounds, w, h);
+    if (!surface_tris.data.empty()) {
+        // Alpha blending without depth writes: unsorted, so the surface's own layers blend
+        // in draw order, which a single sheet of liquid barely shows. The frame's alpha
+        // stays 1 (the PNG is opaque).
+        glUseProgram(m.mesh_program);
+        glUniform1i(glGetUniformLocation(m.mesh_program, "u_textured"), 0);
+        glUniform1f(glGetUniformLocation(m.mesh_program, "u_alpha"), kSurfaceAlpha);
+        glEnable(GL_BLEND);
+        glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        glDepthMask(GL_FALSE);
+        m.upload(surface_tris.data);
+        m.attributes({3, 3, 3, 2});
+        glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(surface_tris.data.size() / 11));
+        glDepthMask(GL_TRUE);
+        glDisable(GL_BLEND);
+        glUniform1f(glGetUniformLocation(m.mesh_program, "u_alpha"), 1.0f);
+    }
 
     // ---- fluids: one impostor per particle
     float lo = 0, hi = 0;

@@ -50,6 +50,22 @@ void ContactStage::applyImpulses(std::vector<ClothObject>& cloths, Real h) {
     }
 }
 
+void ContactStage::saveCheckpoint(BinaryWriter& out) const {
+    out.u64(impulses_.size());
+    for (const Vec3Array& imp : impulses_) out.vec3s(imp);
+    out.vec3(impulse_sum_), out.real(impulse_seconds_);
+    out.i64(frame_contacts_), out.i64(frame_leaks_), out.i64(total_contacts_),
+        out.i64(total_leaks_);
+}
+
+void ContactStage::loadCheckpoint(BinaryReader& in) {
+    if (in.u64() != impulses_.size()) throw corruptData("the contact stage's cloths differ");
+    for (Vec3Array& imp : impulses_) imp = in.vec3s();
+    impulse_sum_ = in.vec3(), impulse_seconds_ = in.real();
+    frame_contacts_ = in.i64(), frame_leaks_ = in.i64();
+    total_contacts_ = in.i64(), total_leaks_ = in.i64();
+}
+
 void ContactStage::restoreForces(std::vector<ClothObject>& cloths) {
     for (std::size_t k = 0; k < cloths.size(); ++k) {
         if (!applied_[k]) continue;

@@ -15,6 +15,7 @@
 
 #include "contact/contact_solver.h"
 #include "contact/leak_check.h"
+#include "core/binary_stream.h"
 #include "core/timer.h"
 #include "fluid/fluid.h"
 #include "scene/cloth_object.h"
@@ -54,6 +55,12 @@ class ContactStage {
     long long totalLeaks() const { return total_leaks_; }
     // The last step's cloth impulses (N s per vertex), before applyImpulses uses them.
     const std::vector<Vec3Array>& clothImpulses() const { return impulses_; }
+
+    // The state carried from one coupling step to the next (the impulses the cloths
+    // receive in the next step, the weight-test sums and the totals), so that a resumed
+    // run continues bit for bit (scene/checkpoint.h).
+    void saveCheckpoint(BinaryWriter& out) const;
+    void loadCheckpoint(BinaryReader& in);
 
   private:
     spatial::HierarchicalHash& hash_;

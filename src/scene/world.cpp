@@ -258,6 +258,8 @@ void World::saveCheckpoint(BinaryWriter& out) const {
     out.u64(fluids_.size());
     for (const FluidObject& f : fluids_)
         out.string(f.name), out.i64(f.steps), f.fluid->saveCheckpoint(out);
+    out.boolean(contact_ != nullptr);
+    if (contact_) contact_->saveCheckpoint(out);
 }
 
 void World::loadCheckpoint(BinaryReader& in) {
@@ -278,6 +280,8 @@ void World::loadCheckpoint(BinaryReader& in) {
         f.steps = in.i64();
         f.fluid->loadCheckpoint(in);
     }
+    if (in.boolean() != (contact_ != nullptr)) throw corruptData("the contact stage differs");
+    if (contact_) contact_->loadCheckpoint(in);
     frame_ = int(frame), coupling_steps_ = coupling;
     events_ = std::move(ev);
 }
