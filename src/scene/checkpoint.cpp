@@ -30,6 +30,12 @@ void writeFrame(BinaryWriter& w, const FrameRecord& f) {
         w.string(c.name), w.i64(c.particles), w.i64(c.steps), w.real(c.dt_min), w.real(c.dt_max);
         w.real(c.max_density_error), w.real(c.mean_density_error);
     }
+    w.boolean(f.contacts.has_value());
+    w.i64(f.contacts.value_or(0)), w.i64(f.leaks.value_or(0));
+    w.boolean(f.surface.has_value());
+    const SurfaceFrameRecord s = f.surface.value_or(SurfaceFrameRecord{});
+    w.i64(s.triangles), w.real(s.volume), w.real(s.volume_uncorrected);
+    w.i64(s.samples_evaluated), w.i64(s.samples_corrected);
 }
 
 // A count read back before the items it counts: each item takes at least `least` bytes.
@@ -56,6 +62,14 @@ FrameRecord readFrame(BinaryReader& r, std::size_t size) {
         c.dt_min = r.real(), c.dt_max = r.real();
         c.max_density_error = r.real(), c.mean_density_error = r.real();
     }
+    const bool contact = r.boolean();
+    const long long contacts = r.i64(), leaks = r.i64();
+    if (contact) f.contacts = contacts, f.leaks = leaks;
+    const bool surface = r.boolean();
+    SurfaceFrameRecord s;
+    s.triangles = int(r.i64()), s.volume = r.real(), s.volume_uncorrected = r.real();
+    s.samples_evaluated = r.i64(), s.samples_corrected = r.i64();
+    if (surface) f.surface = s;
     return f;
 }
 
