@@ -315,7 +315,7 @@ int runScene(const RunOptions& opt, std::ostream& out, std::ostream& err) {
                 io::writeFileAtomically(
                     (dir / "checkpoint.bin").string(),
                     [&](std::ostream& o) { o.write(bytes.data(), std::streamsize(bytes.size())); },
-                    true);
+                    true, true);
             }
             if (opt.progress && !opt.quiet) {
                 err << "\r" << scene.name << ": frame " << f << "/" << frames

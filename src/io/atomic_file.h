@@ -10,7 +10,10 @@ namespace tomato::io {
 
 // Calls fill(stream); on success renames the temporary onto `path`. On any exception
 // the temporary is removed and the exception propagates; `path` is untouched.
+// durable: the temporary is flushed to the disk (fsync) before the rename and the folder
+// after it, so that a power cut leaves the old file or the new one, never an empty one
+// (checkpoints; frame files skip it, since an fsync per frame costs milliseconds).
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& fill,
-                         bool binary = false);
+                         bool binary = false, bool durable = false);
 
 }  // namespace tomato::io
