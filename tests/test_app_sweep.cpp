@@ -175,7 +175,11 @@ TEST_F(Sweep, CommandWritesVariantsManifestAndRunsLocally) {
     EXPECT_EQ(row["final_energy"].get<double>(),
               report["frames"][1]["kinetic_energy"].get<double>() +
                   report["frames"][1]["potential_energy"].get<double>());
-    EXPECT_TRUE(row["leaks"].is_null());  // no contact stage: no leaks reported
+    // A cloth and a fluid: the runs have a contact stage, and the row sums its leaks.
+    ASSERT_TRUE(report["frames"][0].contains("leaks"));
+    long long leaks = 0;
+    for (const auto& f : report["frames"]) leaks += f["leaks"].get<long long>();
+    EXPECT_EQ(row["leaks"].get<long long>(), leaks);
     const std::string csv = readFile(out / "results.csv");
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
     EXPECT_EQ(csv.substr(0, csv.find('\n')),

@@ -231,10 +231,10 @@ TEST(WorldObstacles, AnalyticShapesAndStaticTriangles) {
     const Obstacle& ball = w.obstacles()[2];
     EXPECT_EQ(ball.triangles.size(), 2u * 48 * 23);
     for (const Vec3& x : ball.vertices) EXPECT_NEAR((x - ball.center).norm(), ball.radius, 1e-12);
-    // The bounded obstacles' triangles are in the World's hash as static triangles.
+    // The sphere's triangles are in the World's hash as static triangles, for the contact
+    // stage; the box is the fluid's analytic wall and stays out.
     ASSERT_NE(w.hash(), nullptr);
-    EXPECT_EQ(w.hash()->triangles().staticCount(),
-              Index(box.triangles.size() + ball.triangles.size()));
+    EXPECT_EQ(w.hash()->triangles().staticCount(), Index(ball.triangles.size()));
 }
 
 }  // namespace
