@@ -10,6 +10,7 @@ add_executable(fuzz_scene_parser
   fuzz_scene_parser.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene_parser.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene_parse_context.cpp
+  ${PROJECT_SOURCE_DIR}/src/scene/scene_confinement.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene_validation.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene_writer.cpp
   ${PROJECT_SOURCE_DIR}/src/scene/scene_keywords.cpp
