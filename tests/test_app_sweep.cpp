@@ -202,6 +202,30 @@ TEST_F(Sweep, CommandWritesVariantsManifestAndRunsLocally) {
         runTomato("sweep " + scene.string() + " --set duration=1 --out " + out.string()).status, 2);
 }
 
+// A cloth alone has no contact stage: its runs report no leaks, and the row's `leaks` is
+// empty (null), not 0, which would claim that leaks were counted.
+TEST_F(Sweep, CollectLeavesLeaksEmptyWithoutAContactStage) {
+    const fs::path scene = dir_ / "sheet.tomato";
+    writeFile(scene,
+              "scene \"sheet\" {\n  duration 0.1  fps 20\n  cloth \"sheet\" {\n"
+              "    grid 4 4 size 0.2 0.2 center 0 1 0  mass 0.05  stretch 200 shear 20 bend 2\n"
+              "    pin 0 3\n    integrator symplectic_euler dt 0.001\n  }\n}\n");
+    const fs::path out = dir_ / "sweep";
+    const Result r =
+        runTomato("sweep " + scene.string() + " --set cloth.sheet.stretch=200,300 --out " +
+                  out.string() + " --jobs 1 --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(runTomato("sweep collect " + out.string()).status, 0);
+    const auto results = nlohmann::json::parse(readFile(out / "results.json"));
+    ASSERT_EQ(results["rows"].size(), 2u);
+    for (const auto& row : results["rows"]) {
+        EXPECT_EQ(row["status"], "ok");
+        EXPECT_TRUE(row["leaks"].is_null()) << row.dump();
+    }
+    const auto report = nlohmann::json::parse(readFile(out / "runs" / "0001" / "report.json"));
+    EXPECT_FALSE(report["frames"][0].contains("leaks"));
+}
+
 TEST_F(Sweep, CollectListsMissingAndFailedRunsWithTheirReason) {
     const fs::path scene = dir_ / "kinds.tomato";
     writeFile(scene, kScene);
