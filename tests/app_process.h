@@ -24,8 +24,9 @@ struct Result {
     std::string output;  // stdout and stderr together
 };
 
-inline Result runTomato(const std::string& args) {
-    const std::string cmd = std::string(TOMATO_BINARY) + " " + args + " 2>&1";
+// env: variable assignments put before the command ("NAME=value ..."), or none.
+inline Result runTomato(const std::string& args, const std::string& env = "") {
+    const std::string cmd = env + " " + std::string(TOMATO_BINARY) + " " + args + " 2>&1";
     Result r;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
