@@ -8,6 +8,7 @@
 #include "app/parallel_jobs.h"
 #include "app/stability_report.h"
 #include "app/study.h"
+#include "app/study_runner.h"
 #include "app/sweep_command.h"
 #include "core/error.h"
 
@@ -59,13 +60,20 @@ int runCommandLine(int argc, char** argv) {
     bool study_json = false;
     auto* study = app.add_subcommand(
         "study", "Error against run time of every cloth integrator (JSON on stdout)");
-    study->add_option("SCENE", study_opt.scene, "scene file")->required();
+    study->add_option("SCENE", study_opt.scene, "scene file");
     study->add_flag("--json", study_json,
                     "print the JSON report (the only format; accepted for scripts)");
     study->add_option("--plot", study_opt.plot, "also draw a log-log PNG of error against seconds");
     study->add_option("--cloth", study_opt.cloth, "which cloth (default: the first)");
     study->add_option("--duration", study_opt.study.duration,
                       "simulated seconds (default: the scene's)");
+    std::vector<int> study_ladder;
+    auto* study_ladder_opt =
+        study
+            ->add_option("--ladder", study_ladder,
+                         "LOW HIGH: the dts of the ladder, anchor * 2^k for k in LOW..HIGH (the "
+                         "anchor: symplectic Euler's predicted limit; default -4 2)")
+            ->expected(2);
     study->add_option("--lambda", study_opt.study.lambda, "filter strength of the filtered runs")
         ->check(CLI::PositiveNumber);
     study_opt.study.jobs = defaultJobs();
@@ -73,6 +81,36 @@ int runCommandLine(int argc, char** argv) {
     study->add_option("--jobs", study_opt.study.jobs,
                       "runs side by side, one thread each (default: all cores); the numbers do not "
                       "depend on it, the timings share the cores");
+    // --runner: the study's runs as the tasks of a sweep folder (app/study_runner.h).
+    SweepOptions study_runner;
+    auto* study_runner_opt =
+        study
+            ->add_option("--runner", study_runner.runner,
+                         "run the study's runs as tasks: local (this process), parallel (GNU "
+                         "parallel) or slurm (a job array and a collect job); needs --out")
+            ->check(CLI::IsMember({"local", "parallel", "slurm"}));
+    study->add_option("--out", study_runner.out_dir,
+                      "--runner: the study folder (variants, runs, results.json)");
+    study->add_flag("--dry-run", study_runner.dry_run,
+                    "--runner: write the folder and job files, run or submit nothing");
+    study->add_option("--threads", study_runner.threads,
+                      "--runner: OpenMP threads per run (slurm: --cpus-per-task; default 1)");
+    study->add_option("--time", study_runner.time, "slurm: time limit per task (default 01:00:00)");
+    study->add_option("--mem", study_runner.mem, "slurm: memory per task (default 2G)");
+    study->add_option("--partition", study_runner.partition,
+                      "slurm: the partition (default: the cluster's)");
+    study->add_option("--tomato", study_runner.tomato,
+                      "--runner: the tomato binary the tasks run (default: this one)");
+    study->add_option("--sbatch", study_runner.sbatch,
+                      "slurm: the submit command (default sbatch)");
+    StudyCollectOptions study_collect_opt;
+    auto* study_collect = study->add_subcommand(
+        "collect",
+        "Analyse a study folder's runs (running further reference candidates it needs); JSON on "
+        "stdout and in DIR/results.json");
+    study_collect->add_option("DIR", study_collect_opt.dir, "the study folder")->required();
+    study_collect->add_option("--plot", study_collect_opt.plot,
+                              "also draw a log-log PNG of error against seconds");
 
     StabilityOptions stab_opt;
     bool stab_json = false;
@@ -180,7 +218,31 @@ int runCommandLine(int argc, char** argv) {
         stab_opt.progress = isatty(STDERR_FILENO) != 0;
         return stabilityCommand(stab_opt, std::cout, std::cerr);
     }
+    if (*study_collect) return studyCollect(study_collect_opt, std::cout, std::cerr);
     if (*study) {
+        if (*study_ladder_opt) {
+            if (study_ladder[0] > study_ladder[1]) {
+                std::cerr << "error: --ladder LOW HIGH needs LOW <= HIGH, got " << study_ladder[0]
+                          << " " << study_ladder[1] << '\n';
+                return kBadInput;
+            }
+            study_opt.study.ladder_low = study_ladder[0];
+            study_opt.study.ladder_high = study_ladder[1];
+        }
+        if (study_opt.scene.empty()) {
+            std::cerr << "error: tomato study SCENE [--runner R --out DIR] (or: tomato study "
+                         "collect DIR)\n";
+            return kBadInput;
+        }
+        if (*study_runner_opt) {
+            study_runner.jobs = study_opt.study.jobs;
+            return studyWithRunner(study_opt, study_runner, std::cout, std::cerr);
+        }
+        if (!study_runner.out_dir.empty() || study_runner.dry_run) {
+            std::cerr << "error: --out and --dry-run are for a study with --runner "
+                         "local|parallel|slurm\n";
+            return kBadInput;
+        }
         study_opt.progress = isatty(STDERR_FILENO) != 0;
         return studyScene(study_opt, std::cout, std::cerr);
     }

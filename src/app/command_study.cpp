@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "app/child_process.h"
 #include "app/commands.h"
 #include "app/parallel_jobs.h"
 #include "app/progress.h"
@@ -135,7 +136,11 @@ int expectedOrder(cloth::IntegratorKind kind) {
     }
 }
 
-namespace {}  // namespace
+long long studySteps(Real duration, Real dt) {
+    return std::max<long long>(1, std::llround(duration / dt));
+}
+
+Real studyStep(Real duration, Real dt) { return duration / Real(studySteps(duration, dt)); }
 
 StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::ClothMesh& mesh,
                        const cloth::IntegratorSettings& settings, Real duration) {
@@ -144,7 +149,7 @@ StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const clot
     cloth::Cloth c = buildCloth(d, mesh);
     StudyRun run;
     run.settings = settings;
-    const long long n = std::max<long long>(1, std::llround(duration / settings.dt));
+    const long long n = studySteps(duration, settings.dt);
     const Real h = duration / Real(n);
     run.dt = h;
     Stopwatch wall;
@@ -159,11 +164,9 @@ StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const clot
     return run;
 }
 
-StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt,
-                       Progress* progress) {
-    StudyResult result;
-    result.cloth = desc.name;
-    result.duration = opt.duration > 0 ? opt.duration : scene.duration;
+StudyPlan planStudy(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt) {
+    StudyPlan plan;
+    plan.duration = opt.duration > 0 ? opt.duration : scene.duration;
     const cloth::ClothMesh mesh = buildClothMesh(scene, desc);
 
     // The ladder is anchored at the predicted explicit limit, so it spans stable and
@@ -174,12 +177,11 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
     ClothDesc pd = desc;
     pd.integrator = probe;
     const Real dt0 = buildCloth(pd, mesh).predictedMaxDt();
-    result.dt_anchor = dt0;
+    plan.dt_anchor = dt0;
     std::vector<Real> ladder;
     for (int k = opt.ladder_low; k <= opt.ladder_high; ++k)
         ladder.push_back(dt0 * std::ldexp(1.0, k));
 
-    std::vector<cloth::IntegratorSettings> settings;
     using cloth::IntegratorKind;
     const IntegratorKind kinds[] = {IntegratorKind::ForwardEuler,  IntegratorKind::SymplecticEuler,
                                     IntegratorKind::Verlet,        IntegratorKind::RK4,
@@ -201,17 +203,24 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
                     // reuse tolerance; CG would need thousands of iterations at 1e-12).
                     s.solver = cloth::LinearSolverKind::Cholmod;
                     s.cg_tolerance = std::max<Real>(
-                        1e-15, 0.01 * std::pow(dt / result.duration, Real(expectedOrder(kind))));
+                        1e-15, 0.01 * std::pow(dt / plan.duration, Real(expectedOrder(kind))));
                 }
-                settings.push_back(s);
+                plan.settings.push_back(s);
             }
     }
+    return plan;
+}
 
+StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& opt,
+                       Progress* progress) {
+    const StudyPlan plan = planStudy(scene, desc, opt);
+    const cloth::ClothMesh mesh = buildClothMesh(scene, desc);
+    const std::vector<cloth::IntegratorSettings>& settings = plan.settings;
     std::vector<StudyRun> runs(settings.size());
     runJobs(
         opt.jobs, int(settings.size()),
         [&](int i) {
-            runs[i] = simulateCloth(scene, desc, mesh, settings[i], result.duration);
+            runs[i] = simulateCloth(scene, desc, mesh, settings[i], plan.duration);
             runs[i].tolerance = cloth::isImplicit(settings[i].kind) ? settings[i].cg_tolerance : 0;
         },
         [&](int i) {
@@ -224,7 +233,22 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
             label << " dt " << s.dt;
             progress->done(label.str());
         });
+    return finishStudy(
+        plan, desc.name, std::move(runs),
+        [&](int, const cloth::IntegratorSettings& ref) {
+            return simulateCloth(scene, desc, mesh, ref, plan.duration);
+        },
+        opt);
+}
 
+StudyResult finishStudy(const StudyPlan& plan, const std::string& cloth_name,
+                        std::vector<StudyRun> runs, const ReferenceRun& reference,
+                        const StudyOptions& opt) {
+    using cloth::IntegratorKind;
+    StudyResult result;
+    result.cloth = cloth_name;
+    result.duration = plan.duration;
+    result.dt_anchor = plan.dt_anchor;
     // The reference (study.h): RK4 halvings below the ladder's smallest dt until its
     // Richardson error is below 1 % of the smallest error above round-off.
     const StudyRun* rk4_coarse = nullptr;
@@ -238,14 +262,14 @@ StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const Stud
             rk4_coarse = &r;
     if (!rk4_coarse || !rk4_coarse->stable)
         throw InstabilityError("RK4 at the smallest dt of the ladder went unstable on cloth \"" +
-                               desc.name + "\"; the scene is too stiff to study");
+                               cloth_name + "\"; the scene is too stiff to study");
     StudyRun coarse = *rk4_coarse;
     cloth::IntegratorSettings ref = coarse.settings;
     for (int halving = 1;; ++halving) {
         ref.dt = coarse.dt / 2;
-        StudyRun fine = simulateCloth(scene, desc, mesh, ref, result.duration);
+        StudyRun fine = reference(halving, ref);
         if (!fine.stable)
-            throw InstabilityError("the RK4 reference run of cloth \"" + desc.name +
+            throw InstabilityError("the RK4 reference run of cloth \"" + cloth_name +
                                    "\" went unstable at dt = " + std::to_string(ref.dt) + " s");
         result.round_off = kRoundOff * extent(fine.positions);
         result.reference_error = rmsDistance(coarse.positions, fine.positions) / kRichardsonRk4;
@@ -318,18 +342,12 @@ nlohmann::json toJson(const StudyResult& r) {
     return j;
 }
 
-int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& err) {
-    SceneDesc scene;
-    try {
-        scene = parseSceneFile(opt.scene);
-    } catch (const InputError& e) {
-        err << e.what() << '\n';
-        return kBadInput;
-    }
+const ClothDesc* studiedCloth(const SceneDesc& scene, const StudyCommandOptions& opt,
+                              std::ostream& err) {
     if (scene.cloths.empty()) {
         err << opt.scene
             << ": error: `study` compares cloth integrators, but the scene has no cloth\n";
-        return kBadInput;
+        return nullptr;
     }
     const ClothDesc* desc = &scene.cloths.front();
     if (!opt.cloth.empty()) {
@@ -338,9 +356,22 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
             if (c.name == opt.cloth) desc = &c;
         if (!desc) {
             err << opt.scene << ": error: no cloth named \"" << opt.cloth << "\" in the scene\n";
-            return kBadInput;
+            return nullptr;
         }
     }
+    return desc;
+}
+
+int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& err) {
+    SceneDesc scene;
+    try {
+        scene = parseSceneFile(opt.scene);
+    } catch (const InputError& e) {
+        err << e.what() << '\n';
+        return kBadInput;
+    }
+    const ClothDesc* desc = studiedCloth(scene, opt, err);
+    if (!desc) return kBadInput;
     if (opt.study.jobs < 1) {
         err << "error: --jobs must be >= 1 (the number of runs side by side), got "
             << opt.study.jobs << '\n';
@@ -360,22 +391,24 @@ int studyScene(const StudyCommandOptions& opt, std::ostream& out, std::ostream& 
     }
     const nlohmann::json j = toJson(result);
     out << j.dump(2) << '\n';
-    if (!opt.plot.empty()) {
-        // The plot is drawn by matplotlib (python3-matplotlib) from the JSON.
-        const std::string json_path = opt.plot + ".json";
-        io::writeFileAtomically(json_path, [&](std::ostream& o) { o << j.dump(); });
-        const std::string script = std::string(TOMATO_SCRIPT_DIR) + "/plot_study.py";
-        // Debian's interpreter first: matplotlib comes from python3-matplotlib, which a
-        // python3 earlier on PATH (pyenv, a venv) may not see.
-        const std::string python =
-            std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-        const std::string cmd = python + " '" + script + "' '" + json_path + "' '" + opt.plot + "'";
-        const int rc = std::system(cmd.c_str());
-        std::filesystem::remove(json_path);
-        if (rc != 0) {
-            err << "error: plotting failed (" << cmd << "); is python3-matplotlib installed?\n";
-            return kFailure;
-        }
+    return opt.plot.empty() ? kOk : plotStudy(j, opt.plot, err);
+}
+
+int plotStudy(const nlohmann::json& j, const std::string& plot, std::ostream& err) {
+    // The plot is drawn by matplotlib (python3-matplotlib) from the JSON.
+    const std::string json_path = plot + ".json";
+    io::writeFileAtomically(json_path, [&](std::ostream& o) { o << j.dump(); });
+    const std::string script = std::string(TOMATO_SCRIPT_DIR) + "/plot_study.py";
+    // Debian's interpreter first: matplotlib comes from python3-matplotlib, which a
+    // python3 earlier on PATH (pyenv, a venv) may not see.
+    const std::string python =
+        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const int rc = runProgram({python, script, json_path, plot});
+    std::filesystem::remove(json_path);
+    if (rc != 0) {
+        err << "error: plotting failed (" << python << " " << script << " " << json_path << " "
+            << plot << ", status " << rc << "); is python3-matplotlib installed?\n";
+        return kFailure;
     }
     return kOk;
 }

@@ -14,6 +14,7 @@
 // (dt / T)^p (omega T)^p with omega T >= 1 for any motion worth simulating. So
 // tau = 0.01 (dt / T)^p keeps the solver below 1 % of the integrator's error: the curve
 // shows the method, not the solver (a fixed 1e-6 gave backward Euler a floor).
+#include <functional>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -74,7 +75,29 @@ class Progress;
 // settings.
 StudyRun simulateCloth(const SceneDesc& scene, const ClothDesc& desc, const cloth::ClothMesh& mesh,
                        const cloth::IntegratorSettings& settings, Real duration);
-// The reference and the ladder; `progress`, when given, advances once per run.
+// The ladder of a study: every run's settings, in the order of StudyResult::runs (each
+// integrator, unfiltered then filtered, over the dts of the ladder).
+struct StudyPlan {
+    Real duration = 0;
+    Real dt_anchor = 0;
+    std::vector<cloth::IntegratorSettings> settings;
+};
+StudyPlan planStudy(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& options);
+
+// A run of `dt` over `duration` takes studySteps equal steps of studyStep (the dt its
+// StudyRun reports).
+long long studySteps(Real duration, Real dt);
+Real studyStep(Real duration, Real dt);
+
+// The reference runs, the errors and the curves, from the ladder's runs (plan order,
+// final positions kept). reference(halving, settings) runs RK4 with `settings` (its dt
+// the reference's) for the halving-th candidate of study.h's reference search.
+using ReferenceRun = std::function<StudyRun(int halving, const cloth::IntegratorSettings&)>;
+StudyResult finishStudy(const StudyPlan& plan, const std::string& cloth, std::vector<StudyRun> runs,
+                        const ReferenceRun& reference, const StudyOptions& options);
+
+// The reference and the ladder, in this process; `progress`, when given, advances once
+// per run.
 StudyResult studyCloth(const SceneDesc& scene, const ClothDesc& desc, const StudyOptions& options,
                        Progress* progress = nullptr);
 nlohmann::json toJson(const StudyResult& result);
@@ -87,5 +110,13 @@ struct StudyCommandOptions {
     StudyOptions study;
 };
 int studyScene(const StudyCommandOptions& options, std::ostream& out, std::ostream& err);
+
+// The cloth options.cloth names (the first without a name), or nullptr after saying on
+// `err` why there is none.
+const ClothDesc* studiedCloth(const SceneDesc& scene, const StudyCommandOptions& options,
+                              std::ostream& err);
+
+// Draws the study's JSON as a log-log PNG at `plot` (scripts/plot_study.py, matplotlib).
+int plotStudy(const nlohmann::json& study, const std::string& plot, std::ostream& err);
 
 }  // namespace tomato::app

@@ -1,5 +1,7 @@
 #include "cloth/implicit_integrators.h"
 
+#include <cmath>
+
 #include "cloth/parallel.h"
 #include "core/error.h"
 
@@ -35,7 +37,11 @@ class ImplicitIntegrator final : public Integrator {
 
     void step(ClothState& s, const ForceModel& f, Real h) override {
         const Index n = f.vertexCount();
-        const bool bdf2 = kind_ == IntegratorKind::BDF2 && s.has_history && h == last_dt_;
+        // The history is of a step of the same h, up to round-off: a World's sub-steps of
+        // a frame are equal only to the last bits (each is the time left over the steps
+        // left), and a strict == made its BDF2 a backward Euler on most steps.
+        const bool bdf2 =
+            kind_ == IntegratorKind::BDF2 && s.has_history && std::abs(h - last_dt_) <= 1e-12 * h;
         const Real hh = bdf2 ? 2 * h / 3 : h;
         f.computeForces(s.x, s.v, f0_);
         // BDF2 takes the exact position Jacobian on the right-hand side (second order);
