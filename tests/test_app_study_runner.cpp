@@ -35,7 +35,8 @@ nlohmann::json inProcess() {
     return nlohmann::json::parse(out.str());
 }
 
-nlohmann::json withRunner(const std::string& runner, const fs::path& dir, std::string* log = nullptr) {
+nlohmann::json withRunner(const std::string& runner, const fs::path& dir,
+                          std::string* log = nullptr) {
     app::SweepOptions r;
     r.runner = runner;
     r.out_dir = dir.string();
@@ -141,8 +142,8 @@ TEST_F(StudyRunner, CollectListsRunsNotDoneAndAnalysesNothing) {
     EXPECT_EQ(out_text.str(), "");
     // Two tasks run by hand, as a runner would; the rest stay missing, one failed.
     for (int i : {1, 2})
-        ASSERT_EQ(runTomato("run " + (out / "variants" / ("000" + std::to_string(i) + ".tomato"))
-                                         .string() +
+        ASSERT_EQ(runTomato("run " +
+                            (out / "variants" / ("000" + std::to_string(i) + ".tomato")).string() +
                             " --resume " + (out / "runs" / ("000" + std::to_string(i))).string() +
                             " --checkpoint-every 1 --quiet")
                       .status,
@@ -159,9 +160,9 @@ TEST_F(StudyRunner, CollectListsRunsNotDoneAndAnalysesNothing) {
     // Not a study folder.
     EXPECT_EQ(runTomato("study collect " + dir_.string()).status, 2);
     // A second study into the same folder is refused.
-    EXPECT_EQ(runTomato("study " + smallStudy().scene + " --runner local --out " + out.string())
-                  .status,
-              2);
+    EXPECT_EQ(
+        runTomato("study " + smallStudy().scene + " --runner local --out " + out.string()).status,
+        2);
 }
 
 TEST_F(StudyRunner, SlurmDryRunWritesAJobArrayAndACollectJob) {

@@ -37,9 +37,10 @@ class SweepPaths : public TempDirTest {
 
 TEST_F(SweepPaths, SlurmScriptQuotesAFolderWithSpacesAndRunsFromIt) {
     const fs::path out = dir_ / "my sweeps" / "it's 50% done";
-    const Result r = runTomato("sweep " + scene().string() +
-                               " --set cloth.sheet.stretch=200,300 --runner slurm --dry-run --out " +
-                               q(dir_ / "my sweeps" / "it'\\''s 50% done"));
+    const Result r =
+        runTomato("sweep " + scene().string() +
+                  " --set cloth.sheet.stretch=200,300 --runner slurm --dry-run --out " +
+                  q(dir_ / "my sweeps" / "it'\\''s 50% done"));
     ASSERT_EQ(r.status, 0) << r.output;
     const std::string script = readFile(out / "sweep.sbatch");
     const std::string pattern_dir = (dir_ / "my sweeps" / "it's 50%% done").string();
@@ -81,9 +82,9 @@ TEST_F(SweepPaths, LocalAndParallelRunnersRunInAFolderWithSpaces) {
 
 TEST_F(SweepPaths, SlurmRefusesAFolderNoSbatchLineCanHold) {
     const fs::path out = dir_ / "back\\slash";
-    const Result r = runTomato("sweep " + scene().string() +
-                               " --set cloth.sheet.bend=1,2 --runner slurm --dry-run --out " +
-                               q(out));
+    const Result r =
+        runTomato("sweep " + scene().string() +
+                  " --set cloth.sheet.bend=1,2 --runner slurm --dry-run --out " + q(out));
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("no #SBATCH line can hold"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
