@@ -115,6 +115,17 @@ TEST_F(StudyRunner, LocalRunnerAgreesWithTheInProcessStudy) {
     c.dir = out.string();
     ASSERT_EQ(app::studyCollect(c, again, err), 0) << err.str();
     expectSameStudy(expected, nlohmann::json::parse(again.str()));
+    // --plot draws the log-log PNG from the collected study, as `tomato study --plot` does.
+    if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+        const fs::path png = dir_ / "study plot.png";
+        const Result p =
+            runTomato("study collect " + out.string() + " --plot '" + png.string() + "'");
+        ASSERT_EQ(p.status, 0) << p.output;
+        EXPECT_EQ(readFile(png).substr(1, 3), "PNG");
+        EXPECT_FALSE(fs::exists(png.string() + ".json"));  // the plot's input is removed
+    } else {
+        std::cout << "python3-matplotlib is not installed: --plot is not checked\n";
+    }
 }
 
 TEST_F(StudyRunner, ParallelRunnerInAFolderWithSpacesAgreesToo) {
