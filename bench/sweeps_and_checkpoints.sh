@@ -3,7 +3,7 @@
 # measured in the same run:
 #  1. sweep overhead per variant (expansion, folder, job start) against bare `tomato run`s
 #     of the same scene, for the local and GNU-parallel runners and expansion alone;
-#  2. checkpoint size and write time of a 1e5-particle DFSPH dam break against its frame
+#  2. checkpoint size and write time of the pour scene at 1e5 particles against its frame
 #     time (the report's "checkpoint" stage against its frames' wall_seconds).
 # Usage: bench/sweeps_and_checkpoints.sh [path/to/tomato] [variants] [frames]
 set -euo pipefail
@@ -43,32 +43,27 @@ for name, t in rows:
     print(f"| {name} | {1e3 * t:.1f} | {t / bare:.2f} |")
 PY
 
-# 2. A dam break of 1e5 particles (37 x 74 x 37 = 101 306 at spacing 0.0054).
-cat >"$work/dam1e5.tomato" <<'SCENE'
-scene "dam_break_1e5" {
-  duration 1.0  fps 30  gravity 0 -9.81 0
-  fluid "water" {
-    block min 0 0 0 max 0.2 0.4 0.2 spacing 0.0054
-    solver dfsph  rest_density 1000  viscosity 0.01  radius 0.0108  xsph 0.05
-    cfl 0.2  dt 0.005
-  }
-  obstacle "tank" { box min 0 0 0 max 0.8 0.6 0.2 inside }
-}
-SCENE
-"$tomato" run "$work/dam1e5.tomato" --out "$work/dam" --frames "$frames" --checkpoint-every 1 \
+# 2. The pour scene (scenes/pour_on_handkerchief.tomato: the handkerchief, the floor, the
+# contact stage) at 1e5 particles: its nozzle reaches that only after a long pour, so the
+# water starts as a block of 47^3 = 103 823 particles (the nozzle's spacing and radius
+# halved) 5 cm above the cloth, which it reaches in the third frame.
+sed -e 's/^    nozzle at .*$/    block min -0.1175 1.05 -0.1175 max 0.1175 1.285 0.1175 spacing 0.005/' \
+    -e 's/radius 0.02 /radius 0.01 /' -e 's/^  output { obj ply }$//' \
+    "$root/scenes/pour_on_handkerchief.tomato" >"$work/pour1e5.tomato"
+"$tomato" run "$work/pour1e5.tomato" --out "$work/pour" --frames "$frames" --checkpoint-every 1 \
   --threads "$(nproc)" --quiet
-python3 - "$work/dam/report.json" "$work/dam/checkpoint.bin" "$frames" <<'PY'
+python3 - "$work/pour/report.json" "$work/pour/checkpoint.bin" "$frames" <<'PY'
 import json, os, sys
 r = json.load(open(sys.argv[1])); frames = int(sys.argv[3])
 ck = next(s["seconds"] for s in r["stages"] if s["name"] == "checkpoint") / frames
 frame = sum(f["wall_seconds"] for f in r["frames"]) / len(r["frames"])
 size = os.path.getsize(sys.argv[2])
 particles = r["frames"][-1]["fluids"][0]["particles"]
-print(f"| dam break, {particles} particles, {r['threads']} threads | value |")
+print(f"| pour, {particles} particles, {r['threads']} threads | value |")
 print("|---|---|")
 print(f"| checkpoint.bin size | {size / 2**20:.1f} MiB ({size / particles:.0f} bytes per particle) |")
 print(f"| frame time (mean of {frames}, baseline) | {frame:.2f} s |")
-print(f"| checkpoint write (encode + atomic write, mean of {frames}) | {1e3 * ck:.0f} ms |")
+print(f"| checkpoint write (encode + atomic write + fsync, mean of {frames}) | {1e3 * ck:.0f} ms |")
 print(f"| write / frame time | {100 * ck / frame:.2f} % |")
 print(f"| overhead at --checkpoint-every 10 | {100 * ck / (10 * frame):.3f} % of the run |")
 PY

@@ -199,7 +199,8 @@ int studyWithRunner(const StudyCommandOptions& opt, const SweepOptions& runner_i
     cloth::IntegratorSettings reference;
     bool have_rk4 = false;
     for (const auto& s : plan.settings)
-        if (s.kind == cloth::IntegratorKind::RK4 && s.filter == 0 && (!have_rk4 || s.dt < reference.dt))
+        if (s.kind == cloth::IntegratorKind::RK4 && s.filter == 0 &&
+            (!have_rk4 || s.dt < reference.dt))
             reference = s, have_rk4 = true;
     reference.dt = studyStep(plan.duration, reference.dt) / 2;
 
@@ -228,8 +229,7 @@ int studyWithRunner(const StudyCommandOptions& opt, const SweepOptions& runner_i
             const cloth::IntegratorSettings& written = v.cloths[0].integrator;
             folder.writeVariant(i + 1, v,
                                 std::string(ref ? "Reference candidate 1" : "Ladder run") +
-                                    " of the study in " + dir.string() + ": " +
-                                    describe(written));
+                                    " of the study in " + dir.string() + ": " + describe(written));
             manifest["variants"].push_back(
                 variantEntry(i + 1, ref ? "reference" : "ladder", 1, written));
         }
@@ -279,15 +279,15 @@ int studyWithRunner(const StudyCommandOptions& opt, const SweepOptions& runner_i
         return kOk;
     }
     std::string reply;
-    const int crc =
-        runProgram({o.sbatch, "--parsable", "--dependency=afterany:" + job, script.string()}, &reply);
+    const int crc = runProgram(
+        {o.sbatch, "--parsable", "--dependency=afterany:" + job, script.string()}, &reply);
     while (!reply.empty() && (reply.back() == '\n' || reply.back() == '\r')) reply.pop_back();
     manifest["slurm_job"] = job;
     if (crc != 0) {
         writeText(dir / "study.json", manifest.dump(2) + "\n");
         err << "error: " << o.sbatch << " of the collect step failed (status " << crc << ")"
-            << (reply.empty() ? "" : ": " + reply) << "; run `tomato study collect "
-            << dir.string() << "` once job " << job << " is done\n";
+            << (reply.empty() ? "" : ": " + reply) << "; run `tomato study collect " << dir.string()
+            << "` once job " << job << " is done\n";
         return kFailure;
     }
     const std::string collect_job = reply.substr(0, reply.find(';'));
@@ -336,7 +336,8 @@ int studyCollect(const StudyCollectOptions& o, std::ostream& out, std::ostream& 
     plan.duration = manifest["duration"].get<double>();
     plan.dt_anchor = manifest["dt_anchor"].get<double>();
     StudyOptions opt;
-    opt.max_reference_halvings = manifest.value("max_reference_halvings", opt.max_reference_halvings);
+    opt.max_reference_halvings =
+        manifest.value("max_reference_halvings", opt.max_reference_halvings);
     StudyResult result;
     try {
         result = finishStudy(

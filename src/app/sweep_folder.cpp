@@ -75,8 +75,8 @@ std::string arraySpec(const std::vector<int>& indices) {
 }
 
 // The #SBATCH lines every job of the folder has: resources, requeue, output.
-std::string sbatchResources(const SweepOptions& o, const std::string& job_name,
-                            const fs::path& dir, const std::string& output) {
+std::string sbatchResources(const SweepOptions& o, const std::string& job_name, const fs::path& dir,
+                            const std::string& output) {
     std::ostringstream s;
     s << "#SBATCH --job-name=" << job_name << "\n"
       << "#SBATCH --time=" << o.time << "\n"
@@ -99,8 +99,7 @@ std::string sbatchArrayScript(const SweepOptions& o, const fs::path& dir, const 
       << "# written by `tomato " << name << " --runner slurm`. Each task resumes from its own\n"
       << "# checkpoint, so a requeued (preempted) task continues where it stopped.\n"
       << "#SBATCH --array=" << arraySpec(indices) << "\n"
-      << sbatchResources(o, "tomato-" + name, dir, "slurm-%A_%a.out")
-      << "set -u\n"
+      << sbatchResources(o, "tomato-" + name, dir, "slurm-%A_%a.out") << "set -u\n"
       << "id=$(printf '%04d' \"$SLURM_ARRAY_TASK_ID\")\n"
       << "mkdir -p " << shellQuote((dir / "runs").string()) << "/\"$id\"\n"
       << "exec " << shellQuote(o.tomato) << " run " << shellQuote((dir / "variants").string())
@@ -191,15 +190,13 @@ std::string slurmJobScript(const SweepOptions& o, const fs::path& dir, const std
     std::ostringstream s;
     s << "#!/bin/bash\n"
       << commentLine("One Slurm job of " + dir.string() + ", written by `tomato --runner slurm`.")
-      << sbatchResources(o, "tomato-" + name, dir, "slurm-" + name + "-%j.out")
-      << "set -u\n"
+      << sbatchResources(o, "tomato-" + name, dir, "slurm-" + name + "-%j.out") << "set -u\n"
       << "exec " << command << "\n";
     return s.str();
 }
 
 int runSweepTasks(const SweepOptions& o, const fs::path& dir, const std::vector<int>& indices,
-                  const std::string& name, std::string& job, std::ostream& out,
-                  std::ostream& err) {
+                  const std::string& name, std::string& job, std::ostream& out, std::ostream& err) {
     const int count = int(indices.size());
     if (o.runner == "local") {
         if (o.dry_run) {
@@ -211,9 +208,12 @@ int runSweepTasks(const SweepOptions& o, const fs::path& dir, const std::vector<
             status[std::size_t(i)] =
                 runSweepTaskHere(dir, indices[std::size_t(i)], o.checkpoint_every, o.threads);
         });
-        int failed = 0;
-        for (int s : status) failed += s != kOk;
-        if (!o.quiet) out << name << ": " << count - failed << " of " << count << " run(s) ok\n";
+        int failed = 0, unstable = 0;
+        for (int s : status) failed += s != kOk, unstable += s == kUnstable;
+        if (!o.quiet)
+            out << name << ": " << count - failed << " of " << count << " run(s) ok"
+                << (unstable ? ", " + std::to_string(unstable) + " unstable" : std::string())
+                << '\n';
         return failed ? kFailure : kOk;
     }
     if (o.runner == "parallel") {
