@@ -14,6 +14,8 @@
 // (dt / T)^p (omega T)^p with omega T >= 1 for any motion worth simulating. So
 // tau = 0.01 (dt / T)^p keeps the solver below 1 % of the integrator's error: the curve
 // shows the method, not the solver (a fixed 1e-6 gave backward Euler a floor).
+//
+// The same runs as tasks of a sweep folder (GNU parallel, Slurm): app/study_runner.h.
 #include <functional>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
