@@ -8,5 +8,12 @@ studio="$build/ui/tomato-studio"
 [ -x "$studio" ] || { echo "no $studio: build with Qt 6 installed (scripts/install-deps.sh)" >&2; exit 1; }
 command -v xvfb-run >/dev/null || { echo "xvfb-run is missing (Debian: xvfb)" >&2; exit 1; }
 mkdir -p "$root/docs/images"
-xvfb-run -a -s "-screen 0 1280x1024x24" "$studio" "$root/scenes/handkerchief.tomato" \
-  --screenshot "$root/docs/images/studio.png" --frames 20
+shot() {  # shot OUT SCENE FRAMES [studio options]
+  local out="$1" scene="$2" frames="$3"
+  shift 3
+  xvfb-run -a -s "-screen 0 1280x1024x24" "$studio" "$root/scenes/$scene" \
+    --screenshot "$root/docs/images/$out" --frames "$frames" "$@"
+}
+shot studio.png handkerchief.tomato 20 --select cloth:0
+shot studio-wireframe.png handkerchief.tomato 20 --display wireframe --select output:0
+shot studio-surface.png pour_on_handkerchief.tomato 30 --display "fluid surface" --select emitter:0

@@ -1,6 +1,7 @@
 // tomato-studio [SCENE] [--screenshot PNG]: the Qt scene editor (docs/studio.md).
 // --screenshot opens SCENE, lets it run a few frames, saves a picture of the whole
-// window and quits (the pictures of docs/studio.md are made so, under Xvfb).
+// window and quits (the pictures of docs/studio.md are made so, under Xvfb); --display
+// and --select choose the display mode and the object shown in the property editor.
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QSurfaceFormat>
@@ -27,14 +28,43 @@ int main(int argc, char** argv) {
     QCommandLineOption screenshot("screenshot", "save a picture of the window and quit", "png");
     QCommandLineOption frames("frames", "frames to run before --screenshot (default 20)", "n",
                               "20");
+    QCommandLineOption display("display",
+                               "display mode: shaded, wireframe, velocity colour, particles or "
+                               "fluid surface",
+                               "mode", "shaded");
+    QCommandLineOption select("select", "the object to show, KIND:INDEX (cloth:0, obstacle:1, ...)",
+                              "object");
     parser.addOption(screenshot);
     parser.addOption(frames);
+    parser.addOption(display);
+    parser.addOption(select);
     parser.process(app);
+    using tomato::studio::DisplayMode;
+    using tomato::studio::ObjectKind;
+    int mode = 0;
+    while (mode < int(tomato::studio::kDisplayModeNames.size()) &&
+           parser.value(display) != tomato::studio::kDisplayModeNames[std::size_t(mode)])
+        ++mode;
+    if (mode == int(tomato::studio::kDisplayModeNames.size())) {
+        std::fprintf(stderr, "tomato-studio: no display mode '%s'\n",
+                     parser.value(display).toLocal8Bit().constData());
+        return 2;
+    }
 
     tomato::studio::MainWindow window;
     window.show();
     if (!parser.positionalArguments().isEmpty())
         window.openFile(parser.positionalArguments().first());
+    window.viewport()->setDisplayMode(static_cast<DisplayMode>(mode));
+    if (parser.isSet(select)) {
+        const QStringList kinds = {"scene",    "cloth",  "fluid", "emitter",
+                                   "obstacle", "camera", "light", "output"};
+        const QStringList parts = parser.value(select).split(':');
+        const int kind = kinds.indexOf(parts.value(0));
+        if (kind >= 0)
+            window.select(tomato::studio::ObjectRef{static_cast<ObjectKind>(kind),
+                                                    parts.value(1, "0").toInt()});
+    }
     if (parser.isSet(screenshot)) {
         const QString out = parser.value(screenshot);
         const int wanted = parser.value(frames).toInt();

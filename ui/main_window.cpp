@@ -6,13 +6,22 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressDialog>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QVBoxLayout>
+#include <algorithm>
+
+#include "property_tables.h"
+#include "scene_objects.h"
+#ifdef TOMATO_STUDIO_CHARTS
+#include "plot_panel.h"
+#endif
 
 namespace tomato::studio {
 
@@ -46,6 +55,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     split->setStretchFactor(1, 2);
     dock->setWidget(split);
     addDockWidget(Qt::LeftDockWidgetArea, dock);
+#ifdef TOMATO_STUDIO_CHARTS
+    auto* plot_dock = new QDockWidget("Plots", this);
+    plot_dock->setObjectName("plot-dock");
+    plots_ = new PlotPanel(&simulation_, plot_dock);
+    plots_->setMinimumHeight(180);
+    plot_dock->setWidget(plots_);
+    addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+#endif
 
     buildActions();
     connect(tree_, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
@@ -59,8 +76,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         simulation_.load(document_.scene());
         updateTitle();
     });
-    connect(&document_, &SceneDocument::propertyChanged, this, [this] {
-        // The simulation restarts from frame 0 with the edited scene.
+    // Every change of the scene restarts the simulation from frame 0 with the edited
+    // scene (docs/studio.md): what plays is always what the file would run.
+    connect(&document_, &SceneDocument::propertyChanged, this, [this](ObjectRef ref) {
+        simulation_.load(document_.scene());
+        // A name shown in the tree may have changed with it (an emitter's kind).
+        for (QTreeWidgetItemIterator it(tree_); *it; ++it)
+            if ((*it)->data(0, kRefRole).toPoint() == QPoint(static_cast<int>(ref.kind), ref.index))
+                (*it)->setText(0, QString::fromStdString(displayName(document_.scene(), ref)));
+    });
+    connect(&document_, &SceneDocument::structureChanged, this, [this](ObjectRef focus) {
+        rebuildTree();
+        select(exists(document_.scene(), focus) ? focus : ObjectRef{});
         simulation_.load(document_.scene());
     });
     connect(&document_, &SceneDocument::pathChanged, this, [this] { updateTitle(); });
@@ -105,6 +132,16 @@ void MainWindow::buildActions() {
         if (!path.isEmpty()) saveAs(path);
     });
     file->addSeparator();
+    file->addAction("&Export frames...", this, [this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, "Export frames into");
+        if (folder.isEmpty()) return;
+        bool ok = false;
+        const int n = document_.scene().frameCount();
+        const int frames =
+            QInputDialog::getInt(this, "Export frames", "Frames to export:", n, 1, n, 1, &ok);
+        if (ok) exportFrames(folder, frames);
+    });
+    file->addSeparator();
     file->addAction("&Quit", QKeySequence::Quit, this, [this] { close(); });
 
     QMenu* edit = menuBar()->addMenu("&Edit");
@@ -138,8 +175,10 @@ void MainWindow::buildActions() {
             group->addAction(a);
         }
     };
-    modes("Cloth colour", {"plain", "velocity"},
-          [this](int i) { viewport_->setClothColor(static_cast<ClothColor>(i)); });
+    QStringList display;
+    for (const char* name : kDisplayModeNames) display << name;
+    modes("Display", display,
+          [this](int i) { viewport_->setDisplayMode(static_cast<DisplayMode>(i)); });
     modes("Particle colour", {"speed", "density", "pressure"},
           [this](int i) { viewport_->setParticleColor(static_cast<ParticleColor>(i)); });
 
@@ -153,6 +192,8 @@ void MainWindow::buildActions() {
     bar->addAction(undo);
     bar->addAction(redo);
     bar->addSeparator();
+    buildObjectActions(edit, bar);
+    bar->addSeparator();
     time_label_ = new QLabel("t = 0.000 s", bar);
     time_label_->setObjectName("time");
     bar->addWidget(time_label_);
@@ -160,6 +201,97 @@ void MainWindow::buildActions() {
     stage_label_->setObjectName("stages");
     statusBar()->addPermanentWidget(stage_label_);
     updateRecentMenu();
+}
+
+void MainWindow::buildObjectActions(QMenu* edit, QToolBar* bar) {
+    edit->addSeparator();
+    QMenu* add = edit->addMenu("&Add");
+    const std::pair<const char*, ObjectKind> kinds[] = {
+        {"&Cloth", ObjectKind::Cloth},
+        {"&Fluid", ObjectKind::Fluid},
+        {"&Emitter (to the fluid)", ObjectKind::Emitter},
+        {"&Obstacle", ObjectKind::Obstacle},
+        {"&Light", ObjectKind::Light}};
+    for (const auto& [name, kind] : kinds)
+        add->addAction(name, this, [this, kind = kind] { addObject(kind); });
+    QAction* remove =
+        edit->addAction("&Remove", QKeySequence::Delete, this, [this] { removeSelected(); });
+    QAction* add_action = bar->addAction("Add");
+    add_action->setMenu(add);
+    bar->addAction(remove);
+    // The context menu of the tree: the same.
+    tree_->setContextMenuPolicy(Qt::CustomContextMenu);
+    connect(tree_, &QTreeWidget::customContextMenuRequested, this, [this, add, remove](QPoint at) {
+        QMenu menu;
+        menu.addMenu(add);
+        menu.addAction(remove);
+        menu.exec(tree_->viewport()->mapToGlobal(at));
+    });
+}
+
+ObjectRef MainWindow::selected() const {
+    const QTreeWidgetItem* item = tree_->currentItem();
+    if (!item || !item->data(0, kRefRole).isValid()) return {};
+    const QPoint p = item->data(0, kRefRole).toPoint();
+    return ObjectRef{static_cast<ObjectKind>(p.x()), p.y()};
+}
+
+bool MainWindow::addObject(ObjectKind kind) {
+    // An emitter goes to the selected fluid (or the fluid of the selected emitter).
+    int fluid = 0;
+    const ObjectRef sel = selected();
+    if (sel.kind == ObjectKind::Fluid) fluid = sel.index;
+    int e = 0;
+    if (sel.kind == ObjectKind::Emitter) locateEmitter(document_.scene(), sel.index, fluid, e);
+    QString error;
+    if (!document_.addObject(kind, fluid, &error)) {
+        showMessage("nothing added: " + error, true);
+        return false;
+    }
+    return true;
+}
+
+bool MainWindow::removeSelected() {
+    QString error;
+    if (!document_.removeObject(selected(), &error)) {
+        showMessage(error, true);
+        return false;
+    }
+    return true;
+}
+
+bool MainWindow::exportFrames(const QString& folder, int frames) {
+    if (!export_.start(document_.scene(), folder, frames)) {
+        showMessage("an export is under way", true);
+        return false;
+    }
+    if (!export_progress_) {
+        export_progress_ = new QProgressDialog("Exporting frames...", "Cancel", 0, 1, this);
+        export_progress_->setWindowTitle("Export");
+        export_progress_->setWindowModality(Qt::NonModal);
+        export_progress_->setAutoClose(false);
+        export_progress_->setAutoReset(false);
+        connect(export_progress_, &QProgressDialog::canceled, &export_, &FrameExport::cancel);
+        connect(&export_, &FrameExport::progress, export_progress_, [this](int done, int total) {
+            export_progress_->setMaximum(total);
+            export_progress_->setValue(done);
+            export_progress_->setLabelText(
+                QString("Exporting frame %1 of %2").arg(done).arg(total));
+        });
+        connect(&export_, &FrameExport::finished, this,
+                [this](bool ok, bool, const QString& message) {
+                    export_progress_->hide();
+                    if (ok)
+                        statusBar()->showMessage(message, 6000);
+                    else
+                        showMessage(message, false);
+                });
+    }
+    export_progress_->setMaximum(std::max(1, std::min(frames, document_.scene().frameCount())));
+    export_progress_->setValue(0);
+    export_progress_->setLabelText(QString("Exporting into %1").arg(folder));
+    export_progress_->show();
+    return true;
 }
 
 void MainWindow::select(const ObjectRef& ref) {
@@ -189,7 +321,19 @@ void MainWindow::rebuildTree() {
     };
     item(nullptr, ObjectRef{ObjectKind::Scene, 0});
     group("Cloths", ObjectKind::Cloth, int(s.cloths.size()));
-    group("Fluids", ObjectKind::Fluid, int(s.fluids.size()));
+    {
+        // Fluids, each with its emitters under it.
+        auto* g = new QTreeWidgetItem(tree_);
+        g->setText(0, QString("Fluids (%1)").arg(s.fluids.size()));
+        int flat = 0;
+        for (int f = 0; f < int(s.fluids.size()); ++f) {
+            QTreeWidgetItem* fi = item(g, ObjectRef{ObjectKind::Fluid, f});
+            for (std::size_t e = 0; e < s.fluids[f].emitters.size(); ++e)
+                item(fi, ObjectRef{ObjectKind::Emitter, flat++});
+            fi->setExpanded(true);
+        }
+        g->setExpanded(true);
+    }
     group("Obstacles", ObjectKind::Obstacle, int(s.obstacles.size()));
     if (s.camera) item(nullptr, ObjectRef{ObjectKind::Camera, 0});
     group("Lights", ObjectKind::Light, int(s.lights.size()));

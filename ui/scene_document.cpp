@@ -5,48 +5,39 @@
 
 #include "io/atomic_file.h"
 #include "scene/scene_parser.h"
+#include "scene/scene_validation.h"
 #include "scene/scene_writer.h"
+#include "scene_objects.h"
 
 namespace tomato::studio {
 
 namespace {
 
-// One edit of one property; merges nothing, so each edit is one undo step.
-class SetPropertyCommand : public QUndoCommand {
+// One edit: the scene before and after it. Merges nothing, so each edit is one undo
+// step.
+class SceneEditCommand : public QUndoCommand {
   public:
-    SetPropertyCommand(SceneDocument* doc, ObjectRef ref, const PropertySpec& spec, double before,
-                       double after)
-        : doc_(doc), ref_(ref), spec_(spec), before_(before), after_(after) {
-        setText(QString::fromStdString(displayName(doc->scene(), ref) + " " + spec.label));
-    }
-    void redo() override { doc_->applyProperty(ref_, spec_, after_); }
-    void undo() override { doc_->applyProperty(ref_, spec_, before_); }
-
-  private:
-    SceneDocument* doc_;
-    ObjectRef ref_;
-    const PropertySpec& spec_;  // an entry of the static propertiesOf table
-    double before_, after_;
-};
-
-// One change of a cloth's pins.
-class SetPinsCommand : public QUndoCommand {
-  public:
-    struct Pins {
-        PinMode mode;
-        std::vector<int> pins;
+    struct Change {
+        ObjectRef ref;  // what the edit is about (after it, for redo; before, for undo)
+        QString key;
+        bool structural = false;
     };
-    SetPinsCommand(SceneDocument* doc, int cloth, Pins before, Pins after, const QString& text)
-        : doc_(doc), cloth_(cloth), before_(std::move(before)), after_(std::move(after)) {
+    SceneEditCommand(SceneDocument* doc, SceneDesc before, SceneDesc after, Change undo_focus,
+                     Change redo_focus, const QString& text)
+        : doc_(doc),
+          before_(std::move(before)),
+          after_(std::move(after)),
+          undo_(std::move(undo_focus)),
+          redo_(std::move(redo_focus)) {
         setText(text);
     }
-    void redo() override { doc_->applyPins(cloth_, after_.mode, after_.pins); }
-    void undo() override { doc_->applyPins(cloth_, before_.mode, before_.pins); }
+    void redo() override { doc_->applyScene(after_, redo_.ref, redo_.key, redo_.structural); }
+    void undo() override { doc_->applyScene(before_, undo_.ref, undo_.key, undo_.structural); }
 
   private:
     SceneDocument* doc_;
-    int cloth_;
-    Pins before_, after_;
+    SceneDesc before_, after_;
+    Change undo_, redo_;
 };
 
 }  // namespace
@@ -104,21 +95,74 @@ void SceneDocument::reset(const SceneDesc& scene) {
 }
 
 void SceneDocument::editProperty(const ObjectRef& ref, const PropertySpec& spec, double value) {
-    if (!exists(scene_, ref)) return;
-    const double before = spec.get(scene_, ref.index);
-    if (before == value) return;
-    undo_.push(new SetPropertyCommand(this, ref, spec, before, value));
+    if (!exists(scene_, ref) || !spec.get) return;
+    if (spec.get(scene_, ref.index) == value) return;
+    SceneDesc after = scene_;
+    spec.set(after, ref.index, value);
+    editScene(after, ref, QString::fromStdString(spec.key),
+              QString::fromStdString(displayName(scene_, ref) + " " + spec.label));
 }
 
-void SceneDocument::applyProperty(const ObjectRef& ref, const PropertySpec& spec, double value) {
-    if (!exists(scene_, ref)) return;
-    spec.set(scene_, ref.index, value);
-    Q_EMIT propertyChanged(ref, QString::fromStdString(spec.key));
+void SceneDocument::editScene(const SceneDesc& after, const ObjectRef& ref, const QString& key,
+                              const QString& text) {
+    if (after == scene_) return;
+    const SceneEditCommand::Change change{ref, key, false};
+    undo_.push(new SceneEditCommand(this, scene_, after, change, change, text));
 }
 
-}  // namespace tomato::studio
+void SceneDocument::applyScene(const SceneDesc& scene, const ObjectRef& ref, const QString& key,
+                               bool structural) {
+    const std::string file = scene_.source_file;
+    scene_ = scene;
+    scene_.source_file = file;  // a Save As between the edit and its undo keeps its file
+    if (structural)
+        Q_EMIT structureChanged(ref);
+    else
+        Q_EMIT propertyChanged(ref, key);
+}
 
-namespace tomato::studio {
+namespace {
+// The scene validation's verdict on a candidate, as one message; empty when clean.
+QString problems(const SceneDesc& s) {
+    QStringList out;
+    for (const Diagnostic& d : validateScene(s, Unavailable::Accept))
+        out << QString::fromStdString(d.message);
+    return out.join("\n");
+}
+}  // namespace
+
+bool SceneDocument::addObject(ObjectKind kind, int fluid, QString* error) {
+    SceneDesc after = scene_;
+    const ObjectRef added = studio::addObject(after, kind, fluid);
+    if (added.kind != kind) {
+        if (error) *error = "objects of this kind cannot be added";
+        return false;
+    }
+    if (const QString p = problems(after); !p.isEmpty()) {
+        if (error) *error = p;
+        return false;
+    }
+    const QString what = QString::fromStdString(displayName(after, added));
+    undo_.push(new SceneEditCommand(this, scene_, after, {ObjectRef{}, {}, true}, {added, {}, true},
+                                    "add " + what));
+    return true;
+}
+
+bool SceneDocument::removeObject(const ObjectRef& ref, QString* error) {
+    SceneDesc after = scene_;
+    if (!exists(scene_, ref) || !studio::removeObject(after, ref)) {
+        if (error) *error = "this object cannot be removed";
+        return false;
+    }
+    const QString what = QString::fromStdString(displayName(scene_, ref));
+    if (const QString p = problems(after); !p.isEmpty()) {
+        if (error) *error = what + " cannot be removed: " + p;
+        return false;
+    }
+    undo_.push(new SceneEditCommand(this, scene_, after, {ref, {}, true}, {ObjectRef{}, {}, true},
+                                    "remove " + what));
+    return true;
+}
 
 void SceneDocument::togglePin(int cloth, int vertex) {
     if (cloth < 0 || cloth >= int(scene_.cloths.size()) || vertex < 0) return;
@@ -135,21 +179,15 @@ void SceneDocument::togglePin(int cloth, int vertex) {
         pins.push_back(vertex);
     else
         pins.erase(it);
-    SetPinsCommand::Pins before{c.pin_mode, c.pins};
-    SetPinsCommand::Pins after{pins.empty() ? PinMode::None : PinMode::Indices, pins};
-    const QString text =
-        QString("%1 vertex %2 of %3")
-            .arg(pin ? "pin" : "unpin")
-            .arg(vertex)
-            .arg(QString::fromStdString(displayName(scene_, ObjectRef{ObjectKind::Cloth, cloth})));
-    undo_.push(new SetPinsCommand(this, cloth, std::move(before), std::move(after), text));
-}
-
-void SceneDocument::applyPins(int cloth, PinMode mode, const std::vector<int>& pins) {
-    if (cloth < 0 || cloth >= int(scene_.cloths.size())) return;
-    scene_.cloths[cloth].pin_mode = mode;
-    scene_.cloths[cloth].pins = pins;
-    Q_EMIT propertyChanged(ObjectRef{ObjectKind::Cloth, cloth}, "pin");
+    SceneDesc after = scene_;
+    after.cloths[cloth].pin_mode = pins.empty() ? PinMode::None : PinMode::Indices;
+    after.cloths[cloth].pins = pins;
+    const ObjectRef ref{ObjectKind::Cloth, cloth};
+    editScene(after, ref, "pin",
+              QString("%1 vertex %2 of %3")
+                  .arg(pin ? "pin" : "unpin")
+                  .arg(vertex)
+                  .arg(QString::fromStdString(displayName(scene_, ref))));
 }
 
 }  // namespace tomato::studio

@@ -31,19 +31,33 @@ class SceneDocument : public QObject {
     // An untitled scene (File > New, and the studio's start without a file).
     void reset(const SceneDesc& scene);
 
-    // Pushes an undoable edit of property `spec` of `ref` (an entry of propertiesOf).
+    // Every edit is one undo step that holds the scene before and after it, so that
+    // undo gives back exactly what was there (a shape switch resets the fields of the
+    // new shape; undo restores the old shape's).
+    // Property `spec` of `ref` set to `value` (Real, Integer, Choice, Flag).
     void editProperty(const ObjectRef& ref, const PropertySpec& spec, double value);
-    // Used by the undo commands: sets the value and says so.
-    void applyProperty(const ObjectRef& ref, const PropertySpec& spec, double value);
+    // The scene `after`, an edit of property `key` of `ref` named `text` in the undo
+    // history (the property editor validates `after` before it asks).
+    void editScene(const SceneDesc& after, const ObjectRef& ref, const QString& key,
+                   const QString& text);
+    // Adds an object of `kind` (an emitter to fluid `fluid`, scene_objects.h), or
+    // removes `ref`; false, with the reason in `error`, when the scene would not
+    // validate without it (a fluid's last emitter) or it cannot be added or removed.
+    bool addObject(ObjectKind kind, int fluid, QString* error = nullptr);
+    bool removeObject(const ObjectRef& ref, QString* error = nullptr);
     // Pins `vertex` of cloth `cloth`, or unpins it when it is pinned: an undoable edit
     // of the cloth's `pin` list (`pin corners` becomes the corners' indices).
     void togglePin(int cloth, int vertex);
-    // Used by the undo commands: the cloth's pins as given.
-    void applyPins(int cloth, PinMode mode, const std::vector<int>& pins);
+    // Used by the undo commands: the scene as given, and what changed in it.
+    void applyScene(const SceneDesc& scene, const ObjectRef& ref, const QString& key,
+                    bool structural);
 
   Q_SIGNALS:
     void sceneReplaced();  // a new scene (open, reset)
     void propertyChanged(tomato::studio::ObjectRef ref, QString key);
+    // Objects came or went (an add, a remove, or their undo); `focus` is the object to
+    // show: the one added, or the one that came back.
+    void structureChanged(tomato::studio::ObjectRef focus);
     void pathChanged(const QString& path);
 
   private:

@@ -1,35 +1,18 @@
 #pragma once
-// The editable parameters of a scene's objects, as a table the property editor, the undo
-// commands and the tests share: each names its object, its scene-language keyword (the
-// key validation reports it under, scene/scene_validation.h), how to read and write it
-// in a SceneDesc. Values travel as doubles; a choice is the index into its choices.
-#include <functional>
+// The editable parameters of a scene's objects (property_spec.h, one table per kind in
+// property_tables.h), what the tree calls each object, and the scene validation's
+// findings sorted by the field they concern.
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "property_spec.h"
 #include "scene/scene_desc.h"
 
 namespace tomato::studio {
 
-enum class ObjectKind { Scene, Cloth, Fluid, Obstacle, Camera, Light, Output };
-
-struct ObjectRef {
-    ObjectKind kind = ObjectKind::Scene;
-    int index = 0;  // into the scene's list of that kind (0 for scene, camera, output)
-    bool operator==(const ObjectRef&) const = default;
-};
-
-struct PropertySpec {
-    enum class Type { Real, Integer, Choice };
-    std::string key;    // the scene keyword validation reports it under ("mass", "dt")
-    std::string label;  // what the editor shows ("mass (kg)")
-    Type type = Type::Real;
-    std::vector<std::string> choices;  // Choice: the keywords, in enum order
-    std::function<double(const SceneDesc&, int index)> get;
-    std::function<void(SceneDesc&, int index, double value)> set;
-};
-
-// The editable properties of an object of that kind (empty for kinds with none yet).
+// The editable properties of an object of that kind: every parameter the scene
+// language has for it.
 const std::vector<PropertySpec>& propertiesOf(ObjectKind kind);
 // The property of `kind` written `label`; null when there is none.
 const PropertySpec* findProperty(ObjectKind kind, const std::string& label);

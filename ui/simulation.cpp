@@ -2,6 +2,7 @@
 
 #include <QMetaObject>
 #include <QStringList>
+#include <algorithm>
 
 #include "core/error.h"
 
@@ -24,8 +25,28 @@ Simulation::Access Simulation::lockWorld(bool try_only) const {
     Access a;
     a.lock = try_only ? std::unique_lock<std::mutex>(mutex_, std::try_to_lock)
                       : std::unique_lock<std::mutex>(mutex_);
-    if (a.lock.owns_lock()) a.world = world_.get();
+    if (a.lock.owns_lock()) {
+        a.world = world_.get();
+        if (surface_shown_) a.surface = display_surface_.mesh();
+    }
     return a;
+}
+
+void Simulation::setSurfaceShown(bool on) {
+    QMetaObject::invokeMethod(context_, [this, on] {
+        std::lock_guard lock(mutex_);
+        surface_shown_ = on;
+        if (!on) {
+            display_surface_.clear();
+            return;
+        }
+        try {
+            if (world_) display_surface_.update(*world_);
+        } catch (const std::exception&) {
+            display_surface_.clear();  // nothing to show; the simulation goes on
+        }
+        QMetaObject::invokeMethod(this, [this] { Q_EMIT surfaceReady(); });
+    });
 }
 
 void Simulation::load(const SceneDesc& scene) {
@@ -42,6 +63,8 @@ void Simulation::load(const SceneDesc& scene) {
             world_ = std::move(w);
             stopped_ = false;
             stage_seconds_.clear();
+            display_surface_.clear();
+            if (surface_shown_) display_surface_.update(*world_);
         } catch (const std::exception& e) {
             std::lock_guard lock(mutex_);
             world_.reset();
@@ -53,6 +76,7 @@ void Simulation::load(const SceneDesc& scene) {
             frame_ = 0;
             time_ = 0;
             stage_text_.clear();
+            last_point_ = FramePoint{};
             if (!error.isEmpty()) {
                 onFailed(error, true);
                 return;
@@ -94,13 +118,23 @@ void Simulation::requestFrame() {
         double time = 0;
         bool at_end = false;
         QStringList stages;
+        FramePoint point;
         {
             std::lock_guard lock(mutex_);
             if (!world_ || stopped_) {
                 error = "the simulation stopped: reset to run it again";
             } else {
                 try {
-                    world_->advanceFrame();
+                    const FrameRecord r = world_->advanceFrame();
+                    point.kinetic = r.kinetic_energy;
+                    point.potential = r.potential_energy;
+                    point.error_estimate = r.error_estimate;
+                    for (const auto& f : r.fluids)
+                        point.density_error =
+                            std::max<double>(point.density_error, f.max_density_error);
+                    point.has_cloth = !r.cloths.empty();
+                    point.has_fluid = !r.fluids.empty();
+                    if (surface_shown_) display_surface_.update(*world_);
                 } catch (const InstabilityError& e) {
                     stopped_ = true;
                     error = QString("unstable: ") + e.what();
@@ -119,19 +153,25 @@ void Simulation::requestFrame() {
                     stages << QString("%1 %2 ms")
                                   .arg(QString::fromStdString(entries[i].name))
                                   .arg(1e3 * d, 0, 'f', 1);
+                    point.stage_ms.emplace_back(QString::fromStdString(entries[i].name), 1e3 * d);
                 }
+                point.frame = frame;
+                point.time = time;
                 at_end = frame >= world_->scene().frameCount();
             }
         }
         const QString stage_text = stages.join("   ");
-        QMetaObject::invokeMethod(this, [this, gen, error, lost, frame, time, at_end, stage_text] {
-            if (gen != generation_) return;
-            busy_ = false;
-            if (!error.isEmpty())
-                onFailed(error, lost);
-            else
-                onFrameDone(frame, time, at_end, stage_text);
-        });
+        QMetaObject::invokeMethod(this,
+                                  [this, gen, error, lost, frame, time, at_end, stage_text, point] {
+                                      if (gen != generation_) return;
+                                      busy_ = false;
+                                      if (!error.isEmpty()) {
+                                          onFailed(error, lost);
+                                      } else {
+                                          last_point_ = point;
+                                          onFrameDone(frame, time, at_end, stage_text);
+                                      }
+                                  });
     });
 }
 

@@ -13,10 +13,22 @@
 #include <optional>
 #include <vector>
 
+#include "display_surface.h"
 #include "scene/scene_desc.h"
 #include "scene/world.h"
 
 namespace tomato::studio {
+
+// What the live plots show of one frame (the frame record of `tomato run`'s report).
+struct FramePoint {
+    int frame = 0;
+    double time = 0;
+    double kinetic = 0, potential = 0;  // J
+    double error_estimate = 0;          // step doubling, max over cloths
+    double density_error = 0;           // max over fluids of their max (rho - rho0) / rho0
+    bool has_cloth = false, has_fluid = false;
+    std::vector<std::pair<QString, double>> stage_ms;  // each stage's time in this frame
+};
 
 class Simulation : public QObject {
     Q_OBJECT
@@ -38,6 +50,12 @@ class Simulation : public QObject {
     long long framesDone() const { return frames_done_; }  // since construction
     // The time each stage of the World took in the last frame ("cloth 12.1 ms ...").
     const QString& stageText() const { return stage_text_; }
+    // The last frame's measures, for the plots (valid in a frameDone handler).
+    const FramePoint& lastPoint() const { return last_point_; }
+
+    // Whether the fluid surface is extracted after each frame for the viewport
+    // (display_surface.h); turning it on extracts it for the frame shown now.
+    void setSurfaceShown(bool on);
 
     // A spring pulling `vertex` of cloth `cloth` toward `target`, stiffness k (N/m), in
     // the steps of the next frames (cloth::DragForce): the vertex is pulled, never moved.
@@ -49,6 +67,7 @@ class Simulation : public QObject {
     struct Access {
         std::unique_lock<std::mutex> lock;
         const World* world = nullptr;
+        const surface::SurfaceMesh* surface = nullptr;  // when the surface is shown
         explicit operator bool() const { return lock.owns_lock() && world; }
     };
     Access lockWorld(bool try_only = false) const;
@@ -58,6 +77,7 @@ class Simulation : public QObject {
     void frameDone(int frame, double time);
     void failed(const QString& message);
     void playingChanged(bool playing);
+    void surfaceReady();  // the surface asked for by setSurfaceShown was extracted
 
   private:
     void requestFrame();
@@ -76,6 +96,9 @@ class Simulation : public QObject {
     long long frames_done_ = 0;
     int generation_ = 0;  // load count: results of an older World are ignored
     QString stage_text_;
+    FramePoint last_point_;
+    bool surface_shown_ = false;         // guarded by mutex_
+    DisplaySurface display_surface_;     // guarded by mutex_
     std::vector<double> stage_seconds_;  // worker thread: the stages' totals so far
 };
 

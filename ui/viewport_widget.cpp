@@ -25,6 +25,7 @@ ViewportWidget::ViewportWidget(Simulation* simulation, QWidget* parent)
         else
             update();
     });
+    connect(simulation_, &Simulation::surfaceReady, this, [this] { update(); });
     connect(simulation_, &Simulation::loaded, this, [this] {
         if (!frame_next_load_) return;
         frame_next_load_ = false;
@@ -50,8 +51,9 @@ void ViewportWidget::frameScene() {
     update();
 }
 
-void ViewportWidget::setClothColor(ClothColor c) {
-    cloth_color_ = c;
+void ViewportWidget::setDisplayMode(DisplayMode mode) {
+    mode_ = mode;
+    simulation_->setSurfaceShown(mode == DisplayMode::Surface);  // redraws once extracted
     update();
 }
 
@@ -84,8 +86,9 @@ void ViewportWidget::paintGL() {
     s.width = std::max(1, static_cast<int>(width() * dpr));
     s.height = std::max(1, static_cast<int>(height() * dpr));
     s.view = currentView();
-    s.cloth_color = cloth_color_;
     s.particle_color = particle_color_;
+    applyDisplayMode(mode_, s);
+    if (mode_ == DisplayMode::Surface) s.surface = access.surface;
     try {
         renderer_->renderToFramebuffer(*access.world, s, defaultFramebufferObject());
         ++frames_drawn_;

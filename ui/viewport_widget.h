@@ -1,6 +1,7 @@
 #pragma once
 // The viewport: draws the live World with the renderer of src/render into this
-// QOpenGLWidget's framebuffer (Renderer::CurrentContext), through the orbit camera.
+// QOpenGLWidget's framebuffer (Renderer::CurrentContext), through the orbit camera, in
+// one of the display modes of display_mode.h.
 // Mouse: left drag on a cloth vertex pulls it (vertex_picking.h, a drag spring the
 // worker integrates), left drag elsewhere orbits, middle or shift+left pans, wheel
 // zooms; a right click on a cloth vertex pins or unpins it.
@@ -8,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "display_mode.h"
 #include "orbit_camera.h"
 #include "render/renderer.h"
 #include "vertex_picking.h"
@@ -23,8 +25,10 @@ class ViewportWidget : public QOpenGLWidget {
     ~ViewportWidget() override;
 
     OrbitCamera& camera() { return camera_; }
-    // How cloths and particles are coloured (the modes of `tomato run --png`).
-    void setClothColor(ClothColor c);
+    // How the scene is shown (display_mode.h) and how particles are coloured (the
+    // modes of `tomato run --png`).
+    void setDisplayMode(DisplayMode mode);
+    DisplayMode displayMode() const { return mode_; }
     void setParticleColor(ParticleColor c);
     // The view of the last frame drawn, in pixels of this widget (logical pixels).
     render::View currentView() const;
@@ -64,7 +68,7 @@ class ViewportWidget : public QOpenGLWidget {
     Vec3 grab_anchor_ = Vec3::Zero();
     Real drag_stiffness_ = 0;
     long long frames_drawn_ = 0;
-    ClothColor cloth_color_ = ClothColor::Plain;
+    DisplayMode mode_ = DisplayMode::Shaded;
     ParticleColor particle_color_ = ParticleColor::Speed;
     bool frame_next_load_ = true;
 };

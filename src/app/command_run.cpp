@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "io/atomic_file.h"
+#include "io/frame_files.h"
 #include "io/obj_writer.h"
 #include "io/ply_writer.h"
 #include "io/report_writer.h"
@@ -24,63 +25,9 @@ namespace tomato::app {
 
 namespace {
 
-std::string frameName(const std::string& prefix, int frame, const std::string& ext) {
-    std::ostringstream s;
-    s << prefix << std::setw(4) << std::setfill('0') << frame << ext;
-    return s.str();
-}
-
-// What the RIB files of a run share: their view is fixed at the first frame written
-// (the scene's camera, or one that frames the scene's bounds then), so that a scene
-// without a camera block does not get a camera that follows it around.
-struct RibOutput {
-    bool on = false;
-    bool caustics = false;
-    std::optional<CameraDesc> camera;
-};
-
-void writeFrame(const World& world, const std::filesystem::path& dir, int frame, RibOutput& rib) {
-    const SceneDesc& scene = world.scene();
-    if (rib.on) {
-        io::RibSettings s;
-        s.width = scene.output.png_width;
-        s.height = scene.output.png_height;
-        if (!rib.camera)
-            rib.camera = io::ribCamera(scene, io::sceneBounds(world), s.width, s.height);
-        s.camera = *rib.camera;
-        // The renderer's image is named after its RIB file, apart from OpenGL's frame_<frame>.png.
-        s.image = frameName("frame_", frame, "_rib.png");
-        std::ostringstream title;
-        title << "Tomato scene \"" << scene.name << "\", frame " << frame
-              << ", t = " << world.time() << " s";
-        s.title = title.str();
-        if (rib.caustics) {
-            s.caustics = true;
-            s.caustic_map = frameName("frame_", frame, ".cpm");
-            // The light shader the beauty pass names, next to the files that use it.
-            if (frame == 1)
-                io::writeFileAtomically((dir / "causticlight.sl").string(),
-                                        [](std::ostream& out) { out << io::causticlightShader(); });
-        }
-        io::writeRibFile((dir / frameName("frame_", frame, ".rib")).string(), world, frame, s);
-    }
-    if (scene.output.obj)
-        for (const auto& c : world.cloths())
-            io::writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(),
-                         c.cloth().positions(), c.cloth().triangles(), true, c.name());
-    if (const surface::SurfaceMesh* m = world.surfaceMesh()) {
-        io::writeObj((dir / frameName("surface_", frame, ".obj")).string(), m->positions,
-                     m->normals, m->triangles, "surface");
-        if (scene.output.ply)
-            io::writeMeshPly((dir / frameName("surface_", frame, ".ply")).string(), m->positions,
-                             m->normals, m->triangles);
-    }
-    if (scene.output.ply)
-        for (const auto& f : world.fluids())
-            io::writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(),
-                              f.fluid->positions(), f.fluid->velocities(), f.fluid->densities(),
-                              f.fluid->pressures());
-}
+using io::frameName;
+using io::RibOutput;
+using io::writeFrame;
 
 // Draws the frame and writes frame_<frame>.png; returns the seconds it took.
 double renderFrame(render::Renderer& renderer, const World& world, const std::filesystem::path& dir,

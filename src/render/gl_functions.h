@@ -51,6 +51,7 @@
     X(glGetUniformLocation)             \
     X(glLinkProgram)                    \
     X(glPixelStorei)                    \
+    X(glPolygonMode)                    \
     X(glReadPixels)                     \
     X(glRenderbufferStorage)            \
     X(glRenderbufferStorageMultisample) \

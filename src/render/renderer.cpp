@@ -494,7 +494,7 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
         for (const auto& u : c.cloth().velocities())
             max_cloth_speed = std::max(max_cloth_speed, float(u.norm()));
     const bool velocity = s.cloth_color == ClothColor::Velocity && !world.cloths().empty();
-    Batch pins;
+    Batch pins, vertices;
     float pin_radius = 0;
     for (const auto& c : world.cloths()) {
         draws.emplace_back();
@@ -507,7 +507,17 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
         const auto& u = c.cloth().velocities();
         const auto& mesh = c.cloth().mesh();
         vertexNormals(x, c.cloth().triangles(), m.normals);
-        for (std::size_t ti = 0; ti < c.cloth().triangles().size(); ++ti) {
+        if (s.cloth_vertices)
+            for (std::size_t i = 0; i < x.size(); ++i) {
+                const Eigen::Vector3f q = toF(x[i]);
+                const Eigen::Vector3f col =
+                    velocity
+                        ? ramp(max_cloth_speed > 0 ? float(u[i].norm()) / max_cloth_speed : 0.0f)
+                        : kClothColor;
+                vertices.data.insert(vertices.data.end(),
+                                     {q.x(), q.y(), q.z(), col.x(), col.y(), col.z()});
+            }
+        for (std::size_t ti = 0; !s.cloth_vertices && ti < c.cloth().triangles().size(); ++ti) {
             const auto& t = c.cloth().triangles()[ti];
             const Vec3 fn = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]);
             for (int k = 0; k < 3; ++k) {
@@ -541,7 +551,8 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
     // The fluid surface (output { surface }), drawn last and see-through, so that what
     // the liquid covers (a cloth under water) still shows; its particles are not drawn.
     Batch surface_tris;
-    if (const surface::SurfaceMesh* sm = world.surfaceMesh())
+    const surface::SurfaceMesh* shown_surface = s.surface ? s.surface : world.surfaceMesh();
+    if (const surface::SurfaceMesh* sm = shown_surface)
         for (const auto& t : sm->triangles)
             for (Index i : t)
                 surface_tris.add(toF(sm->positions[std::size_t(i)]),
@@ -556,6 +567,7 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
     glUniform1f(glGetUniformLocation(m.mesh_program, "u_alpha"), 1.0f);
     m.lights(m.mesh_program, scene, frame_bounds);
     glActiveTexture(GL_TEXTURE0);
+    if (s.wireframe) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     for (const Batch& tris : draws) {
         if (tris.data.empty()) continue;
         glUniform1i(glGetUniformLocation(m.mesh_program, "u_textured"), tris.texture ? 1 : 0);
@@ -564,7 +576,11 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
         m.attributes({3, 3, 3, 2});
         glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(tris.data.size() / 11));
     }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);  // the impostors are filled quads
     m.drawSpheres(pins.data, pin_radius, v, scene, frame_bounds, w, h);
+    // Cloth vertices: spheres of a third of the mean edge, so neighbours stay apart.
+    m.drawSpheres(vertices.data, pin_radius / 1.8f, v, scene, frame_bounds, w, h);
+    if (s.wireframe) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     if (!surface_tris.data.empty()) {
         // Alpha blending without depth writes: unsorted, so the surface's own layers blend
         // in draw order, which a single sheet of liquid barely shows. The frame's alpha
@@ -582,13 +598,14 @@ void Renderer::Impl::draw(const World& world, const RenderSettings& s) {
         glDisable(GL_BLEND);
         glUniform1f(glGetUniformLocation(m.mesh_program, "u_alpha"), 1.0f);
     }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 
     // ---- fluids: one impostor per particle
     float lo = 0, hi = 0;
     bool any_particles = false;
     // With a fluid surface, the liquid is the surface: no particles, no legend for them.
     static const std::vector<World::FluidObject> kNone;
-    const auto& particle_fluids = world.surfaceMesh() ? kNone : world.fluids();
+    const auto& particle_fluids = shown_surface ? kNone : world.fluids();
     for (const auto& f : particle_fluids) {
         const auto& fl = *f.fluid;
         const Index n = fl.particleCount();

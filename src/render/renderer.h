@@ -22,6 +22,7 @@
 #include "core/aabb.h"
 #include "render/gl_context.h"
 #include "scene/scene_desc.h"
+#include "surface/marching_cubes.h"
 
 namespace tomato {
 class World;
@@ -66,6 +67,15 @@ struct RenderSettings {
     // A view chosen by the caller (the studio's orbit camera) instead of the scene's
     // camera or the default view.
     std::optional<View> view;
+    // The studio's display modes. Triangles (cloths, obstacles, the fluid surface) as
+    // their edges rather than filled.
+    bool wireframe = false;
+    // Cloths as their vertices, the particles of the mass-spring model, rather than
+    // their triangles.
+    bool cloth_vertices = false;
+    // A fluid surface the caller extracted (the studio, on demand), drawn in place of
+    // the World's own (output { surface }) and, like it, in place of the particles.
+    const surface::SurfaceMesh* surface = nullptr;
 };
 
 class Renderer {

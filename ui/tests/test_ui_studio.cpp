@@ -13,60 +13,11 @@
 #include <cstdio>
 #include <fstream>
 
-#include "main_window.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
-
-using namespace tomato;
-using namespace tomato::studio;
+#include "studio_fixture.h"
 
 namespace {
-
-constexpr int kTimeoutMs = 60000;
-const QString kScene = TOMATO_SOURCE_DIR "/scenes/handkerchief.tomato";
-
-class StudioTest : public ::testing::Test {
-  protected:
-    void SetUp() override {
-        window_ = std::make_unique<MainWindow>();
-        window_->resize(1000, 700);
-        window_->show();
-        ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get(), kTimeoutMs));
-        ASSERT_TRUE(window_->openFile(kScene)) << window_->messageText().toStdString();
-        waitIdle();
-    }
-    void TearDown() override {
-        // No prompt about unsaved changes on the way out.
-        window_->document()->undoStack()->setClean();
-        window_.reset();
-    }
-    Simulation* sim() { return window_->simulation(); }
-    void waitIdle() {
-        ASSERT_TRUE(
-            QTest::qWaitFor([&] { return sim()->hasWorld() && !sim()->isBusy(); }, kTimeoutMs))
-            << window_->messageText().toStdString();
-    }
-    void stepFrames(int n) {
-        for (int i = 0; i < n; ++i) {
-            const long long before = sim()->framesDone();
-            sim()->step();
-            ASSERT_TRUE(QTest::qWaitFor([&] { return sim()->framesDone() > before; }, kTimeoutMs))
-                << window_->messageText().toStdString();
-        }
-        waitIdle();
-    }
-    QLineEdit* edit(const std::string& label) {
-        auto* e = qobject_cast<QLineEdit*>(window_->propertyEditor()->field(label));
-        EXPECT_NE(e, nullptr) << label;
-        return e;
-    }
-    void type(QLineEdit* e, const QString& text) {
-        e->setFocus();
-        e->setText(text);
-        QTest::keyClick(e, Qt::Key_Return);
-    }
-    std::unique_ptr<MainWindow> window_;
-};
 
 TEST_F(StudioTest, PropertyEditorEditReachesTheCoreAndUndoRestoresIt) {
     window_->select(ObjectRef{ObjectKind::Cloth, 0});
@@ -321,8 +272,13 @@ TEST_F(StudioTest, EventLoopRunsWhilePlaying) {
     sim()->pause();
     timer.stop();
     waitIdle();
-    std::printf("event loop: %lld ticks in %.2f s (%lld while a frame was under way)\n", ticks,
-                clock.elapsed() / 1e3, ticks_while_busy);
+    const double seconds = clock.elapsed() / 1e3;
+    // The rate is printed, not asserted: on a machine shared with builds it measures
+    // the machine's load more than the studio.
+    std::printf(
+        "event loop: %lld ticks in %.2f s, %.1f per second (%lld while a frame was under "
+        "way)\n",
+        ticks, seconds, ticks / seconds, ticks_while_busy);
     EXPECT_GE(ticks_while_busy, 50);
     EXPECT_GE(sim()->frame(), 100);
     // And the viewport kept showing new frames (a paint may miss one when Qt folds
