@@ -11,9 +11,9 @@ mkdir -p "$root/docs/images"
 shot() {  # shot OUT SCENE FRAMES [studio options]
   local out="$1" scene="$2" frames="$3"
   shift 3
-  xvfb-run -a -s "-screen 0 1280x1024x24" "$studio" "$root/scenes/$scene" \
+  QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1280x1024x24" "$studio" "$root/scenes/$scene" \
     --screenshot "$root/docs/images/$out" --frames "$frames" "$@"
 }
 shot studio.png handkerchief.tomato 20 --select cloth:0
-shot studio-wireframe.png handkerchief.tomato 20 --display wireframe --select output:0
-shot studio-surface.png pour_on_handkerchief.tomato 30 --display "fluid surface" --select emitter:0
+shot studio-wireframe.png handkerchief.tomato 20 --view wireframe --select output:0
+shot studio-surface.png dam_break.tomato 15 --view "fluid surface" --select obstacle:0

@@ -177,6 +177,44 @@ TEST(RenderFrames, VelocityModeDiffersFromPlainWhereTheClothMoves) {
     EXPECT_GE(differ, moving * 9 / 10) << differ << " of " << moving;
 }
 
+TEST(RenderFrames, WireframeAndClothVerticesLetTheBackgroundThrough) {
+    // The studio's display modes: the cloth's triangles as their edges, or its vertices
+    // as spheres, cover less of the picture than the filled cloth, and still cover it
+    // where the cloth is (not a blank frame).
+    auto w = handkerchief(10);
+    Renderer r;
+    RenderSettings s = small();
+    s.width = 480;
+    s.height = 360;
+    const Image shaded = r.render(*w, s);
+    s.wireframe = true;
+    const Image wire = r.render(*w, s);
+    s.wireframe = false;
+    s.cloth_vertices = true;
+    const Image vertices = r.render(*w, s);
+    keep(wire, "wireframe");
+    keep(vertices, "cloth_vertices");
+    // Pixels of the cloth's own colour; multisampling blends the edges' pixels with the
+    // background between them, so they count as cloth only where a line covers them.
+    const auto red = [](const Image& img) {
+        int n = 0;
+        for (int y = 0; y < img.height; ++y)
+            for (int x = 0; x < img.width; ++x) {
+                const std::uint8_t* p = img.pixel(x, y);
+                n += p[0] > p[1] + 80 && p[0] > p[2] + 80;
+            }
+        return n;
+    };
+    const int full = red(shaded), edges = red(wire), points = red(vertices);
+    EXPECT_GT(full, 480 * 360 / 20);
+    EXPECT_LT(edges, full * 3 / 4) << edges << " of " << full;
+    EXPECT_GT(edges, full / 10) << edges << " of " << full;
+    EXPECT_LT(points, full * 3 / 4) << points << " of " << full;
+    EXPECT_GT(points, full / 10) << points << " of " << full;
+    s.cloth_vertices = false;
+    EXPECT_EQ(r.render(*w, s), shaded) << "the filled mode is back as it was";
+}
+
 TEST(RenderFrames, AnUnavailableBackendGivesTheClearError) {
     setenv("TOMATO_GL_DISABLE", "egl", 1);
     try {

@@ -75,40 +75,39 @@ std::vector<PropertySpec> clothProperties() {
         return s.cloths[i].integrator;
     };
     std::vector<PropertySpec> v;
-    v.push_back(when(integer("grid", "grid nx", [=](SceneDesc& s, int i) -> int& {
-                         return c(s, i).grid_nx;
-                     }),
-                     grid));
-    v.push_back(when(integer("grid", "grid ny", [=](SceneDesc& s, int i) -> int& {
-                         return c(s, i).grid_ny;
-                     }),
-                     grid));
+    v.push_back(when(
+        integer("grid", "grid nx", [=](SceneDesc& s, int i) -> int& { return c(s, i).grid_nx; }),
+        grid));
+    v.push_back(when(
+        integer("grid", "grid ny", [=](SceneDesc& s, int i) -> int& { return c(s, i).grid_ny; }),
+        grid));
     v.push_back(when(
         real("size", "size x (m)", [=](SceneDesc& s, int i) -> Real& { return c(s, i).size_x; }),
         grid));
     v.push_back(when(
         real("size", "size y (m)", [=](SceneDesc& s, int i) -> Real& { return c(s, i).size_y; }),
         grid));
+    v.push_back(when(vector("center", "center (m)",
+                            [=](SceneDesc& s, int i) -> Vec3& { return c(s, i).center; }),
+                     grid));
+    v.push_back(when(text("mesh", "mesh file",
+                          [=](SceneDesc& s, int i) -> std::string& { return c(s, i).mesh; }),
+                     mesh));
     v.push_back(when(
-        vector("center", "center (m)", [=](SceneDesc& s, int i) -> Vec3& { return c(s, i).center; }),
-        grid));
-    v.push_back(when(
-        text("mesh", "mesh file", [=](SceneDesc& s, int i) -> std::string& { return c(s, i).mesh; }),
-        mesh));
-    v.push_back(
-        when(real("scale", "scale", [=](SceneDesc& s, int i) -> Real& { return c(s, i).scale; }),
-             mesh));
+        real("scale", "scale", [=](SceneDesc& s, int i) -> Real& { return c(s, i).scale; }), mesh));
     v.push_back(when(vector("translate", "translate (m)",
                             [=](SceneDesc& s, int i) -> Vec3& { return c(s, i).translate; }),
                      mesh));
     v.push_back(text("texture", "texture (PNG)",
                      [=](SceneDesc& s, int i) -> std::string& { return c(s, i).texture; }));
-    v.push_back(real("mass", "mass (kg)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).mass; }));
     v.push_back(
-        real("stretch", "stretch (N/m)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).stretch; }));
+        real("mass", "mass (kg)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).mass; }));
+    v.push_back(real("stretch", "stretch (N/m)",
+                     [=](SceneDesc& s, int i) -> Real& { return m(s, i).stretch; }));
     v.push_back(
         real("shear", "shear (N/m)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).shear; }));
-    v.push_back(real("bend", "bend (N/m)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).bend; }));
+    v.push_back(
+        real("bend", "bend (N/m)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).bend; }));
     v.push_back(choice<DampingModel>(
         "damping", "damping model",
         names({DampingModel::None, DampingModel::Spring, DampingModel::Point,
@@ -118,7 +117,8 @@ std::vector<PropertySpec> clothProperties() {
                      [=](SceneDesc& s, int i) -> Real& { return m(s, i).damping; }));
     v.push_back(real("air_friction", "air friction (N s/m)",
                      [=](SceneDesc& s, int i) -> Real& { return m(s, i).air_friction; }));
-    v.push_back(vector("wind", "wind (m/s)", [=](SceneDesc& s, int i) -> Vec3& { return m(s, i).wind; }));
+    v.push_back(
+        vector("wind", "wind (m/s)", [=](SceneDesc& s, int i) -> Vec3& { return m(s, i).wind; }));
     v.push_back(real("friction", "static friction",
                      [=](SceneDesc& s, int i) -> Real& { return c(s, i).static_friction; }));
     v.push_back(real("friction", "dynamic friction",
@@ -126,12 +126,13 @@ std::vector<PropertySpec> clothProperties() {
     v.push_back(pins());
     v.push_back(choice<IntegratorKind>(
         "integrator", "integrator",
-        names({IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler, IntegratorKind::Verlet,
-               IntegratorKind::RK4, IntegratorKind::BackwardEuler, IntegratorKind::BDF2}),
+        names({IntegratorKind::ForwardEuler, IntegratorKind::SymplecticEuler,
+               IntegratorKind::Verlet, IntegratorKind::RK4, IntegratorKind::BackwardEuler,
+               IntegratorKind::BDF2}),
         [=](SceneDesc& s, int i) -> IntegratorKind& { return in(s, i).kind; }));
     v.push_back(real("dt", "dt (s)", [=](SceneDesc& s, int i) -> Real& { return in(s, i).dt; }));
-    v.push_back(
-        real("filter", "filter lambda", [=](SceneDesc& s, int i) -> Real& { return in(s, i).filter; }));
+    v.push_back(real("filter", "filter lambda",
+                     [=](SceneDesc& s, int i) -> Real& { return in(s, i).filter; }));
     v.push_back(choice<cloth::FilterForm>(
         "filter", "filter form", names({cloth::FilterForm::Consistent, cloth::FilterForm::Thesis}),
         [=](SceneDesc& s, int i) -> cloth::FilterForm& { return in(s, i).filter_form; }));

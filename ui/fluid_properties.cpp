@@ -35,7 +35,8 @@ std::vector<PropertySpec> fluidProperties() {
         "solver", "solver", solvers,
         [=](SceneDesc& s, int i) -> fluid::SolverKind& { return f(s, i).solver; }));
     auto r = [&](const char* key, const char* label, Real fluid::FluidSettings::*member) {
-        v.push_back(real(key, label, [=](SceneDesc& s, int i) -> Real& { return f(s, i).*member; }));
+        v.push_back(
+            real(key, label, [=](SceneDesc& s, int i) -> Real& { return f(s, i).*member; }));
     };
     auto n = [&](const char* key, const char* label, int fluid::FluidSettings::*member) {
         v.push_back(
@@ -64,7 +65,9 @@ std::vector<PropertySpec> fluidProperties() {
 std::vector<PropertySpec> emitterProperties() {
     using namespace spec;
     using fluid::EmitterKind;
-    auto e = [](SceneDesc& s, int i) -> fluid::EmitterSettings& { return emitterAt(s, i).settings; };
+    auto e = [](SceneDesc& s, int i) -> fluid::EmitterSettings& {
+        return emitterAt(s, i).settings;
+    };
     auto is = [](std::initializer_list<EmitterKind> kinds) {
         std::vector<EmitterKind> k(kinds);
         return [k](const SceneDesc& s, int i) {
@@ -82,18 +85,27 @@ std::vector<PropertySpec> emitterProperties() {
         "kind", "kind", kinds, [=](SceneDesc& s, int i) -> EmitterKind& { return e(s, i).kind; });
     // A new kind starts from a usable shape where its own fields are still unset, so
     // that the switch itself validates; the emitter's other values stay.
+    // The fields the new kind does not have go back to their defaults, as a scene file
+    // that names this kind reads (so saving and reading it gives the same scene).
     kind.set = [=](SceneDesc& s, int i, double x) {
         fluid::EmitterSettings& m = e(s, i);
+        const fluid::EmitterSettings old = m, def;
         m.kind = static_cast<EmitterKind>(int(x));
         const Real a = 5 * m.spacing;
+        if (m.kind != EmitterKind::Block) m.min = def.min, m.max = def.max;
+        if (m.kind == EmitterKind::Block) m.center = def.center, m.radius = def.radius;
+        if (m.kind != EmitterKind::Nozzle)
+            m.direction = def.direction, m.speed = def.speed, m.from = def.from, m.to = def.to;
+        if (m.kind == EmitterKind::Nozzle) m.velocity = def.velocity;
+        // Where the emitter was: the old block's centre, or the old sphere's or nozzle's.
+        const Vec3 c =
+            old.kind == EmitterKind::Block ? Vec3(0.5 * (old.min + old.max)) : old.center;
         if (m.kind == EmitterKind::Block && !(m.min.array() < m.max.array()).all()) {
-            const Vec3 c = m.center;
             m.min = c - Vec3::Constant(a);
             m.max = c + Vec3::Constant(a);
         }
         if (m.kind != EmitterKind::Block && !(m.radius > 0)) {
-            if (m.center == Vec3::Zero() && (m.min.array() < m.max.array()).all())
-                m.center = 0.5 * (m.min + m.max);
+            m.center = c;
             m.radius = a;
         }
         if (m.kind == EmitterKind::Nozzle) {
@@ -103,31 +115,37 @@ std::vector<PropertySpec> emitterProperties() {
         }
     };
     v.push_back(kind);
-    v.push_back(when(vector("min", "min (m)", [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).min; }),
-                     is({EmitterKind::Block})));
-    v.push_back(when(vector("max", "max (m)", [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).max; }),
-                     is({EmitterKind::Block})));
+    v.push_back(
+        when(vector("min", "min (m)", [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).min; }),
+             is({EmitterKind::Block})));
+    v.push_back(
+        when(vector("max", "max (m)", [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).max; }),
+             is({EmitterKind::Block})));
     v.push_back(when(vector("center", "center (m)",
                             [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).center; }),
                      is({EmitterKind::Sphere})));
-    v.push_back(when(vector("at", "outlet (m)",
-                            [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).center; }),
-                     is({EmitterKind::Nozzle})));
+    v.push_back(when(
+        vector("at", "outlet (m)", [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).center; }),
+        is({EmitterKind::Nozzle})));
     v.push_back(when(vector("direction", "direction",
                             [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).direction; }),
                      is({EmitterKind::Nozzle})));
-    v.push_back(when(real("radius", "radius (m)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).radius; }),
-                     is({EmitterKind::Sphere, EmitterKind::Nozzle})));
-    v.push_back(when(real("speed", "speed (m/s)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).speed; }),
-                     is({EmitterKind::Nozzle})));
-    v.push_back(when(real("from", "from (s)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).from; }),
-                     is({EmitterKind::Nozzle})));
+    v.push_back(when(
+        real("radius", "radius (m)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).radius; }),
+        is({EmitterKind::Sphere, EmitterKind::Nozzle})));
+    v.push_back(when(
+        real("speed", "speed (m/s)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).speed; }),
+        is({EmitterKind::Nozzle})));
+    v.push_back(
+        when(real("from", "from (s)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).from; }),
+             is({EmitterKind::Nozzle})));
     v.push_back(when(real("to", "to (s)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).to; }),
                      is({EmitterKind::Nozzle})));
     v.push_back(when(vector("velocity", "velocity (m/s)",
                             [=](SceneDesc& s, int i) -> Vec3& { return e(s, i).velocity; }),
                      is({EmitterKind::Block, EmitterKind::Sphere})));
-    v.push_back(real("spacing", "spacing (m)", [=](SceneDesc& s, int i) -> Real& { return e(s, i).spacing; }));
+    v.push_back(real("spacing", "spacing (m)",
+                     [=](SceneDesc& s, int i) -> Real& { return e(s, i).spacing; }));
     return v;
 }
 

@@ -57,14 +57,14 @@ void FrameExport::run(SceneDesc scene, QString folder, int frames) {
                 rs.height = scene.output.png_height;
                 rs.cloth_color = scene.output.cloth_color;
                 rs.particle_color = scene.output.particle_color;
-                const std::vector<std::uint8_t> png = render::encodePng(renderer->render(world, rs));
-                io::writeFileAtomically(
-                    (dir / io::frameName("frame_", f, ".png")).string(),
-                    [&](std::ostream& out) {
-                        out.write(reinterpret_cast<const char*>(png.data()),
-                                  static_cast<std::streamsize>(png.size()));
-                    },
-                    true);
+                const std::vector<std::uint8_t> png =
+                    render::encodePng(renderer->render(world, rs));
+                io::writeFileAtomically((dir / io::frameName("frame_", f, ".png")).string(),
+                                        [&](std::ostream& out) {
+                                            out.write(reinterpret_cast<const char*>(png.data()),
+                                                      static_cast<std::streamsize>(png.size()));
+                                        },
+                                        true);
             }
             done = f;
             QMetaObject::invokeMethod(this, [this, f, total] { Q_EMIT progress(f, total); });

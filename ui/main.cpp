@@ -1,6 +1,6 @@
 // tomato-studio [SCENE] [--screenshot PNG]: the Qt scene editor (docs/studio.md).
 // --screenshot opens SCENE, lets it run a few frames, saves a picture of the whole
-// window and quits (the pictures of docs/studio.md are made so, under Xvfb); --display
+// window and quits (the pictures of docs/studio.md are made so, under Xvfb); --view
 // and --select choose the display mode and the object shown in the property editor.
 #include <QApplication>
 #include <QCommandLineParser>
@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     QCommandLineOption screenshot("screenshot", "save a picture of the window and quit", "png");
     QCommandLineOption frames("frames", "frames to run before --screenshot (default 20)", "n",
                               "20");
-    QCommandLineOption display("display",
+    QCommandLineOption display("view",
                                "display mode: shaded, wireframe, velocity colour, particles or "
                                "fluid surface",
                                "mode", "shaded");

@@ -10,6 +10,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressDialog>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -49,9 +50,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     auto* split = new QSplitter(Qt::Vertical, dock);
     tree_ = new QTreeWidget(split);
     tree_->setHeaderHidden(true);
-    editor_ = new PropertyEditor(&document_, split);
+    editor_ = new PropertyEditor(&document_);
+    // A cloth has some thirty parameters: they scroll, the window keeps its size.
+    auto* scroll = new QScrollArea(split);
+    scroll->setWidget(editor_);
+    scroll->setWidgetResizable(true);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setMinimumWidth(310);  // labels and fields side by side, with the scroll bar
     split->addWidget(tree_);
-    split->addWidget(editor_);
+    split->addWidget(scroll);
     split->setStretchFactor(1, 2);
     dock->setWidget(split);
     addDockWidget(Qt::LeftDockWidgetArea, dock);
@@ -59,9 +66,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     auto* plot_dock = new QDockWidget("Plots", this);
     plot_dock->setObjectName("plot-dock");
     plots_ = new PlotPanel(&simulation_, plot_dock);
-    plots_->setMinimumHeight(180);
+    plots_->setMinimumHeight(150);
     plot_dock->setWidget(plots_);
     addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+    resizeDocks({plot_dock}, {190}, Qt::Vertical);  // the viewport keeps most of the height
 #endif
 
     buildActions();

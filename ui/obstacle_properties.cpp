@@ -11,14 +11,22 @@ std::vector<PropertySpec> obstacleProperties() {
         return [shape](const SceneDesc& s, int i) { return s.obstacles[i].shape == shape; };
     };
     std::vector<PropertySpec> v;
-    PropertySpec shape = choice<ObstacleShape>(
-        "shape", "shape", {"mesh", "box", "plane", "sphere"},
-        [=](SceneDesc& s, int i) -> ObstacleShape& { return o(s, i).shape; });
-    // A new shape starts from usable dimensions where its own are still unset, so that
-    // the switch itself validates (a mesh still needs its file).
+    PropertySpec shape =
+        choice<ObstacleShape>("shape", "shape", {"mesh", "box", "plane", "sphere"},
+                              [=](SceneDesc& s, int i) -> ObstacleShape& { return o(s, i).shape; });
+    // The fields of the other shapes go back to their defaults, as a scene file that
+    // names this shape reads (so saving and reading it gives the same scene); the new
+    // shape starts from usable dimensions where its own are still unset, so that the
+    // switch itself validates (a mesh still needs its file).
     shape.set = [=](SceneDesc& s, int i, double x) {
         ObstacleDesc& d = o(s, i);
         d.shape = static_cast<ObstacleShape>(int(x));
+        const ObstacleDesc def;
+        if (d.shape != ObstacleShape::Mesh)
+            d.mesh = def.mesh, d.scale = def.scale, d.translate = def.translate;
+        if (d.shape != ObstacleShape::Box) d.min = def.min, d.max = def.max, d.inside = def.inside;
+        if (d.shape != ObstacleShape::Plane) d.point = def.point, d.normal = def.normal;
+        if (d.shape != ObstacleShape::Sphere) d.center = def.center, d.radius = def.radius;
         if (d.shape == ObstacleShape::Box && !(d.min.array() < d.max.array()).all()) {
             d.min = Vec3(-0.5, 0, -0.5);
             d.max = Vec3(0.5, 0.5, 0.5);
@@ -27,9 +35,9 @@ std::vector<PropertySpec> obstacleProperties() {
         if (d.shape == ObstacleShape::Plane && !(d.normal.norm() > 0)) d.normal = Vec3(0, 1, 0);
     };
     v.push_back(shape);
-    v.push_back(when(
-        text("mesh", "mesh file", [=](SceneDesc& s, int i) -> std::string& { return o(s, i).mesh; }),
-        is(ObstacleShape::Mesh)));
+    v.push_back(when(text("mesh", "mesh file",
+                          [=](SceneDesc& s, int i) -> std::string& { return o(s, i).mesh; }),
+                     is(ObstacleShape::Mesh)));
     v.push_back(
         when(real("scale", "scale", [=](SceneDesc& s, int i) -> Real& { return o(s, i).scale; }),
              is(ObstacleShape::Mesh)));
@@ -54,9 +62,9 @@ std::vector<PropertySpec> obstacleProperties() {
     v.push_back(when(vector("center", "center (m)",
                             [=](SceneDesc& s, int i) -> Vec3& { return o(s, i).center; }),
                      is(ObstacleShape::Sphere)));
-    v.push_back(
-        when(real("radius", "radius (m)", [=](SceneDesc& s, int i) -> Real& { return o(s, i).radius; }),
-             is(ObstacleShape::Sphere)));
+    v.push_back(when(
+        real("radius", "radius (m)", [=](SceneDesc& s, int i) -> Real& { return o(s, i).radius; }),
+        is(ObstacleShape::Sphere)));
     v.push_back(real("friction", "static friction",
                      [=](SceneDesc& s, int i) -> Real& { return o(s, i).static_friction; }));
     v.push_back(real("friction", "dynamic friction",

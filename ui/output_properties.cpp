@@ -9,7 +9,8 @@ std::vector<PropertySpec> outputProperties() {
     auto png = [](const SceneDesc& s, int) { return s.output.png; };
     std::vector<PropertySpec> v;
     v.push_back(flag("obj", "OBJ cloths", [](SceneDesc& s, int) -> bool& { return s.output.obj; }));
-    v.push_back(flag("ply", "PLY particles", [](SceneDesc& s, int) -> bool& { return s.output.ply; }));
+    v.push_back(
+        flag("ply", "PLY particles", [](SceneDesc& s, int) -> bool& { return s.output.ply; }));
     v.push_back(flag("png", "PNG frames", [](SceneDesc& s, int) -> bool& { return s.output.png; }));
     v.push_back(when(
         integer("png", "PNG width", [](SceneDesc& s, int) -> int& { return s.output.png_width; }),
@@ -17,14 +18,15 @@ std::vector<PropertySpec> outputProperties() {
     v.push_back(when(
         integer("png", "PNG height", [](SceneDesc& s, int) -> int& { return s.output.png_height; }),
         png));
-    v.push_back(choice<ClothColor>("color", "cloth colour", {"plain", "velocity"},
-                                   [](SceneDesc& s, int) -> ClothColor& { return s.output.cloth_color; }));
+    v.push_back(
+        choice<ClothColor>("color", "cloth colour", {"plain", "velocity"},
+                           [](SceneDesc& s, int) -> ClothColor& { return s.output.cloth_color; }));
     v.push_back(choice<ParticleColor>(
         "particles", "particle colour", {"speed", "density", "pressure"},
         [](SceneDesc& s, int) -> ParticleColor& { return s.output.particle_color; }));
     v.push_back(flag("rib", "RIB frames", [](SceneDesc& s, int) -> bool& { return s.output.rib; }));
-    v.push_back(
-        flag("surface", "fluid surface", [](SceneDesc& s, int) -> bool& { return s.output.surface; }));
+    v.push_back(flag("surface", "fluid surface",
+                     [](SceneDesc& s, int) -> bool& { return s.output.surface; }));
     auto surface = [](const SceneDesc& s, int) { return s.output.surface; };
     v.push_back(when(real("resolution", "surface resolution (m)",
                           [](SceneDesc& s, int) -> Real& { return s.output.surface_resolution; }),

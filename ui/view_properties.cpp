@@ -6,7 +6,8 @@ namespace tomato::studio {
 std::vector<PropertySpec> sceneProperties() {
     using namespace spec;
     std::vector<PropertySpec> v;
-    v.push_back(real("duration", "duration (s)", [](SceneDesc& s, int) -> Real& { return s.duration; }));
+    v.push_back(
+        real("duration", "duration (s)", [](SceneDesc& s, int) -> Real& { return s.duration; }));
     v.push_back(real("fps", "fps", [](SceneDesc& s, int) -> Real& { return s.fps; }));
     v.push_back(
         vector("gravity", "gravity (m/s2)", [](SceneDesc& s, int) -> Vec3& { return s.gravity; }));
@@ -17,10 +18,11 @@ std::vector<PropertySpec> cameraProperties() {
     using namespace spec;
     std::vector<PropertySpec> v;
     v.push_back(vector("eye", "eye (m)", [](SceneDesc& s, int) -> Vec3& { return s.camera->eye; }));
-    v.push_back(
-        vector("target", "target (m)", [](SceneDesc& s, int) -> Vec3& { return s.camera->target; }));
+    v.push_back(vector("target", "target (m)",
+                       [](SceneDesc& s, int) -> Vec3& { return s.camera->target; }));
     v.push_back(vector("up", "up", [](SceneDesc& s, int) -> Vec3& { return s.camera->up; }));
-    v.push_back(real("fov", "fov (degrees)", [](SceneDesc& s, int) -> Real& { return s.camera->fov; }));
+    v.push_back(
+        real("fov", "fov (degrees)", [](SceneDesc& s, int) -> Real& { return s.camera->fov; }));
     return v;
 }
 

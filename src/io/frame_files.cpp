@@ -23,8 +23,7 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
         RibSettings s;
         s.width = scene.output.png_width;
         s.height = scene.output.png_height;
-        if (!rib.camera)
-            rib.camera = ribCamera(scene, sceneBounds(world), s.width, s.height);
+        if (!rib.camera) rib.camera = ribCamera(scene, sceneBounds(world), s.width, s.height);
         s.camera = *rib.camera;
         // The renderer's image is named after its RIB file, apart from OpenGL's frame_<frame>.png.
         s.image = frameName("frame_", frame, "_rib.png");
@@ -38,26 +37,26 @@ void writeFrame(const World& world, const std::filesystem::path& dir, int frame,
             // The light shader the beauty pass names, next to the files that use it.
             if (frame == 1)
                 writeFileAtomically((dir / "causticlight.sl").string(),
-                                        [](std::ostream& out) { out << causticlightShader(); });
+                                    [](std::ostream& out) { out << causticlightShader(); });
         }
         writeRibFile((dir / frameName("frame_", frame, ".rib")).string(), world, frame, s);
     }
     if (scene.output.obj)
         for (const auto& c : world.cloths())
             writeObj((dir / frameName("cloth_" + c.name() + "_", frame, ".obj")).string(),
-                         c.cloth().positions(), c.cloth().triangles(), true, c.name());
+                     c.cloth().positions(), c.cloth().triangles(), true, c.name());
     if (const surface::SurfaceMesh* m = world.surfaceMesh()) {
-        writeObj((dir / frameName("surface_", frame, ".obj")).string(), m->positions,
-                     m->normals, m->triangles, "surface");
+        writeObj((dir / frameName("surface_", frame, ".obj")).string(), m->positions, m->normals,
+                 m->triangles, "surface");
         if (scene.output.ply)
             writeMeshPly((dir / frameName("surface_", frame, ".ply")).string(), m->positions,
-                             m->normals, m->triangles);
+                         m->normals, m->triangles);
     }
     if (scene.output.ply)
         for (const auto& f : world.fluids())
             writeFluidPly((dir / frameName("fluid_" + f.name + "_", frame, ".ply")).string(),
-                              f.fluid->positions(), f.fluid->velocities(), f.fluid->densities(),
-                              f.fluid->pressures());
+                          f.fluid->positions(), f.fluid->velocities(), f.fluid->densities(),
+                          f.fluid->pressures());
 }
 
 }  // namespace tomato::io

@@ -75,4 +75,3 @@ class StudioTest : public ::testing::Test {
     }
     std::unique_ptr<MainWindow> window_;
 };
-

@@ -1,6 +1,9 @@
 // The studio's object editing under Xvfb: objects added and removed from the tree with
 // undo; obstacle, light, output, emitter and linear-solver properties edited and seen
 // by the World that runs; refused values shown next to their field.
+#include <QTemporaryDir>
+
+#include "scene/scene_parser.h"
 #include "scene/world.h"
 #include "studio_fixture.h"
 
@@ -108,6 +111,15 @@ TEST_F(StudioTest, FluidWithEmittersIsAddedAndItsLastEmitterStays) {
     type(edit("max (m)"), "-0.2 0.6 0.3");
     EXPECT_TRUE(window_->propertyEditor()->errorText("max (m)").contains("min must be < max"))
         << window_->propertyEditor()->errorText("max (m)").toStdString();
+    // A block becomes a nozzle where it was; saved and read, the scene is the same.
+    type(edit("max (m)"), "0.1 0.6 0.1");
+    choose("kind", "nozzle");
+    EXPECT_EQ(s.fluids[0].emitters[0].settings.center, Vec3(0, 0.5, 0));
+    EXPECT_GT(s.fluids[0].emitters[0].settings.radius, 0);
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    ASSERT_TRUE(window_->saveAs(dir.filePath("nozzle.tomato")));
+    EXPECT_EQ(parseSceneFile(dir.filePath("nozzle.tomato").toStdString()), s);
     // The last emitter of a fluid cannot go: the fluid needs one.
     EXPECT_FALSE(window_->removeSelected());
     EXPECT_TRUE(window_->messageText().contains("needs at least one emitter"))
@@ -172,6 +184,11 @@ TEST_F(StudioTest, ShapeSwitchUndoRestoresTheOldShapeAndItsValues) {
     const SceneDesc& s = window_->document()->scene();
     EXPECT_EQ(s.obstacles[0].shape, ObstacleShape::Box);
     EXPECT_LT(s.obstacles[0].min.x(), s.obstacles[0].max.x()) << "a usable box to start from";
+    // What is saved reads back as the same scene: the plane's fields are gone.
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    ASSERT_TRUE(window_->saveAs(dir.filePath("box.tomato")));
+    EXPECT_EQ(parseSceneFile(dir.filePath("box.tomato").toStdString()), s);
     window_->document()->undoStack()->undo();
     EXPECT_EQ(s.obstacles[0].shape, ObstacleShape::Plane);
     EXPECT_EQ(s.obstacles[0].point, Vec3(0, 0.1, 0));

@@ -42,9 +42,9 @@ TEST_F(StudioTest, DisplayModesChangeThePicture) {
     const QImage wire = grabIn(v, DisplayMode::Wireframe);
     const QImage velocity = grabIn(v, DisplayMode::Velocity);
     const QImage particles = grabIn(v, DisplayMode::Particles);
-    std::printf("pixels differing from shaded: wireframe %lld, velocity %lld, particles %lld of %lld\n",
-                differing(shaded, wire), differing(shaded, velocity), differing(shaded, particles),
-                area);
+    std::printf(
+        "pixels differing from shaded: wireframe %lld, velocity %lld, particles %lld of %lld\n",
+        differing(shaded, wire), differing(shaded, velocity), differing(shaded, particles), area);
     // The cloth covers a good part of the picture: its filled triangles become lines
     // with the background between them.
     EXPECT_GT(differing(shaded, wire), area / 100);
@@ -69,9 +69,7 @@ TEST_F(StudioTest, DisplayModesChangeThePicture) {
 
 class FluidStudioTest : public StudioTest {
   protected:
-    QString sceneFile() const override {
-        return TOMATO_SOURCE_DIR "/scenes/hydrostatic.tomato";
-    }
+    QString sceneFile() const override { return TOMATO_SOURCE_DIR "/scenes/hydrostatic.tomato"; }
 };
 
 TEST_F(FluidStudioTest, FluidSurfaceIsExtractedOnDemandAndDrawn) {
@@ -132,9 +130,7 @@ TEST(StudioPlots, BuiltWithoutQtCharts) {
 #endif
 
 // Every file name in `dir`, sorted.
-QStringList filesIn(const QString& dir) {
-    return QDir(dir).entryList(QDir::Files, QDir::Name);
-}
+QStringList filesIn(const QString& dir) { return QDir(dir).entryList(QDir::Files, QDir::Name); }
 
 TEST_F(StudioTest, ExportWritesTheFramesOfTomatoRun) {
     window_->select(ObjectRef{ObjectKind::Output, 0});
@@ -151,9 +147,9 @@ TEST_F(StudioTest, ExportWritesTheFramesOfTomatoRun) {
     ASSERT_TRUE(window_->exportProgress()->isVisible());
     ASSERT_TRUE(QTest::qWaitFor([&] { return finished; }, kTimeoutMs));
     EXPECT_TRUE(ok) << window_->messageText().toStdString();
-    EXPECT_EQ(filesIn(out), (QStringList{"cloth_hanky_0001.obj", "cloth_hanky_0002.obj",
-                                         "cloth_hanky_0003.obj", "frame_0001.png",
-                                         "frame_0002.png", "frame_0003.png"}));
+    EXPECT_EQ(filesIn(out),
+              (QStringList{"cloth_hanky_0001.obj", "cloth_hanky_0002.obj", "cloth_hanky_0003.obj",
+                           "frame_0001.png", "frame_0002.png", "frame_0003.png"}));
     // The same bytes as the OBJ writer gives for the scene's own third frame.
     World reference(window_->document()->scene());
     for (int f = 0; f < 3; ++f) reference.advanceFrame();
@@ -176,8 +172,7 @@ TEST_F(StudioTest, CancelledExportStopsEarlyWithWholeFramesOnly) {
     const int total = window_->document()->scene().frameCount();  // 150
     int done = 0;
     bool finished = false, cancelled = false;
-    QObject::connect(window_->frameExport(), &FrameExport::progress,
-                     [&](int d, int) { done = d; });
+    QObject::connect(window_->frameExport(), &FrameExport::progress, [&](int d, int) { done = d; });
     QObject::connect(window_->frameExport(), &FrameExport::finished,
                      [&](bool, bool c, const QString&) { finished = true, cancelled = c; });
     ASSERT_TRUE(window_->exportFrames(out, total));
