@@ -15,6 +15,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
 
@@ -226,6 +227,8 @@ void MainWindow::buildObjectActions(QMenu* edit, QToolBar* bar) {
         edit->addAction("&Remove", QKeySequence::Delete, this, [this] { removeSelected(); });
     QAction* add_action = bar->addAction("Add");
     add_action->setMenu(add);
+    if (auto* button = qobject_cast<QToolButton*>(bar->widgetForAction(add_action)))
+        button->setPopupMode(QToolButton::InstantPopup);  // a click opens the list
     bar->addAction(remove);
     // The context menu of the tree: the same.
     tree_->setContextMenuPolicy(Qt::CustomContextMenu);

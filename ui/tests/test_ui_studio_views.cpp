@@ -137,6 +137,7 @@ TEST_F(StudioTest, ExportWritesTheFramesOfTomatoRun) {
     click("PNG frames");
     type(edit("PNG width"), "160");
     type(edit("PNG height"), "120");
+    click("RIB frames");
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     const QString out = dir.filePath("frames");
@@ -149,7 +150,8 @@ TEST_F(StudioTest, ExportWritesTheFramesOfTomatoRun) {
     EXPECT_TRUE(ok) << window_->messageText().toStdString();
     EXPECT_EQ(filesIn(out),
               (QStringList{"cloth_hanky_0001.obj", "cloth_hanky_0002.obj", "cloth_hanky_0003.obj",
-                           "frame_0001.png", "frame_0002.png", "frame_0003.png"}));
+                           "frame_0001.png", "frame_0001.rib", "frame_0002.png", "frame_0002.rib",
+                           "frame_0003.png", "frame_0003.rib"}));
     // The same bytes as the OBJ writer gives for the scene's own third frame.
     World reference(window_->document()->scene());
     for (int f = 0; f < 3; ++f) reference.advanceFrame();
@@ -162,6 +164,11 @@ TEST_F(StudioTest, ExportWritesTheFramesOfTomatoRun) {
     EXPECT_EQ(a.readAll(), b.readAll());
     QImage png(out + "/frame_0002.png");
     EXPECT_EQ(png.size(), QSize(160, 120));
+    QFile rib(out + "/frame_0003.rib");
+    ASSERT_TRUE(rib.open(QIODevice::ReadOnly));
+    const QByteArray text = rib.readAll();
+    EXPECT_TRUE(text.contains("Format 160 120")) << "the output's PNG size";
+    EXPECT_TRUE(text.contains("frame_0003_rib.png"));
     EXPECT_FALSE(window_->exportProgress()->isVisible());
 }
 
