@@ -13,6 +13,7 @@ add_library(tomato_studio_lib STATIC
   fluid_properties.cpp
   frame_export.cpp
   main_window.cpp
+  main_window_objects.cpp
   obstacle_properties.cpp
   orbit_camera.cpp
   output_properties.cpp

@@ -62,6 +62,7 @@ class MainWindow : public QMainWindow {
     void closeEvent(QCloseEvent* e) override;
 
   private:
+    static constexpr int kRefRole = Qt::UserRole;  // a tree item's object: (kind, index)
     void buildActions();
     void buildObjectActions(QMenu* edit, QToolBar* bar);
     void rebuildTree();
