@@ -6,19 +6,29 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QInputDialog>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressDialog>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QToolButton>
 #include <QVBoxLayout>
+#include <algorithm>
+
+#include "property_tables.h"
+#include "scene_objects.h"
+#ifdef TOMATO_STUDIO_CHARTS
+#include "plot_panel.h"
+#endif
 
 namespace tomato::studio {
 
 namespace {
 constexpr int kMaxRecent = 8;
-constexpr int kRefRole = Qt::UserRole;
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
@@ -40,12 +50,27 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     auto* split = new QSplitter(Qt::Vertical, dock);
     tree_ = new QTreeWidget(split);
     tree_->setHeaderHidden(true);
-    editor_ = new PropertyEditor(&document_, split);
+    editor_ = new PropertyEditor(&document_);
+    // A cloth has some thirty parameters: they scroll, the window keeps its size.
+    auto* scroll = new QScrollArea(split);
+    scroll->setWidget(editor_);
+    scroll->setWidgetResizable(true);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setMinimumWidth(310);  // labels and fields side by side, with the scroll bar
     split->addWidget(tree_);
-    split->addWidget(editor_);
+    split->addWidget(scroll);
     split->setStretchFactor(1, 2);
     dock->setWidget(split);
     addDockWidget(Qt::LeftDockWidgetArea, dock);
+#ifdef TOMATO_STUDIO_CHARTS
+    auto* plot_dock = new QDockWidget("Plots", this);
+    plot_dock->setObjectName("plot-dock");
+    plots_ = new PlotPanel(&simulation_, plot_dock);
+    plots_->setMinimumHeight(150);
+    plot_dock->setWidget(plots_);
+    addDockWidget(Qt::BottomDockWidgetArea, plot_dock);
+    resizeDocks({plot_dock}, {190}, Qt::Vertical);  // the viewport keeps most of the height
+#endif
 
     buildActions();
     connect(tree_, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
@@ -59,8 +84,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         simulation_.load(document_.scene());
         updateTitle();
     });
-    connect(&document_, &SceneDocument::propertyChanged, this, [this] {
-        // The simulation restarts from frame 0 with the edited scene.
+    // Every change of the scene restarts the simulation from frame 0 with the edited
+    // scene (docs/studio.md): what plays is always what the file would run.
+    connect(&document_, &SceneDocument::propertyChanged, this, [this](ObjectRef ref) {
+        simulation_.load(document_.scene());
+        // A name shown in the tree may have changed with it (an emitter's kind).
+        for (QTreeWidgetItemIterator it(tree_); *it; ++it)
+            if ((*it)->data(0, kRefRole).toPoint() == QPoint(static_cast<int>(ref.kind), ref.index))
+                (*it)->setText(0, QString::fromStdString(displayName(document_.scene(), ref)));
+    });
+    connect(&document_, &SceneDocument::structureChanged, this, [this](ObjectRef focus) {
+        rebuildTree();
+        select(exists(document_.scene(), focus) ? focus : ObjectRef{});
         simulation_.load(document_.scene());
     });
     connect(&document_, &SceneDocument::pathChanged, this, [this] { updateTitle(); });
@@ -105,6 +140,16 @@ void MainWindow::buildActions() {
         if (!path.isEmpty()) saveAs(path);
     });
     file->addSeparator();
+    file->addAction("&Export frames...", this, [this] {
+        const QString folder = QFileDialog::getExistingDirectory(this, "Export frames into");
+        if (folder.isEmpty()) return;
+        bool ok = false;
+        const int n = document_.scene().frameCount();
+        const int frames =
+            QInputDialog::getInt(this, "Export frames", "Frames to export:", n, 1, n, 1, &ok);
+        if (ok) exportFrames(folder, frames);
+    });
+    file->addSeparator();
     file->addAction("&Quit", QKeySequence::Quit, this, [this] { close(); });
 
     QMenu* edit = menuBar()->addMenu("&Edit");
@@ -138,8 +183,10 @@ void MainWindow::buildActions() {
             group->addAction(a);
         }
     };
-    modes("Cloth colour", {"plain", "velocity"},
-          [this](int i) { viewport_->setClothColor(static_cast<ClothColor>(i)); });
+    QStringList display;
+    for (const char* name : kDisplayModeNames) display << name;
+    modes("Display", display,
+          [this](int i) { viewport_->setDisplayMode(static_cast<DisplayMode>(i)); });
     modes("Particle colour", {"speed", "density", "pressure"},
           [this](int i) { viewport_->setParticleColor(static_cast<ParticleColor>(i)); });
 
@@ -152,6 +199,8 @@ void MainWindow::buildActions() {
     bar->addSeparator();
     bar->addAction(undo);
     bar->addAction(redo);
+    bar->addSeparator();
+    buildObjectActions(edit, bar);
     bar->addSeparator();
     time_label_ = new QLabel("t = 0.000 s", bar);
     time_label_->setObjectName("time");
@@ -189,7 +238,19 @@ void MainWindow::rebuildTree() {
     };
     item(nullptr, ObjectRef{ObjectKind::Scene, 0});
     group("Cloths", ObjectKind::Cloth, int(s.cloths.size()));
-    group("Fluids", ObjectKind::Fluid, int(s.fluids.size()));
+    {
+        // Fluids, each with its emitters under it.
+        auto* g = new QTreeWidgetItem(tree_);
+        g->setText(0, QString("Fluids (%1)").arg(s.fluids.size()));
+        int flat = 0;
+        for (int f = 0; f < int(s.fluids.size()); ++f) {
+            QTreeWidgetItem* fi = item(g, ObjectRef{ObjectKind::Fluid, f});
+            for (std::size_t e = 0; e < s.fluids[f].emitters.size(); ++e)
+                item(fi, ObjectRef{ObjectKind::Emitter, flat++});
+            fi->setExpanded(true);
+        }
+        g->setExpanded(true);
+    }
     group("Obstacles", ObjectKind::Obstacle, int(s.obstacles.size()));
     if (s.camera) item(nullptr, ObjectRef{ObjectKind::Camera, 0});
     group("Lights", ObjectKind::Light, int(s.lights.size()));
