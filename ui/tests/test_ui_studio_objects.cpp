@@ -177,6 +177,21 @@ TEST_F(StudioTest, ObstacleLightOutputAndSolverPropertiesReachTheCore) {
     EXPECT_EQ(cloth.pinned().size(), 3u);
 }
 
+TEST_F(StudioTest, AnEditWhilePlayingResetsTheSimulationToFrameZero) {
+    const long long start = sim()->framesDone();
+    sim()->play();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return sim()->framesDone() - start >= 3; }, kTimeoutMs));
+    window_->select(ObjectRef{ObjectKind::Cloth, 0});
+    type(edit("bend (N/m)"), "25");
+    waitIdle();
+    EXPECT_FALSE(sim()->isPlaying());
+    EXPECT_EQ(sim()->frame(), 0);
+    auto access = sim()->lockWorld();
+    ASSERT_TRUE(access);
+    EXPECT_EQ(access.world->frame(), 0);
+    EXPECT_EQ(access.world->cloths()[0].cloth().material().bend, 25);
+}
+
 TEST_F(StudioTest, ShapeSwitchUndoRestoresTheOldShapeAndItsValues) {
     ASSERT_TRUE(window_->addObject(ObjectKind::Obstacle));
     type(edit("point (m)"), "0 0.1 0");
