@@ -5,6 +5,7 @@
 #include <QFormLayout>
 #include <QLineEdit>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "scene/scene_writer.h"
@@ -206,6 +207,13 @@ void PropertyEditor::commitCandidate(const PropertySpec& spec, const SceneDesc& 
     QStringList mine, elsewhere;
     for (const auto& [key, message] : findings.by_key)
         (key == spec.key ? mine : elsewhere) << QString::fromStdString(message);
+    // Findings about other objects count when this edit caused them (an emitter's
+    // spacing that its fluid's radius no longer fits); those the scene had before
+    // do not stop it.
+    const FieldFindings before = validateForEditor(document_->scene(), ref_);
+    for (const std::string& message : findings.other)
+        if (std::find(before.other.begin(), before.other.end(), message) == before.other.end())
+            elsewhere << QString::fromStdString(message);
     showError(spec, mine.join("\n"));
     object_errors_->setText(elsewhere.join("\n"));
     if (!mine.isEmpty() || !elsewhere.isEmpty()) {

@@ -111,6 +111,12 @@ TEST_F(StudioTest, FluidWithEmittersIsAddedAndItsLastEmitterStays) {
     type(edit("max (m)"), "-0.2 0.6 0.3");
     EXPECT_TRUE(window_->propertyEditor()->errorText("max (m)").contains("min must be < max"))
         << window_->propertyEditor()->errorText("max (m)").toStdString();
+    // A spacing the fluid's radius (0.04 m) no longer fits: refused, with the fluid's
+    // finding under the emitter's fields.
+    type(edit("spacing (m)"), "0.001");
+    EXPECT_TRUE(window_->propertyEditor()->objectErrorText().contains("1.5 to 6 times"))
+        << window_->propertyEditor()->objectErrorText().toStdString();
+    EXPECT_EQ(s.fluids[0].emitters[0].settings.spacing, 0.02);
     // A block becomes a nozzle where it was; saved and read, the scene is the same.
     type(edit("max (m)"), "0.1 0.6 0.1");
     choose("kind", "nozzle");
