@@ -111,6 +111,12 @@ TEST_F(StudioTest, FluidWithEmittersIsAddedAndItsLastEmitterStays) {
     type(edit("max (m)"), "-0.2 0.6 0.3");
     EXPECT_TRUE(window_->propertyEditor()->errorText("max (m)").contains("min must be < max"))
         << window_->propertyEditor()->errorText("max (m)").toStdString();
+    // A spacing the fluid's radius (0.04 m) no longer fits: refused, with the fluid's
+    // finding under the emitter's fields.
+    type(edit("spacing (m)"), "0.001");
+    EXPECT_TRUE(window_->propertyEditor()->objectErrorText().contains("1.5 to 6 times"))
+        << window_->propertyEditor()->objectErrorText().toStdString();
+    EXPECT_EQ(s.fluids[0].emitters[0].settings.spacing, 0.02);
     // A block becomes a nozzle where it was; saved and read, the scene is the same.
     type(edit("max (m)"), "0.1 0.6 0.1");
     choose("kind", "nozzle");
@@ -175,6 +181,21 @@ TEST_F(StudioTest, ObstacleLightOutputAndSolverPropertiesReachTheCore) {
     EXPECT_EQ(cloth.settings().solver, cloth::LinearSolverKind::Multigrid);
     EXPECT_EQ(cloth.settings().cg_tolerance, 1e-5);
     EXPECT_EQ(cloth.pinned().size(), 3u);
+}
+
+TEST_F(StudioTest, AnEditWhilePlayingResetsTheSimulationToFrameZero) {
+    const long long start = sim()->framesDone();
+    sim()->play();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return sim()->framesDone() - start >= 3; }, kTimeoutMs));
+    window_->select(ObjectRef{ObjectKind::Cloth, 0});
+    type(edit("bend (N/m)"), "25");
+    waitIdle();
+    EXPECT_FALSE(sim()->isPlaying());
+    EXPECT_EQ(sim()->frame(), 0);
+    auto access = sim()->lockWorld();
+    ASSERT_TRUE(access);
+    EXPECT_EQ(access.world->frame(), 0);
+    EXPECT_EQ(access.world->cloths()[0].cloth().material().bend, 25);
 }
 
 TEST_F(StudioTest, ShapeSwitchUndoRestoresTheOldShapeAndItsValues) {
