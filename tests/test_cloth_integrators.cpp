@@ -349,11 +349,13 @@ Real rms(const Vec3Array& a, const Vec3Array& b) {
 // The filtered run's distance to the unfiltered reference (RK4 at a small dt) falls at
 // least first order over 4 halvings of dt, from a dt past the unfiltered limit (where
 // the filter must act) down; the thesis' form, at full strength every step, does not
-// converge (its distance grows as dt falls).
+// converge (its distance grows as dt falls). RK4 is left out: below its first rung its
+// distance to the reference is at round-off, so no slope can be read.
 TEST(ConsistentFilter, ConvergesToTheUnfilteredRunAtFirstOrder) {
     FilterSheet sheet;
     const Real T = 0.2;
-    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::ForwardEuler}) {
+    for (IntegratorKind kind :
+         {IntegratorKind::SymplecticEuler, IntegratorKind::ForwardEuler, IntegratorKind::Verlet}) {
         SCOPED_TRACE(std::string(toString(kind)));
         const Real free = empiricalMaxDt(sheet.mesh, sheet.mat, sheet.pins,
                                          sheet.settings(kind, 1e-4, 0, FilterForm::Consistent));
@@ -395,10 +397,13 @@ TEST(ConsistentFilter, ConvergesToTheUnfilteredRunAtFirstOrder) {
     }
 }
 
-// Past the unfiltered limit the consistent form still buys >= 1.25x dt (bisection).
+// Past the unfiltered limit the consistent form still buys >= 1.25x dt (bisection), for
+// every explicit integrator (Verlet and RK4 gained 1.01x and 1.08x when they filtered
+// after the step only).
 TEST(ConsistentFilter, BuysAQuarterMoreDtThanUnfiltered) {
     FilterSheet sheet;
-    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::ForwardEuler}) {
+    for (IntegratorKind kind : {IntegratorKind::SymplecticEuler, IntegratorKind::ForwardEuler,
+                                IntegratorKind::Verlet, IntegratorKind::RK4}) {
         const Real free = empiricalMaxDt(sheet.mesh, sheet.mat, sheet.pins,
                                          sheet.settings(kind, 1e-4, 0, FilterForm::Consistent));
         const Real filtered = empiricalMaxDt(sheet.mesh, sheet.mat, sheet.pins,

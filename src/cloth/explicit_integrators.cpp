@@ -249,7 +249,10 @@ class VelocityVerlet final : public ExplicitIntegrator {
         // cloth (the half-step velocity, O(h) off, made it first order). Without damping
         // the forces ignore the velocity and the step is the plain velocity Verlet.
         const Index n = count(s.x);
-        prepareFilter(s.x, f, h);
+        if (prepareFilter(s.x, f, h)) {
+            filteredStep(s, f, h);
+            return;
+        }
         f.computeAccelerations(s.x, s.v, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) {
@@ -260,7 +263,29 @@ class VelocityVerlet final : public ExplicitIntegrator {
         f.computeAccelerations(s.x, v2_, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.v[i] += 0.5 * h * a_[i];
+    }
+
+  private:
+    // Kick, filter, drift, kick: the filter acts on the half-step velocity that moves the
+    // positions, as Algorithm 1 does for symplectic Euler. Filtering after the step bought
+    // nothing: on a mode (theta = h^2 w^2, filter factor g) the step diag(1, g) S has
+    // trace (1 + g)(1 - theta/2) and determinant g, stable while theta <= 4 whatever g.
+    // Here trace 1 + g - g theta and determinant g: stable while g theta <= 2 (1 + g),
+    // symplectic Euler's filtered limit.
+    void filteredStep(ClothState& s, const ForceModel& f, Real h) {
+        const Index n = count(s.x);
+        f.computeAccelerations(s.x, s.v, a_);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+        for (Index i = 0; i < n; ++i) s.v[i] += 0.5 * h * a_[i];
         filter(s.v);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+        for (Index i = 0; i < n; ++i) {
+            s.x[i] += h * s.v[i];
+            v2_[i] = s.v[i] + 0.5 * h * a_[i];  // the damping forces' estimate of v1
+        }
+        f.computeAccelerations(s.x, v2_, a_);
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
+        for (Index i = 0; i < n; ++i) s.v[i] += 0.5 * h * a_[i];
     }
 };
 
@@ -274,14 +299,24 @@ class RungeKutta4 final : public ExplicitIntegrator {
         const Index n = count(s.x);
         const Real stage_step[3] = {0.5 * h, 0.5 * h, h};
         const Real weight[4] = {1, 2, 2, 1};
-        prepareFilter(s.x, f, h);
+        // With the filter, each stage's position slope is its filtered velocity F v_k and
+        // the new velocity is filtered once more: on a mode with filter factor g the step
+        // is RK4 on x' = g v, v' = -w^2 x - c v (a mode slowed by g), then diag(1, g). That
+        // holds g h^2 w^2 <= 8 and more; filtering only after the step (diag(1, g) R, R the
+        // RK4 map, whose diagonal entries are equal) held the undamped limit to 1.08x.
+        const bool filtered = prepareFilter(s.x, f, h);
         f.computeAccelerations(s.x, s.v, a_);
         for (int k = 0; k < 4; ++k) {
             // Slope k is (v2, a) where v2 is the stage velocity (s.v for k = 0).
-            const Vec3Array& vk = (k == 0) ? s.v : v2_;
+            const Vec3Array* vk = (k == 0) ? &s.v : &v2_;
+            if (filtered) {
+                filtered_v_ = *vk;
+                filter(filtered_v_);
+                vk = &filtered_v_;
+            }
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
             for (Index i = 0; i < n; ++i) {
-                const Vec3 kv = vk[i], ka = a_[i];
+                const Vec3 kv = (*vk)[i], ka = a_[i];
                 if (k == 0)
                     dx_[i] = kv, dv_[i] = ka;
                 else
@@ -301,8 +336,11 @@ class RungeKutta4 final : public ExplicitIntegrator {
             s.x[i] += (h / 6) * dx_[i];
             s.v[i] += (h / 6) * dv_[i];
         }
-        filter(s.v);
+        if (filtered) filter(s.v);
     }
+
+  private:
+    Vec3Array filtered_v_;
 };
 
 }  // namespace

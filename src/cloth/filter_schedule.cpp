@@ -125,17 +125,23 @@ Real modalSpectralRadius(IntegratorKind kind, Real h, Real w2, Real c, Real g) {
             return radius(drift * kick);
         }
         case IntegratorKind::Verlet: {
-            // Kick-drift-kick, the second kick at the new x with the half-step v.
+            // Kick, filter, drift, kick (the second kick at the new x; its damping sees
+            // the predicted velocity, modelled here as the half-step one).
             Mat2 kick;
             kick << 1, 0, -0.5 * h * w2, 1 - 0.5 * h * c;
             Mat2 drift;
             drift << 1, h, 0, 1;
-            step = kick * drift * kick;
-            break;
+            Mat2 f;
+            f << 1, 0, 0, g;
+            return radius(kick * drift * f * kick);
         }
         case IntegratorKind::RK4: {
-            const Mat2 ha = h * a;
-            step = I + ha * (I + ha / 2 * (I + ha / 3 * (I + ha / 4)));
+            // RK4 on x' = g v, v' = -w2 x - c v (the stages move the positions with the
+            // filtered velocity), then the new velocity filtered.
+            Mat2 b;
+            b << 0, g, -w2, -c;
+            const Mat2 hb = h * b;
+            step = I + hb * (I + hb / 2 * (I + hb / 3 * (I + hb / 4)));
             break;
         }
         default:

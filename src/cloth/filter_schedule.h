@@ -12,16 +12,18 @@
 // [0, 1]. On a mode with stiffness w^2 (s^-2, Rayleigh quotient of M^-1 K), damping rate
 // c (s^-1, of the damping and air-friction Jacobian) and filter removal gamma (of G),
 // the integrator's step on (x, v) is a 2 x 2 map S(h, w^2, c) (the linear oscillator
-// x'' = -w^2 x - c x'), and the filtered step is diag(1, 1 - s gamma) S (after the step:
-// forward Euler, Verlet, RK4) or the filter between the kick and the drift (symplectic
-// Euler). Modes are measured once by power iteration: the top mode of M^-1 K (k0) and
-// the dominant mode of F_s M^-1 K (Algorithm 2) at strengths s = 1/4, 1/2, 3/4, 1: the
-// stiff mode the filter at that strength removes least, which is what limits the
-// filtered step. K is anisotropic and its springs are weighted otherwise than the
-// kernel's, so the top mode of K is not the one the filter finds hardest, and which
-// mode that is shifts with s (with the top mode and s = 1 alone, a 12^2 sheet ran at
-// 1.13x the unfiltered dt_max where Algorithm 1 holds 1.38x). Each is extended to a family by the
-// Laplacian-like scaling w^2 = r w0^2, c = r c0, gamma = r gamma0 (0 < r <= 1: K, the spring
+// x'' = -w^2 x - c x'), with the filter factor g = 1 - s gamma where the step applies it:
+// after the step for forward Euler (diag(1, g) S), between the kick and the drift for
+// symplectic Euler (Algorithm 1) and velocity Verlet (on the half-step velocity), and on
+// every stage's position slope and the new velocity for RK4 (explicit_integrators.cpp
+// says why: filtering only after the step leaves Verlet's limit where it was). Modes are measured
+// once by power iteration: the top mode of M^-1 K (k0) and the dominant mode of F_s M^-1 K
+// (Algorithm 2) at strengths s = 1/4, 1/2, 3/4, 1: the stiff mode the filter at that strength
+// removes least, which is what limits the filtered step. K is anisotropic and its springs are
+// weighted otherwise than the kernel's, so the top mode of K is not the one the filter finds
+// hardest, and which mode that is shifts with s (with the top mode and s = 1 alone, a 12^2 sheet
+// ran at 1.13x the unfiltered dt_max where Algorithm 1 holds 1.38x). Each is extended to a family
+// by the Laplacian-like scaling w^2 = r w0^2, c = r c0, gamma = r gamma0 (0 < r <= 1: K, the spring
 // damping and L are all graph Laplacians of the mesh), sampled so that an unstable mode inside the
 // spectrum is seen too.
 //

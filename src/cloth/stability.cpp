@@ -154,12 +154,13 @@ namespace {
 // z = sqrt(m) (x, dt v) (stability.h): z = [x of every vertex, then v], pinned entries 0.
 class StepMap {
   public:
-    StepMap(const ForceModel& f, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+    // `integrator`: the step to linearise, shared across the dts of one prediction (the
+    // filter's modes are measured once, at its first step; only the strength follows dt).
+    StepMap(const ForceModel& f, Integrator& integrator, Real dt, const Vec3Array& x,
             const Vec3Array& v)
-        : f_(f), dt_(dt), x0_(x), v0_(v), n_(f.vertexCount()) {
-        if (isImplicit(settings.kind))
+        : f_(f), dt_(dt), x0_(x), v0_(v), n_(f.vertexCount()), integrator_(&integrator) {
+        if (isImplicit(integrator.kind()))
             throw InputError("the step-map radius is for explicit integrators");
-        integrator_ = makeIntegrator(settings, f);
         ClothState base{x, v, {}, {}, false};
         integrator_->step(base, f, dt);
         base_x_ = std::move(base.x), base_v_ = std::move(base.v);
@@ -209,7 +210,7 @@ class StepMap {
     Real dt_;
     const Vec3Array &x0_, &v0_;
     Index n_;
-    std::unique_ptr<Integrator> integrator_;
+    Integrator* integrator_;
     Vec3Array base_x_, base_v_;
     std::vector<Real> sqrt_m_;
     Real delta_ = 1e-6;
@@ -245,6 +246,8 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
                      Eigen::VectorXd& restart, Real& unconverged) {
     Eigen::EigenSolver<Eigen::MatrixXd> es(H, true);
     const Eigen::VectorXcd ev = es.eigenvalues();
+    // eigenvectors() builds the complex matrix anew at every call: once here.
+    const Eigen::MatrixXcd vectors = es.eigenvectors();
     const Index k = H.rows();
     Real radius = 0;
     unconverged = 0;
@@ -252,8 +255,7 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     for (Index i = 0; i < ev.size(); ++i) {
         if (std::abs(ev[i] - 1.0) < slow) continue;
         if (top < 0 || std::abs(ev[i]) > std::abs(ev[top])) top = i;
-        const Real residual =
-            beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
+        const Real residual = beta * std::abs(vectors(k - 1, i)) / vectors.col(i).norm();
         if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])))
             radius = std::max(radius, std::abs(ev[i]));
         else  // (theta, r): an eigenvalue of J + E with |E| = r lies at theta, so |theta| - r
@@ -263,18 +265,19 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     // still converging, the next cycle finishes it; its real and imaginary parts span the
     // pair's plane and their sum lies in it.
     if (top < 0) return restart.resize(0), radius;
-    const Eigen::VectorXcd u = es.eigenvectors().col(top);
+    const Eigen::VectorXcd u = vectors.col(top);
     restart = u.real() + u.imag();
     return radius;
 }
 
 }  // namespace
 
-Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
-                   const Vec3Array& x, const Vec3Array& v, const StepMapOptions& o,
-                   long long* steps) {
+namespace {
+
+Real radiusOf(const ForceModel& forces, Integrator& integrator, Real dt, const Vec3Array& x,
+              const Vec3Array& v, const StepMapOptions& o, long long* steps) {
     if (!anyFree(forces)) return 0;
-    StepMap J(forces, settings, dt, x, v);
+    StepMap J(forces, integrator, dt, x, v);
     if (steps) ++*steps;  // the base step
     const Index N = J.size();
     std::mt19937 rng(o.seed);
@@ -341,12 +344,29 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
     return radius;
 }
 
+std::unique_ptr<Integrator> explicitStep(const IntegratorSettings& settings, const ForceModel& f) {
+    if (isImplicit(settings.kind))
+        throw InputError("the step-map radius is for explicit integrators");
+    return makeIntegrator(settings, f);
+}
+
+}  // namespace
+
+Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
+                   const Vec3Array& x, const Vec3Array& v, const StepMapOptions& o,
+                   long long* steps) {
+    if (!anyFree(forces)) return 0;
+    const auto integrator = explicitStep(settings, forces);
+    return radiusOf(forces, *integrator, dt, x, v, o, steps);
+}
+
 Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
                         const Vec3Array& x, const Vec3Array& v) {
     if (forces.vertexCount() > 400)
         throw InputError("dense step map is for small meshes (<= 400 vertices)");
     if (!anyFree(forces)) return 0;
-    StepMap J(forces, settings, dt, x, v);
+    const auto integrator = explicitStep(settings, forces);
+    StepMap J(forces, *integrator, dt, x, v);
     const Index N = J.size();
     std::vector<Index> free;
     for (Index i = 0; i < N; ++i)
@@ -370,9 +390,10 @@ StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSetting
     if (isImplicit(settings.kind) || !anyFree(forces)) return p;
     StepMapOptions quick = o;
     quick.stop_above = 1 + o.growth_tolerance;  // a first cycle that sees growth settles it
+    const auto integrator = explicitStep(settings, forces);
     const auto stable = [&](Real dt) {
         ++p.radius_evaluations;
-        return stepMapRadius(forces, settings, dt, x, v, quick, &p.steps) <= 1 + o.growth_tolerance;
+        return radiusOf(forces, *integrator, dt, x, v, quick, &p.steps) <= 1 + o.growth_tolerance;
     };
     const Real kg = gershgorinK0(forces);
     const Real dt0 = kg > 0 ? 2 / std::sqrt(kg) : 1;
@@ -456,7 +477,17 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     // energy is not constant over its orbit (symplectic Euler near its limit conserves a
     // modified energy; the true one swings by large factors within a few steps), but its
     // maximum over a block is. The floor 1e-16 e0 keeps rounding noise (~1e-25 e0) out.
+    //
+    // Unstable also when the envelope grows at the rate that defines instability: 10x in
+    // energy per o.steps steps, i.e. sqrt(10) between blocks half a run apart. That is the
+    // prediction's threshold (radius 1 + growth_tolerance) read off the run, whatever
+    // share of the start the growing mode held. The 10x-above-the-low-point test alone
+    // needs f rho^(2 steps) >= 10 for a mode holding the share f: where the radius rises
+    // slowly with dt (forward Euler, weak damping: rho^2 = 1 + h^2 w^2 - h c ..) that
+    // put the bisection 10-30 % above the dt of radius 1 + tol.
     const int block = std::max(1, o.steps / 10);
+    const Real floor = 1e-16 * e0;
+    std::vector<Real> envelopes;
     Real least = kInfinity, envelope = 0;
     for (int k = 0; k < o.steps; ++k) {
         if (!cloth.step(dt, g)) return false;
@@ -464,7 +495,10 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
         if (!std::isfinite(e)) return false;
         envelope = std::max(envelope, e);
         if ((k + 1) % block && k + 1 < o.steps) continue;
-        if (envelope > 10 * std::max(std::min(least, e0), 1e-16 * e0)) return false;
+        if (envelope > 10 * std::max(std::min(least, e0), floor)) return false;
+        envelopes.push_back(envelope);
+        const std::size_t b = envelopes.size();
+        if (b > 5 && envelope > std::sqrt(10.0) * std::max(envelopes[b - 6], floor)) return false;
         least = std::min(least, envelope);
         envelope = 0;
     }
