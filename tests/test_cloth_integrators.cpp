@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <tuple>
 
 #include "cloth/cloth.h"
@@ -410,6 +411,8 @@ TEST(ConsistentFilter, BuysAQuarterMoreDtThanUnfiltered) {
                                              sheet.settings(kind, 1e-4, 1, FilterForm::Consistent));
         EXPECT_GE(filtered, 1.25 * free)
             << toString(kind) << ": " << filtered << " against " << free;
+        std::printf("%s: dt_max %.3g unfiltered, %.3g consistent filter (%.2fx)\n",
+                    std::string(toString(kind)).c_str(), free, filtered, filtered / free);
     }
 }
 

@@ -409,9 +409,9 @@ ClothMesh gradedGrid(int n, Real ratio) {
 }
 
 std::vector<StabilityCase> stabilityCases() {
-    // 5 x 5: the cases differ in what the step does, not in size (size is the tablecloth's
-    // part, docs/cloth.md); 7 x 7 took 50 s of the 2-core CI for the same verdicts.
-    const int n = 5;
+    // 7 x 7: the cases differ in what the step does, not in size (size is the tablecloth's
+    // part, docs/cloth.md).
+    const int n = 7;
     const ClothMesh sheet = makeGrid(n, n, 1, 1, Vec3::Zero());
     const auto c = gridCorners(n, n);
     const std::vector<Index> pins{c[0], c[1]};
@@ -434,19 +434,6 @@ std::vector<StabilityCase> stabilityCases() {
 
 }  // namespace
 
-// The regime where forward Euler's bound is the growth tolerance's, not the cloth's: no
-// damping (unstable at every dt: rho = sqrt(1 + dt^2 k0)) or too little to bound it. The
-// prediction is then the dt at which the worst mode grows by 1 + tol per step; the
-// empirical run sees that growth only once it lifts the whole energy 10x, and its random
-// start gives the growing modes a share f < 1 of it, so it needs more growth
-// (f rho^2000 >= 10) and finds a larger dt. The prediction stays on the safe side there.
-bool growthToleranceRegime(const StabilityCase& sc, IntegratorKind kind, Real lambda) {
-    if (kind != IntegratorKind::ForwardEuler) return false;
-    const bool weak =
-        sc.material.damping_model == DampingModel::None || sc.material.damping <= 0.05;
-    return weak && (lambda == 0 || sc.name == "graded 1e3");
-}
-
 TEST(PredictedDt, WithinTenPercentOfEmpiricalForEveryIntegratorDampingAndFilter) {
     long long predicted_steps = 0, empirical_trials = 0;
     for (const StabilityCase& sc : stabilityCases()) {
@@ -466,12 +453,7 @@ TEST(PredictedDt, WithinTenPercentOfEmpiricalForEveryIntegratorDampingAndFilter)
                                          std::to_string(lambda) + ": predicted " +
                                          std::to_string(p.dt_max) + " empirical " +
                                          std::to_string(e);
-                if (growthToleranceRegime(sc, kind, lambda)) {
-                    EXPECT_LE(p.dt_max, 1.02 * e) << what;  // on the safe side
-                    EXPECT_GE(p.dt_max, 0.3 * e) << what;
-                } else {
-                    EXPECT_NEAR(p.dt_max / e, 1.0, 0.10) << what;
-                }
+                EXPECT_NEAR(p.dt_max / e, 1.0, 0.10) << what;
             }
     }
     // Cheaper: fewer steps of the cloth than the bisection's trials take (1000 each).

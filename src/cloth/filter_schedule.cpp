@@ -19,6 +19,13 @@ using Mat2 = Eigen::Matrix<Real, 2, 2>;
 constexpr Real kStiffnessMargin = 1.02;
 constexpr int kModeSamples = 48;
 constexpr Real kStrengthSafety = 2;
+// The modes are judged at this multiple of the step. The modal families misjudge where the
+// coupled unfiltered step turns unstable under strong damping (a 7^2 sheet with spring
+// damping 1, RK4: unstable from 5.36e-4 s, the model asked for s > 0 only from ~6e-4 s,
+// 1.12-1.16x later), and in between the filtered step ran unfiltered and grew: its stable
+// dts had a hole. Judging at 1.25 h starts the filter that much before the model's limit;
+// below 0.8 of it s stays 0, so the consistency as dt -> 0 is untouched.
+constexpr Real kOnsetMargin = 1.25;
 constexpr Real kRadiusTolerance = 1e-9;  // undamped symplectic modes sit at exactly 1
 
 Real radius(const Mat2& m) {
@@ -72,7 +79,7 @@ FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x,
     };
     // Power method on M^-1 K (with_filter: on F M^-1 K, Algorithm 2), from a fixed start;
     // stops when the growth ratio settles.
-    const auto dominant = [&](Real with_filter) {
+    const auto dominant = [&](Real with_filter, const SparseMatrix& A) {
         filter.setStrength(with_filter);
         std::mt19937 rng(2024);
         std::uniform_real_distribution<Real> uni(-1, 1);
@@ -80,7 +87,7 @@ FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x,
         for (Index i = 0; i < 3 * n; ++i) u[i] = inv_m[i / 3] > 0 ? uni(rng) : 0;
         Real previous = 0;
         for (int it = 0; it < 600; ++it) {
-            y.noalias() = stiffness.matrix() * u;
+            y.noalias() = A * u;
             for (Index i = 0; i < 3 * n; ++i) y[i] *= inv_m[i / 3];
             if (with_filter > 0) applyFilter(y);
             const Real ratio = y.norm() / u.norm();
@@ -94,13 +101,29 @@ FilterModes analyseFilterModes(const ForceModel& forces, const Vec3Array& x,
         return u;
     };
     {
-        const VectorX u = dominant(0);
+        const VectorX u = dominant(0, stiffness.matrix());
         filter.setStrength(1);
         out.modes.push_back(measure(u));
     }
     for (Real s : FilterModes::kStrengths) {
-        const VectorX u = dominant(s);
+        const VectorX u = dominant(s, stiffness.matrix());
         filter.setStrength(1);  // removal measured at full strength, scaled by s in use
+        out.modes.push_back(measure(u));
+    }
+    // The most damped mode (top of M^-1 D): damping lowers symplectic Euler's and
+    // Verlet's limit (h^2 w^2 + 2 h c <= 4 on a mode), and where it is strong the mode
+    // that limits the unfiltered step is not K's top one. Without it, a 7^2 sheet with
+    // projected damping 1 was given s = 0 where its unfiltered step grows.
+    bool damped = false;
+    for (int k = 0; k < damping.matrix().outerSize() && !damped; ++k)
+        for (SparseMatrix::InnerIterator it(damping.matrix(), k); it; ++it)
+            if (it.value() != 0) {
+                damped = true;
+                break;
+            }
+    if (damped) {
+        const VectorX u = dominant(0, damping.matrix());
+        filter.setStrength(1);
         out.modes.push_back(measure(u));
     }
     filter.setStrength(strength);
@@ -152,8 +175,9 @@ Real modalSpectralRadius(IntegratorKind kind, Real h, Real w2, Real c, Real g) {
     return radius(f * step);
 }
 
-Real consistentStrength(IntegratorKind kind, Real h, const FilterModes& modes) {
+Real consistentStrength(IntegratorKind kind, Real step, const FilterModes& modes) {
     if (!(modes.k0() > 0)) return 0;
+    const Real h = kOnsetMargin * step;
     const auto stable = [&](Real s) {
         for (const FilterMode& mode : modes.modes)
             for (int k = 1; k <= kModeSamples; ++k) {

@@ -56,7 +56,7 @@ struct FilterMode {
 };
 struct FilterModes {
     // [0]: top mode of M^-1 K (stiffness = k0); then the dominant mode of F_s M^-1 K for
-    // each s of kStrengths.
+    // each s of kStrengths; last, where the cloth is damped, the top mode of M^-1 D.
     std::vector<FilterMode> modes;
     static constexpr Real kStrengths[] = {0.25, 0.5, 0.75, 1};
     Real k0() const { return modes.empty() ? 0 : modes.front().stiffness; }

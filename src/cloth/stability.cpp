@@ -432,42 +432,53 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     if (!(dt > 0) || !std::isfinite(dt)) return false;
     settings.dt = dt;
     Cloth cloth(mesh, material, pinned, settings);
-    // Perturb the free vertices from rest so every mode carries some energy, each by a
-    // fraction of its own shortest spring: on a graded mesh a fraction of the mean length
-    // would fold the small cells (a nonlinear start, not a small perturbation).
-    Real mean_rest = 0;
-    for (const Spring& s : cloth.springs()) mean_rest += s.rest;
-    mean_rest /= std::max<std::size_t>(cloth.springs().size(), 1);
-    std::vector<Real> local(cloth.vertexCount(), mean_rest);
+    // Perturb the free vertices from rest so every mode carries some energy, all by the
+    // same fraction of the mesh's shortest spring. Each spring then holds about the same
+    // energy (k (dl)^2 with equal k and dl), whatever its length. A fraction of each
+    // vertex's own shortest spring gave the big cells of a graded mesh (1e3 in mass)
+    // 1e6 times the energy of the small ones, where the stiffest modes live: those grew
+    // unseen under it and the bisection landed 1.8x above the dt of radius 1 + tol. A
+    // fraction of the mean length would fold the small cells (not a small perturbation).
+    Real shortest = kInfinity;
     for (const Spring& s : cloth.springs())
-        if (s.rest > 0)
-            local[s.i] = std::min(local[s.i], s.rest), local[s.j] = std::min(local[s.j], s.rest);
+        if (s.rest > 0) shortest = std::min(shortest, s.rest);
+    if (!std::isfinite(shortest)) shortest = 1;
     auto st = cloth.saveState();
     std::mt19937 rng(o.seed);
     std::uniform_real_distribution<Real> uni(-1, 1);
     std::vector<char> is_pinned(cloth.vertexCount(), 0);
     for (Index p : pinned) is_pinned[p] = 1;
-    // Half the displacement along the stiffest mode of M^-1 K (power method, no step of
-    // the cloth): the mode whose growth sets the limit of every explicit integrator here
-    // (forward Euler's rho^2 = (1 - dt c)^2 + dt^2 w^2 grows with w at a given damping).
-    // From a random start alone it holds a share f << 1 of the energy, and the trial then
-    // needs f rho^(2 steps) >= 10, more growth than the prediction's (1 + tol)^(2 steps) =
-    // 10: where forward Euler's growth rises slowly with dt (weak damping) the bisection
-    // landed up to 2.5x above the dt at which that mode grows by 10x in energy.
+    // Most of the displacement along the stiffest mode of M^-1 K (power method, no step
+    // of the cloth): the mode whose growth sets the limit of every explicit integrator
+    // here (forward Euler's rho^2 = (1 - dt c)^2 + dt^2 w^2 grows with w at a given
+    // damping), the rest random, so that every mode is excited. A mode holding a share f
+    // of the energy shows its growth only once f rho^(2 steps) >= 10: with half the
+    // displacement random, forward Euler with weak damping (whose growth rises slowly
+    // with dt) came out 10-13 % above the dt of radius 1 + tol.
     Vec3Array mode = stiffestMode(cloth.forceModel(), st.x);
     Real largest = 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
-        if (!is_pinned[i]) largest = std::max(largest, mode[i].cwiseAbs().maxCoeff() / local[i]);
+        if (!is_pinned[i]) largest = std::max(largest, mode[i].cwiseAbs().maxCoeff());
     const Real along =
-        o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation / largest : 0;
+        o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation * shortest / largest : 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
         if (!is_pinned[i])
-            st.x[i] += (1 - o.mode_share) * o.perturbation * local[i] *
+            st.x[i] += (1 - o.mode_share) * o.perturbation * shortest *
                            Vec3(uni(rng), uni(rng), uni(rng)) +
                        along * mode[i];
-    cloth.restoreState(st);
-    const Vec3 g = Vec3::Zero();
-    const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(g);
+    // The integrator's own steps, without Cloth::step's guard: that rejects a step whose
+    // energy rose 10x, and symplectic Euler near its limit swings the true energy of a
+    // mode by (1 + h w / 2) / (1 - h w / 2) along its (stable) orbit, 13x at 0.86 of
+    // eq. 4.18: from a start along the stiffest mode the guard failed trials that were
+    // stable. What is tested is the integration; growth is judged on the energy below.
+    // No gravity: the force model's is zero until a Cloth::step sets it.
+    const ForceModel& f = cloth.forceModel();
+    const auto integrator = makeIntegrator(settings, f);
+    ClothState state{st.x, st.v, {}, {}, false};
+    const auto energy = [&] {
+        return f.kineticEnergy(state.v) + f.springEnergy(state.x) + f.dragEnergy(state.x);
+    };
+    const Real e0 = energy();
     // Unstable when the energy's envelope rises 10x above the least it has been, not only
     // above its start: damping takes energy out of every stable mode, while a growing mode
     // that held a tiny share at the start is hidden under the decaying ones for most of the
@@ -490,12 +501,20 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     std::vector<Real> envelopes;
     Real least = kInfinity, envelope = 0;
     for (int k = 0; k < o.steps; ++k) {
-        if (!cloth.step(dt, g)) return false;
-        const Real e = cloth.kineticEnergy() + cloth.potentialEnergy(g);
-        if (!std::isfinite(e)) return false;
+        integrator->step(state, f, dt);
+        if (!integrator->lastSolveSucceeded()) return false;
+        const Real e = energy();
+        if (!std::isfinite(e)) return false;  // NaN or inf anywhere in x or v reaches e
         envelope = std::max(envelope, e);
         if ((k + 1) % block && k + 1 < o.steps) continue;
-        if (envelope > 10 * std::max(std::min(least, e0), floor)) return false;
+        // Envelopes against envelopes: the start e0 may sit anywhere on a stable mode's
+        // orbit (symplectic Euler at 0.9 of eq. 4.18 from a displaced rest shape: the
+        // orbit's maximum is 19x e0), so the first block is held to 100x e0 only (an
+        // orbit swing of 100 is hw = 1.96, 0.98 of eq. 4.18), the others to 10x the least
+        // envelope before them. The 100x is what sees a fast blow-up that saturates in
+        // the first block (forward Euler, spring damping 1 at radius 1.38: 2e7 e0 by step
+        // 100, flat after).
+        if (envelope > (envelopes.empty() ? 100 * e0 : 10 * std::max(least, floor))) return false;
         envelopes.push_back(envelope);
         const std::size_t b = envelopes.size();
         if (b > 5 && envelope > std::sqrt(10.0) * std::max(envelopes[b - 6], floor)) return false;

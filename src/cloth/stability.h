@@ -139,15 +139,16 @@ Real boxermanMaxDt(Real k0, Real damping_per_mass);
 
 // The empirical side. A trial is unstable when a step fails (Cloth::step's own check) or
 // the energy rises 10x above the least it has been so far (stability.cpp: with damping a
-// growing mode can sit under decaying ones for most of the run). A mode of amplification
+// growing mode can sit under decaying ones for most of the run), or grows at the rate of
+// 10x per run (sqrt(10) between the envelopes half a run apart). A mode of amplification
 // rho per step seen from its own level grows 10x in energy in n steps when rho^(2n) >= 10:
 // over the default 1000 steps that is rho = 1 + StepMapOptions::growth_tolerance, and
 // rho = 1.01 is seen within 116 steps of the energy's low point. Shorter runs flatter the
 // integrator: at 100 steps rho = 1.01 gives 1.01^200 = 7.3, below the threshold.
 struct EmpiricalOptions {
     int steps = 1000;          // steps per trial run
-    Real perturbation = 1e-3;  // initial displacement, fraction of the vertex's shortest spring
-    Real mode_share = 0.5;     // of it, along the stiffest mode (stiffestMode); the rest random
+    Real perturbation = 1e-3;  // initial displacement, fraction of the mesh's shortest spring
+    Real mode_share = 0.9;     // of it, along the stiffest mode (stiffestMode); the rest random
     Real relative_tolerance = 0.01;  // bisection stops when (hi - lo) < tol * lo
     Real dt_low = 0, dt_high = 0;    // bracket; 0 = derived from the predicted dt
     unsigned seed = 1;
