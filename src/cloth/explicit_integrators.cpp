@@ -266,12 +266,15 @@ class VelocityVerlet final : public ExplicitIntegrator {
     }
 
   private:
-    // Kick, filter, drift, kick: the filter acts on the half-step velocity that moves the
-    // positions, as Algorithm 1 does for symplectic Euler. Filtering after the step bought
-    // nothing: on a mode (theta = h^2 w^2, filter factor g) the step diag(1, g) S has
-    // trace (1 + g)(1 - theta/2) and determinant g, stable while theta <= 4 whatever g.
-    // Here trace 1 + g - g theta and determinant g: stable while g theta <= 2 (1 + g),
-    // symplectic Euler's filtered limit.
+    // Kick, filter, drift, kick, filter: the filter acts on the half-step velocity that
+    // moves the positions, as Algorithm 1 does for symplectic Euler, and on the new
+    // velocity. Filtering after the step only bought nothing: on a mode (theta = h^2 w^2,
+    // filter factor g) the step diag(1, g) S has trace (1 + g)(1 - theta/2) and
+    // determinant g, stable while theta <= 4 whatever g. With the half-step velocity
+    // filtered the trace is 1 + g - g theta (symplectic Euler's), stable while
+    // g theta <= 2 (1 + g). The second filter is for strongly damped cloths, whose limit
+    // the second kick's damping sets: on scenes/stiff_sheet.tomato (projected damping
+    // 0.5) the half-step filter alone bought 1.03x, both 1.85x.
     void filteredStep(ClothState& s, const ForceModel& f, Real h) {
         const Index n = count(s.x);
         f.computeAccelerations(s.x, s.v, a_);
@@ -286,6 +289,7 @@ class VelocityVerlet final : public ExplicitIntegrator {
         f.computeAccelerations(s.x, v2_, a_);
 #pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
         for (Index i = 0; i < n; ++i) s.v[i] += 0.5 * h * a_[i];
+        filter(s.v);
     }
 };
 

@@ -148,15 +148,15 @@ Real modalSpectralRadius(IntegratorKind kind, Real h, Real w2, Real c, Real g) {
             return radius(drift * kick);
         }
         case IntegratorKind::Verlet: {
-            // Kick, filter, drift, kick (the second kick at the new x; its damping sees
-            // the predicted velocity, modelled here as the half-step one).
+            // Kick, filter, drift, kick, filter (the second kick at the new x; its
+            // damping sees the predicted velocity, modelled here as the half-step one).
             Mat2 kick;
             kick << 1, 0, -0.5 * h * w2, 1 - 0.5 * h * c;
             Mat2 drift;
             drift << 1, h, 0, 1;
             Mat2 f;
             f << 1, 0, 0, g;
-            return radius(kick * drift * f * kick);
+            return radius(f * kick * drift * f * kick);
         }
         case IntegratorKind::RK4: {
             // RK4 on x' = g v, v' = -w2 x - c v (the stages move the positions with the

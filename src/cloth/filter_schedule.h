@@ -14,7 +14,8 @@
 // the integrator's step on (x, v) is a 2 x 2 map S(h, w^2, c) (the linear oscillator
 // x'' = -w^2 x - c x'), with the filter factor g = 1 - s gamma where the step applies it:
 // after the step for forward Euler (diag(1, g) S), between the kick and the drift for
-// symplectic Euler (Algorithm 1) and velocity Verlet (on the half-step velocity), and on
+// symplectic Euler (Algorithm 1), on the half-step and the new velocity for velocity
+// Verlet, and on
 // every stage's position slope and the new velocity for RK4 (explicit_integrators.cpp
 // says why: filtering only after the step leaves Verlet's limit where it was). Modes are measured
 // once by power iteration: the top mode of M^-1 K (k0) and the dominant mode of F_s M^-1 K
