@@ -160,11 +160,12 @@ bool empiricallyStable(const ClothMesh& mesh, const Material& material,
                        Real dt, const EmpiricalOptions& options = {});
 
 // Empirical largest stable dt of `settings` (kind, filter, solver) by bisection. Each
-// trial starts from the rest shape with a small random displacement of the free
-// vertices, no gravity and no external forces, and runs options.steps steps with
-// Cloth::step; a trial is unstable when a step fails (non-finite value, or energy more
-// than 10x up with no external work) or the total energy ends above 10x its start. The
-// bracket starts around 2/sqrt(gershgorinK0): it does not depend on the prediction.
+// trial starts from the rest shape displaced mostly along the stiffest mode (the rest
+// random), no gravity and no external forces, and runs options.steps steps of the
+// integrator itself (not Cloth::step, whose energy guard fails symplectic Euler's stable
+// orbit near its limit); a trial is unstable on a non-finite value or on the energy
+// criteria above (stability.cpp). The bracket starts around 2/sqrt(gershgorinK0): it
+// does not depend on the prediction.
 Real empiricalMaxDt(const ClothMesh& mesh, const Material& material,
                     const std::vector<Index>& pinned, const IntegratorSettings& settings,
                     const EmpiricalOptions& options = {});
