@@ -154,12 +154,13 @@ namespace {
 // z = sqrt(m) (x, dt v) (stability.h): z = [x of every vertex, then v], pinned entries 0.
 class StepMap {
   public:
-    StepMap(const ForceModel& f, const IntegratorSettings& settings, Real dt, const Vec3Array& x,
+    // `integrator`: the step to linearise, shared across the dts of one prediction (the
+    // filter's modes are measured once, at its first step; only the strength follows dt).
+    StepMap(const ForceModel& f, Integrator& integrator, Real dt, const Vec3Array& x,
             const Vec3Array& v)
-        : f_(f), dt_(dt), x0_(x), v0_(v), n_(f.vertexCount()) {
-        if (isImplicit(settings.kind))
+        : f_(f), dt_(dt), x0_(x), v0_(v), n_(f.vertexCount()), integrator_(&integrator) {
+        if (isImplicit(integrator.kind()))
             throw InputError("the step-map radius is for explicit integrators");
-        integrator_ = makeIntegrator(settings, f);
         ClothState base{x, v, {}, {}, false};
         integrator_->step(base, f, dt);
         base_x_ = std::move(base.x), base_v_ = std::move(base.v);
@@ -209,7 +210,7 @@ class StepMap {
     Real dt_;
     const Vec3Array &x0_, &v0_;
     Index n_;
-    std::unique_ptr<Integrator> integrator_;
+    Integrator* integrator_;
     Vec3Array base_x_, base_v_;
     std::vector<Real> sqrt_m_;
     Real delta_ = 1e-6;
@@ -245,6 +246,8 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
                      Eigen::VectorXd& restart, Real& unconverged) {
     Eigen::EigenSolver<Eigen::MatrixXd> es(H, true);
     const Eigen::VectorXcd ev = es.eigenvalues();
+    // eigenvectors() builds the complex matrix anew at every call: once here.
+    const Eigen::MatrixXcd vectors = es.eigenvectors();
     const Index k = H.rows();
     Real radius = 0;
     unconverged = 0;
@@ -252,8 +255,7 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     for (Index i = 0; i < ev.size(); ++i) {
         if (std::abs(ev[i] - 1.0) < slow) continue;
         if (top < 0 || std::abs(ev[i]) > std::abs(ev[top])) top = i;
-        const Real residual =
-            beta * std::abs(es.eigenvectors()(k - 1, i)) / es.eigenvectors().col(i).norm();
+        const Real residual = beta * std::abs(vectors(k - 1, i)) / vectors.col(i).norm();
         if (residual <= residual_tolerance * std::max<Real>(1, std::abs(ev[i])))
             radius = std::max(radius, std::abs(ev[i]));
         else  // (theta, r): an eigenvalue of J + E with |E| = r lies at theta, so |theta| - r
@@ -263,18 +265,19 @@ Real convergedRadius(const Eigen::MatrixXd& H, Real beta, Real residual_toleranc
     // still converging, the next cycle finishes it; its real and imaginary parts span the
     // pair's plane and their sum lies in it.
     if (top < 0) return restart.resize(0), radius;
-    const Eigen::VectorXcd u = es.eigenvectors().col(top);
+    const Eigen::VectorXcd u = vectors.col(top);
     restart = u.real() + u.imag();
     return radius;
 }
 
 }  // namespace
 
-Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
-                   const Vec3Array& x, const Vec3Array& v, const StepMapOptions& o,
-                   long long* steps) {
+namespace {
+
+Real radiusOf(const ForceModel& forces, Integrator& integrator, Real dt, const Vec3Array& x,
+              const Vec3Array& v, const StepMapOptions& o, long long* steps) {
     if (!anyFree(forces)) return 0;
-    StepMap J(forces, settings, dt, x, v);
+    StepMap J(forces, integrator, dt, x, v);
     if (steps) ++*steps;  // the base step
     const Index N = J.size();
     std::mt19937 rng(o.seed);
@@ -341,12 +344,29 @@ Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings,
     return radius;
 }
 
+std::unique_ptr<Integrator> explicitStep(const IntegratorSettings& settings, const ForceModel& f) {
+    if (isImplicit(settings.kind))
+        throw InputError("the step-map radius is for explicit integrators");
+    return makeIntegrator(settings, f);
+}
+
+}  // namespace
+
+Real stepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
+                   const Vec3Array& x, const Vec3Array& v, const StepMapOptions& o,
+                   long long* steps) {
+    if (!anyFree(forces)) return 0;
+    const auto integrator = explicitStep(settings, forces);
+    return radiusOf(forces, *integrator, dt, x, v, o, steps);
+}
+
 Real denseStepMapRadius(const ForceModel& forces, const IntegratorSettings& settings, Real dt,
                         const Vec3Array& x, const Vec3Array& v) {
     if (forces.vertexCount() > 400)
         throw InputError("dense step map is for small meshes (<= 400 vertices)");
     if (!anyFree(forces)) return 0;
-    StepMap J(forces, settings, dt, x, v);
+    const auto integrator = explicitStep(settings, forces);
+    StepMap J(forces, *integrator, dt, x, v);
     const Index N = J.size();
     std::vector<Index> free;
     for (Index i = 0; i < N; ++i)
@@ -370,9 +390,10 @@ StepMapPrediction predictMaxDt(const ForceModel& forces, const IntegratorSetting
     if (isImplicit(settings.kind) || !anyFree(forces)) return p;
     StepMapOptions quick = o;
     quick.stop_above = 1 + o.growth_tolerance;  // a first cycle that sees growth settles it
+    const auto integrator = explicitStep(settings, forces);
     const auto stable = [&](Real dt) {
         ++p.radius_evaluations;
-        return stepMapRadius(forces, settings, dt, x, v, quick, &p.steps) <= 1 + o.growth_tolerance;
+        return radiusOf(forces, *integrator, dt, x, v, quick, &p.steps) <= 1 + o.growth_tolerance;
     };
     const Real kg = gershgorinK0(forces);
     const Real dt0 = kg > 0 ? 2 / std::sqrt(kg) : 1;
@@ -411,42 +432,53 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     if (!(dt > 0) || !std::isfinite(dt)) return false;
     settings.dt = dt;
     Cloth cloth(mesh, material, pinned, settings);
-    // Perturb the free vertices from rest so every mode carries some energy, each by a
-    // fraction of its own shortest spring: on a graded mesh a fraction of the mean length
-    // would fold the small cells (a nonlinear start, not a small perturbation).
-    Real mean_rest = 0;
-    for (const Spring& s : cloth.springs()) mean_rest += s.rest;
-    mean_rest /= std::max<std::size_t>(cloth.springs().size(), 1);
-    std::vector<Real> local(cloth.vertexCount(), mean_rest);
+    // Perturb the free vertices from rest so every mode carries some energy, all by the
+    // same fraction of the mesh's shortest spring. Each spring then holds about the same
+    // energy (k (dl)^2 with equal k and dl), whatever its length. A fraction of each
+    // vertex's own shortest spring gave the big cells of a graded mesh (1e3 in mass)
+    // 1e6 times the energy of the small ones, where the stiffest modes live: those grew
+    // unseen under it and the bisection landed 1.8x above the dt of radius 1 + tol. A
+    // fraction of the mean length would fold the small cells (not a small perturbation).
+    Real shortest = kInfinity;
     for (const Spring& s : cloth.springs())
-        if (s.rest > 0)
-            local[s.i] = std::min(local[s.i], s.rest), local[s.j] = std::min(local[s.j], s.rest);
+        if (s.rest > 0) shortest = std::min(shortest, s.rest);
+    if (!std::isfinite(shortest)) shortest = 1;
     auto st = cloth.saveState();
     std::mt19937 rng(o.seed);
     std::uniform_real_distribution<Real> uni(-1, 1);
     std::vector<char> is_pinned(cloth.vertexCount(), 0);
     for (Index p : pinned) is_pinned[p] = 1;
-    // Half the displacement along the stiffest mode of M^-1 K (power method, no step of
-    // the cloth): the mode whose growth sets the limit of every explicit integrator here
-    // (forward Euler's rho^2 = (1 - dt c)^2 + dt^2 w^2 grows with w at a given damping).
-    // From a random start alone it holds a share f << 1 of the energy, and the trial then
-    // needs f rho^(2 steps) >= 10, more growth than the prediction's (1 + tol)^(2 steps) =
-    // 10: where forward Euler's growth rises slowly with dt (weak damping) the bisection
-    // landed up to 2.5x above the dt at which that mode grows by 10x in energy.
+    // Most of the displacement along the stiffest mode of M^-1 K (power method, no step
+    // of the cloth): the mode whose growth sets the limit of every explicit integrator
+    // here (forward Euler's rho^2 = (1 - dt c)^2 + dt^2 w^2 grows with w at a given
+    // damping), the rest random, so that every mode is excited. A mode holding a share f
+    // of the energy shows its growth only once f rho^(2 steps) >= 10: with half the
+    // displacement random, forward Euler with weak damping (whose growth rises slowly
+    // with dt) came out 10-13 % above the dt of radius 1 + tol.
     Vec3Array mode = stiffestMode(cloth.forceModel(), st.x);
     Real largest = 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
-        if (!is_pinned[i]) largest = std::max(largest, mode[i].cwiseAbs().maxCoeff() / local[i]);
+        if (!is_pinned[i]) largest = std::max(largest, mode[i].cwiseAbs().maxCoeff());
     const Real along =
-        o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation / largest : 0;
+        o.mode_share > 0 && largest > 0 ? o.mode_share * o.perturbation * shortest / largest : 0;
     for (Index i = 0; i < cloth.vertexCount(); ++i)
         if (!is_pinned[i])
-            st.x[i] += (1 - o.mode_share) * o.perturbation * local[i] *
+            st.x[i] += (1 - o.mode_share) * o.perturbation * shortest *
                            Vec3(uni(rng), uni(rng), uni(rng)) +
                        along * mode[i];
-    cloth.restoreState(st);
-    const Vec3 g = Vec3::Zero();
-    const Real e0 = cloth.kineticEnergy() + cloth.potentialEnergy(g);
+    // The integrator's own steps, without Cloth::step's guard: that rejects a step whose
+    // energy rose 10x, and symplectic Euler near its limit swings the true energy of a
+    // mode by (1 + h w / 2) / (1 - h w / 2) along its (stable) orbit, 13x at 0.86 of
+    // eq. 4.18: from a start along the stiffest mode the guard failed trials that were
+    // stable. What is tested is the integration; growth is judged on the energy below.
+    // No gravity: the force model's is zero until a Cloth::step sets it.
+    const ForceModel& f = cloth.forceModel();
+    const auto integrator = makeIntegrator(settings, f);
+    ClothState state{st.x, st.v, {}, {}, false};
+    const auto energy = [&] {
+        return f.kineticEnergy(state.v) + f.springEnergy(state.x) + f.dragEnergy(state.x);
+    };
+    const Real e0 = energy();
     // Unstable when the energy's envelope rises 10x above the least it has been, not only
     // above its start: damping takes energy out of every stable mode, while a growing mode
     // that held a tiny share at the start is hidden under the decaying ones for most of the
@@ -456,15 +488,36 @@ bool trialStable(const ClothMesh& mesh, const Material& material, const std::vec
     // energy is not constant over its orbit (symplectic Euler near its limit conserves a
     // modified energy; the true one swings by large factors within a few steps), but its
     // maximum over a block is. The floor 1e-16 e0 keeps rounding noise (~1e-25 e0) out.
+    //
+    // Unstable also when the envelope grows at the rate that defines instability: 10x in
+    // energy per o.steps steps, i.e. sqrt(10) between blocks half a run apart. That is the
+    // prediction's threshold (radius 1 + growth_tolerance) read off the run, whatever
+    // share of the start the growing mode held. The 10x-above-the-low-point test alone
+    // needs f rho^(2 steps) >= 10 for a mode holding the share f: where the radius rises
+    // slowly with dt (forward Euler, weak damping: rho^2 = 1 + h^2 w^2 - h c ..) that
+    // put the bisection 10-30 % above the dt of radius 1 + tol.
     const int block = std::max(1, o.steps / 10);
+    const Real floor = 1e-16 * e0;
+    std::vector<Real> envelopes;
     Real least = kInfinity, envelope = 0;
     for (int k = 0; k < o.steps; ++k) {
-        if (!cloth.step(dt, g)) return false;
-        const Real e = cloth.kineticEnergy() + cloth.potentialEnergy(g);
-        if (!std::isfinite(e)) return false;
+        integrator->step(state, f, dt);
+        if (!integrator->lastSolveSucceeded()) return false;
+        const Real e = energy();
+        if (!std::isfinite(e)) return false;  // NaN or inf anywhere in x or v reaches e
         envelope = std::max(envelope, e);
         if ((k + 1) % block && k + 1 < o.steps) continue;
-        if (envelope > 10 * std::max(std::min(least, e0), 1e-16 * e0)) return false;
+        // Envelopes against envelopes: the start e0 may sit anywhere on a stable mode's
+        // orbit (symplectic Euler at 0.9 of eq. 4.18 from a displaced rest shape: the
+        // orbit's maximum is 19x e0), so the first block is held to 100x e0 only (an
+        // orbit swing of 100 is hw = 1.96, 0.98 of eq. 4.18), the others to 10x the least
+        // envelope before them. The 100x is what sees a fast blow-up that saturates in
+        // the first block (forward Euler, spring damping 1 at radius 1.38: 2e7 e0 by step
+        // 100, flat after).
+        if (envelope > (envelopes.empty() ? 100 * e0 : 10 * std::max(least, floor))) return false;
+        envelopes.push_back(envelope);
+        const std::size_t b = envelopes.size();
+        if (b > 5 && envelope > std::sqrt(10.0) * std::max(envelopes[b - 6], floor)) return false;
         least = std::min(least, envelope);
         envelope = 0;
     }
