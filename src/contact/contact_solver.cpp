@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/ccd.h"
+#include "contact/mapped_ccd.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -60,10 +61,22 @@ void ContactSolver::earliestHits(const Vec3& a, const Vec3& b, std::size_t begin
         bool skipped = false;
         for (const Hit& s : skip) skipped |= (s.membrane == mi && s.triangle == tri);
         if (skipped) continue;
-        const TrianglePoints tp = pointsOf(membranes_[std::size_t(mi)], tri);
+        const Membrane& mb = membranes_[std::size_t(mi)];
+        const TrianglePoints tp = pointsOf(mb, tri);
         VertexFaceMotion motion{a, tp.a0, tp.b0, tp.c0, b, tp.a1, tp.b1, tp.c1};
-        VertexFaceHit hit{};
-        if (!vertexFaceCcd(motion, settings_.epsilon, &hit)) continue;
+        Hit found;
+        found.membrane = mi, found.triangle = tri;
+        if (mb.surface) {
+            MappedHit mh;
+            if (!mappedVertexFaceCcd(motion, *mb.surface, tri, settings_.epsilon, &mh)) continue;
+            found.t = mh.t, found.u = mh.u, found.v = mh.v, found.w = mh.w;
+            found.mapped = true, found.side = mh.side, found.map = mh.contact;
+        } else {
+            VertexFaceHit vf{};
+            if (!vertexFaceCcd(motion, settings_.epsilon, &vf)) continue;
+            found.t = vf.t, found.u = vf.u, found.v = vf.v, found.w = vf.w;
+        }
+        const Hit& hit = found;
         if (hit.t < t_min - settings_.same_time) {
             // A clearly earlier hit: the ones kept so far come later than it.
             std::erase_if(out, [&](const Hit& h) { return h.t > hit.t + settings_.same_time; });
@@ -72,7 +85,7 @@ void ContactSolver::earliestHits(const Vec3& a, const Vec3& b, std::size_t begin
             continue;
         }
         t_min = std::min(t_min, hit.t);
-        out.push_back({mi, tri, hit.t, hit.u, hit.v, hit.w});
+        out.push_back(found);
     }
 }
 
@@ -87,7 +100,7 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
     Vec3 n_t = Vec3::Zero(), n_end = Vec3::Zero(), v_tri = Vec3::Zero();
     Vec3 n_first = Vec3::Zero(), n_first_end = Vec3::Zero();
     Real inv_tri = 0;
-    Real mu_s = 0, mu_d = 0;
+    Real mu_s = 0, mu_d = 0, restitution = 0;
     for (std::size_t j = 0; j < hits.size(); ++j) {
         const Hit& hit = hits[j];
         const Membrane& m = membranes_[std::size_t(hit.membrane)];
@@ -106,10 +119,13 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
         const Real scale = std::max<Real>(1, a.cwiseAbs().maxCoeff());
         Real side = d0 > 0 ? 1 : -1;
         if (std::abs(d0) <= 1e-12 * scale) side = nt.dot(path / h - vp) < 0 ? 1 : -1;
-        n_t += side * nt;
+        if (hit.mapped) side = hit.side;
+        // On a map, the thickened surface's normal (sec. 6.4.1), already on the side.
+        const Vec3 n_hit = hit.mapped ? hit.map.normal : Vec3(side * nt);
+        n_t += n_hit;
         const Vec3 ne = side * unitNormal(tp.a1, tp.b1, tp.c1);
         n_end += ne;
-        if (j == primary) n_first = side * nt, n_first_end = ne;
+        if (j == primary) n_first = n_hit, n_first_end = ne;
         v_tri += vp / k;
         if (m.inverse_masses) {
             const auto& tri = (*m.triangles)[std::size_t(hit.triangle)];
@@ -120,8 +136,12 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
                         hit.w * hit.w * share(tri[2])) /
                        (k * k);
         }
-        mu_s = std::max(mu_s, m.static_friction);
-        mu_d = std::max(mu_d, m.dynamic_friction);
+        // Eq. 6.13's f_n and f_t from the map scale the restitution and the friction cone.
+        const Real fn = hit.mapped ? hit.map.normal_scale : 1;
+        const Real ft = hit.mapped ? hit.map.tangential_scale : 1;
+        mu_s = std::max(mu_s, ft * m.static_friction);
+        mu_d = std::max(mu_d, ft * m.dynamic_friction);
+        restitution = std::max(restitution, fn * settings_.restitution);
     }
     // Fig. 6.3: the averaged normal of the triangles met on a shared edge or vertex; if
     // they cancel (a fold met from both sides) the first triangle's own.
@@ -138,7 +158,7 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
     if (inv_sum > 0) {
         const Vec3 v_rel = v - v_tri;
         const Real vn = v_rel.dot(n);
-        const Real jn = vn < 0 ? -(1 + settings_.restitution) * vn / inv_sum : 0;
+        const Real jn = vn < 0 ? -(1 + restitution) * vn / inv_sum : 0;
         const Vec3 v_slip = v_rel - vn * n;
         const Real slip = v_slip.norm();
         Real jt = 0;
@@ -154,10 +174,11 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
             out.push_back({hit.membrane, hit.triangle, hit.u, hit.v, hit.w, -impulse / k});
 
     // Sec. 6.2.2: the particle stays on the triangle, frozen at its position at t + h, on
-    // the side it came from.
+    // the side it came from; on a map, on the thickened surface there (sec. 6.4.1).
     const Hit& p = hits[primary];
     const TrianglePoints tp = pointsOf(membranes_[std::size_t(p.membrane)], p.triangle);
     x = p.u * tp.a1 + p.v * tp.b1 + p.w * tp.c1 + offset * n1;
+    if (p.mapped) x += p.map.lift * n_first_end;
 }
 
 long long ContactSolver::resolve(const ParticlePaths& p,

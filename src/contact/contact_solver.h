@@ -16,6 +16,10 @@
 //     bounce); the tangential part is eq. 6.13's friction, as a Coulomb cone: the
 //     tangential slip is removed when it needs less than static friction times the normal
 //     impulse, else reduced by dynamic friction times it;
+//   - on a mapped membrane (mapped_surface.h, mapped_ccd.h; sec. 6.4) a hit in a hole is
+//     none, the contact surface is the triangle lifted by the map's height along its normal
+//     (the particle is put that much further out), the normal is the map's, and the
+//     restitution and the friction cone are scaled by the map's green and blue there;
 //   - when several triangles are hit at the same time (a shared edge or vertex, fig. 6.3)
 //     the exchange uses their averaged normal and the impulse is shared between them.
 // The triangle's share of the impulse goes into per-vertex impulse buffers (barycentric
@@ -29,6 +33,7 @@
 #include <array>
 #include <vector>
 
+#include "contact/mapped_surface.h"
 #include "core/types.h"
 #include "spatial/swept_triangles.h"
 
@@ -45,6 +50,9 @@ struct Membrane {
     Real static_friction = 0, dynamic_friction = 0;
     Index first_triangle = 0;       // broad-phase id of triangles->front()
     Vec3Array* impulses = nullptr;  // per vertex, N s added; null when immovable
+    // Its surface map (sec. 6.4), or null: holes let particles through, the height lifts
+    // the contact surface, the coefficients scale restitution and friction per hit.
+    const MappedSurface* surface = nullptr;
 };
 
 // One fluid's particles between predict and commit.
@@ -86,9 +94,12 @@ class ContactSolver {
 
   private:
     struct Hit {
-        int membrane;
-        Index triangle;  // local to the membrane
-        Real t, u, v, w;
+        int membrane = -1;
+        Index triangle = 0;  // local to the membrane
+        Real t = 0, u = 1, v = 0, w = 0;
+        bool mapped = false;  // on a membrane with a surface map: side and map hold
+        Real side = 1;
+        MapContact map;
     };
     // One impulse on a triangle point: -J shared by the vertices with weights (u, v, w).
     struct VertexImpulse {

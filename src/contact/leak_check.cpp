@@ -24,7 +24,8 @@ constexpr std::int64_t kMostCellsPerTriangle = 4096;
 }  // namespace
 
 bool pathCrossesTriangle(const Vec3& p0, const Vec3& p1, const Vec3& a0, const Vec3& b0,
-                         const Vec3& c0, const Vec3& a1, const Vec3& b1, const Vec3& c1) {
+                         const Vec3& c0, const Vec3& a1, const Vec3& b1, const Vec3& c1,
+                         Vec3* where) {
     const auto at = [&](Real t, Vec3& p, Vec3& a, Vec3& b, Vec3& c) {
         p = p0 + t * (p1 - p0), a = a0 + t * (a1 - a0), b = b0 + t * (b1 - b0),
         c = c0 + t * (c1 - c0);
@@ -59,7 +60,10 @@ bool pathCrossesTriangle(const Vec3& p0, const Vec3& p1, const Vec3& a0, const V
             if (den > 0) {
                 const Real v = (d22 * d1 - d12 * d2) / den, w = (d11 * d2 - d12 * d1) / den;
                 constexpr Real tol = 1e-9;
-                if (v >= -tol && w >= -tol && v + w <= 1 + tol) return true;
+                if (v >= -tol && w >= -tol && v + w <= 1 + tol) {
+                    if (where) *where = Vec3(1 - v - w, v, w);
+                    return true;
+                }
             }
         }
         t_lo = t_hi, f_lo = f_hi;
@@ -114,8 +118,14 @@ long long LeakCheck::count(const Vec3Array& x_start, const Vec3Array& x_end,
         const Membrane& mb = membranes[std::size_t(t.membrane)];
         const auto& tri = (*mb.triangles)[std::size_t(t.triangle)];
         const Vec3Array &s = *mb.x_start, &e = *mb.x_end;
-        return pathCrossesTriangle(x_start[i], x_end[i], s[tri[0]], s[tri[1]], s[tri[2]], e[tri[0]],
-                                   e[tri[1]], e[tri[2]]);
+        Vec3 at;
+        if (!pathCrossesTriangle(x_start[i], x_end[i], s[tri[0]], s[tri[1]], s[tri[2]], e[tri[0]],
+                                 e[tri[1]], e[tri[2]], &at))
+            return false;
+        if (!mb.surface) return true;
+        const Vec3 w = at.cwiseMax(0) / at.cwiseMax(0).sum();
+        return !mb.surface->map().isHoleNear(mb.surface->texCoord(t.triangle, w[0], w[1], w[2]),
+                                             1e-6);
     };
     long long leaks = 0;
     const Index n = Index(x_start.size());

@@ -10,7 +10,11 @@
 // between t and t + h: the point ends on the other side of the triangle's plane. Each
 // sign change on a grid of 32 times is narrowed by bisection to the passage time, and a
 // passage whose point lies in the triangle there (barycentric coordinates >= -1e-9) is a
-// crossing. A particle touching the triangle and leaving on its own side is none.
+// crossing. A particle touching the triangle and leaving on its own side is none. On a
+// membrane with a surface map, a passage through a hole (sec. 6.4.2.1: green 0, no
+// membrane there) is none either: holes are read from the map at the passage point (with
+// a tolerance of 1e-6 in texture coordinates, so that a passage the response let through
+// is never counted for a point rounded across a texel's border).
 #include <cstdint>
 #include <vector>
 
@@ -38,8 +42,10 @@ class LeakCheck {
     std::vector<Index> leaked_;
 };
 
-// The crossing test above, exposed for tests.
+// The crossing test above, exposed for tests. On a crossing, `where` (when not null)
+// receives the barycentric coordinates (u, v, w) of the passage on the triangle.
 bool pathCrossesTriangle(const Vec3& p0, const Vec3& p1, const Vec3& a0, const Vec3& b0,
-                         const Vec3& c0, const Vec3& a1, const Vec3& b1, const Vec3& c1);
+                         const Vec3& c0, const Vec3& a1, const Vec3& b1, const Vec3& c1,
+                         Vec3* where = nullptr);
 
 }  // namespace tomato::contact
