@@ -133,7 +133,7 @@ using tomato::Vec3;
 %token <std::string> POINT "point"
 %token <std::string> NORMAL "normal"
 %token <std::string> MAPS "maps"
-%token <std::string> HEIGHT_MAP "height_map"
+%token <std::string> HEIGHT "height"
 %token <std::string> FRICTION "friction"
 %token <std::string> EYE "eye"
 %token <std::string> TARGET "target"
@@ -216,6 +216,8 @@ cloth_stmt:
   | "center" vec3               { if (KEY(C, "center", @1)) C.center = $2; }
   | "mesh" STRING               { if (KEY(C, "mesh", @1)) { C.shape = tomato::ClothShape::Mesh; C.mesh = $2; } }
   | "texture" STRING            { if (KEY(C, "texture", @1)) C.texture = $2; }
+  | "maps" STRING               { if (KEY(C, "maps", @1)) C.maps = {$2, 0}; }
+  | "maps" STRING "height" num  { if (KEY(C, "maps", @1)) C.maps = {$2, $4}; }
   | "scale" num                 { if (KEY(C, "scale", @1)) C.scale = $2; }
   | "translate" vec3            { if (KEY(C, "translate", @1)) C.translate = $2; }
   | "mass" num                  { if (KEY(C, "mass", @1)) C.material.mass = $2; }
@@ -323,9 +325,9 @@ obstacle_stmt:
   | "sphere"                    { if (KEY(O, "sphere", @1)) O.shape = tomato::ObstacleShape::Sphere; }
   | "center" vec3               { if (KEY(O, "center", @1)) O.center = $2; }
   | "radius" num                { if (KEY(O, "radius", @1)) O.radius = $2; }
-  | "maps" STRING               { if (KEY(O, "maps", @1)) O.friction_map = $2; }
+  | "maps" STRING               { if (KEY(O, "maps", @1)) O.maps = {$2, 0}; }
+  | "maps" STRING "height" num  { if (KEY(O, "maps", @1)) O.maps = {$2, $4}; }
   | "texture" STRING            { if (KEY(O, "texture", @1)) O.texture = $2; }
-  | "height_map" STRING         { if (KEY(O, "height_map", @1)) O.height_map = $2; }
   | "friction" num              { if (KEY(O, "friction", @1)) { O.static_friction = $2; O.dynamic_friction = $2; } }
   | "friction" num num          { if (KEY(O, "friction", @1)) { O.static_friction = $2; O.dynamic_friction = $3; } }
   | unknown
@@ -450,7 +452,7 @@ kw:
   | "point" { $$ = std::move($1); }
   | "normal" { $$ = std::move($1); }
   | "maps" { $$ = std::move($1); }
-  | "height_map" { $$ = std::move($1); }
+  | "height" { $$ = std::move($1); }
   | "friction" { $$ = std::move($1); }
   | "eye" { $$ = std::move($1); }
   | "target" { $$ = std::move($1); }
@@ -543,7 +545,7 @@ int keywordToken(std::string_view word) {
         {"point", SceneParser::token::TOK_POINT},
         {"normal", SceneParser::token::TOK_NORMAL},
         {"maps", SceneParser::token::TOK_MAPS},
-        {"height_map", SceneParser::token::TOK_HEIGHT_MAP},
+        {"height", SceneParser::token::TOK_HEIGHT},
         {"friction", SceneParser::token::TOK_FRICTION},
         {"eye", SceneParser::token::TOK_EYE},
         {"target", SceneParser::token::TOK_TARGET},

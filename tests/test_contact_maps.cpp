@@ -37,7 +37,8 @@ std::vector<std::uint8_t> texels(int w, int h, F&& rgb) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const std::array<std::uint8_t, 3> c = rgb(x, y);
-            for (int k = 0; k < 3; ++k) px[(std::size_t(y * w + x)) * 3 + std::size_t(k)] = c[std::size_t(k)];
+            for (int k = 0; k < 3; ++k)
+                px[(std::size_t(y * w + x)) * 3 + std::size_t(k)] = c[std::size_t(k)];
         }
     return px;
 }
@@ -83,9 +84,11 @@ TEST(SurfaceMap, NormalMapOfARampIsTheAnalyticNormal) {
     // outer centres, a ramp of slope scale W / 255 per unit of s.
     const int W = 256, H = 8;
     const Real scale = 0.05;
-    SurfaceMap map(W, H, texels(W, H, [](int x, int) {
-                       return std::array<std::uint8_t, 3>{std::uint8_t(x), 200, 200};
-                   }),
+    SurfaceMap map(W, H,
+                   texels(W, H,
+                          [](int x, int) {
+                              return std::array<std::uint8_t, 3>{std::uint8_t(x), 200, 200};
+                          }),
                    scale);
     const Real slope = scale * W / 255;
     for (Real s : {0.0, 0.1, 0.37, 0.5, 0.93, 1.0}) {
@@ -159,7 +162,6 @@ TEST(SurfaceMap, ReadsAPngAndNamesABadFile) {
     std::remove(text.c_str());
 }
 
-
 // ---- the particle response on a mapped obstacle ------------------------------------------
 
 // The unit square y = 0 (x, z in [0, 1]), two triangles facing +y, static, its map laid
@@ -215,7 +217,8 @@ TEST(MappedContact, HolePixelsLetParticlesThroughAndAreNoLeak) {
     for (const Vec3& start : {Vec3(0.375, 0.05, 0.625), Vec3(0.3, 0.05, 0.55), Vec3(0.7, 0.05, 0.3),
                               Vec3(0.375, 0.05, 0.4)}) {
         SCOPED_TRACE(start.transpose());
-        const bool in_hole = start.x() > 0.25 && start.x() < 0.5 && start.z() > 0.5 && start.z() < 0.75;
+        const bool in_hole =
+            start.x() > 0.25 && start.x() < 0.5 && start.z() > 0.5 && start.z() < 0.75;
         const Vec3 v0(0, -10, 0);
         Vec3Array x0{start}, x1{start + h * v0}, v{v0};
         ParticlePaths p{&x0, &x1, &v, 0.01};

@@ -162,11 +162,12 @@ TEST(SceneParser, EveryConstructOfTheReferenceScene) {
     EXPECT_EQ(ball.shape, ObstacleShape::Sphere);
     EXPECT_EQ(ball.center, Vec3(0, 0.5, 0));
     EXPECT_DOUBLE_EQ(ball.radius, 0.2);
-    EXPECT_EQ(ball.friction_map, "maps/friction.png");
-    EXPECT_EQ(ball.height_map, "maps/friction.png");
     EXPECT_DOUBLE_EQ(ball.static_friction, 0.4);  // one value: static = dynamic
     EXPECT_DOUBLE_EQ(ball.dynamic_friction, 0.4);
     EXPECT_EQ(s.obstacles[2].shape, ObstacleShape::Mesh);
+    EXPECT_EQ(s.obstacles[2].maps.file, "maps/friction.png");
+    EXPECT_DOUBLE_EQ(s.obstacles[2].maps.height, 0.01);
+    EXPECT_TRUE(ball.maps.empty());
 
     ASSERT_TRUE(s.camera.has_value());
     EXPECT_EQ(s.camera->eye, Vec3(1, 2, 3));
@@ -487,8 +488,11 @@ TEST(SceneParserErrors, MessagesForEachClass) {
     expectOne(
         "scene \"x\" { fluid \"w\" { nozzle at 0 0 0 direction 0 0 0 radius 1 speed 1 to 1 } }", 1,
         41, "direction must be a non-zero vector");
-    expectOne("scene \"x\" { obstacle \"o\" { plane maps \"nothere.png\" } }", 1, 34,
-              "friction map file 'nothere.png' not found", kKeepUnavailable);
+    {
+        const std::string mapped = "scene \"x\" { obstacle \"o\" { mesh \"" + kData +
+                                   "/meshes/quad.obj\" maps \"nothere.png\" } }";
+        expectOne(mapped, 1, int(mapped.find(" maps \"") + 2), "map file 'nothere.png' not found");
+    }
     expectOne("scene \"x\" { obstacle \"o\" { plane friction -0.1 0.1 } }", 1, 34,
               "static friction must be >= 0", kKeepUnavailable);
     expectOne("scene \"\" { }", 1, 7, "scene name must not be empty");

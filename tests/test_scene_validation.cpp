@@ -153,30 +153,51 @@ TEST(SceneValidationFluid, WholeNumbersOnlyForCounts) {
     EXPECT_THAT(ds[0].message, HasSubstr("expected a whole number, got 2.5"));
 }
 
-// ---- statements this build cannot honour -----------------------------------------------
+// ---- surface maps (thesis sec. 6.4) -------------------------------------------------------
 
-TEST(SceneValidationUnavailable, EachIsAnErrorAtItsKeyword) {
+const std::string kQuad = kRoot + "/tests/data/scenes/meshes/quad.obj";
+
+TEST(SceneValidationMaps, MapsOnMeshesAndClothsAreAccepted) {
+    for (const std::string& text :
+         {"scene \"u\" { obstacle \"o\" { mesh \"" + kQuad + "\" maps \"" + kMap + "\" } }",
+          "scene \"u\" { obstacle \"o\" { mesh \"" + kQuad + "\" maps \"" + kMap +
+              "\" height 0.01 } }",
+          "scene \"u\" { cloth \"c\" { grid 4 4 maps \"" + kMap + "\" height 0 } }"})
+        EXPECT_TRUE(errorsOf(text).empty()) << text << dump(errorsOf(text));
+}
+
+TEST(SceneValidationMaps, EachMistakeIsAnErrorAtTheMapsKeyword) {
     struct Case {
-        std::string text;
-        int column;
-        std::string what;
+        std::string text, what;
     };
-    const std::string obstacle = "scene \"u\" { obstacle \"o\" { plane ";  // 33 characters
     const std::vector<Case> cases = {
-        {obstacle + "maps \"" + kMap + "\" } }", 34, "friction maps"},
-        {obstacle + "height_map \"" + kMap + "\" } }", 34, "height maps"},
+        {"scene \"u\" { obstacle \"o\" { plane maps \"" + kMap + "\" } }",
+         "maps need a mesh obstacle"},
+        {"scene \"u\" { obstacle \"o\" { sphere radius 1 maps \"" + kMap + "\" } }",
+         "maps need a mesh obstacle"},
+        {"scene \"u\" { obstacle \"o\" { mesh \"" + kQuad + "\" maps \"" + kMap +
+             "\" height -1 } }",
+         "maps height must be >= 0 m"},
+        {"scene \"u\" { cloth \"c\" { grid 4 4 maps \"nothere.png\" } }",
+         "cloth \"c\": map file 'nothere.png' not found"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.text);
         const auto ds = errorsOf(c.text);
         ASSERT_EQ(ds.size(), 1u) << dump(ds);
-        EXPECT_EQ(ds[0].where.str(), "v.tomato:1:" + std::to_string(c.column));
+        EXPECT_EQ(ds[0].where.str(), "v.tomato:1:" + std::to_string(c.text.find(" maps \"") + 2));
         EXPECT_THAT(ds[0].message, HasSubstr(c.what));
-        EXPECT_THAT(ds[0].message, HasSubstr(" not available in this build yet"));
-        EXPECT_THAT(ds[0].message, HasSubstr("remove '"));
-        // An editor keeps them.
-        EXPECT_TRUE(errorsOf(c.text, true).empty()) << dump(errorsOf(c.text, true));
     }
+    // A desc built in code is checked the same way.
+    SceneDesc s;
+    s.name = "built";
+    ObstacleDesc o;
+    o.name = "floor";
+    o.maps.file = kMap;  // on a plane
+    s.obstacles.push_back(o);
+    const auto ds = validateScene(s);
+    ASSERT_EQ(ds.size(), 1u) << dump(ds);
+    EXPECT_THAT(ds[0].message, HasSubstr("obstacle \"floor\": maps need a mesh obstacle"));
 }
 
 // The fluid surface exists (src/surface): its statements are plain input.
@@ -224,28 +245,9 @@ TEST(SceneValidationFiles, AMissingTextureNamesTheObjectAndTheKeyword) {
         errorsOf("scene \"t\" { cloth \"c\" { grid 4 4 texture \"" + kMap + "\" } }").empty());
 }
 
-TEST(SceneValidationUnavailable, SeveralInOneBlockAreEachReported) {
-    const std::string line =
-        "  obstacle \"o\" { plane friction 0.3 maps \"" + kMap + "\" height_map \"" + kMap + "\" }";
-    const auto ds = errorsOf("scene \"u\" {\n" + line + "\n}\n");
-    ASSERT_EQ(ds.size(), 2u) << dump(ds);
-    EXPECT_EQ(ds[0].where.str(), "v.tomato:2:" + std::to_string(line.find("maps") + 1));
-    EXPECT_EQ(ds[1].where.str(), "v.tomato:2:" + std::to_string(line.find("height_map") + 1));
-}
-
-TEST(SceneValidationUnavailable, HandBuiltDescsAreCheckedByValue) {
-    SceneDesc s;
-    s.name = "built";
-    ObstacleDesc o;
-    o.name = "floor";
-    o.static_friction = 0.2;  // read by the contact response: available
-    o.friction_map = kMap;    // read by nothing yet
-    s.obstacles.push_back(o);
-    const auto ds = validateScene(s);
-    ASSERT_EQ(ds.size(), 1u) << dump(ds);
-    EXPECT_THAT(ds[0].message, HasSubstr("friction maps"));
-    EXPECT_TRUE(validateScene(s, Unavailable::Accept).empty());
-    // The defaults use nothing unavailable.
+// Nothing in the language is unavailable at present: the defaults and every statement
+// pass strict validation.
+TEST(SceneValidationUnavailable, TheDefaultsUseNothingUnavailable) {
     SceneDesc plain;
     plain.name = "plain";
     plain.obstacles.push_back(ObstacleDesc{});

@@ -88,6 +88,7 @@ TEST(SceneWriter, RoundTripsUnusualValues) {
     m.mesh = kRoot + "/tests/data/scenes/meshes/quad.obj";
     m.scale = 2.5;
     m.pin_mode = PinMode::None;
+    m.maps = {kRoot + "/tests/data/scenes/maps/friction.png", 0.1 + 0.2};
     s.cloths.push_back(m);
     FluidDesc f;
     f.name = "f";
@@ -210,7 +211,7 @@ TEST(SceneWriter, WritesNoUnavailableStatementsUnlessSet) {
         "  obstacle \"floor\" { plane } output { ply } }");
     const std::string text = writeScene(s);
     for (const char* kw :
-         {"friction", "maps", "height_map", "png", "rib", "surface", "resolution", "visibility"})
+         {"friction", "maps", "height", "png", "rib", "surface", "resolution", "visibility"})
         EXPECT_EQ(text.find(std::string(" ") + kw + " "), std::string::npos) << kw << " written:\n"
                                                                              << text;
     EXPECT_TRUE(parseSceneString(text) == s) << text;

@@ -35,11 +35,11 @@ std::vector<std::string*> assetFields(SceneDesc& s) {
     std::vector<std::string*> out;
     for (ClothDesc& c : s.cloths) {
         if (c.shape == ClothShape::Mesh) out.push_back(&c.mesh);
-        out.push_back(&c.texture);
+        out.push_back(&c.texture), out.push_back(&c.maps.file);
     }
     for (ObstacleDesc& o : s.obstacles) {
         if (o.shape == ObstacleShape::Mesh) out.push_back(&o.mesh);
-        out.push_back(&o.friction_map), out.push_back(&o.height_map), out.push_back(&o.texture);
+        out.push_back(&o.maps.file), out.push_back(&o.texture);
     }
     std::vector<std::string*> used;
     for (std::string* f : out)

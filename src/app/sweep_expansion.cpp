@@ -286,8 +286,7 @@ std::string setSceneValue(const std::string& text, const std::string& filename,
     if (at == last) {
         // Not written (an empty texture, a flag that is off): added at the block's end.
         const std::size_t insert = t[last].kind == Token::Close ? t[last].begin : t[last - 1].end;
-        const bool path_value =
-            key == "mesh" || key == "texture" || key == "maps" || key == "height_map";
+        const bool path_value = key == "mesh" || key == "texture" || key == "maps";
         out = text.substr(0, insert) + " " + key + " " + spelled(value, path_value) + " " +
               text.substr(insert);
     } else {

@@ -9,8 +9,10 @@ MappedSurface::MappedSurface(std::shared_ptr<const SurfaceMap> map,
     : map_(std::move(map)), corners_(std::move(corners)) {
     max_height_.reserve(corners_.size());
     for (const auto& c : corners_) {
-        const TexCoord lo{std::min({c[0][0], c[1][0], c[2][0]}), std::min({c[0][1], c[1][1], c[2][1]})};
-        const TexCoord hi{std::max({c[0][0], c[1][0], c[2][0]}), std::max({c[0][1], c[1][1], c[2][1]})};
+        const TexCoord lo{std::min({c[0][0], c[1][0], c[2][0]}),
+                          std::min({c[0][1], c[1][1], c[2][1]})};
+        const TexCoord hi{std::max({c[0][0], c[1][0], c[2][0]}),
+                          std::max({c[0][1], c[1][1], c[2][1]})};
         max_height_.push_back(map_->maxHeight(lo, hi));
     }
 }
@@ -35,7 +37,8 @@ std::vector<std::array<TexCoord, 3>> gridTexCoords(
     for (const auto& t : triangles) {
         std::array<TexCoord, 3> c;
         for (int k = 0; k < 3; ++k)
-            c[std::size_t(k)] = {Real(t[std::size_t(k)] % nx) * dx, Real(t[std::size_t(k)] / nx) * dy};
+            c[std::size_t(k)] = {Real(t[std::size_t(k)] % nx) * dx,
+                                 Real(t[std::size_t(k)] / nx) * dy};
         out.push_back(c);
     }
     return out;

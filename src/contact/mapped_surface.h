@@ -29,7 +29,8 @@ class MappedSurface {
     MappedSurface() = default;
     // corners[k]: the texture coordinates of triangle k's corners (same order as its
     // vertices). Computes every triangle's largest height once.
-    MappedSurface(std::shared_ptr<const SurfaceMap> map, std::vector<std::array<TexCoord, 3>> corners);
+    MappedSurface(std::shared_ptr<const SurfaceMap> map,
+                  std::vector<std::array<TexCoord, 3>> corners);
 
     const SurfaceMap& map() const { return *map_; }
     Index triangleCount() const { return Index(corners_.size()); }

@@ -100,9 +100,8 @@ MapSample SurfaceMap::sample(const TexCoord& st) const {
         return mix([&](int x, int y) { return Real(channel(x, y, c)); }) / 255;
     };
     const auto texel = [&](const std::vector<Real>& v) {
-        return mix([&](int x, int y) {
-            return v[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
-        });
+        return mix(
+            [&](int x, int y) { return v[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; });
     };
     out.hole = isHole(st);
     out.height = height_scale_ * byte(0);
@@ -132,7 +131,8 @@ bool SurfaceMap::isHoleNear(const TexCoord& st, Real tolerance) const {
 
 Real SurfaceMap::maxHeight(const TexCoord& lo, const TexCoord& hi) const {
     if (empty() || height_scale_ == 0) return 0;
-    const Lerp x0 = lerpAt(std::min(lo[0], hi[0]), width_), x1 = lerpAt(std::max(lo[0], hi[0]), width_);
+    const Lerp x0 = lerpAt(std::min(lo[0], hi[0]), width_),
+               x1 = lerpAt(std::max(lo[0], hi[0]), width_);
     const Lerp y0 = lerpAt(std::min(lo[1], hi[1]), height_),
                y1 = lerpAt(std::max(lo[1], hi[1]), height_);
     int best = 0;

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "scene/mesh_import.h"
+#include "scene/surface_maps.h"
 
 namespace tomato {
 
@@ -40,6 +41,8 @@ cloth::ClothMesh buildClothMesh(const SceneDesc& scene, const ClothDesc& desc) {
     for (const Vec3& p : mesh.vertices) out.rest.push_back(desc.scale * p + desc.translate);
     out.triangles = std::move(mesh.triangles);
     out.corner_uvs = std::move(mesh.corner_uvs);
+    if (!desc.maps.empty())
+        requireMapUvs(out.hasUvs(), desc.where, "cloth " + quoted(desc.name), desc.mesh);
     // Checked here rather than first in the Cloth constructor, where the error would no
     // longer know which file it came from.
     try {

@@ -1,5 +1,7 @@
 #include "scene/contact_stage.h"
 
+#include "scene/surface_maps.h"
+
 namespace tomato {
 
 ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
@@ -25,6 +27,11 @@ ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Ob
         m.static_friction = o.static_friction;
         m.dynamic_friction = o.dynamic_friction;
         m.first_triangle = obstacle_first[k];
+        if (o.map) {
+            obstacle_surfaces_.push_back(std::make_unique<contact::MappedSurface>(
+                o.map, contact::fileTexCoords(o.corner_uvs)));
+            m.surface = obstacle_surfaces_.back().get();
+        }
         static_membranes_.push_back(m);
     }
     for (const ClothDesc& c : cloths) {
@@ -34,6 +41,16 @@ ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Ob
     impulses_.resize(cloths.size());
     saved_forces_.resize(cloths.size());
     applied_.assign(cloths.size(), 0);
+}
+
+void ContactStage::setClothMaps(const std::vector<std::shared_ptr<const contact::SurfaceMap>>& maps,
+                                const std::vector<ClothObject>& cloths) {
+    cloth_surfaces_.clear();
+    cloth_surfaces_.resize(cloths.size());
+    for (std::size_t k = 0; k < cloths.size() && k < maps.size(); ++k)
+        if (maps[k])
+            cloth_surfaces_[k] = std::make_unique<contact::MappedSurface>(
+                tomato::clothSurface(maps[k], cloths[k].cloth().mesh()));
 }
 
 void ContactStage::applyImpulses(std::vector<ClothObject>& cloths, Real h) {
@@ -93,6 +110,7 @@ void ContactStage::run(std::vector<ClothObject>& cloths, const std::vector<fluid
                 hash_.triangles().add(*m.x_start, *m.x_end, c.triangles(), hash_.epsilon());
             impulses_[k].assign(c.positions().size(), Vec3::Zero());
             m.impulses = &impulses_[k];
+            m.surface = clothSurface(k);
             membranes.push_back(m);
         }
         hash_.insertTriangles();

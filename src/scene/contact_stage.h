@@ -10,7 +10,9 @@
 //     cloths' shares of the impulses, which act as forces on the cloths over the next
 //     coupling step (applyImpulses / restoreForces around the cloths' predict); then
 //     contact::LeakCheck counts the particles whose final path still crosses a triangle.
-// Both are timed into the stages "broad_phase" and "contact".
+// Both are timed into the stages "broad_phase" and "contact". Cloths and mesh obstacles
+// with `maps` (sec. 6.4) are met through their MappedSurface: holes, height, friction.
+#include <memory>
 #include <vector>
 
 #include "contact/contact_solver.h"
@@ -30,6 +32,14 @@ class ContactStage {
     ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
                  const std::vector<Index>& obstacle_first, const std::vector<ClothDesc>& cloths,
                  const std::vector<FluidDesc>& fluids, StageTimes& stages);
+
+    // The cloths' decoded maps (null: none), laid on their meshes; once, before run().
+    void setClothMaps(const std::vector<std::shared_ptr<const contact::SurfaceMap>>& maps,
+                      const std::vector<ClothObject>& cloths);
+    // Cloth k's map on its triangles, or null (for the cloth-vertex contact).
+    const contact::MappedSurface* clothSurface(std::size_t k) const {
+        return k < cloth_surfaces_.size() ? cloth_surfaces_[k].get() : nullptr;
+    }
 
     // Before the cloths predict a step of length h: last step's impulses become forces
     // I / h added to each cloth's external forces (so the momentum passed on is exactly I).
@@ -67,6 +77,7 @@ class ContactStage {
     StageTimes& stages_;
     std::size_t broad_slot_, contact_slot_;
     std::vector<contact::Membrane> static_membranes_;
+    std::vector<std::unique_ptr<contact::MappedSurface>> obstacle_surfaces_, cloth_surfaces_;
     std::vector<Real> offsets_;  // per fluid: distance kept from a triangle hit, m
     std::vector<Real> cloth_static_friction_, cloth_dynamic_friction_;
     std::vector<Vec3Array> impulses_, saved_forces_;

@@ -18,6 +18,11 @@ std::vector<fluid::EmitterSettings> fluidEmitters(const FluidDesc& d) {
 std::vector<fluid::Boundary> fluidBoundaries(const std::vector<Obstacle>& obstacles) {
     std::vector<fluid::Boundary> out;
     for (const Obstacle& o : obstacles) {
+        // A mapped mesh (thesis sec. 6.4) is met through the contact stage alone, as a
+        // cloth is: its holes must let the liquid through, which sampled boundary
+        // particles and the fluid's own swept test would not, and its friction and height
+        // act on the contacts there.
+        if (o.map) continue;
         fluid::Boundary b;
         b.name = o.name;
         switch (o.shape) {

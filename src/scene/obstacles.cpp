@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "scene/mesh_import.h"
+#include "scene/surface_maps.h"
 
 namespace tomato {
 
@@ -87,6 +88,11 @@ std::vector<Obstacle> buildObstacles(const SceneDesc& scene) {
                 o.corner_uvs = std::move(m.corner_uvs);
                 break;
             }
+        }
+        if (!d.maps.empty()) {
+            const std::string who = "obstacle \"" + d.name + "\"";
+            requireMapUvs(o.hasUvs(), d.where, who, d.mesh);
+            o.map = loadSurfaceMap(scene, d.maps, d.where, who);
         }
         out.push_back(std::move(o));
     }

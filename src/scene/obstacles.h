@@ -7,9 +7,11 @@
 // in its hierarchical hash for the broad phase. Built once from the SceneDesc; nothing
 // changes them during a run.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "contact/surface_map.h"
 #include "core/types.h"
 #include "scene/mesh_import.h"
 #include "scene/scene_desc.h"
@@ -33,6 +35,8 @@ struct Obstacle {
     std::vector<CornerUvs> corner_uvs;
     bool hasUvs() const { return !corner_uvs.empty(); }
     Real static_friction = 0, dynamic_friction = 0;
+    // Its `maps` (a mesh with UVs; thesis sec. 6.4), decoded; null when it has none.
+    std::shared_ptr<const contact::SurfaceMap> map;
 };
 
 // Every obstacle of the scene; an unreadable mesh is an InputError located at the

@@ -41,12 +41,12 @@ void confineScene(const SceneDesc& scene, const std::string& dir) {
         if (c.shape == ClothShape::Mesh)
             check(c.mesh, "cloth \"" + c.name + "\": mesh", c.where, "mesh");
         check(c.texture, "cloth \"" + c.name + "\": texture", c.where, "texture");
+        check(c.maps.file, "cloth \"" + c.name + "\": maps", c.where, "maps");
     }
     for (const ObstacleDesc& o : scene.obstacles) {
         const std::string who = "obstacle \"" + o.name + "\": ";
         if (o.shape == ObstacleShape::Mesh) check(o.mesh, who + "mesh", o.where, "mesh");
-        check(o.friction_map, who + "maps", o.where, "maps");
-        check(o.height_map, who + "height_map", o.where, "height_map");
+        check(o.maps.file, who + "maps", o.where, "maps");
         check(o.texture, who + "texture", o.where, "texture");
     }
     if (!issues.empty()) throw InputError(std::move(issues));

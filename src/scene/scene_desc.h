@@ -29,6 +29,19 @@ struct Provenance {
     bool operator==(const Provenance&) const { return true; }
 };
 
+// ---- surface maps --------------------------------------------------------------------
+
+// `maps "file.png" [height H]` on a cloth or a mesh obstacle: one composite PNG (thesis
+// sec. 6.4, fig. 6.7; contact/surface_map.h): red the height, H metres at red 255 (0, the
+// default: no thickening), green the normal coefficient (0: a hole), blue the tangential
+// coefficient. Empty file: no map.
+struct MapDesc {
+    std::string file;
+    Real height = 0;
+    bool empty() const { return file.empty(); }
+    bool operator==(const MapDesc&) const = default;
+};
+
 // ---- cloth ---------------------------------------------------------------------------
 
 enum class ClothShape { Grid, Mesh };
@@ -56,6 +69,7 @@ struct ClothDesc {
     std::string texture;
     // Coulomb friction of particles sliding on the cloth (contact response, eq. 6.13).
     Real static_friction = 0, dynamic_friction = 0;
+    MapDesc maps;  // its surface map: a grid's own coordinates, or the mesh file's UVs
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;
@@ -103,8 +117,7 @@ struct ObstacleDesc {
     Vec3 point = Vec3::Zero(), normal = Vec3(0, 1, 0);  // Plane
     Vec3 center = Vec3::Zero();                         // Sphere
     Real radius = 0;
-    std::string friction_map;  // "maps": PNG of per-texel friction (thesis 6.4)
-    std::string height_map;    // PNG height map (thesis 6.5)
+    MapDesc maps;  // a mesh obstacle's surface map (needs the mesh's UVs)
     Real static_friction = 0, dynamic_friction = 0;
     std::string texture;  // PNG drawn in PNG frames, one image per metre (planar mapping)
     Provenance where;

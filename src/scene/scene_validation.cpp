@@ -54,6 +54,16 @@ class Findings {
                            "the file");
     }
 
+    // `maps "file" [height H]`: the file exists and H >= 0 (whether it is a PNG is found
+    // when the World reads it).
+    void surfaceMap(const SceneDesc& scene, const std::string& object, const MapDesc& m) {
+        if (m.empty()) return;
+        fileExists(scene, object, "maps", "map", m.file);
+        if (!(m.height >= 0) || !std::isfinite(m.height))
+            error("maps", object + ": maps height must be >= 0 m (the height at red 255), got " +
+                              formatReal(m.height));
+    }
+
   private:
     std::vector<Diagnostic>& out_;
     const Provenance& where_;
@@ -78,6 +88,7 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
     }
     if (!c.texture.empty())
         f.fileExists(scene, "cloth \"" + c.name + "\"", "texture", "texture", c.texture);
+    f.surfaceMap(scene, "cloth \"" + c.name + "\"", c.maps);
     const auto& m = c.material;
     f.positive("mass", "mass", m.mass);
     f.positive("stretch", "stretch", m.stretch);
@@ -189,13 +200,13 @@ void validateObstacle(const SceneDesc& scene, const ObstacleDesc& o, std::vector
             f.positive("radius", "radius", o.radius);
             break;
     }
-    if (!o.friction_map.empty())
-        f.fileExists(scene, "obstacle \"" + o.name + "\"", "maps", "friction map", o.friction_map);
+    if (!o.maps.empty() && o.shape != ObstacleShape::Mesh)
+        f.error("maps", "obstacle \"" + o.name +
+                            "\": maps need a mesh obstacle with texture coordinates (or a cloth); "
+                            "boxes, planes and spheres have none: remove 'maps' or use a mesh");
+    f.surfaceMap(scene, "obstacle \"" + o.name + "\"", o.maps);
     if (!o.texture.empty())
         f.fileExists(scene, "obstacle \"" + o.name + "\"", "texture", "texture", o.texture);
-    if (!o.height_map.empty())
-        f.fileExists(scene, "obstacle \"" + o.name + "\"", "height_map", "height map",
-                     o.height_map);
     f.nonNegative("friction", "static friction", o.static_friction);
     f.nonNegative("friction", "dynamic friction", o.dynamic_friction);
 }
@@ -231,23 +242,9 @@ void validateView(const SceneDesc& s, std::vector<Diagnostic>& out) {
 
 // Statements the language has but this build cannot honour yet: parsed (and written)
 // so that scenes using them keep them, rejected here so that a run never silently
-// drops what the user asked for. A statement counts when its keyword was written or
-// its value differs from the default (a desc built in code has no provenance).
-void validateAvailable(const SceneDesc& s, std::vector<Diagnostic>& out) {
-    const std::string not_yet = " not available in this build yet";
-    for (const auto& o : s.obstacles) {
-        Findings f(out, o.where);
-        const auto given = [&](const char* key, bool set) {
-            return set || o.where.keys.count(key) > 0;
-        };
-        if (given("maps", !o.friction_map.empty()))
-            f.error("maps",
-                    "friction maps ('maps') are" + not_yet + ": nothing reads them; remove 'maps'");
-        if (given("height_map", !o.height_map.empty()))
-            f.error("height_map",
-                    "height maps are" + not_yet + ": nothing reads them; remove 'height_map'");
-    }
-}
+// drops what the user asked for. There are none at present (surface maps, the last
+// ones, are honoured); the hook stays for the parser's and the studio's option.
+void validateAvailable(const SceneDesc&, std::vector<Diagnostic>&) {}
 
 }  // namespace
 

@@ -10,8 +10,7 @@
 
 namespace tomato {
 
-// Statements the language has but this build cannot honour yet: obstacle `maps` and
-// `height_map`.
+// Statements the language has but this build cannot honour yet (none at present).
 // Reject: each is an error at its keyword (the command line). Accept: they are kept
 // (an editor that loads and saves scenes for a later build, the writer's round trip).
 enum class Unavailable { Reject, Accept };

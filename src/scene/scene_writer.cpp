@@ -45,6 +45,14 @@ std::string vec(const Vec3& v) {
 }
 std::string num(double v) { return formatReal(v); }
 
+// `maps "file" [height H]`: written only when set; the height only when not 0.
+void writeMaps(std::ostringstream& o, const MapDesc& m) {
+    if (m.empty()) return;
+    o << "    maps " << quoteString(m.file);
+    if (m.height != 0) o << " height " << num(m.height);
+    o << "\n";
+}
+
 const char* word(PinMode m) { return m == PinMode::Corners ? "corners" : "none"; }
 
 void writeCloth(std::ostringstream& o, const ClothDesc& c) {
@@ -57,6 +65,7 @@ void writeCloth(std::ostringstream& o, const ClothDesc& c) {
           << vec(c.translate) << "\n";
     }
     if (!c.texture.empty()) o << "    texture " << quoteString(c.texture) << "\n";
+    writeMaps(o, c.maps);
     const auto& m = c.material;
     o << "    mass " << num(m.mass) << " stretch " << num(m.stretch) << " shear " << num(m.shear)
       << " bend " << num(m.bend) << "\n";
@@ -137,11 +146,9 @@ void writeObstacle(std::ostringstream& o, const ObstacleDesc& b) {
             break;
     }
     o << "\n";
-    if (!b.friction_map.empty()) o << "    maps " << quoteString(b.friction_map) << "\n";
+    writeMaps(o, b.maps);
     if (!b.texture.empty()) o << "    texture " << quoteString(b.texture) << "\n";
-    if (!b.height_map.empty()) o << "    height_map " << quoteString(b.height_map) << "\n";
-    // Maps and height maps are not honoured by this build (scene_validation.h): written
-    // only when set, so a scene without them stays valid once written; friction too.
+    // Friction is written only when set (the default is frictionless).
     if (b.static_friction != 0 || b.dynamic_friction != 0)
         o << "    friction " << num(b.static_friction) << " " << num(b.dynamic_friction) << "\n";
     o << "  }\n";

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "scene/cloth_builder.h"
 #include "scene/fluid_builder.h"
+#include "scene/surface_maps.h"
 
 namespace tomato {
 
@@ -47,6 +48,11 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
     for (const ClothDesc& d : scene_.cloths)
         cloths_.emplace_back(d.name, buildCloth(scene_, d), d.integrator.on_instability,
                              d.integrator.dt);
+    // The cloths' `maps` (thesis sec. 6.4), read even without a contact stage so that a
+    // file that is no PNG is reported whatever the scene holds.
+    std::vector<std::shared_ptr<const contact::SurfaceMap>> cloth_maps;
+    for (const ClothDesc& d : scene_.cloths)
+        cloth_maps.push_back(loadSurfaceMap(scene_, d.maps, d.where, "cloth \"" + d.name + "\""));
     for (const FluidDesc& d : scene_.fluids)
         fluids_.push_back({d.name, buildFluid(d, obstacles_, hash_.get())});
     // Only stages this scene has are created, so report.json lists only those.
@@ -64,6 +70,7 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
         hash_->setParticleRadius(r);
         contact_ = std::make_unique<ContactStage>(*hash_, obstacles_, obstacle_first, scene_.cloths,
                                                   scene_.fluids, stages_);
+        contact_->setClothMaps(cloth_maps, cloths_);
     }
     if (scene_.output.surface && !fluids_.empty()) {
         surface::SurfaceSettings s;
