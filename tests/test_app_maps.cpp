@@ -30,8 +30,7 @@ TEST(AppMaps, AMappedMeshWithoutUvsExitsTwoNamingTheMesh) {
     EXPECT_EQ(r.status, 2) << r.output;
     EXPECT_NE(r.output.find("no_uvs.tomato:3:"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("obstacle \"table\""), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("quad.obj' has no texture coordinates"), std::string::npos)
-        << r.output;
+    EXPECT_NE(r.output.find("quad.obj' has no texture coordinates"), std::string::npos) << r.output;
     EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
     fs::remove_all(dir);
 }

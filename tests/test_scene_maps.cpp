@@ -1,9 +1,9 @@
 // Surface maps in the World (scene/surface_maps.h, docs/contact.md "Maps"; thesis sec. 6.4,
-// fig. 6.7): the strainer scene lets water through its holes only, and every particle that
-// crossed the sheet did so over a hole (checked here from the positions, frame by frame,
-// independently of the leak check, which must count none); the letters scene holds water on
-// its high-friction letters only; a mapped mesh without UVs and a map that is no PNG are
-// input errors naming the file.
+// fig. 6.7): the strainer scene lets water through its holes only (and a mapped grid cloth
+// too, by its grid coordinates), and every particle that crossed the sheet did so over a hole
+// (checked here from the positions, frame by frame, independently of the leak check, which must
+// count none); the letters scene holds water on its high-friction letters only; a mapped mesh
+// without UVs and a map that is no PNG are input errors naming the file.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -26,8 +26,8 @@ contact::TexCoord texCoordOn(const Obstacle& o, const Vec3& p) {
     const auto corners = contact::fileTexCoords(o.corner_uvs);
     for (std::size_t k = 0; k < o.triangles.size(); ++k) {
         const auto& t = o.triangles[k];
-        const contact::TrianglePoint q =
-            contact::closestPointOnTriangle(p, o.vertices[t[0]], o.vertices[t[1]], o.vertices[t[2]]);
+        const contact::TrianglePoint q = contact::closestPointOnTriangle(
+            p, o.vertices[t[0]], o.vertices[t[1]], o.vertices[t[2]]);
         const Real d = (q.point - p).squaredNorm();
         if (d < best) best = d, st = contact::texCoordAt(corners[k], q.u, q.v, q.w);
     }
@@ -97,8 +97,9 @@ TEST(SceneMaps, TheLettersHoldWaterWhereTheyAreDrawnOnly) {
         if (water.velocities()[std::size_t(i)].norm() > 0.2) continue;
         Real d = 1e300;
         for (const auto& t : slope->triangles)
-            d = std::min(d, std::sqrt(contact::squaredDistanceToTriangle(
-                                p, slope->vertices[t[0]], slope->vertices[t[1]], slope->vertices[t[2]])));
+            d = std::min(
+                d, std::sqrt(contact::squaredDistanceToTriangle(
+                       p, slope->vertices[t[0]], slope->vertices[t[1]], slope->vertices[t[2]])));
         if (d > 0.03) continue;
         ++on_slope;
         const contact::TexCoord st = texCoordOn(*slope, p);
@@ -116,6 +117,44 @@ TEST(SceneMaps, TheLettersHoldWaterWhereTheyAreDrawnOnly) {
     EXPECT_GT(on_letters, on_slope * 9 / 10) << on_letters << " of " << on_slope;
 }
 
+TEST(SceneMaps, AClothsMapLetsWaterThroughItsHolesOnly) {
+    // A pinned 0.4 m grid cloth with the strainer's map laid by its grid coordinates
+    // (i / (NX - 1), j / (NY - 1)): hole centres at x, z = +-0.05, +-0.15 (radius 3 cm),
+    // solid at the centre. One small block of water falls over the hole at (0.05, 0.05),
+    // one over the solid centre.
+    const std::string map = kRoot + "/scenes/maps/strainer.png";
+    World w(parseSceneString(
+        "scene \"sieve\" {\n  duration 0.3 fps 30 gravity 0 -9.81 0\n"
+        "  cloth \"sieve\" { grid 17 17 size 0.4 0.4 center 0 0.5 0 mass 0.2 stretch 2000 "
+        "shear 200 bend 20 damping projected 0.05 pin corners integrator symplectic_euler dt "
+        "0.0002 maps \"" +
+        map +
+        "\" }\n"
+        "  fluid \"hole\" { block min 0.04 0.55 0.04 max 0.06 0.57 0.06 spacing 0.01 "
+        "solver dfsph radius 0.02 cfl 0.3 dt 0.004 }\n"
+        "  fluid \"solid\" { block min -0.01 0.55 -0.01 max 0.01 0.57 0.01 spacing 0.01 "
+        "solver dfsph radius 0.02 cfl 0.3 dt 0.004 }\n}\n"));
+    ASSERT_NE(w.contactStage(), nullptr);
+    ASSERT_NE(w.contactStage()->clothSurface(0), nullptr);
+    long long leaks = 0;
+    for (int f = 0; f < 9; ++f) leaks += *w.advanceFrame().leaks;
+    EXPECT_EQ(leaks, 0);
+    Real cloth_low = 1e300;
+    for (const Vec3& x : w.cloths().front().cloth().positions())
+        cloth_low = std::min(cloth_low, x.y());
+    for (const auto& f : w.fluids()) {
+        SCOPED_TRACE(f.name);
+        ASSERT_GT(f.fluid->particleCount(), 0);
+        for (const Vec3& p : f.fluid->positions()) {
+            if (f.name == "hole") {
+                EXPECT_LT(p.y(), cloth_low) << p.transpose();  // fell through
+            } else {
+                EXPECT_GT(p.y(), 0.45) << p.transpose();  // held on the cloth
+            }
+        }
+    }
+}
+
 void expectInputError(const std::string& text, const std::string& part) {
     try {
         World w(parseSceneString(text));
@@ -128,15 +167,17 @@ void expectInputError(const std::string& text, const std::string& part) {
 TEST(SceneMaps, AMappedMeshWithoutUvsOrAMapThatIsNoPngIsAnInputError) {
     const std::string quad = kRoot + "/tests/data/scenes/meshes/quad.obj";  // no UVs
     const std::string png = kRoot + "/scenes/maps/strainer.png";
-    expectInputError("scene \"u\" { obstacle \"o\" { mesh \"" + quad + "\" maps \"" + png + "\" } }",
-                     "quad.obj' has no texture coordinates");
+    expectInputError(
+        "scene \"u\" { obstacle \"o\" { mesh \"" + quad + "\" maps \"" + png + "\" } }",
+        "quad.obj' has no texture coordinates");
     expectInputError("scene \"u\" { cloth \"c\" { mesh \"" + quad + "\" maps \"" + png + "\" } }",
                      "quad.obj' has no texture coordinates");
     const std::string text = ::testing::TempDir() + "/tomato_not_a_map.png";
     std::ofstream(text) << "text\n";
     const std::string sheet = kRoot + "/scenes/meshes/strainer_sheet.obj";
-    expectInputError("scene \"u\" { obstacle \"o\" { mesh \"" + sheet + "\" maps \"" + text + "\" } }",
-                     "tomato_not_a_map.png' is not a PNG");
+    expectInputError(
+        "scene \"u\" { obstacle \"o\" { mesh \"" + sheet + "\" maps \"" + text + "\" } }",
+        "tomato_not_a_map.png' is not a PNG");
     expectInputError("scene \"u\" { cloth \"c\" { grid 4 4 maps \"" + text + "\" } }",
                      "tomato_not_a_map.png' is not a PNG");
     std::remove(text.c_str());
