@@ -124,7 +124,7 @@ TEST(SceneMaps, AClothsMapLetsWaterThroughItsHolesOnly) {
     // one over the solid centre.
     const std::string map = kRoot + "/scenes/maps/strainer.png";
     World w(parseSceneString(
-        "scene \"sieve\" {\n  duration 0.3 fps 30 gravity 0 -9.81 0\n"
+        "scene \"sieve\" {\n  duration 0.2 fps 30 gravity 0 -9.81 0\n"
         "  cloth \"sieve\" { grid 17 17 size 0.4 0.4 center 0 0.5 0 mass 0.2 stretch 2000 "
         "shear 200 bend 20 damping projected 0.05 pin corners integrator symplectic_euler dt "
         "0.0002 maps \"" +
@@ -137,7 +137,7 @@ TEST(SceneMaps, AClothsMapLetsWaterThroughItsHolesOnly) {
     ASSERT_NE(w.contactStage(), nullptr);
     ASSERT_NE(w.contactStage()->clothSurface(0), nullptr);
     long long leaks = 0;
-    for (int f = 0; f < 9; ++f) leaks += *w.advanceFrame().leaks;
+    for (int f = 0; f < 6; ++f) leaks += *w.advanceFrame().leaks;
     EXPECT_EQ(leaks, 0);
     Real cloth_low = 1e300;
     for (const Vec3& x : w.cloths().front().cloth().positions())

@@ -28,11 +28,10 @@ void requireMapUvs(bool has_uvs, const Provenance& where, const std::string& who
 
 contact::MappedSurface clothSurface(std::shared_ptr<const contact::SurfaceMap> map,
                                     const cloth::ClothMesh& mesh) {
-    return contact::MappedSurface(std::move(map),
-                                  mesh.isGrid()
-                                      ? contact::gridTexCoords(mesh.triangles, mesh.grid_nx,
-                                                               mesh.grid_ny)
-                                      : contact::fileTexCoords(mesh.corner_uvs));
+    return contact::MappedSurface(
+        std::move(map), mesh.isGrid()
+                            ? contact::gridTexCoords(mesh.triangles, mesh.grid_nx, mesh.grid_ny)
+                            : contact::fileTexCoords(mesh.corner_uvs));
 }
 
 }  // namespace tomato
