@@ -100,6 +100,10 @@ std::vector<PropertySpec> clothProperties() {
                      mesh));
     v.push_back(text("texture", "texture (PNG)",
                      [=](SceneDesc& s, int i) -> std::string& { return c(s, i).texture; }));
+    v.push_back(text("maps", "maps (composite PNG)",
+                     [=](SceneDesc& s, int i) -> std::string& { return c(s, i).maps.file; }));
+    v.push_back(real("maps", "map height at red 255 (m)",
+                     [=](SceneDesc& s, int i) -> Real& { return c(s, i).maps.height; }));
     v.push_back(
         real("mass", "mass (kg)", [=](SceneDesc& s, int i) -> Real& { return m(s, i).mass; }));
     v.push_back(real("stretch", "stretch (N/m)",

@@ -1,5 +1,5 @@
 // An obstacle's parameters: its shape and the shape's dimensions, its friction, its
-// maps (friction and height, thesis 6.4 and 6.5) and its texture.
+// composite map of a mesh (height, friction and holes, thesis 6.4 and 6.5) and its texture.
 #include "property_tables.h"
 
 namespace tomato::studio {
@@ -69,10 +69,12 @@ std::vector<PropertySpec> obstacleProperties() {
                      [=](SceneDesc& s, int i) -> Real& { return o(s, i).static_friction; }));
     v.push_back(real("friction", "dynamic friction",
                      [=](SceneDesc& s, int i) -> Real& { return o(s, i).dynamic_friction; }));
-    v.push_back(text("maps", "friction map (PNG)",
-                     [=](SceneDesc& s, int i) -> std::string& { return o(s, i).friction_map; }));
-    v.push_back(text("height_map", "height map (PNG)",
-                     [=](SceneDesc& s, int i) -> std::string& { return o(s, i).height_map; }));
+    v.push_back(when(text("maps", "maps (composite PNG)",
+                          [=](SceneDesc& s, int i) -> std::string& { return o(s, i).maps.file; }),
+                     is(ObstacleShape::Mesh)));
+    v.push_back(when(real("maps", "map height at red 255 (m)",
+                          [=](SceneDesc& s, int i) -> Real& { return o(s, i).maps.height; }),
+                     is(ObstacleShape::Mesh)));
     v.push_back(text("texture", "texture (PNG)",
                      [=](SceneDesc& s, int i) -> std::string& { return o(s, i).texture; }));
     return v;
