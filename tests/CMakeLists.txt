@@ -28,11 +28,14 @@ if(TOMATO_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# The exact (rational) oracle of the CCD test (exact_ccd_oracle.h): GMP's C++ interface.
-if(TARGET test_contact_ccd)
-  find_path(GMPXX_INCLUDE_DIR gmpxx.h REQUIRED)
-  find_library(GMPXX_LIBRARY gmpxx REQUIRED)
-  find_library(GMP_LIBRARY gmp REQUIRED)
-  target_include_directories(test_contact_ccd PRIVATE ${GMPXX_INCLUDE_DIR})
-  target_link_libraries(test_contact_ccd PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
-endif()
+# The exact (rational) oracles of the CCD tests (exact_ccd_oracle.h, exact_edge_oracle.h):
+# GMP's C++ interface.
+foreach(oracle_test test_contact_ccd test_contact_edge_edge_ccd)
+  if(TARGET ${oracle_test})
+    find_path(GMPXX_INCLUDE_DIR gmpxx.h REQUIRED)
+    find_library(GMPXX_LIBRARY gmpxx REQUIRED)
+    find_library(GMP_LIBRARY gmp REQUIRED)
+    target_include_directories(${oracle_test} PRIVATE ${GMPXX_INCLUDE_DIR})
+    target_link_libraries(${oracle_test} PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+  endif()
+endforeach()
