@@ -148,6 +148,8 @@ using tomato::Vec3;
 %token <std::string> RIB "rib"
 %token <std::string> PARTICLES "particles"
 %token <std::string> TEXTURE "texture"
+%token <std::string> THICKNESS "thickness"
+%token <std::string> SELF_CONTACT "self_contact"
 %token <std::string> SURFACE "surface"
 %token <std::string> RESOLUTION "resolution"
 %token <std::string> VISIBILITY "visibility"
@@ -229,6 +231,8 @@ cloth_stmt:
   | "wind" vec3                 { if (KEY(C, "wind", @1)) C.material.wind = $2; }
   | "friction" num              { if (KEY(C, "friction", @1)) { C.static_friction = $2; C.dynamic_friction = $2; } }
   | "friction" num num          { if (KEY(C, "friction", @1)) { C.static_friction = $2; C.dynamic_friction = $3; } }
+  | "thickness" num             { if (KEY(C, "thickness", @1)) C.thickness = $2; }
+  | "self_contact" word         { if (KEY(C, "self_contact", @1)) ctx.setSelfContact($2, @2); }
   | "pin" word                  { if (KEY(C, "pin", @1)) ctx.setPinWord($2, @2); }
   | "pin" pins                  { if (KEY(C, "pin", @1)) { C.pin_mode = tomato::PinMode::Indices; C.pins = std::move($2); } }
   | "integrator" word           { if (KEY(C, "integrator", @1)) ctx.setIntegrator($2, @2); }
@@ -465,6 +469,8 @@ kw:
   | "rib" { $$ = std::move($1); }
   | "particles" { $$ = std::move($1); }
   | "texture" { $$ = std::move($1); }
+  | "thickness" { $$ = std::move($1); }
+  | "self_contact" { $$ = std::move($1); }
   | "surface" { $$ = std::move($1); }
   | "resolution" { $$ = std::move($1); }
   | "visibility" { $$ = std::move($1); }
@@ -558,6 +564,8 @@ int keywordToken(std::string_view word) {
         {"rib", SceneParser::token::TOK_RIB},
         {"particles", SceneParser::token::TOK_PARTICLES},
         {"texture", SceneParser::token::TOK_TEXTURE},
+        {"thickness", SceneParser::token::TOK_THICKNESS},
+        {"self_contact", SceneParser::token::TOK_SELF_CONTACT},
         {"surface", SceneParser::token::TOK_SURFACE},
         {"resolution", SceneParser::token::TOK_RESOLUTION},
         {"visibility", SceneParser::token::TOK_VISIBILITY},

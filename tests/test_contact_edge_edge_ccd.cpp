@@ -38,9 +38,8 @@ class Generator {
 };
 
 // Start positions from positions at time t and displacements over the step.
-EdgeEdgeMotion fromPositionsAt(double t, const Vec3& a, const Vec3& b, const Vec3& c,
-                               const Vec3& d, const Vec3& da, const Vec3& db, const Vec3& dc,
-                               const Vec3& dd) {
+EdgeEdgeMotion fromPositionsAt(double t, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                               const Vec3& da, const Vec3& db, const Vec3& dc, const Vec3& dd) {
     const Vec3 a0 = a - t * da, b0 = b - t * db, c0 = c - t * dc, d0 = d - t * dd;
     return {a0, b0, c0, d0, a0 + da, b0 + db, c0 + dc, d0 + dd};
 }
@@ -49,8 +48,7 @@ struct SetResult {
     long queries = 0, hits = 0, touching = 0, false_negatives = 0, false_positives = 0;
 };
 
-SetResult runSet(const std::string& name, const std::vector<EdgeEdgeMotion>& queries,
-                 double eps) {
+SetResult runSet(const std::string& name, const std::vector<EdgeEdgeMotion>& queries, double eps) {
     SetResult r;
     CcdSettings settings;
     settings.eps = eps;
@@ -172,8 +170,8 @@ std::vector<EdgeEdgeMotion> staticSet(Generator& g, int n) {
 TEST(EdgeOracle, HandCases) {
     const Vec3 z = Vec3::Zero();
     // Crossing edges in the plane y = 0 at t = 1/2: one moves down through the other.
-    EdgeEdgeMotion cross = fromPositionsAt(0.5, {-1, 0, 0}, {1, 0, 0}, {0, 0, -1}, {0, 0, 1},
-                                           z, z, {0, -1, 0}, {0, -1, 0});
+    EdgeEdgeMotion cross = fromPositionsAt(0.5, {-1, 0, 0}, {1, 0, 0}, {0, 0, -1}, {0, 0, 1}, z, z,
+                                           {0, -1, 0}, {0, -1, 0});
     EXPECT_TRUE(exact::touches(cross));
     // The same one just too short to reach: the x edge ends at x = -0.25.
     EdgeEdgeMotion short_edge = cross;

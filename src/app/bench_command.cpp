@@ -146,6 +146,15 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     contact->add_flag("!--no-pour", c.pour_enabled, "only the CCD rows, not the pour scene");
+    contact
+        ->add_option("--fold-sizes", c.fold.sizes,
+                     "folding cloth grid sides, N x N vertices (default 64 128)")
+        ->delimiter(',')
+        ->check(CLI::Range(4, 1024));
+    contact->add_option("--fold-frames", c.fold.frames, "timed frames (0.01 s) per folding run")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    contact->add_flag("!--no-fold", c.fold_enabled, "leave out the folding cloth (self-contact)");
 
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
@@ -185,6 +194,11 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
                 c.pour.progress = hook;
                 c.pour.quick = c.contact.quick;
                 report["pour"] = bench::benchPour(c.pour);
+            }
+            if (c.fold_enabled) {
+                c.fold.progress = hook;
+                c.fold.quick = c.contact.quick;
+                report["fold"] = bench::benchFold(c.fold);
             }
         } else if (c.what == "surface") {
             c.surface.progress = hook;

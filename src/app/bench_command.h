@@ -6,6 +6,7 @@
 
 #include "harness/bench_cloth.h"
 #include "harness/bench_contact.h"
+#include "harness/bench_fold.h"
 #include "harness/bench_hash.h"
 #include "harness/bench_pour.h"
 #include "harness/bench_render.h"
@@ -28,6 +29,8 @@ struct BenchCommand {
     bench::BenchSurfaceOptions surface;
     bench::BenchPourOptions pour;  // the "pour" rows of `bench contact`
     bool pour_enabled = true;
+    bench::BenchFoldOptions fold;  // the "fold" rows of `bench contact` (self-contact)
+    bool fold_enabled = true;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.

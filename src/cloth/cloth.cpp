@@ -78,6 +78,12 @@ void Cloth::setSettings(const IntegratorSettings& settings) {
     resetEnergyReference();
 }
 
+void Cloth::correctVertex(Index i, const Vec3& x, const Vec3& v) {
+    if (forces_->inverseMasses()[std::size_t(i)] == 0) return;  // pinned
+    state_.x[std::size_t(i)] = x;
+    state_.v[std::size_t(i)] = v;
+}
+
 Real Cloth::freeEnergy() const {
     return forces_->kineticEnergy(state_.v) + forces_->springEnergy(state_.x) +
            forces_->dragEnergy(state_.x);

@@ -50,6 +50,10 @@ class Cloth {
     }
     void clearDrag() { forces_->clearDrag(); }
 
+    // Contact response (thesis ch. 6): after a step, replaces the predicted position and
+    // velocity of vertex i. Pinned vertices are never corrected (the call is ignored).
+    void correctVertex(Index i, const Vec3& x, const Vec3& v);
+
     Real kineticEnergy() const;
     Real potentialEnergy(const Vec3& gravity) const;  // springs + gravity (-sum m g.x)
     Real maxStrain() const;                           // max |l - L| / L over springs with L > 0

@@ -28,11 +28,15 @@ nlohmann::json toJson(const RunReport& r) {
     j["frames"] = nlohmann::json::array();
     for (const auto& f : r.frames) {
         nlohmann::json cloths = nlohmann::json::array();
-        for (const auto& c : f.cloths)
+        for (const auto& c : f.cloths) {
             cloths.push_back({{"name", c.name},
                               {"steps", c.steps},
                               {"dt_min", number(c.dt_min)},
                               {"dt_max", number(c.dt_max)}});
+            // Only where a cloth contact stage fills them.
+            if (c.contacts) cloths.back()["contacts"] = *c.contacts;
+            if (c.intersections) cloths.back()["intersections"] = *c.intersections;
+        }
         nlohmann::json fluids = nlohmann::json::array();
         for (const auto& fl : f.fluids)
             fluids.push_back({{"name", fl.name},

@@ -24,6 +24,11 @@ struct ClothFrameRecord {
     std::string name;
     int steps = 0;
     Real dt_min = 0, dt_max = 0;
+    // Cloth contacts resolved in the frame (every vertex or edge contact this cloth took
+    // part in) and the intersecting pairs of its non-adjacent triangles, with itself or
+    // another cloth, at the frame's end (target 0). Absent when no cloth contact stage
+    // fills them.
+    std::optional<long long> contacts, intersections;
 };
 
 // The fluid surface of a frame (output { surface }, thesis ch. 7; docs/surface.md).

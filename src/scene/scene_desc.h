@@ -56,6 +56,12 @@ struct ClothDesc {
     std::string texture;
     // Coulomb friction of particles sliding on the cloth (contact response, eq. 6.13).
     Real static_friction = 0, dynamic_friction = 0;
+    // Contact thickness, m (> 0): cloth contacts keep the surfaces this far apart
+    // (docs/contact.md "Self-contact").
+    Real thickness = 0.001;
+    // Whether the cloth collides with itself (vertex–triangle and edge–edge CCD, rigid
+    // impact zones). Contact between two cloths is always on.
+    bool self_contact = false;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;

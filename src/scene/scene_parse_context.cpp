@@ -391,6 +391,11 @@ void SceneParseContext::setVisibility(const std::string& word, const Span& s) {
     choose(*this, "visibility setting", word, s, c, output().visibility);
 }
 
+void SceneParseContext::setSelfContact(const std::string& word, const Span& s) {
+    static const std::pair<const char*, bool> c[] = {{"on", true}, {"off", false}};
+    choose(*this, "self_contact setting", word, s, c, cloth().self_contact);
+}
+
 void SceneParseContext::setSurfaceField(const std::string& word, const Span& s) {
     static const std::pair<const char*, SurfaceField> c[] = {
         {"zhu_bridson", SurfaceField::ZhuBridson}, {"thesis", SurfaceField::Thesis}};

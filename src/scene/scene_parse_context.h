@@ -84,6 +84,7 @@ class SceneParseContext {
     void setFluidSolver(const std::string& word, const Span& s);
     void setPinWord(const std::string& word, const Span& s);
     void setVisibility(const std::string& word, const Span& s);
+    void setSelfContact(const std::string& word, const Span& s);
     void setSurfaceField(const std::string& word, const Span& s);
     void setClothColor(const std::string& word, const Span& s);
     void setParticleColor(const std::string& word, const Span& s);

@@ -56,6 +56,8 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
         fluid_stage_ = stages_.slot("fluid");
     }
     for (FluidObject& f : fluids_) fluid_views_.push_back(f.fluid.get());
+    if (SelfContactStage::needed(scene_))
+        self_contact_ = std::make_unique<SelfContactStage>(scene_, cloths_, stages_);
     // Something to collide: a fluid and a cloth or an obstacle with triangles. The
     // particle class of the hash (sec. 5.3.3.2) is the largest SPH radius.
     if (hash_ && has_triangles) {
@@ -212,11 +214,15 @@ FrameRecord World::advanceFrame() {
                 h = std::min(h, dt);
             }
         }
+        // Cloth contact sees every cloth sub-step's path: h is at most the cloths' dt.
+        if (self_contact_)
+            for (const ClothObject& c : cloths_) h = std::min(h, c.dt());
         const Real t1 = t + h;
         if (contact_) contact_->applyImpulses(cloths_, h);
         if (!cloths_.empty()) predictCloths(t1 >= end - tolerance ? t_end : t1, record);
         if (contact_) contact_->restoreForces(cloths_);
         if (!fluids_.empty()) predictFluids(h);
+        if (self_contact_) self_contact_->run(cloths_, h);
         // The contact stage corrects the predicted states, before they are committed.
         if (contact_) contact_->run(cloths_, fluid_views_, h);
         commit();
@@ -232,11 +238,15 @@ FrameRecord World::advanceFrame() {
         record.potential_energy += f.fluid->potentialEnergy(g);
     }
     for (const ClothObject& c : cloths_) {
-        record.cloths.push_back({c.name(), c.frameSteps(), c.frameDtMin(), c.frameDtMax()});
+        ClothFrameRecord cr;
+        cr.name = c.name(), cr.steps = c.frameSteps();
+        cr.dt_min = c.frameDtMin(), cr.dt_max = c.frameDtMax();
+        record.cloths.push_back(cr);
         record.kinetic_energy += c.cloth().kineticEnergy();
         record.potential_energy += c.cloth().potentialEnergy(g);
         record.max_strain = std::max(record.max_strain, c.cloth().maxStrain());
     }
+    if (self_contact_) self_contact_->endFrame(cloths_, record.cloths);
     if (contact_) {
         long long contacts = 0, leaks = 0;
         contact_->takeFrameCounts(contacts, leaks);

@@ -37,6 +37,7 @@
 #include "scene/obstacles.h"
 #include "scene/run_report.h"
 #include "scene/scene_desc.h"
+#include "scene/self_contact_stage.h"
 #include "spatial/hierarchical_hash.h"
 #include "surface/surface_extractor.h"
 
@@ -74,6 +75,8 @@ class World {
     const spatial::HierarchicalHash* hash() const { return hash_.get(); }
     // The contact stage; null when the scene has nothing to collide.
     const ContactStage* contactStage() const { return contact_.get(); }
+    // The cloth–cloth and self-contact stage; null when the scene has none.
+    const SelfContactStage* selfContactStage() const { return self_contact_.get(); }
     const StageTimes& stages() const { return stages_; }
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
@@ -108,6 +111,8 @@ class World {
     std::vector<FluidObject> fluids_;
     StageTimes stages_;
     std::unique_ptr<ContactStage> contact_;  // after stages_ and hash_: it points at them
+    // Cloth against cloth and itself; only when a scene needs it (after cloths_ and stages_).
+    std::unique_ptr<SelfContactStage> self_contact_;
     std::vector<fluid::Fluid*> fluid_views_;
     std::size_t cloth_stage_ = 0, fluid_stage_ = 0, neighbour_stage_ = 0;
     std::vector<std::string> events_;
