@@ -12,9 +12,9 @@ TEST(BenchFold, QuickRowHasBothStagesContactsAndNoIntersection) {
     const nlohmann::json j = tomato::bench::benchFold(o);
     ASSERT_EQ(j.size(), 1u);
     const auto& r = j[0];
-    for (const char* k : {"grid", "vertices", "dt", "steps", "warmup_steps", "us_per_step",
-                          "contacts_per_step", "us_per_contact", "fail_safe_share",
-                          "self_contact_over_cloth", "intersections"})
+    for (const char* k :
+         {"grid", "vertices", "dt", "steps", "warmup_steps", "us_per_step", "contacts_per_step",
+          "us_per_contact", "fail_safe_share", "self_contact_over_cloth", "intersections"})
         EXPECT_TRUE(r.contains(k)) << k;
     for (const char* s : {"cloth", "self_contact"})
         EXPECT_GT(r["us_per_step"][s].get<double>(), 0.0) << s;

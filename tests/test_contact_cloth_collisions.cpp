@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -76,7 +77,8 @@ TEST(ClothCollisions, SheetsDrivenThroughEachOtherEndApart) {
     // they cross everywhere.
     // Impulses alone, and the fail-safe alone (no impulse pass: every hit goes to the
     // rigid impact zones).
-    for (const auto& [speed, passes] : {std::pair{0.007, 4}, std::pair{0.02, 4}, std::pair{0.02, 0}}) {
+    for (const auto& [speed, passes] :
+         {std::pair{0.007, 4}, std::pair{0.02, 4}, std::pair{0.02, 0}}) {
         Sheet a = makeSheet(12, 0, 0.02, speed, 1), b = makeSheet(12, 0.01, 0, -speed, 2);
         ASSERT_EQ(intersections(a, a.start, b, b.start), 0);
         // Uncorrected, they cross: intersecting at the end, or already through.
@@ -97,9 +99,11 @@ TEST(ClothCollisions, SheetsDrivenThroughEachOtherEndApart) {
         EXPECT_GT(o.contacts[0], 0);
         EXPECT_GT(o.contacts[1], 0);
         const Vec3 p1 = momentum(a, o.end[0]) + momentum(b, o.end[1]);
-        EXPECT_LT((p1 - p0).norm(), 1e-12) << "momentum " << p0.transpose() << " -> " << p1.transpose();
-        std::printf("speed %g, %d passes: contacts %lld, unresolved %lld, zones %d, candidates %lld\n", speed, passes,
-                    o.stats.contacts, o.stats.unresolved, o.stats.zones, o.stats.candidates);
+        EXPECT_LT((p1 - p0).norm(), 1e-12)
+            << "momentum " << p0.transpose() << " -> " << p1.transpose();
+        std::printf(
+            "speed %g, %d passes: contacts %lld, unresolved %lld, zones %d, candidates %lld\n",
+            speed, passes, o.stats.contacts, o.stats.unresolved, o.stats.zones, o.stats.candidates);
     }
 }
 
@@ -136,7 +140,8 @@ TEST(ClothCollisions, PinnedVerticesNeverMove) {
 
 // Reference: two triangles intersect when an edge of one meets the other (closed), which
 // covers every non-coplanar case; tested on random triangles and near-touching ones.
-bool segmentMeetsTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+bool segmentMeetsTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
+                          const Vec3& c) {
     // Bisection-free: the segment meets the triangle when its distance to it is zero;
     // sample-free closed form through the plane crossing.
     const Vec3 n = (b - a).cross(c - a);
@@ -154,12 +159,10 @@ TEST(TriangleIntersection, AgreesWithEdgeCrossingReference) {
     int agree = 0, yes = 0;
     for (int k = 0; k < 20000; ++k) {
         const Vec3 a0 = v(), a1 = v(), a2 = v(), b0 = v(), b1 = v(), b2 = v();
-        const bool ref = segmentMeetsTriangle(a0, a1, b0, b1, b2) ||
-                         segmentMeetsTriangle(a1, a2, b0, b1, b2) ||
-                         segmentMeetsTriangle(a2, a0, b0, b1, b2) ||
-                         segmentMeetsTriangle(b0, b1, a0, a1, a2) ||
-                         segmentMeetsTriangle(b1, b2, a0, a1, a2) ||
-                         segmentMeetsTriangle(b2, b0, a0, a1, a2);
+        const bool ref =
+            segmentMeetsTriangle(a0, a1, b0, b1, b2) || segmentMeetsTriangle(a1, a2, b0, b1, b2) ||
+            segmentMeetsTriangle(a2, a0, b0, b1, b2) || segmentMeetsTriangle(b0, b1, a0, a1, a2) ||
+            segmentMeetsTriangle(b1, b2, a0, a1, a2) || segmentMeetsTriangle(b2, b0, a0, a1, a2);
         const bool got = trianglesIntersect(a0, a1, a2, b0, b1, b2);
         agree += ref == got;
         yes += ref;
@@ -170,8 +173,8 @@ TEST(TriangleIntersection, AgreesWithEdgeCrossingReference) {
     // Coplanar: overlapping and apart.
     EXPECT_TRUE(trianglesIntersect({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 0}, {2, 0.2, 0},
                                    {0.2, 2, 0}));
-    EXPECT_FALSE(trianglesIntersect({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0},
-                                    {1, 2, 0}));
+    EXPECT_FALSE(
+        trianglesIntersect({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {1, 2, 0}));
 }
 
 TEST(BoxPairs, MatchesAllPairs) {
@@ -186,11 +189,13 @@ TEST(BoxPairs, MatchesAllPairs) {
         }
     std::vector<std::pair<Index, Index>> got, want;
     spatial::overlappingBoxPairs(a, &b, 0.05, got);
+    std::sort(got.begin(), got.end());
     for (std::size_t i = 0; i < a.size(); ++i)
         for (std::size_t j = 0; j < b.size(); ++j)
             if (a[i].overlaps(b[j])) want.push_back({Index(i), Index(j)});
     EXPECT_EQ(got, want);
     spatial::overlappingBoxPairs(a, nullptr, 0.05, got);
+    std::sort(got.begin(), got.end());
     want.clear();
     for (std::size_t i = 0; i < a.size(); ++i)
         for (std::size_t j = i + 1; j < a.size(); ++j)

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include <sstream>
 #include <string>
 
 #include "contact/triangle_intersection.h"
@@ -17,22 +16,17 @@
 namespace tomato {
 namespace {
 
-// The folding cloth of scenes/folding_cloth.tomato on an n x n grid, held along column
-// n * 3 / 8.
-std::string foldingScene(int n, Real duration) {
-    std::ostringstream o;
-    o << "scene \"fold\" { duration " << duration << " fps 30 gravity 0 -9.81 0\n"
-      << "  cloth \"sheet\" { grid " << n << " " << n
-      << " size 0.6 0.6 center 0 1 0 mass 0.2 stretch 2000 shear 200 bend 20\n"
-      << "    damping projected 0.05 air_friction 0.002 friction 0.3 0.2 thickness 0.003\n"
-      << "    self_contact on pin";
-    for (int j = 0; j < n; ++j) o << " " << n * 3 / 8 + n * j;
-    o << " integrator symplectic_euler dt 0.0002 }\n}\n";
-    return o.str();
+// scenes/folding_cloth.tomato (a sheet doubled over, its bottom layer held at both
+// ends) for `duration` seconds: the top layer lands on the bottom one after 0.13 s.
+SceneDesc foldingScene(Real duration, bool self_contact = true) {
+    SceneDesc s = parseSceneFile(std::string(TOMATO_SOURCE_DIR) + "/scenes/folding_cloth.tomato");
+    s.duration = duration;
+    s.cloths[0].self_contact = self_contact;
+    return s;
 }
 
 TEST(SelfContact, FoldingClothNeverIntersects) {
-    World w(parseSceneString(foldingScene(12, 1.2)));
+    World w(foldingScene(0.25));
     ASSERT_NE(w.selfContactStage(), nullptr);
     long long contacts = 0;
     for (int f = 0; f < w.scene().frameCount(); ++f) {
@@ -42,25 +36,24 @@ TEST(SelfContact, FoldingClothNeverIntersects) {
         EXPECT_EQ(*r.cloths[0].intersections, 0) << "frame " << r.index;
         contacts += r.cloths[0].contacts.value_or(0);
     }
-    // The two sides met: there were contacts to resolve.
+    // The layers met: there were contacts to resolve.
     EXPECT_GT(contacts, 0);
     const SelfContactStage& st = *w.selfContactStage();
-    std::printf("folding 12^2: %lld steps, %lld contacts, %lld with the fail-safe\n", st.steps(),
+    std::printf("folding cloth: %lld steps, %lld contacts, %lld with the fail-safe\n", st.steps(),
                 st.contacts(), st.failSafeSteps());
 }
 
 TEST(SelfContact, WithoutItTheFoldIntersects) {
     // The reference: the same fold with self_contact off (no stage) crosses itself, as
     // the same triangle test counts, so the test above is one that can fail.
-    std::string text = foldingScene(12, 1.2);
-    text.replace(text.find("self_contact on"), 15, "self_contact off");
-    World w(parseSceneString(text));
+    World w(foldingScene(0.25, false));
     EXPECT_EQ(w.selfContactStage(), nullptr);
     long long worst = 0;
     for (int f = 0; f < w.scene().frameCount(); ++f) {
         w.advanceFrame();
         const cloth::Cloth& c = w.cloths()[0].cloth();
-        worst = std::max(worst, contact::countIntersections({{&c.positions(), &c.triangles()}}, {1})[0]);
+        worst = std::max(worst,
+                         contact::countIntersections({{&c.positions(), &c.triangles()}}, {1})[0]);
     }
     EXPECT_GT(worst, 0);
 }
@@ -94,26 +87,32 @@ TEST(SelfContact, SheetDroppedOnAPinnedSheetStaysApart) {
 TEST(SelfContact, OneAndTwoThreadsGiveTheSameRun) {
     const int saved = omp_get_max_threads();
     Vec3Array result[2];
+    long long contacts[2] = {0, 0};
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
-        World w(parseSceneString(foldingScene(24, 0.35)));
+        World w(foldingScene(0.2));
         for (int f = 0; f < w.scene().frameCount(); ++f) w.advanceFrame();
         result[threads - 1] = w.cloths()[0].cloth().positions();
+        contacts[threads - 1] = w.selfContactStage()->contacts();
     }
     omp_set_num_threads(saved);
+    EXPECT_GT(contacts[0], 0);
+    EXPECT_EQ(contacts[0], contacts[1]);
     EXPECT_EQ(result[0], result[1]);
 }
 
 TEST(SelfContact, KeywordsParseWriteAndValidate) {
-    const SceneDesc s = parseSceneString(foldingScene(8, 0.1));
+    const SceneDesc s = parseSceneString(
+        "scene \"k\" { cloth \"c\" { grid 4 4 size 1 1 center 0 0 0 thickness 0.003 "
+        "self_contact on } }");
     EXPECT_TRUE(s.cloths[0].self_contact);
     EXPECT_DOUBLE_EQ(s.cloths[0].thickness, 0.003);
     const SceneDesc again = parseSceneString(writeScene(s));
     EXPECT_TRUE(again.cloths[0].self_contact);
     EXPECT_DOUBLE_EQ(again.cloths[0].thickness, 0.003);
     // Defaults: off, 1 mm, and the writer leaves both out.
-    const SceneDesc plain = parseSceneString(
-        "scene \"p\" { cloth \"c\" { grid 4 4 size 1 1 center 0 0 0 } }");
+    const SceneDesc plain =
+        parseSceneString("scene \"p\" { cloth \"c\" { grid 4 4 size 1 1 center 0 0 0 } }");
     EXPECT_FALSE(plain.cloths[0].self_contact);
     EXPECT_DOUBLE_EQ(plain.cloths[0].thickness, 0.001);
     EXPECT_EQ(writeScene(plain).find("thickness"), std::string::npos);

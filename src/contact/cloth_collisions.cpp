@@ -92,8 +92,8 @@ Real ClothCollisions::drift() const {
     Real worst = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 b = x_built_[i];
-        worst = std::max({worst, (x0_[i] - b - t0).squaredNorm(),
-                          (x0_[i] + dx_[i] - b - t1).squaredNorm()});
+        worst = std::max(
+            {worst, (x0_[i] - b - t0).squaredNorm(), (x0_[i] + dx_[i] - b - t1).squaredNorm()});
     }
     return std::sqrt(worst);
 }
@@ -105,13 +105,15 @@ void ClothCollisions::ensureCandidates() {
 
 void ClothCollisions::buildCandidates() {
     const std::size_t n = x0_.size();
-    // The budget: the margin (a quarter of the mean edge, at least two thicknesses) or
+    // The budget: the margin (0.4 of the mean edge, at least two thicknesses; elements of
+    // a flat sheet that share no vertex are at least 0.7 of an edge apart) or
     // this step's own relative motion, whichever is larger, so that the step's paths fit.
     if (margin_ == 0) {
         Real sum = 0;
-        for (const auto& e : edges_) sum += (x0_[std::size_t(e[0])] - x0_[std::size_t(e[1])]).norm();
-        margin_ = std::max(0.25 * sum / Real(std::max<std::size_t>(edges_.size(), 1)),
-                           2 * max_thickness_);
+        for (const auto& e : edges_)
+            sum += (x0_[std::size_t(e[0])] - x0_[std::size_t(e[1])]).norm();
+        margin_ =
+            std::max(0.4 * sum / Real(std::max<std::size_t>(edges_.size(), 1)), 2 * max_thickness_);
     }
     Vec3 mean_dx = Vec3::Zero();
     for (std::size_t i = 0; i < n; ++i) mean_dx += dx_[i];
@@ -153,8 +155,9 @@ void ClothCollisions::buildCandidates() {
         if (tri[0] == v || tri[1] == v || tri[2] == v) continue;
         const Index cv = cloth_of_vertex_[std::size_t(v)], ct = cloth_of_triangle_[std::size_t(t)];
         if (cv == ct && !cloths_[std::size_t(cv)].self_contact) continue;
-        const Real d2 = squaredDistanceToTriangle(x0_[std::size_t(v)], x0_[std::size_t(tri[0])],
-                                                  x0_[std::size_t(tri[1])], x0_[std::size_t(tri[2])]);
+        const Real d2 =
+            squaredDistanceToTriangle(x0_[std::size_t(v)], x0_[std::size_t(tri[0])],
+                                      x0_[std::size_t(tri[1])], x0_[std::size_t(tri[2])]);
         if (d2 <= reach_ * reach_) vf_.push_back({v, t});
     }
     spatial::overlappingBoxPairs(edge_boxes, nullptr, cell, pairs);
@@ -162,13 +165,22 @@ void ClothCollisions::buildCandidates() {
     for (const auto& [a, b] : pairs) {
         const auto &e = edges_[std::size_t(a)], &f = edges_[std::size_t(b)];
         if (e[0] == f[0] || e[0] == f[1] || e[1] == f[0] || e[1] == f[1]) continue;
-        const Index ca = cloth_of_vertex_[std::size_t(e[0])], cb = cloth_of_vertex_[std::size_t(f[0])];
+        const Index ca = cloth_of_vertex_[std::size_t(e[0])],
+                    cb = cloth_of_vertex_[std::size_t(f[0])];
         if (ca == cb && !cloths_[std::size_t(ca)].self_contact) continue;
         const SegmentPoints sp =
             closestSegmentPoints(x0_[std::size_t(e[0])], x0_[std::size_t(e[1])],
                                  x0_[std::size_t(f[0])], x0_[std::size_t(f[1])]);
         if (sp.squaredDistance() <= reach_ * reach_) ee_.push_back({a, b});
     }
+    // In index order: the response then applies the hits in an order that does not depend
+    // on where the candidates were found (nor on how many extra pairs the list holds).
+    std::sort(vf_.begin(), vf_.end(), [](const VertexFace& x, const VertexFace& y) {
+        return x.vertex != y.vertex ? x.vertex < y.vertex : x.triangle < y.triangle;
+    });
+    std::sort(ee_.begin(), ee_.end(), [](const EdgePair& x, const EdgePair& y) {
+        return x.first != y.first ? x.first < y.first : x.second < y.second;
+    });
 }
 
 bool ClothCollisions::applyImpulse(const Index* v, const Real* alpha, int n, const Vec3& delta) {
@@ -176,7 +188,8 @@ bool ClothCollisions::applyImpulse(const Index* v, const Real* alpha, int n, con
     for (int k = 0; k < n; ++k) denom += alpha[k] * alpha[k] * inverse_mass_[std::size_t(v[k])];
     if (!(denom > 0)) return false;
     const Vec3 j = delta / denom;
-    for (int k = 0; k < n; ++k) dx_[std::size_t(v[k])] += alpha[k] * inverse_mass_[std::size_t(v[k])] * j;
+    for (int k = 0; k < n; ++k)
+        dx_[std::size_t(v[k])] += alpha[k] * inverse_mass_[std::size_t(v[k])] * j;
     return true;
 }
 
@@ -214,7 +227,8 @@ void ClothCollisions::repulse() {
     for (const VertexFace& c : vf_) {
         const auto& t = triangles_[std::size_t(c.triangle)];
         const Vec3 p = startOf(c.vertex);
-        const TrianglePoint q = closestPointOnTriangle(p, startOf(t[0]), startOf(t[1]), startOf(t[2]));
+        const TrianglePoint q =
+            closestPointOnTriangle(p, startOf(t[0]), startOf(t[1]), startOf(t[2]));
         const Real thickness = thicknessOf(c.vertex, t[0]);
         const Vec3 gap = p - q.point;
         const Real d = gap.norm();
@@ -225,7 +239,8 @@ void ClothCollisions::repulse() {
     }
     for (const EdgePair& c : ee_) {
         const auto &e = edges_[std::size_t(c.first)], &f = edges_[std::size_t(c.second)];
-        const SegmentPoints sp = closestSegmentPoints(startOf(e[0]), startOf(e[1]), startOf(f[0]), startOf(f[1]));
+        const SegmentPoints sp =
+            closestSegmentPoints(startOf(e[0]), startOf(e[1]), startOf(f[0]), startOf(f[1]));
         const Real thickness = thicknessOf(e[0], f[0]);
         const Vec3 gap = sp.on_first - sp.on_second;
         const Real d = gap.norm();
@@ -291,7 +306,8 @@ void ClothCollisions::respond() {
         const Real alpha[4] = {1, -h.u, -h.v, -h.w};
         auto at = [&](Index i) -> Vec3 { return startOf(i) + h.t * dx_[std::size_t(i)]; };
         const Vec3 normal = (at(tri[1]) - at(tri[0])).cross(at(tri[2]) - at(tri[0]));
-        const Vec3 fallback = at(c.vertex) - (h.u * at(tri[0]) + h.v * at(tri[1]) + h.w * at(tri[2]));
+        const Vec3 fallback =
+            at(c.vertex) - (h.u * at(tri[0]) + h.v * at(tri[1]) + h.w * at(tri[2]));
         along(v, alpha, normal, fallback, h.t);
     }
     for (std::size_t k = 0; k < ee_.size(); ++k) {
@@ -326,7 +342,8 @@ int ClothCollisions::impactZones() {
         }
         for (std::size_t k = 0; k < ee_.size(); ++k) {
             if (ee_hit_[k].t < 0) continue;
-            const auto &e = edges_[std::size_t(ee_[k].first)], &f = edges_[std::size_t(ee_[k].second)];
+            const auto &e = edges_[std::size_t(ee_[k].first)],
+                       &f = edges_[std::size_t(ee_[k].second)];
             const Index v[4] = {e[0], e[1], f[0], f[1]};
             visit(v);
         }
@@ -421,7 +438,8 @@ ClothCollisionStats ClothCollisions::solve(const std::vector<const Vec3Array*>& 
             }
         for (std::size_t k = 0; k < ee_.size(); ++k)
             if (ee_hit_[k].t >= 0) {
-                const auto &e = edges_[std::size_t(ee_[k].first)], &f = edges_[std::size_t(ee_[k].second)];
+                const auto &e = edges_[std::size_t(ee_[k].first)],
+                           &f = edges_[std::size_t(ee_[k].second)];
                 const Index v[4] = {e[0], e[1], f[0], f[1]};
                 countContact(v, 4);
             }

@@ -8,12 +8,12 @@
 //
 // One step (solve), on the displacements dx = predicted - start:
 //  1. candidates: the vertex–triangle and edge–edge pairs of elements closer than a
-//     margin M plus the thickness (overlapping boxes, spatial/box_pairs.h, then the exact
-//     distance), kept from step to step while no vertex has drifted more than M / 2 from
-//     where it was when they were found (a common translation of everything does not
-//     count): two elements farther apart than M then cannot have met. Adjacent elements
-//     (a vertex of the triangle, edges sharing a vertex) are never candidates; pairs of one
-//     cloth only when its self-contact is on;
+//     margin M (0.4 of the mean edge, at least two thicknesses) plus the thickness (overlapping
+//     boxes, spatial/box_pairs.h, then the exact distance), kept from step to step while no vertex
+//     has drifted more than M / 2 from where it was when they were found (a common translation of
+//     everything does not count): two elements farther apart than M then cannot have met. Adjacent
+//     elements (a vertex of the triangle, edges sharing a vertex) are never candidates; pairs of
+//     one cloth only when its self-contact is on;
 //  2. thickness (Bridson's repulsion): a pair closer than the thickness at the start has
 //     its relative normal displacement raised so that it ends the step a thickness apart;
 //  3. collisions, a few passes: every candidate's path is tested by CCD; each hit gets an
@@ -54,11 +54,11 @@ struct ClothCollisionSettings {
 
 // What one step did.
 struct ClothCollisionStats {
-    long long candidates = 0;    // vertex–triangle + edge–edge pairs tested
-    long long contacts = 0;      // impulses applied (thickness and collision)
-    long long unresolved = 0;    // hits left to the fail-safe
-    int zones = 0;               // impact zones made (0: no fail-safe)
-    bool rebuilt = false;        // the candidate list was rebuilt
+    long long candidates = 0;  // vertex–triangle + edge–edge pairs tested
+    long long contacts = 0;    // impulses applied (thickness and collision)
+    long long unresolved = 0;  // hits left to the fail-safe
+    int zones = 0;             // impact zones made (0: no fail-safe)
+    bool rebuilt = false;      // the candidate list was rebuilt
 };
 
 class ClothCollisions {

@@ -29,7 +29,7 @@ bool segmentsIntersect2(const Vec2& p, const Vec2& q, const Vec2& a, const Vec2&
 
 bool pointInTriangle2(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
     const Real d1 = cross2(b - a, p - a), d2 = cross2(c - b, p - b), d3 = cross2(a - c, p - c);
-    const bool neg = d1 < 0 || d2 < 0 || d3 < 0, pos = d1 > 0 || d2 > 0 || d3 > 0;
+    const bool neg = d1 < 0 || d2 < 0 || d3<0, pos = d1> 0 || d2 > 0 || d3 > 0;
     return !(neg && pos);
 }
 
@@ -84,14 +84,18 @@ bool trianglesIntersect(const Vec3& v0, const Vec3& v1, const Vec3& v2, const Ve
     const Vec3 n1 = (v1 - v0).cross(v2 - v0);
     Real du[3];
     for (int k = 0; k < 3; ++k) du[k] = n1.dot(u[k] - v0);
-    if ((du[0] > 0 && du[1] > 0 && du[2] > 0) || (du[0] < 0 && du[1] < 0 && du[2] < 0)) return false;
+    if ((du[0] > 0 && du[1] > 0 && du[2] > 0) || (du[0] < 0 && du[1] < 0 && du[2] < 0))
+        return false;
     const Vec3 n2 = (u1 - u0).cross(u2 - u0);
     Real dv[3];
     for (int k = 0; k < 3; ++k) dv[k] = n2.dot(v[k] - u0);
-    if ((dv[0] > 0 && dv[1] > 0 && dv[2] > 0) || (dv[0] < 0 && dv[1] < 0 && dv[2] < 0)) return false;
+    if ((dv[0] > 0 && dv[1] > 0 && dv[2] > 0) || (dv[0] < 0 && dv[1] < 0 && dv[2] < 0))
+        return false;
     // Values below rounding of either plane test read as "in the plane".
-    const Real scale1 = n1.norm() * std::max({(u0 - v0).norm(), (u1 - v0).norm(), (u2 - v0).norm()});
-    const Real scale2 = n2.norm() * std::max({(v0 - u0).norm(), (v1 - u0).norm(), (v2 - u0).norm()});
+    const Real scale1 =
+        n1.norm() * std::max({(u0 - v0).norm(), (u1 - v0).norm(), (u2 - v0).norm()});
+    const Real scale2 =
+        n2.norm() * std::max({(v0 - u0).norm(), (v1 - u0).norm(), (v2 - u0).norm()});
     for (int k = 0; k < 3; ++k) {
         if (std::abs(du[k]) <= 1e-14 * scale1) du[k] = 0;
         if (std::abs(dv[k]) <= 1e-14 * scale2) dv[k] = 0;
@@ -140,9 +144,11 @@ std::vector<long long> countIntersections(const std::vector<TriangleMeshView>& m
                 for (Index q : b) adjacent |= p == q;
             if (adjacent) continue;
         }
-        const Vec3Array &xa = *meshes[std::size_t(mi)].positions, &xb = *meshes[std::size_t(mj)].positions;
+        const Vec3Array &xa = *meshes[std::size_t(mi)].positions,
+                        &xb = *meshes[std::size_t(mj)].positions;
         if (!trianglesIntersect(xa[std::size_t(a[0])], xa[std::size_t(a[1])], xa[std::size_t(a[2])],
-                                xb[std::size_t(b[0])], xb[std::size_t(b[1])], xb[std::size_t(b[2])]))
+                                xb[std::size_t(b[0])], xb[std::size_t(b[1])],
+                                xb[std::size_t(b[2])]))
             continue;
         ++counts[std::size_t(mi)];
         if (mj != mi) ++counts[std::size_t(mj)];

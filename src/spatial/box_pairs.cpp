@@ -11,12 +11,18 @@ namespace {
 
 using Cell = std::array<std::int64_t, 3>;
 
+// One key per cell, 21 bits per coordinate (cells of the same key are the same cell as
+// long as the boxes span fewer than 2^21 cells per axis: far more than any scene).
+std::uint64_t keyOf(const Cell& c) {
+    constexpr std::uint64_t mask = (std::uint64_t(1) << 21) - 1;
+    return ((std::uint64_t(c[0]) & mask) << 42) | ((std::uint64_t(c[1]) & mask) << 21) |
+           (std::uint64_t(c[2]) & mask);
+}
+
 struct Entry {
-    Cell cell;
+    std::uint64_t cell;
     Index item;  // >= 0: of `first`; < 0: -1 - index of `second`
-    bool operator<(const Entry& o) const {
-        return cell != o.cell ? cell < o.cell : item < o.item;
-    }
+    bool operator<(const Entry& o) const { return cell != o.cell ? cell < o.cell : item < o.item; }
 };
 
 Cell cellOf(const Vec3& p, Real inverse) {
@@ -29,8 +35,8 @@ constexpr std::int64_t kMaxCells = 64;
 
 }  // namespace
 
-void overlappingBoxPairs(const std::vector<AABB>& first, const std::vector<AABB>* second,
-                         Real cell, std::vector<std::pair<Index, Index>>& out) {
+void overlappingBoxPairs(const std::vector<AABB>& first, const std::vector<AABB>* second, Real cell,
+                         std::vector<std::pair<Index, Index>>& out) {
     out.clear();
     const Real inverse = 1 / cell;
     std::vector<Entry> entries;
@@ -44,15 +50,15 @@ void overlappingBoxPairs(const std::vector<AABB>& first, const std::vector<AABB>
             if (b.empty()) continue;
             const Index item = is_second ? -1 - Index(k) : Index(k);
             const Cell lo = cellOf(b.min, inverse), hi = cellOf(b.max, inverse);
-            const std::int64_t n =
-                (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+            const std::int64_t n = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
             if (n > kMaxCells || n <= 0) {
                 large.push_back(item);
                 continue;
             }
             for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
                 for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-                    for (std::int64_t z = lo[2]; z <= hi[2]; ++z) entries.push_back({{x, y, z}, item});
+                    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+                        entries.push_back({keyOf({x, y, z}), item});
         }
     };
     add(first, false);
@@ -72,13 +78,13 @@ void overlappingBoxPairs(const std::vector<AABB>& first, const std::vector<AABB>
     for (std::size_t begin = 0; begin < entries.size();) {
         std::size_t end = begin + 1;
         while (end < entries.size() && entries[end].cell == entries[begin].cell) ++end;
-        const Cell& c = entries[begin].cell;
+        const std::uint64_t c = entries[begin].cell;
         for (std::size_t i = begin; i < end; ++i)
             for (std::size_t j = i + 1; j < end; ++j) {
                 const AABB &a = box(entries[i].item), &b = box(entries[j].item);
                 if (!a.overlaps(b)) continue;
                 // Only the cell of the overlap's lower corner reports the pair.
-                if (cellOf(a.min.cwiseMax(b.min), inverse) != c) continue;
+                if (keyOf(cellOf(a.min.cwiseMax(b.min), inverse)) != c) continue;
                 emit(entries[i].item, entries[j].item);
             }
         begin = end;
@@ -100,7 +106,6 @@ void overlappingBoxPairs(const std::vector<AABB>& first, const std::vector<AABB>
         scan(first, false);
         if (second) scan(*second, true);
     }
-    std::sort(out.begin(), out.end());
 }
 
 }  // namespace tomato::spatial
