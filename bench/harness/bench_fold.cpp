@@ -17,7 +17,8 @@ namespace {
 // The sheet of scenes/meshes/folded_sheet.obj at n x n vertices: a 0.5 m bottom layer,
 // a half-circle fold of radius 3 cm, a 0.4 m top layer above it, as wide as it is long
 // (square cells), written as an OBJ; vertex i + n j, i along the sheet. Returns the pins:
-// both ends of the bottom layer, at its sides and its middle.
+// both ends of the bottom layer, whole (a sheet a metre wide held at six points would sag
+// and fall with the top layer instead of catching it).
 std::vector<int> writeFoldedSheet(const std::string& path, int n) {
     const Real bottom = 0.5, radius = 0.03, top = 0.4, pi = std::acos(Real(-1));
     const Real length = bottom + pi * radius + top;
@@ -47,8 +48,9 @@ std::vector<int> writeFoldedSheet(const std::string& path, int n) {
                 f << "f " << a << " " << b << " " << c << "\nf " << b << " " << d << " " << c
                   << "\n";
         }
-    const int last = n * (n - 1), mid = n * ((n - 1) / 2);
-    return {0, last, mid, end_of_bottom, end_of_bottom + last, end_of_bottom + mid};
+    std::vector<int> pins;
+    for (int j = 0; j < n; ++j) pins.push_back(n * j), pins.push_back(end_of_bottom + n * j);
+    return pins;
 }
 
 // scenes/folding_cloth.tomato with that sheet, at 100 frames per second, with the given

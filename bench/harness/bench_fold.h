@@ -2,7 +2,8 @@
 // The "fold" part of `tomato bench contact --json`: the self-contact stage's cost in the
 // folding scene (scenes/folding_cloth.tomato: a sheet doubled over, its bottom layer held
 // at both ends, the top layer falling onto it) at 64^2 and 128^2 vertices (the sheet
-// written as a temporary OBJ at that resolution). The run starts as the scene does; once
+// written as a temporary OBJ at that resolution, as wide as long, both ends of the bottom
+// layer held along their whole width). The run starts as the scene does; once
 // the layers touch (the first frame with contacts), `frames` frames of 1/100 s are timed.
 // The cloth's dt is 0.9 x its predicted stable limit, so each coupling step is one
 // symplectic-Euler step, timed in the same run as the baseline; the thickness keeps the
