@@ -6,6 +6,9 @@
 // contact stage's step limit joins that minimum when it exists. Inside each h:
 //   1. each cloth predicts: its own sub-steps to t + h (ClothObject::predict);
 //   2. each fluid predicts its step (Fluid::predict);
+//   2b. cloth against cloth and itself, when a cloth has self-contact or the scene has
+//      two cloths (scene/self_contact_stage.h): the cloths' paths corrected by CCD,
+//      impulses and rigid impact zones; h is then at most the smallest cloth dt;
 //   3. the contact stage, when the scene has one (scene/contact_stage.h): broad phase,
 //      CCD and response correct the fluids' predictions; the cloths' shares of the
 //      impulses act on them over the next coupling step; a leak check counts what got
