@@ -70,6 +70,12 @@ struct ClothDesc {
     // Coulomb friction of particles sliding on the cloth (contact response, eq. 6.13).
     Real static_friction = 0, dynamic_friction = 0;
     MapDesc maps;  // its surface map: a grid's own coordinates, or the mesh file's UVs
+    // Contact thickness, m (> 0): cloth contacts keep the surfaces this far apart
+    // (docs/contact.md "Self-contact").
+    Real thickness = 0.001;
+    // Whether the cloth collides with itself (vertex–triangle and edge–edge CCD, rigid
+    // impact zones). Contact between two cloths is always on.
+    bool self_contact = false;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;
