@@ -4,6 +4,8 @@
 file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp)
 add_library(tomato_bench STATIC ${harness_sources})
 target_include_directories(tomato_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The cloth rows of `bench contact` read the sample scenes' table mesh (scenes/meshes/).
+target_compile_definitions(tomato_bench PRIVATE TOMATO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tomato_bench PUBLIC tomato_cloth tomato_spatial tomato_fluid tomato_contact tomato_surface tomato_render nlohmann_json::nlohmann_json)
 # OpenVDB (libopenvdb-dev), the peer of `tomato bench surface`: linked here only, and
 # optional (the bench leaves its runs out without it).

@@ -89,6 +89,7 @@ using tomato::Vec3;
 %token <std::string> BEND "bend"
 %token <std::string> DAMPING "damping"
 %token <std::string> AIR_FRICTION "air_friction"
+%token <std::string> THICKNESS "thickness"
 %token <std::string> WIND "wind"
 %token <std::string> PIN "pin"
 %token <std::string> INTEGRATOR "integrator"
@@ -229,6 +230,7 @@ cloth_stmt:
   | "wind" vec3                 { if (KEY(C, "wind", @1)) C.material.wind = $2; }
   | "friction" num              { if (KEY(C, "friction", @1)) { C.static_friction = $2; C.dynamic_friction = $2; } }
   | "friction" num num          { if (KEY(C, "friction", @1)) { C.static_friction = $2; C.dynamic_friction = $3; } }
+  | "thickness" num             { if (KEY(C, "thickness", @1)) C.thickness = $2; }
   | "pin" word                  { if (KEY(C, "pin", @1)) ctx.setPinWord($2, @2); }
   | "pin" pins                  { if (KEY(C, "pin", @1)) { C.pin_mode = tomato::PinMode::Indices; C.pins = std::move($2); } }
   | "integrator" word           { if (KEY(C, "integrator", @1)) ctx.setIntegrator($2, @2); }
@@ -406,6 +408,7 @@ kw:
   | "bend" { $$ = std::move($1); }
   | "damping" { $$ = std::move($1); }
   | "air_friction" { $$ = std::move($1); }
+  | "thickness" { $$ = std::move($1); }
   | "wind" { $$ = std::move($1); }
   | "pin" { $$ = std::move($1); }
   | "integrator" { $$ = std::move($1); }
@@ -499,6 +502,7 @@ int keywordToken(std::string_view word) {
         {"bend", SceneParser::token::TOK_BEND},
         {"damping", SceneParser::token::TOK_DAMPING},
         {"air_friction", SceneParser::token::TOK_AIR_FRICTION},
+        {"thickness", SceneParser::token::TOK_THICKNESS},
         {"wind", SceneParser::token::TOK_WIND},
         {"pin", SceneParser::token::TOK_PIN},
         {"integrator", SceneParser::token::TOK_INTEGRATOR},

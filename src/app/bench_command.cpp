@@ -145,7 +145,14 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
     contact->add_option("--pour-steps", c.pour.steps, "timed coupling steps per pour run")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
-    contact->add_flag("!--no-pour", c.pour_enabled, "only the CCD rows, not the pour scene");
+    contact->add_flag("!--no-pour", c.pour_enabled, "leave out the pour scene rows");
+    contact
+        ->add_option("--cloth-sizes", c.cloth_contact.sizes,
+                     "tablecloth grid sizes N, N x N vertices (default 64 128)")
+        ->delimiter(',')
+        ->check(CLI::Range(2, 4096));
+    contact->add_flag("!--no-cloth", c.cloth_contact_enabled,
+                      "leave out the cloth-obstacle rows (the tablecloth scene)");
 
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
@@ -185,6 +192,11 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
                 c.pour.progress = hook;
                 c.pour.quick = c.contact.quick;
                 report["pour"] = bench::benchPour(c.pour);
+            }
+            if (c.cloth_contact_enabled) {
+                c.cloth_contact.progress = hook;
+                c.cloth_contact.quick = c.contact.quick;
+                report["cloth"] = bench::benchClothContact(c.cloth_contact);
             }
         } else if (c.what == "surface") {
             c.surface.progress = hook;

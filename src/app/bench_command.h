@@ -5,6 +5,7 @@
 #include <string>
 
 #include "harness/bench_cloth.h"
+#include "harness/bench_cloth_contact.h"
 #include "harness/bench_contact.h"
 #include "harness/bench_hash.h"
 #include "harness/bench_pour.h"
@@ -28,6 +29,8 @@ struct BenchCommand {
     bench::BenchSurfaceOptions surface;
     bench::BenchPourOptions pour;  // the "pour" rows of `bench contact`
     bool pour_enabled = true;
+    bench::BenchClothContactOptions cloth_contact;  // the "cloth" rows of `bench contact`
+    bool cloth_contact_enabled = true;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.

@@ -196,6 +196,13 @@ void Cloth::resetEnergyReference() {
     abs_work_since_ref_ = 0;
 }
 
+void Cloth::correctVertex(Index i, const Vec3& x, const Vec3& v) {
+    // The inverse mass is 0 exactly at pinned vertices (ForceModel), which keep their place.
+    if (i < 0 || i >= vertexCount() || forces_->inverseMasses()[std::size_t(i)] == 0) return;
+    state_.x[std::size_t(i)] = x;
+    state_.v[std::size_t(i)] = v;
+}
+
 Real Cloth::kineticEnergy() const { return forces_->kineticEnergy(state_.v); }
 
 Real Cloth::potentialEnergy(const Vec3& gravity) const {

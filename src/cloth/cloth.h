@@ -44,6 +44,10 @@ class Cloth {
     const ForceModel& forceModel() const { return *forces_; }
     const std::vector<Spring>& springs() const { return forces_->springs(); }
 
+    // Contact response (thesis ch. 6): after a step, replaces the predicted position and
+    // velocity of vertex i. Pinned vertices are never corrected (the call is ignored).
+    void correctVertex(Index i, const Vec3& x, const Vec3& v);
+
     Vec3Array& externalForces() { return forces_->externalForces(); }
     void setDragForce(Index vertex, const Vec3& target, Real stiffness) {
         forces_->setDragForce(vertex, target, stiffness);

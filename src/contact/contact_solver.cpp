@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/ccd.h"
+#include "contact/coulomb_impulse.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -134,20 +135,7 @@ void ContactSolver::respond(const std::vector<Hit>& hits, const Vec3& a, Vec3& x
     // approach speed, and eq. 6.13's tangential friction as a Coulomb cone.
     const Real inv_p = mass > 0 ? 1 / mass : 0;
     const Real inv_sum = inv_p + inv_tri;
-    Vec3 impulse = Vec3::Zero();  // on the particle
-    if (inv_sum > 0) {
-        const Vec3 v_rel = v - v_tri;
-        const Real vn = v_rel.dot(n);
-        const Real jn = vn < 0 ? -(1 + settings_.restitution) * vn / inv_sum : 0;
-        const Vec3 v_slip = v_rel - vn * n;
-        const Real slip = v_slip.norm();
-        Real jt = 0;
-        if (slip > 0 && jn > 0) {
-            const Real stick = slip / inv_sum;
-            jt = stick <= mu_s * jn ? stick : std::min(mu_d * jn, stick);
-        }
-        impulse = jn * n - (slip > 0 ? Vec3(jt * v_slip / slip) : Vec3::Zero());
-    }
+    const Vec3 impulse = coulombImpulse(v - v_tri, n, inv_sum, settings_.restitution, mu_s, mu_d);
     v += inv_p * impulse;
     for (const Hit& hit : hits)
         if (membranes_[std::size_t(hit.membrane)].impulses)

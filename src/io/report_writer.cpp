@@ -28,11 +28,14 @@ nlohmann::json toJson(const RunReport& r) {
     j["frames"] = nlohmann::json::array();
     for (const auto& f : r.frames) {
         nlohmann::json cloths = nlohmann::json::array();
-        for (const auto& c : f.cloths)
+        for (const auto& c : f.cloths) {
             cloths.push_back({{"name", c.name},
                               {"steps", c.steps},
                               {"dt_min", number(c.dt_min)},
                               {"dt_max", number(c.dt_max)}});
+            // Only when the scene has cloth contact.
+            if (c.contacts) cloths.back()["contacts"] = *c.contacts;
+        }
         nlohmann::json fluids = nlohmann::json::array();
         for (const auto& fl : f.fluids)
             fluids.push_back({{"name", fl.name},

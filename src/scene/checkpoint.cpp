@@ -23,8 +23,10 @@ void writeFrame(BinaryWriter& w, const FrameRecord& f) {
     w.boolean(f.render_seconds.has_value());
     w.real(f.render_seconds.value_or(0));
     w.u64(f.cloths.size());
-    for (const ClothFrameRecord& c : f.cloths)
+    for (const ClothFrameRecord& c : f.cloths) {
         w.string(c.name), w.i64(c.steps), w.real(c.dt_min), w.real(c.dt_max);
+        w.boolean(c.contacts.has_value()), w.i64(c.contacts.value_or(0));
+    }
     w.u64(f.fluids.size());
     for (const FluidFrameRecord& c : f.fluids) {
         w.string(c.name), w.i64(c.particles), w.i64(c.steps), w.real(c.dt_min), w.real(c.dt_max);
@@ -54,8 +56,12 @@ FrameRecord readFrame(BinaryReader& r, std::size_t size) {
     const Real render = r.real();
     if (rendered) f.render_seconds = render;
     f.cloths.resize(itemCount(r, 32, size));
-    for (ClothFrameRecord& c : f.cloths)
+    for (ClothFrameRecord& c : f.cloths) {
         c.name = r.string(), c.steps = int(r.i64()), c.dt_min = r.real(), c.dt_max = r.real();
+        const bool has_contacts = r.boolean();
+        const long long contacts = r.i64();
+        if (has_contacts) c.contacts = contacts;
+    }
     f.fluids.resize(itemCount(r, 56, size));
     for (FluidFrameRecord& c : f.fluids) {
         c.name = r.string(), c.particles = int(r.i64()), c.steps = int(r.i64());

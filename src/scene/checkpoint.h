@@ -7,12 +7,13 @@
 //   "TOMATOCK" | u32 version | u32 byte-order mark 0x01020304 | u64 scene hash |
 //   u64 payload size | u64 FNV-1a 64 of the payload | payload
 // The scene hash is FNV-1a 64 of the scene as the writer prints it, so a checkpoint of
-// another scene (or of an edited one) is refused. The payload, version 1: the World's
+// another scene (or of an edited one) is refused. The payload, version 2: the World's
 // counters and events, each cloth (state, history, integrator state, dt, clock) and each
 // fluid (every particle array, emission clock, order, solver warm start) by name, then
-// the run's accumulated report frames and the RIB camera fixed at the first frame. A
-// later version appends fields and bumps the version; a reader refuses versions it does
-// not know. Every failure to read is a CheckpointError naming the file and what is wrong.
+// the run's accumulated report frames (version 2: with each cloth's contacts) and the RIB
+// camera fixed at the first frame. A later version appends fields and bumps the version;
+// a reader refuses versions it does not know. Every failure to read is a CheckpointError naming the
+// file and what is wrong.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -29,7 +30,7 @@ class CheckpointError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 // What the runner keeps beside the World: the report so far and the RIB view.
 struct RunProgress {

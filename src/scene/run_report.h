@@ -19,11 +19,13 @@ struct FluidFrameRecord {
     Real max_density_error = 0, mean_density_error = 0;
 };
 
-// One cloth's account of a frame: its own sub-steps inside the coupling steps.
+// One cloth's account of a frame: its own sub-steps inside the coupling steps, and the
+// vertex contacts resolved (absent when the scene has no cloth contact stage).
 struct ClothFrameRecord {
     std::string name;
     int steps = 0;
     Real dt_min = 0, dt_max = 0;
+    std::optional<long long> contacts;
 };
 
 // The fluid surface of a frame (output { surface }, thesis ch. 7; docs/surface.md).

@@ -56,6 +56,9 @@ struct ClothDesc {
     std::string texture;
     // Coulomb friction of particles sliding on the cloth (contact response, eq. 6.13).
     Real static_friction = 0, dynamic_friction = 0;
+    // Contact thickness, m (thesis sec. 6.4): contact keeps the cloth's vertices this far
+    // from an obstacle's surface.
+    Real thickness = 0.001;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;

@@ -87,6 +87,7 @@ void validateCloth(const SceneDesc& scene, const ClothDesc& c, std::vector<Diagn
     f.nonNegative("air_friction", "air_friction", m.air_friction);
     f.nonNegative("friction", "static friction", c.static_friction);
     f.nonNegative("friction", "dynamic friction", c.dynamic_friction);
+    f.positive("thickness", "thickness", c.thickness);
     f.finite("wind", "wind", m.wind);
 
     if (c.pin_mode == PinMode::Corners && c.shape == ClothShape::Mesh)

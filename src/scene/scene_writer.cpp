@@ -64,6 +64,7 @@ void writeCloth(std::ostringstream& o, const ClothDesc& c) {
     o << "    air_friction " << num(m.air_friction) << " wind " << vec(m.wind) << "\n";
     if (c.static_friction != 0 || c.dynamic_friction != 0)
         o << "    friction " << num(c.static_friction) << " " << num(c.dynamic_friction) << "\n";
+    if (c.thickness != ClothDesc{}.thickness) o << "    thickness " << num(c.thickness) << "\n";
     if (c.pin_mode == PinMode::Indices && !c.pins.empty()) {
         o << "    pin";
         for (int p : c.pins) o << " " << p;

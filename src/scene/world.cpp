@@ -30,7 +30,15 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
     // phase of whatever collides: a scene without a fluid builds none.
     std::vector<Index> obstacle_first(obstacles_.size(), -1);
     bool has_triangles = !scene_.cloths.empty();
-    if (!scene_.fluids.empty()) {
+    // Cloth contact meets mesh obstacles through the hash too (boxes, planes and spheres
+    // analytically): their triangles' boxes are grown by the thickest cloth, so that a
+    // vertex ending within its thickness of a triangle finds it.
+    Real cloth_reach = 0;
+    for (const ClothDesc& d : scene_.cloths) cloth_reach = std::max(cloth_reach, d.thickness);
+    bool cloth_meshes = false;
+    for (const Obstacle& o : obstacles_)
+        cloth_meshes |= !scene_.cloths.empty() && o.shape == ObstacleShape::Mesh;
+    if (!scene_.fluids.empty() || cloth_meshes) {
         hash_ = std::make_unique<spatial::HierarchicalHash>();
         for (std::size_t k = 0; k < obstacles_.size(); ++k) {
             const Obstacle& o = obstacles_[k];
@@ -39,7 +47,9 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
             // their triangles too would cost a dam break a fifth of its fluid time for no
             // contact. Meshes and spheres are sampled boundaries: the CCD is their guarantee.
             if (o.triangles.empty() || o.shape == ObstacleShape::Box) continue;
-            obstacle_first[k] = hash_->addStaticTriangles(o.vertices, o.triangles);
+            if (scene_.fluids.empty() && o.shape != ObstacleShape::Mesh) continue;
+            obstacle_first[k] = hash_->triangles().addStatic(
+                o.vertices, o.triangles, hash_->epsilon() + (cloth_meshes ? cloth_reach : 0));
             has_triangles = true;
         }
     }
@@ -58,13 +68,17 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
     for (FluidObject& f : fluids_) fluid_views_.push_back(f.fluid.get());
     // Something to collide: a fluid and a cloth or an obstacle with triangles. The
     // particle class of the hash (sec. 5.3.3.2) is the largest SPH radius.
-    if (hash_ && has_triangles) {
+    if (hash_ && has_triangles && !fluids_.empty()) {
         Real r = 0;
         for (const FluidDesc& d : scene_.fluids) r = std::max(r, d.settings.radius);
         hash_->setParticleRadius(r);
         contact_ = std::make_unique<ContactStage>(*hash_, obstacles_, obstacle_first, scene_.cloths,
                                                   scene_.fluids, stages_);
     }
+    // A cloth and an obstacle: cloth contact (scene/cloth_contact_stage.h).
+    if (!cloths_.empty() && !obstacles_.empty())
+        cloth_contact_ = std::make_unique<ClothContactStage>(
+            hash_.get(), obstacles_, obstacle_first, scene_.cloths, stages_);
     if (scene_.output.surface && !fluids_.empty()) {
         surface::SurfaceSettings s;
         s.voxel = scene_.output.surface_resolution;
@@ -212,12 +226,16 @@ FrameRecord World::advanceFrame() {
                 h = std::min(h, dt);
             }
         }
+        // A cloth near an obstacle takes one of its own sub-steps per coupling step.
+        if (cloth_contact_) h = std::min(h, cloth_contact_->stepLimit(cloths_, end - t, g));
         const Real t1 = t + h;
         if (contact_) contact_->applyImpulses(cloths_, h);
         if (!cloths_.empty()) predictCloths(t1 >= end - tolerance ? t_end : t1, record);
         if (contact_) contact_->restoreForces(cloths_);
         if (!fluids_.empty()) predictFluids(h);
-        // The contact stage corrects the predicted states, before they are committed.
+        // The contact stages correct the predicted states, before they are committed:
+        // cloth against obstacles first, then the particles against everything.
+        if (cloth_contact_) cloth_contact_->run(cloths_, h);
         if (contact_) contact_->run(cloths_, fluid_views_, h);
         commit();
         t = t1;
@@ -231,8 +249,12 @@ FrameRecord World::advanceFrame() {
         record.kinetic_energy += f.fluid->kineticEnergy();
         record.potential_energy += f.fluid->potentialEnergy(g);
     }
+    std::vector<long long> cloth_contacts;
+    if (cloth_contact_) cloth_contact_->takeFrameCounts(cloth_contacts);
     for (const ClothObject& c : cloths_) {
-        record.cloths.push_back({c.name(), c.frameSteps(), c.frameDtMin(), c.frameDtMax()});
+        ClothFrameRecord cr{c.name(), c.frameSteps(), c.frameDtMin(), c.frameDtMax(), {}};
+        if (cloth_contact_) cr.contacts = cloth_contacts[record.cloths.size()];
+        record.cloths.push_back(std::move(cr));
         record.kinetic_energy += c.cloth().kineticEnergy();
         record.potential_energy += c.cloth().potentialEnergy(g);
         record.max_strain = std::max(record.max_strain, c.cloth().maxStrain());

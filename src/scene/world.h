@@ -32,6 +32,7 @@
 #include "core/step_status.h"
 #include "core/timer.h"
 #include "fluid/fluid.h"
+#include "scene/cloth_contact_stage.h"
 #include "scene/cloth_object.h"
 #include "scene/contact_stage.h"
 #include "scene/obstacles.h"
@@ -74,6 +75,8 @@ class World {
     const spatial::HierarchicalHash* hash() const { return hash_.get(); }
     // The contact stage; null when the scene has nothing to collide.
     const ContactStage* contactStage() const { return contact_.get(); }
+    // The cloth-obstacle contact stage; null when no cloth can meet an obstacle.
+    const ClothContactStage* clothContactStage() const { return cloth_contact_.get(); }
     const StageTimes& stages() const { return stages_; }
     StageTimes& stages() { return stages_; }
     const std::vector<std::string>& events() const { return events_; }
@@ -108,6 +111,7 @@ class World {
     std::vector<FluidObject> fluids_;
     StageTimes stages_;
     std::unique_ptr<ContactStage> contact_;  // after stages_ and hash_: it points at them
+    std::unique_ptr<ClothContactStage> cloth_contact_;  // likewise
     std::vector<fluid::Fluid*> fluid_views_;
     std::size_t cloth_stage_ = 0, fluid_stage_ = 0, neighbour_stage_ = 0;
     std::vector<std::string> events_;
