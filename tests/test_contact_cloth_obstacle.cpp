@@ -11,7 +11,6 @@
 
 #include "contact/cloth_obstacle_contact.h"
 
-
 namespace tomato {
 namespace {
 
@@ -57,7 +56,8 @@ TEST(ClothObstacleResponse, FrictionIsACoulombConeOnTheNormalImpulse) {
     plane.static_friction = 0.5, plane.dynamic_friction = 0.2;
     const Real h = 0.001, t = 0.001;
     // Normal approach 1 m/s: stick when the slip is at most 0.5 m/s.
-    auto stick = resolveOne(plane, Vec3(0, t, 0), Vec3(0.0004, t - 0.001, 0), Vec3(0.4, -1, 0), h, t);
+    auto stick =
+        resolveOne(plane, Vec3(0, t, 0), Vec3(0.0004, t - 0.001, 0), Vec3(0.4, -1, 0), h, t);
     ASSERT_EQ(stick.size(), 1u);
     EXPECT_LT(stick[0].v.norm(), 1e-15);
     EXPECT_NEAR((stick[0].x - Vec3(0, t, 0)).norm(), 0, 1e-15);  // stays where it was
@@ -92,9 +92,11 @@ TEST(ClothObstacleResponse, FastVerticesNeverEndInsideABoxASphereOrAMesh) {
             hits += !out.empty();
             if (o == &box) {
                 const Vec3 q = end.cwiseMax(box.min).cwiseMin(box.max);
-                EXPECT_GE((end - q).norm(), t * (1 - 1e-6)) << x0.transpose() << " -> " << x1.transpose();
+                EXPECT_GE((end - q).norm(), t * (1 - 1e-6))
+                    << x0.transpose() << " -> " << x1.transpose();
             } else {
-                EXPECT_GE(end.norm(), 0.2 + t * (1 - 1e-6)) << x0.transpose() << " -> " << x1.transpose();
+                EXPECT_GE(end.norm(), 0.2 + t * (1 - 1e-6))
+                    << x0.transpose() << " -> " << x1.transpose();
             }
         }
     }

@@ -29,10 +29,10 @@ std::string dropScene(int n, Real size, const Vec3& center, Real gravity, Real d
                       Real thickness = 0.002) {
     std::ostringstream s;
     s.precision(17);
-    s << "scene \"drop\" {\n  duration " << duration << " fps " << fps << " gravity 0 "
-      << -gravity << " 0\n"
-      << "  cloth \"c\" { grid " << n << " " << n << " size " << size << " " << size
-      << " center " << center.x() << " " << center.y() << " " << center.z()
+    s << "scene \"drop\" {\n  duration " << duration << " fps " << fps << " gravity 0 " << -gravity
+      << " 0\n"
+      << "  cloth \"c\" { grid " << n << " " << n << " size " << size << " " << size << " center "
+      << center.x() << " " << center.y() << " " << center.z()
       << " mass 0.1 stretch 300 shear 30 bend 1 damping projected 0.05 thickness " << thickness
       << " integrator " << integrator << " dt " << dt << " }\n"
       << obstacles << "}\n";
@@ -46,8 +46,8 @@ bool insideBox(const Vec3& x, const Vec3& lo, const Vec3& hi) {
 // A cloth dropped from 0.5 m under 100 m/s^2 meets the box top at 10 m/s.
 void dropOnBox(const std::string& obstacle, Real dt) {
     const Vec3 lo(0, 0, 0), hi(0.4, 0.4, 0.4);
-    World w(parseSceneString(dropScene(12, 0.6, Vec3(0.2, 0.9, 0.2), 100, 0.25, 40,
-                                       "backward_euler", dt, obstacle)));
+    World w(parseSceneString(
+        dropScene(12, 0.6, Vec3(0.2, 0.9, 0.2), 100, 0.25, 40, "backward_euler", dt, obstacle)));
     ASSERT_NE(w.clothContactStage(), nullptr);
     long long contacts = 0;
     Real fastest = 0;
@@ -59,7 +59,8 @@ void dropOnBox(const std::string& obstacle, Real dt) {
         for (std::size_t i = 0; i < x.size(); ++i)
             ASSERT_FALSE(insideBox(x[i], lo, hi))
                 << "frame " << r.index << " vertex " << i << " at " << x[i].transpose();
-        for (const Vec3& v : w.cloths()[0].cloth().velocities()) fastest = std::max(fastest, v.norm());
+        for (const Vec3& v : w.cloths()[0].cloth().velocities())
+            fastest = std::max(fastest, v.norm());
     }
     EXPECT_GT(fastest, 9.5);  // it did come in at about 10 m/s
     EXPECT_GT(contacts, 0);
@@ -81,10 +82,10 @@ TEST(ClothOnObstacles, ClothAt10MetresPerSecondNeverEndsInsideAMeshBox) {
 }
 
 TEST(ClothOnObstacles, ClothOnASphereAndAPlaneStaysOutsideBoth) {
-    World w(parseSceneString(dropScene(
-        12, 0.8, Vec3(0, 0.6, 0), 100, 0.25, 40, "backward_euler", 0.002,
-        "  obstacle \"s\" { sphere center 0 0.2 0 radius 0.2 }\n"
-        "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n")));
+    World w(
+        parseSceneString(dropScene(12, 0.8, Vec3(0, 0.6, 0), 100, 0.25, 40, "backward_euler", 0.002,
+                                   "  obstacle \"s\" { sphere center 0 0.2 0 radius 0.2 }\n"
+                                   "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n")));
     long long contacts = 0;
     for (int f = 0; f < 10; ++f) {
         contacts += *w.advanceFrame().cloths[0].contacts;
@@ -119,7 +120,8 @@ TEST(ClothOnObstacles, ClothOnATableComesToRestAndStaysThere) {
     // ... and no creep.
     const auto& after = w.cloths()[0].cloth().positions();
     Real moved = 0;
-    for (std::size_t i = 0; i < after.size(); ++i) moved = std::max(moved, (after[i] - before[i]).norm());
+    for (std::size_t i = 0; i < after.size(); ++i)
+        moved = std::max(moved, (after[i] - before[i]).norm());
     EXPECT_LT(moved, 1e-7);
     EXPECT_NEAR(after[6 * 13 + 6].y(), 0.402, 1e-4);
 }
@@ -164,8 +166,8 @@ TEST(ClothOnObstacles, ASheetOnASlopeSlidesExactlyWhenTheSlopeExceedsFriction) {
 
 #ifdef _OPENMP
 TEST(ClothOnObstacles, OneAndTwoThreadsGiveTheSameCloth) {
-    // 70 x 70 vertices (enough for the hash's parallel queries, 4096 points) starting
-    // just above a table mesh, a box and a floor.
+    // 70 x 70 vertices (enough for the parallel queries and response, 4096 points)
+    // starting just above a table mesh and within its thickness of a box as wide as it.
     std::ostringstream text;
     text << "scene \"threads\" {\n  duration 0.02 fps 100 gravity 0 -9.81 0\n"
          << "  cloth \"c\" { grid 70 70 size 1.2 1.2 center 0 0.765 0 mass 1 stretch 30 shear 3 "
@@ -173,7 +175,7 @@ TEST(ClothOnObstacles, OneAndTwoThreadsGiveTheSameCloth) {
             "0.001 }\n"
          << "  obstacle \"table\" { mesh \"" << TOMATO_SOURCE_DIR
          << "/scenes/meshes/table.obj\" friction 0.5 0.4 }\n"
-         << "  obstacle \"b\" { box min 0.3 0 0.1 max 0.6 0.765 0.3 }\n"
+         << "  obstacle \"b\" { box min -0.7 0 -0.7 max 0.7 0.762 0.7 friction 0.3 0.2 }\n"
          << "  obstacle \"s\" { sphere center -0.3 0.76 0 radius 0.05 }\n"
          << "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n}\n";
     const std::string scene = text.str();
@@ -196,9 +198,9 @@ TEST(ClothOnObstacles, OneAndTwoThreadsGiveTheSameCloth) {
 
 TEST(ClothOnObstacles, AClothFarFromEveryObstacleKeepsItsOwnSubSteps) {
     // The floor is 10 m below: no contact, one coupling step per frame, as with no obstacle.
-    World w(parseSceneString(dropScene(6, 0.3, Vec3(0, 10, 0), 9.81, 0.1, 10,
-                                       "symplectic_euler", 0.001,
-                                       "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n")));
+    World w(
+        parseSceneString(dropScene(6, 0.3, Vec3(0, 10, 0), 9.81, 0.1, 10, "symplectic_euler", 0.001,
+                                   "  obstacle \"floor\" { plane point 0 0 0 normal 0 1 0 }\n")));
     const FrameRecord r = w.advanceFrame();
     EXPECT_EQ(r.coupling_steps, 1);
     EXPECT_EQ(r.cloths[0].steps, 100);

@@ -22,8 +22,8 @@
 namespace tomato::bench {
 
 struct BenchClothContactOptions {
-    bool quick = false;          // a 16^2 cloth, 2 timed steps: for tests
-    std::vector<int> sizes;      // grid N (N x N vertices); empty: 64 and 128
+    bool quick = false;           // a 16^2 cloth, 2 timed steps: for tests
+    std::vector<int> sizes;       // grid N (N x N vertices); empty: 64 and 128
     int warmup = 40, steps = 40;  // coupling steps
     ProgressHook progress;
 };

@@ -59,7 +59,8 @@ AABB ClothObstacleContact::reach(int k, Real margin) const {
             b.min = o.min, b.max = o.max;
             break;
         case ObstacleKind::Sphere:
-            b.min = o.center - Vec3::Constant(o.radius), b.max = o.center + Vec3::Constant(o.radius);
+            b.min = o.center - Vec3::Constant(o.radius),
+            b.max = o.center + Vec3::Constant(o.radius);
             break;
         case ObstacleKind::Plane:
             return b;
@@ -145,7 +146,9 @@ void ClothObstacleContact::analytic(int k, const Vec3& x0, const Vec3& x1, Real 
                 // entered the layer, on the side it came from.
                 const Real b = r0.dot(d), cc = r0.squaredNorm() - outer * outer;
                 Real t = 0;
-                if (cc > 0 && dd > 0) t = std::max<Real>(0, (-b - std::sqrt(std::max<Real>(0, b * b - dd * cc))) / dd);
+                if (cc > 0 && dd > 0)
+                    t = std::max<Real>(0,
+                                       (-b - std::sqrt(std::max<Real>(0, b * b - dd * cc))) / dd);
                 const Vec3 e = r0 + t * d;
                 radial = e.norm() > 0 ? Vec3(e.normalized()) : Vec3(0, 1, 0);
                 c.t = t;
@@ -295,17 +298,34 @@ long long ClothObstacleContact::resolve(const VertexPaths& p, const std::vector<
     std::vector<int> analytic_obstacles;
     for (int k : active)
         if (obstacles_[std::size_t(k)].kind != ObstacleKind::Mesh) analytic_obstacles.push_back(k);
-    corrected_.assign(std::size_t(n), 0);
-    if (scratch_.size() < std::size_t(n)) scratch_.resize(std::size_t(n));
     const Vec3Array& xs = *p.x_start;
     const Vec3Array& xe = *p.x_end;
     const Vec3Array& ve = *p.v;
     const std::vector<Real>& inv_m = *p.inverse_masses;
     const Real thickness = p.thickness;
-    long long contacts = 0, unresolved = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts, unresolved)
+    // The vertices that may meet something: candidates of a mesh, or a path near an
+    // analytic shape (pinned vertices are never corrected).
+    candidates_.clear();
     for (Index i = 0; i < n; ++i) {
-        if (inv_m[std::size_t(i)] == 0) continue;  // pinned: never corrected
+        if (inv_m[std::size_t(i)] == 0) continue;
+        bool near = first_[std::size_t(i) + 1] > first_[std::size_t(i)];
+        if (!near) {
+            AABB path;
+            path.expand(xs[std::size_t(i)]), path.expand(xe[std::size_t(i)]);
+            for (int k : analytic_obstacles) near = near || mayMeet(k, path, thickness);
+        }
+        if (near) candidates_.push_back(i);
+    }
+    const Index m = Index(candidates_.size());
+    if (scratch_.size() < std::size_t(m)) scratch_.resize(std::size_t(m));
+    corrected_.assign(std::size_t(m), 0);
+    long long contacts = 0, unresolved = 0;
+    // Below a few thousand vertices in reach a parallel region costs more than it saves
+    // (far more on a loaded machine, where one descheduled thread stalls the region: at
+    // 1000 vertices, ten times the stage's time on one thread).
+#pragma omp parallel for schedule(static) reduction(+ : contacts, unresolved) if (m >= 4096)
+    for (Index j = 0; j < m; ++j) {
+        const Index i = candidates_[std::size_t(j)];
         const std::size_t b = first_[std::size_t(i)], e = first_[std::size_t(i) + 1];
         const Vec3 x0 = xs[std::size_t(i)];
         Vec3 x1 = xe[std::size_t(i)], v1 = ve[std::size_t(i)];
@@ -338,7 +358,7 @@ long long ClothObstacleContact::resolve(const VertexPaths& p, const std::vector<
             if (dv.squaredNorm() > 0) {
                 v1 += dv;
                 // The tangential displacement over the step follows the corrected
-                // tangential velocity: a vertex that sticks keeps its place exactly.
+                // tangential velocity: a vertex that sticks keeps its place.
                 const Vec3 shift = x0 + h * v1 - x1;
                 x1 += shift - shift.dot(nn) * nn;
             }
@@ -347,12 +367,12 @@ long long ClothObstacleContact::resolve(const VertexPaths& p, const std::vector<
             if (gap > 0) x1 += gap * nn;
         }
         if (changed) {
-            corrected_[std::size_t(i)] = 1;
-            scratch_[std::size_t(i)] = {i, x1, v1};
+            corrected_[std::size_t(j)] = 1;
+            scratch_[std::size_t(j)] = {i, x1, v1};
         }
     }
-    for (Index i = 0; i < n; ++i)
-        if (corrected_[std::size_t(i)]) out.push_back(scratch_[std::size_t(i)]);
+    for (Index j = 0; j < m; ++j)
+        if (corrected_[std::size_t(j)]) out.push_back(scratch_[std::size_t(j)]);
     unresolved_ = unresolved;
     return contacts;
 }

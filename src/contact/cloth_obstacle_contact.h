@@ -41,8 +41,8 @@ enum class ObstacleKind { Mesh, Box, Plane, Sphere };
 // One obstacle as cloth contact sees it.
 struct ObstacleSurface {
     ObstacleKind kind = ObstacleKind::Plane;
-    Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // Box
-    bool inside = false;                          // Box: the cloth stays inside it
+    Vec3 min = Vec3::Zero(), max = Vec3::Zero();        // Box
+    bool inside = false;                                // Box: the cloth stays inside it
     Vec3 point = Vec3::Zero(), normal = Vec3(0, 1, 0);  // Plane: free side along normal
     Vec3 center = Vec3::Zero();                         // Sphere
     Real radius = 0;
@@ -71,11 +71,11 @@ struct SurfaceResponse {
 
 // One cloth's vertices between predict and commit.
 struct VertexPaths {
-    const Vec3Array* x_start = nullptr;            // at t
-    const Vec3Array* x_end = nullptr;              // predicted at t + h
-    const Vec3Array* v = nullptr;                  // predicted at t + h
+    const Vec3Array* x_start = nullptr;                 // at t
+    const Vec3Array* x_end = nullptr;                   // predicted at t + h
+    const Vec3Array* v = nullptr;                       // predicted at t + h
     const std::vector<Real>* inverse_masses = nullptr;  // 0: pinned, never corrected
-    Real thickness = 0.001;                              // m
+    Real thickness = 0.001;                             // m
 };
 
 // A corrected vertex: its new predicted position and velocity.
@@ -142,6 +142,7 @@ class ClothObstacleContact {
     std::vector<spatial::CandidatePair> sorted_;
     std::vector<std::size_t> first_;
     std::vector<char> corrected_;
+    std::vector<Index> candidates_;  // vertices that may meet something this step
     std::vector<VertexCorrection> scratch_;
     long long unresolved_ = 0;
 };

@@ -108,9 +108,9 @@ void ClothContactStage::run(std::vector<ClothObject>& cloths, Real h) {
                 path.expand(x0[i]), path.expand(x1[i]);
                 bool near = false;
                 for (int o : active_)
-                    near |= solver_.obstacles()[std::size_t(o)].kind ==
-                                contact::ObstacleKind::Mesh &&
-                            solver_.reach(o, thickness).overlaps(path);
+                    near |=
+                        solver_.obstacles()[std::size_t(o)].kind == contact::ObstacleKind::Mesh &&
+                        solver_.reach(o, thickness).overlaps(path);
                 if (!near) continue;
                 near_start_.push_back(x0[i]), near_end_.push_back(x1[i]);
                 near_index_.push_back(Index(i));
@@ -124,7 +124,8 @@ void ClothContactStage::run(std::vector<ClothObject>& cloths, Real h) {
                     hash_ready = true;
                 }
                 hash_->collectVertexCandidates(near_start_, near_end_, pairs_);
-                for (spatial::CandidatePair& p : pairs_) p.point = near_index_[std::size_t(p.point)];
+                for (spatial::CandidatePair& p : pairs_)
+                    p.point = near_index_[std::size_t(p.point)];
             }
         }
         corrections_.clear();
