@@ -1,6 +1,7 @@
 // `tomato run` end to end on a scene with contact: report.json lists the broad_phase and
 // contact stages and every frame's contacts and leaks (zero); a cloth-only scene has
-// neither the stages nor the keys (docs/contact.md, docs/user-guide.md).
+// neither the stages nor the keys; a cloth on obstacles has the cloth_contact stage and
+// each cloth's contacts per frame (docs/contact.md, docs/user-guide.md).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -65,8 +66,26 @@ TEST(RunContact, ClothOnlySceneHasNoContactStage) {
         runReport(std::string(TOMATO_SOURCE_DIR) + "/scenes/handkerchief.tomato", "cloth", 2);
     EXPECT_FALSE(hasStage(j, "broad_phase"));
     EXPECT_FALSE(hasStage(j, "contact"));
+    EXPECT_FALSE(hasStage(j, "cloth_contact"));
     for (const auto& f : j["frames"]) {
         EXPECT_FALSE(f.contains("contacts"));
         EXPECT_FALSE(f.contains("leaks"));
+        EXPECT_FALSE(f["cloths"][0].contains("contacts"));
     }
+}
+
+TEST(RunContact, ClothOnBoxesReportsEachClothsContacts) {
+    // The sheet reaches the boxes in its ninth frame.
+    const nlohmann::json j =
+        runReport(std::string(TOMATO_SOURCE_DIR) + "/scenes/sheet_on_boxes.tomato", "sheet", 12);
+    EXPECT_EQ(j["status"], "ok");
+    EXPECT_TRUE(hasStage(j, "cloth_contact"));
+    EXPECT_FALSE(hasStage(j, "contact"));  // no fluid: no particle contact stage
+    long long contacts = 0;
+    for (const auto& f : j["frames"]) {
+        EXPECT_FALSE(f.contains("contacts"));
+        ASSERT_TRUE(f["cloths"][0].contains("contacts")) << f;
+        contacts += f["cloths"][0]["contacts"].get<long long>();
+    }
+    EXPECT_GT(contacts, 0);
 }

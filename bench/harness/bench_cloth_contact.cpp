@@ -10,16 +10,17 @@ namespace tomato::bench {
 
 namespace {
 
-// The tablecloth scene's cloth and table at n x n vertices; dt scales with the spacing
-// (the scene's 0.00028 s at 41^2), which keeps the symplectic step as stable as there.
+// The tablecloth scene's cloth and table at n x n vertices, starting on the table top,
+// with no velocity filter (the consistent filter's analysis of a 128^2 cloth takes
+// minutes), at dt.
 std::string tableclothText(int n, Real dt) {
     std::ostringstream o;
     o.precision(17);
     o << "scene \"tablecloth_bench\" {\n  duration 10 fps " << 1 / dt << " gravity 0 -9.81 0\n"
       << "  cloth \"tablecloth\" { grid " << n << " " << n
-      << " size 1.4 1.4 center 0 0.7641 0 mass 0.5 stretch 3000 shear 300 bend 5 damping "
-         "projected 0.05 air_friction 0.01 thickness 0.004 integrator symplectic_euler dt "
-      << dt << " filter 1 }\n"
+      << " size 1.4 1.4 center 0 0.7721 0 mass 0.5 stretch 3000 shear 60 bend 1 damping "
+         "projected 0.05 air_friction 0.0005 thickness 0.012 integrator symplectic_euler dt "
+      << dt << " }\n"
       << "  obstacle \"table\" { mesh \"" << TOMATO_SOURCE_DIR
       << "/scenes/meshes/table.obj\" friction 0.5 0.4 }\n}\n";
     return o.str();
@@ -36,7 +37,10 @@ nlohmann::json benchClothContact(const BenchClothContactOptions& options) {
     for (int n : sizes) {
         if (options.progress)
             options.progress("tablecloth " + std::to_string(n) + "^2", int(sizes.size()));
-        const Real dt = 0.00028 * 40.0 / Real(n - 1);
+        // 70 % of the cloth's predicted largest stable step.
+        const Real dt =
+            0.7 *
+            World(parseSceneString(tableclothText(n, 1e-4))).cloths()[0].cloth().predictedMaxDt();
         World w(parseSceneString(tableclothText(n, dt)));
         for (int k = 0; k < warmup; ++k) w.advanceFrame();
         std::map<std::string, double> before;

@@ -4,9 +4,10 @@
 // a tablecloth on a table mesh) at 64^2 and 128^2 vertices, the cloth starting flat on the
 // table top (at its thickness above it), so that the part over the top rests on it and
 // the rest falls past the edges during the timed steps.
-// After `warmup` coupling steps, `steps` are timed; one frame is one coupling step (fps =
-// 1 / dt, the cloth's own dt, so one symplectic sub-step per coupling step). The baseline
-// is the same World's "cloth" stage: the unconstrained symplectic step of the same cloth,
+// The cloth steps with symplectic Euler, unfiltered, at 70 % of its predicted largest
+// stable dt. After `warmup` coupling steps, `steps` are timed; one frame is one coupling
+// step (fps = 1 / dt, the cloth's own dt, so one symplectic sub-step per coupling step). The
+// baseline is the same World's "cloth" stage: the unconstrained symplectic step of the same cloth,
 // measured over the same steps.
 //
 // JSON (names are a contract), one object per size:

@@ -161,6 +161,10 @@ void ClothObstacleContact::analytic(int k, const Vec3& x0, const Vec3& x1, Real 
         case ObstacleKind::Box: {
             if (o.inside) {
                 // The walls of a tank, each moved in by the offset: the largest violation.
+                // A vertex that starts outside the tank is not held by it (the side it
+                // came from).
+                if (!((x0.array() >= o.min.array()).all() && (x0.array() <= o.max.array()).all()))
+                    return;
                 c.response = responseAt(c.hit, thickness);
                 const Real off = c.response.offset;
                 // Inside a wall's layer when nearer than the offset (within kInside).
