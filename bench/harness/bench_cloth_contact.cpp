@@ -10,15 +10,15 @@ namespace tomato::bench {
 
 namespace {
 
-// The tablecloth scene's cloth and table at n x n vertices, starting on the table top,
-// with no velocity filter (the consistent filter's analysis of a 128^2 cloth takes
-// minutes), at dt.
+// The tablecloth scene's cloth and table at n x n vertices, starting on the table top (at
+// its thickness above it), with no velocity filter (the consistent filter's analysis of a
+// 128^2 cloth takes minutes), at dt.
 std::string tableclothText(int n, Real dt) {
     std::ostringstream o;
     o.precision(17);
     o << "scene \"tablecloth_bench\" {\n  duration 10 fps " << 1 / dt << " gravity 0 -9.81 0\n"
       << "  cloth \"tablecloth\" { grid " << n << " " << n
-      << " size 1.4 1.4 center 0 0.7721 0 mass 0.5 stretch 3000 shear 60 bend 1 damping "
+      << " size 1.4 1.4 center 0 0.772 0 mass 0.5 stretch 3000 shear 60 bend 1 damping "
          "projected 0.05 air_friction 0.0005 thickness 0.012 integrator symplectic_euler dt "
       << dt << " }\n"
       << "  obstacle \"table\" { mesh \"" << TOMATO_SOURCE_DIR
