@@ -273,12 +273,13 @@ TEST(SceneValidationFiles, AMissingMeshNamesTheObjectTheKeywordAndWhatToDo) {
 TEST(SceneValidationCloth, ThicknessMustBePositiveAndIsWrittenBackOnlyWhenSet) {
     const auto ds = errorsOf("scene \"t\" {\n  cloth \"c\" { grid 4 4 thickness 0 }\n}\n");
     ASSERT_EQ(ds.size(), 1u) << dump(ds);
-    EXPECT_EQ(ds[0].str(), "v.tomato:2:26: error: thickness must be > 0, got 0");
-    const SceneDesc s = parseSceneString("scene \"t\" {\n  cloth \"c\" { thickness 0.005 }\n}\n");
+    EXPECT_EQ(ds[0].str(), "v.tomato:2:24: error: thickness must be > 0, got 0");
+    const SceneDesc s =
+        parseSceneString("scene \"t\" {\n  cloth \"c\" { grid 4 4 thickness 0.005 }\n}\n");
     EXPECT_EQ(s.cloths[0].thickness, 0.005);
     EXPECT_THAT(writeScene(s), HasSubstr("thickness 0.005"));
     EXPECT_EQ(parseSceneString(writeScene(s)), s);
-    const SceneDesc d = parseSceneString("scene \"t\" {\n  cloth \"c\" { }\n}\n");
+    const SceneDesc d = parseSceneString("scene \"t\" {\n  cloth \"c\" { grid 4 4 }\n}\n");
     EXPECT_EQ(d.cloths[0].thickness, 0.001);
     EXPECT_EQ(writeScene(d).find("thickness"), std::string::npos);
 }

@@ -80,7 +80,11 @@ bool ClothObstacleContact::mayMeet(int k, const AABB& box, Real margin) const {
         return low - o.normal.dot(o.point) < margin;
     }
     if (o.kind == ObstacleKind::Box && o.inside) {
-        // Meets the walls unless the box lies inside the walls moved in by the margin.
+        // Meets the walls unless the box lies inside the walls moved in by the margin, or
+        // wholly outside the tank (a vertex that starts outside is not held by it).
+        AABB tank;
+        tank.min = o.min, tank.max = o.max;
+        if (!tank.overlaps(box)) return false;
         const Vec3 lo = o.min + Vec3::Constant(margin), hi = o.max - Vec3::Constant(margin);
         return !((box.min.array() > lo.array()).all() && (box.max.array() < hi.array()).all());
     }
