@@ -155,6 +155,13 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommand& c) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     contact->add_flag("!--no-fold", c.fold_enabled, "leave out the folding cloth (self-contact)");
+    contact
+        ->add_option("--cloth-sizes", c.cloth_contact.sizes,
+                     "tablecloth grid sizes N, N x N vertices (default 64 128)")
+        ->delimiter(',')
+        ->check(CLI::Range(2, 4096));
+    contact->add_flag("!--no-cloth", c.cloth_contact_enabled,
+                      "leave out the cloth-obstacle rows (the tablecloth scene)");
 
     auto* render = bench->add_subcommand(
         "render", "Off-screen frames: drawing and PNG encoding at 640x480 and 1920x1080");
@@ -199,6 +206,11 @@ int runBench(BenchCommand c, std::ostream& out, std::ostream& err, bool progress
                 c.fold.progress = hook;
                 c.fold.quick = c.contact.quick;
                 report["fold"] = bench::benchFold(c.fold);
+            }
+            if (c.cloth_contact_enabled) {
+                c.cloth_contact.progress = hook;
+                c.cloth_contact.quick = c.contact.quick;
+                report["cloth"] = bench::benchClothContact(c.cloth_contact);
             }
         } else if (c.what == "surface") {
             c.surface.progress = hook;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "harness/bench_cloth.h"
+#include "harness/bench_cloth_contact.h"
 #include "harness/bench_contact.h"
 #include "harness/bench_fold.h"
 #include "harness/bench_hash.h"
@@ -31,6 +32,8 @@ struct BenchCommand {
     bool pour_enabled = true;
     bench::BenchFoldOptions fold;  // the "fold" rows of `bench contact` (self-contact)
     bool fold_enabled = true;
+    bench::BenchClothContactOptions cloth_contact;  // the "cloth" rows of `bench contact`
+    bool cloth_contact_enabled = true;
 };
 
 // Adds the `bench` subcommand and its three subcommands to `app`; parsing fills `command`.

@@ -19,7 +19,8 @@ struct FluidFrameRecord {
     Real max_density_error = 0, mean_density_error = 0;
 };
 
-// One cloth's account of a frame: its own sub-steps inside the coupling steps.
+// One cloth's account of a frame: its own sub-steps inside the coupling steps, and the
+// vertex contacts resolved (absent when the scene has no cloth contact stage).
 struct ClothFrameRecord {
     std::string name;
     int steps = 0;
