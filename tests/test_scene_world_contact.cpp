@@ -31,43 +31,52 @@ Vec3 clothMomentum(const World& w) {
 
 TEST(WorldContact, ParticlesHittingAFreeClothKeepTheTotalMomentum) {
     // No gravity, a free sheet at rest, a small block of water flying up into it: the
-    // momentum of water, sheet and the impulses not yet passed on stays what it was.
-    World w(parseSceneString(
-        "scene \"m\" {\n  duration 0.2 fps 50 gravity 0 0 0\n"
-        "  cloth \"sheet\" { grid 6 6 size 0.3 0.3 center 0 0.5 0 mass 0.05 stretch 200 "
-        "shear 20 bend 1 damping projected 0.01 pin none integrator symplectic_euler dt "
-        "0.0005 }\n"
-        "  fluid \"w\" { block min -0.03 0.4 -0.03 max 0.03 0.42 0.03 spacing 0.02 velocity 0 "
-        "2 0\n    solver sph rest_density 1000 stiffness 100 viscosity 0 radius 0.04 dt 0.002 "
-        "}\n}\n"));
-    ASSERT_NE(w.contactStage(), nullptr);
-    const Vec3 before = w.fluids()[0].fluid->momentum() + clothMomentum(w);
-    ASSERT_GT(before.norm(), 0);
-    long long contacts = 0;
-    for (int f = 0; f < 4; ++f) {
-        const FrameRecord r = w.advanceFrame();
-        contacts += *r.contacts;
-        EXPECT_EQ(*r.leaks, 0);
+    // momentum of water, sheet and the impulses not yet passed on stays what it was,
+    // through the contacts alone and with the sheet's samples in the fluid's pressure.
+    for (bool samples : {false, true}) {
+        SCOPED_TRACE(samples);
+        SceneDesc scene = parseSceneString(
+            "scene \"m\" {\n  duration 0.2 fps 50 gravity 0 0 0\n"
+            "  cloth \"sheet\" { grid 6 6 size 0.3 0.3 center 0 0.5 0 mass 0.05 stretch 200 "
+            "shear 20 bend 1 damping projected 0.01 pin none integrator symplectic_euler dt "
+            "0.0005 }\n"
+            "  fluid \"w\" { block min -0.03 0.4 -0.03 max 0.03 0.42 0.03 spacing 0.02 velocity 0 "
+            "2 0\n    solver sph rest_density 1000 stiffness 100 viscosity 0 radius 0.04 dt 0.002 "
+            "}\n}\n");
+        scene.cloths[0].fluid_samples = samples;
+        World w(scene);
+        ASSERT_NE(w.contactStage(), nullptr);
+        const Vec3 before = w.fluids()[0].fluid->momentum() + clothMomentum(w);
+        ASSERT_GT(before.norm(), 0);
+        long long contacts = 0;
+        for (int f = 0; f < 4; ++f) {
+            const FrameRecord r = w.advanceFrame();
+            contacts += *r.contacts;
+            EXPECT_EQ(*r.leaks, 0);
+        }
+        if (!samples) EXPECT_GT(contacts, 0);  // with samples the pressure stops the block
+        Vec3 pending = w.contactStage()->pendingPressureImpulse();
+        for (const Vec3Array& imp : w.contactStage()->clothImpulses())
+            for (const Vec3& i : imp) pending += i;
+        const Vec3 after = w.fluids()[0].fluid->momentum() + clothMomentum(w) + pending;
+        EXPECT_NEAR((after - before).norm(), 0, 1e-9 * before.norm());
+        // The sheet was pushed up.
+        EXPECT_GT(clothMomentum(w).y(), 0.1 * before.y());
     }
-    EXPECT_GT(contacts, 0);
-    Vec3 pending = Vec3::Zero();
-    for (const Vec3Array& imp : w.contactStage()->clothImpulses())
-        for (const Vec3& i : imp) pending += i;
-    const Vec3 after = w.fluids()[0].fluid->momentum() + clothMomentum(w) + pending;
-    EXPECT_NEAR((after - before).norm(), 0, 1e-9 * before.norm());
-    // The sheet was pushed up.
-    EXPECT_GT(clothMomentum(w).y(), 0.1 * before.y());
 }
 
 TEST(WorldContact, ParticlesRestingOnAClothKeepTheRunAdvancing) {
-    World w(parseSceneString(
+    // The contacts alone hold the water (the samples would keep it off the sheet).
+    SceneDesc scene = parseSceneString(
         "scene \"r\" {\n  duration 1 fps 10 gravity 0 -9.81 0\n"
         "  cloth \"sheet\" { grid 5 5 size 0.3 0.3 center 0 0.5 0 mass 0.1 stretch 500 "
         "shear 50 bend 1 damping projected 0.05 pin corners integrator symplectic_euler dt "
         "0.0005 }\n"
         "  fluid \"w\" { block min -0.02 0.501 -0.02 max 0.02 0.522 0.02 spacing 0.02\n"
         "    solver sph rest_density 1000 stiffness 100 viscosity 0.1 radius 0.04 dt 0.004 }\n"
-        "}\n"));
+        "}\n");
+    scene.cloths[0].fluid_samples = false;
+    World w(scene);
     for (int f = 1; f <= 6; ++f) {
         const FrameRecord r = w.advanceFrame();
         EXPECT_NEAR(r.time, 0.1 * f, 1e-12);
@@ -132,7 +141,9 @@ TEST(WorldContact, PourOnThePinnedHandkerchiefLeaksNothingAtDtAndFourTimesDtAndS
     for (Real factor : {1.0, 4.0}) {
         SCOPED_TRACE(factor);
         const PourResult r = runPour(pourScene(factor), 8);
-        EXPECT_GT(r.contacts, 100);
+        // The cloth's samples hold the liquid by its pressure, the contacts are what
+        // the CCD still had to stop (few or none).
+        std::printf("dt x %g: %lld contacts, %lld leaks\n", factor, r.contacts, r.leaks);
         EXPECT_EQ(r.leaks, 0);
         // The water weighs the cloth down below where it hangs alone.
         EXPECT_LT(r.centre_y, without.centre_y - 0.005);
@@ -166,7 +177,8 @@ TEST(WorldContact, OneAndTwoThreadsGiveTheSameResult) {
 
 TEST(WorldContact, WaterRestingInAPinnedSheetIsCarriedByIt) {
     // A small pool settles in a sheet pinned at its corners; then, over half a second at
-    // rest, the force the contacts pass to the sheet is the water's weight.
+    // rest, the force passed to the sheet (its samples' pressure and the contacts) is
+    // the water's weight.
     World w(parseSceneString(
         "scene \"pool\" {\n  duration 3 fps 20 gravity 0 -9.81 0\n"
         "  cloth \"sheet\" { grid 12 12 size 0.3 0.3 center 0 0.5 0 mass 0.1 stretch 400 "
@@ -184,9 +196,8 @@ TEST(WorldContact, WaterRestingInAPinnedSheetIsCarriedByIt) {
     for (int k = 0; k < 10; ++k) EXPECT_EQ(*w.advanceFrame().leaks, 0);
     const Vec3 impulse = stage.takeClothImpulse(seconds);
     EXPECT_NEAR(seconds, 0.5, 1e-9);
-    // All the water is in the sheet (none spilled) and at rest on average: its centre of
-    // mass stays put over the window (the landed layer hops within the membrane's
-    // thickness, docs/contact.md, so single particles do not rest).
+    // All the water is in the sheet (none spilled) and at rest: its centre of mass
+    // stays put over the window.
     Real lowest = 1e9;
     for (const Vec3& x : w.cloths()[0].cloth().positions()) lowest = std::min(lowest, x.y());
     Vec3 com1 = Vec3::Zero();

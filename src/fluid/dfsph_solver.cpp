@@ -77,18 +77,13 @@ void DfsphSolver::applyKr(const StepContext& c, Real dt) {
 
 Real DfsphSolver::movingSampleRate(const StepContext& c, Index i) const {
     const FluidParticles& p = c.p;
-    const Index n = p.size();
-    const auto& nl = c.nl;
     const auto& bs = c.boundary;
     Real drho = 0;
-    for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-        const Index j = nl.indices[e];
-        if (j < n) continue;
-        const Index b = j - n;
-        if (bs.v[b].squaredNorm() == 0) continue;
+    forEachSampleOf(c, i, [&](Index b) {
+        if (bs.v[b].squaredNorm() == 0) return;
         const Vec3 r = p.x[i] - bs.x[b];
         drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
-    }
+    });
     return drho;
 }
 
@@ -219,16 +214,13 @@ StepResult DfsphSolver::step(const StepContext& c) {
                            p.mass.data(), warm_.data(), sc, pair_.data(), pair_w_.data());
         Real rho = f.rho, rhob = 0;
         Vec3 gb = Vec3::Zero();
-        if (f.boundary)  // boundary samples: their density and gradient here
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = nl.indices[e];
-                if (j < n) continue;
-                const Index b = j - n;
+        if (f.boundary || c.samples)  // boundary samples: their density and gradient here
+            forEachSampleOf(c, i, [&](Index b) {
                 const Vec3 r = xi - bs.x[b];
                 const Real rl = r.norm();
                 rhob += bs.psi[b] * W_.W(rl);
                 gb += bs.psi[b] * W_.grad(r, rl);
-            }
+            });
         const Vec3 g(f.gx, f.gy, f.gz);
         const Real sw = f.sw, sq = f.sq;
         // Warm-start value smoothed over the fluid neighbours (Shepard, weights m_j W_ij;
@@ -314,6 +306,7 @@ StepResult DfsphSolver::step(const StepContext& c) {
     if (!converged) ++result.capped;
     result.iterations = iters;
 
+    if (c.impulses) sampleImpulses(c);  // from x(t), before the positions move
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);
@@ -321,6 +314,30 @@ StepResult DfsphSolver::step(const StepContext& c) {
         p.x[i] += dt * p.v[i];
     }
     return result;
+}
+
+void DfsphSolver::sampleImpulses(const StepContext& c) const {
+    // Every sweep (the divergence solve, the warm start, the density solve) changed v_i
+    // by -dt kr_i sum_b psi_b grad W_ib, with kr_i = kappa_i / rho_i; summed over the
+    // sweeps that is -dt (kappa_sum + kappa_v_sum) / rho_i times the same sum. Sample b
+    // receives the opposite of its own term (Akinci 2012 eq. 10: the boundary force is
+    // the reaction of the pressure force on the particle), so the momentum the particles
+    // lose to the samples is exactly what the samples gain. Serial, in particle order:
+    // one and two threads add in the same order.
+    const FluidParticles& p = c.p;
+    const Index n = p.size(), first = c.impulse_first;
+    const auto& bs = c.boundary;
+    Vec3Array& out = *c.impulses;
+    for (Index i = 0; i < n; ++i) {
+        const Real k = (kappa_sum_[i] + kappa_v_sum_[i]) * inv_rho_[i];
+        if (k == 0 || boundary_grad_[i].squaredNorm() == 0) continue;
+        const Real s = p.mass[i] * c.dt * k;
+        forEachSampleOf(c, i, [&](Index b) {
+            if (b < first) return;
+            const Vec3 r = p.x[i] - bs.x[b];
+            out[std::size_t(b - first)] += (s * bs.psi[b]) * W_.grad(r, r.norm());
+        });
+    }
 }
 
 // The stiffness of the last density solve is the next step's warm start; the rest is

@@ -34,6 +34,7 @@ class DfsphSolver final : public FluidSolver {
     Real particleMass(Real spacing) const override;
     void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
     StepResult step(const StepContext& c) override;
+    bool takesSampleLists() const override { return true; }
     Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
     void resize(Index n) override;
     void permute(const std::vector<Index>& order) override;
@@ -53,6 +54,8 @@ class DfsphSolver final : public FluidSolver {
     Real densityRate(const StepContext& c, Index i) const;
     // The moving boundary samples' part of it: - sum_b psi_b v_b . grad W_ib.
     Real movingSampleRate(const StepContext& c, Index i) const;
+    // The step's pressure impulse on each sample of c.impulses (fluid_solver.h).
+    void sampleImpulses(const StepContext& c) const;
     // v_i -= dt sum_j (kr_i + kr_j) m_j grad W_ij (+ boundary), kr_ = kappa / rho.
     void applyKr(const StepContext& c, Real dt);
 

@@ -139,10 +139,76 @@ void Fluid::reorder() {
     solver_->permute(fluid_order);
 }
 
+void Fluid::setMovingSamples(const Vec3Array& x, const Vec3Array& v) {
+    moving_impulses_.assign(x.size(), Vec3::Zero());
+    if (x.empty()) return;
+    moving_.x.assign(x.begin(), x.end());
+    moving_.v.assign(v.begin(), v.end());
+    moving_.psi.resize(x.size());
+    // psi among the moving samples themselves (Akinci 2012 eq. 4, self included): a
+    // membrane's sampling density changes as it stretches or folds.
+    spatial::NeighbourLists& nl = moving_lists_;
+    if (moving_grid_.build(moving_.x, settings_.radius)) {
+        const Index m = Index(x.size());
+        nl.offsets.resize(std::size_t(m) + 1);
+        nl.offsets[0] = 0;
+        nl.indices.clear();
+        for (Index b = 0; b < m; ++b) {
+            moving_grid_.forEachNear(moving_.x[b], [&](Index k) { nl.indices.push_back(k); });
+            nl.offsets[b + 1] = Index(nl.indices.size());
+        }
+    } else {
+        search_->build(moving_.x, settings_.radius, nl);
+    }
+    solver_->boundaryPsi(moving_, nl);
+    const BoundarySamples& st = meshes_.samples();
+    all_samples_.x.assign(st.x.begin(), st.x.end());
+    all_samples_.v.assign(st.v.begin(), st.v.end());
+    all_samples_.psi.assign(st.psi.begin(), st.psi.end());
+    all_samples_.x.insert(all_samples_.x.end(), moving_.x.begin(), moving_.x.end());
+    all_samples_.v.insert(all_samples_.v.end(), moving_.v.begin(), moving_.v.end());
+    all_samples_.psi.insert(all_samples_.psi.end(), moving_.psi.begin(), moving_.psi.end());
+}
+
 void Fluid::buildNeighbours() {
     const Index n = p_.size();
-    const BoundarySamples& bs = meshes_.samples();
-    if (bs.size() > 0 && sample_grid_.build(bs.x, settings_.radius)) {
+    const BoundarySamples& bs = boundarySamples();
+    use_sample_lists_ = false;
+    // Static samples alone (no membrane): the grid is built once, they never move.
+    const bool moving = !moving_impulses_.empty();
+    if (moving || !static_grid_built_) {
+        static_grid_ok_ = bs.size() > 0 && sample_grid_.build(bs.x, settings_.radius);
+        static_grid_built_ = !moving;
+    }
+    if (static_grid_ok_ && solver_->takesSampleLists()) {
+        // The fluid alone through the search, straight into the lists the solver reads,
+        // and the samples within the radius of each particle in lists of their own: no
+        // copy of the fluid rows, and no sample entry in the solver's pair loops.
+        search_->build(p_.x, settings_.radius, lists_);
+        use_sample_lists_ = true;
+        std::vector<Index>& count = sample_counts_;
+        count.resize(std::size_t(n));
+        std::vector<Index>& room = sample_room_;
+        room.resize(std::size_t(n) + 1);
+        room[0] = 0;
+        for (Index i = 0; i < n; ++i) room[i + 1] = room[i] + sample_grid_.candidates(p_.x[i]);
+        if (sample_rows_.size() < std::size_t(room[n])) sample_rows_.resize(std::size_t(room[n]));
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Index* const first = sample_rows_.data() + room[i];
+            Index* out = first;
+            sample_grid_.forEachNear(p_.x[i], [&](Index j) { *out++ = j; });
+            count[i] = Index(out - first);
+        }
+        spatial::NeighbourLists& sl = sample_lists_;
+        sl.offsets.resize(std::size_t(n) + 1);
+        sl.offsets[0] = 0;
+        for (Index i = 0; i < n; ++i) sl.offsets[i + 1] = sl.offsets[i] + count[i];
+        sl.indices.resize(std::size_t(sl.offsets[n]));
+        for (Index i = 0; i < n; ++i)
+            std::copy(sample_rows_.begin() + room[i], sample_rows_.begin() + room[i] + count[i],
+                      sl.indices.begin() + sl.offsets[i]);
+    } else if (static_grid_ok_) {
         // The fluid alone through the search (the samples need no lists of their own),
         // then each list completed with the samples within the radius (index n + j):
         // each row written in parallel with room for every candidate, then packed.
@@ -201,9 +267,17 @@ void Fluid::enforceBoundaries(Real dt) {
     const bool walls = !walls_.empty(), meshes = !meshes_.empty();
     if (!walls && !meshes) return;
     const Real friction = settings_.wall_friction;
+    // A particle with no sample within the radius r at the step's start is farther than
+    // r - 1.5 spacing from every mesh triangle (the samples are at most a spacing apart
+    // along the triangles' edges and legs, so every point of a triangle is within 1.5
+    // spacings of one, generously): a shorter path cannot reach one, and needs no sweep.
+    const Real reach = 0.9 * (settings_.radius - 1.5 * spacing_);
+    const bool cull = meshes && use_sample_lists_ && reach > 0;
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
-        if (meshes) meshes_.sweep(x_old_[i], p_.x[i], p_.v[i]);
+        if (meshes && !(cull && sample_lists_.begin(i) == sample_lists_.end(i) &&
+                        (p_.x[i] - x_old_[i]).squaredNorm() < reach * reach))
+            meshes_.sweep(x_old_[i], p_.x[i], p_.v[i]);
         if (walls) {
             if (friction > 0) walls_.damp(p_.x[i], p_.v[i], settings_.radius, friction * dt);
             walls_.clamp(p_.x[i], p_.v[i], dmin);
@@ -271,7 +345,13 @@ void Fluid::predict(Real dt, const Vec3& gravity) {
         neighbour_seconds_ += watch.seconds();
     }
     x_old_.assign(p_.x.begin(), p_.x.end());
-    StepContext ctx{p_, lists_, meshes_.samples(), dt, gravity};
+    StepContext ctx{p_, lists_, boundarySamples(), dt, gravity};
+    if (use_sample_lists_) ctx.samples = &sample_lists_;
+    if (!moving_impulses_.empty()) {
+        std::fill(moving_impulses_.begin(), moving_impulses_.end(), Vec3::Zero());
+        ctx.impulses = &moving_impulses_;
+        ctx.impulse_first = meshes_.samples().size();
+    }
     step_result_ = solver_->step(ctx);
     // The frame's pressure is the mean over its steps: DFSPH's per-step value (rho times
     // the step's kappa sum) swings by +-10 % from step to step at rest as the Jacobi

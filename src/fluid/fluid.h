@@ -61,6 +61,17 @@ class Fluid {
     Vec3Array& predictedPositions() { return p_.x; }
     Vec3Array& predictedVelocities() { return p_.v; }
     long long steps() const { return steps_; }
+
+    // --- moving boundary samples (a membrane's, docs/fluid.md "Moving samples") ---
+    // Samples that move with a membrane, at the coming step's start x(t) with their
+    // velocities over it: they join the mesh samples in the density and the pressure
+    // (Akinci 2012), their psi = rho0 / sum_k W_bk recomputed among themselves. Call
+    // before each predict() (they stay as set otherwise); empty x removes them.
+    void setMovingSamples(const Vec3Array& x, const Vec3Array& v);
+    // After predict(): what the particles' pressure pushed on each moving sample over
+    // the step (N s), in setMovingSamples' order (WCSPH and DFSPH; zero for Clavet).
+    const Vec3Array& movingSampleImpulses() const { return moving_impulses_; }
+    Index movingSampleCount() const { return Index(moving_impulses_.size()); }
     // Seconds spent building neighbour lists since the fluid was made (the World's
     // "neighbours" stage).
     double neighbourSeconds() const { return neighbour_seconds_; }
@@ -81,7 +92,10 @@ class Fluid {
     Real mass() const;
     Vec3 momentum() const;
     const FluidSettings& settings() const { return settings_; }
-    const BoundarySamples& boundarySamples() const { return meshes_.samples(); }
+    // The mesh samples, then the moving ones when there are any.
+    const BoundarySamples& boundarySamples() const {
+        return moving_impulses_.empty() ? meshes_.samples() : all_samples_;
+    }
 
     // Swap the neighbour search (benchmarks, comparisons); the fluid then owns it.
     // Default: spatial::HierarchicalHash, whose cell order also drives the particle
@@ -114,8 +128,16 @@ class Fluid {
     spatial::NeighbourSearch* search_ = nullptr;
     FluidParticles p_;
     spatial::NeighbourLists lists_;
-    spatial::NeighbourLists fluid_lists_;  // the fluid particles alone (mesh samples apart)
-    SampleGrid sample_grid_;               // the mesh samples, for the particles' lists
+    spatial::NeighbourLists fluid_lists_;   // the fluid particles alone (mesh samples apart)
+    SampleGrid sample_grid_;                // the mesh samples, for the particles' lists
+    spatial::NeighbourLists sample_lists_;  // per particle, its samples (takesSampleLists)
+    bool use_sample_lists_ = false;
+    bool static_grid_built_ = false, static_grid_ok_ = false;
+    BoundarySamples all_samples_;  // mesh samples, then moving ones (when any)
+    BoundarySamples moving_;       // the moving samples alone (their psi)
+    SampleGrid moving_grid_;
+    spatial::NeighbourLists moving_lists_;
+    Vec3Array moving_impulses_;
     std::vector<Index> sample_counts_, sample_room_, sample_rows_;
     Vec3Array combined_, x_old_;
     Real spacing_ = 0, mass_ = 0;

@@ -20,7 +20,29 @@ struct StepContext {
     const BoundarySamples& boundary;
     Real dt;
     Vec3 gravity;
+    // When set: the impulse (N s) the particles' pressure gives each boundary sample
+    // from index impulse_first on over the step, the reaction to the boundary term the
+    // particles received (Akinci 2012 eq. 10), added into (*impulses)[b - impulse_first]
+    // in particle order (sized and zeroed by the caller). Moving membranes need it.
+    Vec3Array* impulses = nullptr;
+    Index impulse_first = 0;
+    // When set (solvers whose takesSampleLists() is true): row i lists the boundary
+    // samples within the radius of particle i (indices into boundary), and nl holds the
+    // fluid particles alone. Null: the samples are nl's entries j >= n.
+    const spatial::NeighbourLists* samples = nullptr;
 };
+
+// Calls f(b) for each boundary sample b within the radius of particle i, in list order.
+template <class F>
+void forEachSampleOf(const StepContext& c, Index i, F&& f) {
+    if (c.samples) {
+        for (Index e = c.samples->begin(i); e < c.samples->end(i); ++e) f(c.samples->indices[e]);
+        return;
+    }
+    const Index n = c.p.size();
+    for (Index e = c.nl.begin(i); e < c.nl.end(i); ++e)
+        if (c.nl.indices[e] >= n) f(c.nl.indices[e] - n);
+}
 
 struct StepResult {
     Real max_density_error = 0;   // max_i max(rho_i - rho0, 0) / rho0
@@ -40,6 +62,9 @@ class FluidSolver {
     // psi of boundary samples (Akinci 2012 eq. 4): rho0 / sum_k W(x_b - x_k).
     virtual void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const = 0;
     virtual StepResult step(const StepContext& c) = 0;
+    // True if step() reads the boundary samples from StepContext::samples when given
+    // (nl then holds no sample): their zero entries stay out of the pair loops.
+    virtual bool takesSampleLists() const { return false; }
     // Largest step allowed by the CFL condition with factor cfl.
     virtual Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const = 0;
     // Particle count changed (emission) or order changed: resize / permute own state.

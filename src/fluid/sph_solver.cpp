@@ -79,16 +79,13 @@ StepResult SphSolver::step(const StepContext& c) {
         Real rho = loops_.density(i, n, nl.indices.data(), nl.begin(i), nl.end(i),
                                   p.x.data()->data(), p.mass.data(), k_, &samples);
         Vec3 gb = Vec3::Zero();
-        if (samples)
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = nl.indices[e];
-                if (j < n) continue;
-                const Index b = j - n;
+        if (samples || c.samples)
+            forEachSampleOf(c, i, [&](Index b) {
                 const Vec3 r = xi - bs.x[b];
                 const Real r2 = r.squaredNorm();
                 rho += bs.psi[b] * poly6_.W(r2);
                 gb += bs.psi[b] * spiky_.grad(r, std::sqrt(r2));
-            }
+            });
         walls_.add(xi, rho, gb);
         p.density[i] = rho;
         p.pressure[i] = std::max<Real>(k * (rho - rho0), 0);
@@ -173,6 +170,21 @@ StepResult SphSolver::step(const StepContext& c) {
             loops_.xsph(i, n, nl.indices.data(), nl.begin(i), nl.end(i), p.x.data()->data(),
                         p.v.data()->data(), p.mass.data(), p.density.data(), k_, dv.data());
             smoothed_[i] = s_.xsph * dv;
+        }
+    }
+    if (c.impulses) {
+        // The reaction of the boundary term a_p -= p_i / rho_i^2 sum_b psi_b grad W_ib on
+        // each sample (Akinci 2012 eq. 10), from x(t); serial, in particle order.
+        const Index first = c.impulse_first;
+        Vec3Array& out = *c.impulses;
+        for (Index i = 0; i < n; ++i) {
+            if (pr2_[i] == 0 || boundary_grad_[i].squaredNorm() == 0) continue;
+            const Real s = p.mass[i] * dt * pr2_[i];
+            forEachSampleOf(c, i, [&](Index b) {
+                if (b < first) return;
+                const Vec3 r = p.x[i] - bs.x[b];
+                out[std::size_t(b - first)] += (s * bs.psi[b]) * spiky_.grad(r, r.norm());
+            });
         }
     }
     const bool smooth = s_.xsph > 0;

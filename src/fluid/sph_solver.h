@@ -22,6 +22,7 @@ class SphSolver final : public FluidSolver {
     Real particleMass(Real spacing) const override;
     void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
     StepResult step(const StepContext& c) override;
+    bool takesSampleLists() const override { return true; }
     Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
     void resize(Index n) override;
 

@@ -1,10 +1,13 @@
 #include "scene/contact_stage.h"
 
+#include <algorithm>
+
 namespace tomato {
 
 ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
                            const std::vector<Index>& obstacle_first,
                            const std::vector<ClothDesc>& cloths,
+                           const std::vector<ClothObject>& cloth_objects,
                            const std::vector<FluidDesc>& fluids, StageTimes& stages)
     : hash_(hash), stages_(stages) {
     // Sec. 6.4: the membranes are thickened for the particles, which are put back half
@@ -31,7 +34,20 @@ ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Ob
         cloth_static_friction_.push_back(c.static_friction);
         cloth_dynamic_friction_.push_back(c.dynamic_friction);
     }
+    // The membranes in the fluids' pressure: each cloth sampled at each fluid's spacing,
+    // unless its description opts out (ClothDesc::fluid_samples).
+    samples_.resize(fluids.size());
+    for (std::size_t f = 0; f < fluids.size(); ++f) {
+        samples_[f].resize(cloths.size());
+        if (fluids[f].emitters.empty()) continue;
+        const Real spacing = fluids[f].emitters.front().settings.spacing;
+        for (std::size_t k = 0; k < cloths.size() && k < cloth_objects.size(); ++k)
+            if (cloths[k].fluid_samples)
+                samples_[f][k] = MembraneSamples(cloth_objects[k].cloth().positions(),
+                                                 cloth_objects[k].cloth().triangles(), spacing);
+    }
     impulses_.resize(cloths.size());
+    pending_.resize(cloths.size());
     saved_forces_.resize(cloths.size());
     applied_.assign(cloths.size(), 0);
 }
@@ -50,10 +66,28 @@ void ContactStage::applyImpulses(std::vector<ClothObject>& cloths, Real h) {
     }
 }
 
+void ContactStage::placeSamples(const std::vector<ClothObject>& cloths,
+                                const std::vector<fluid::Fluid*>& fluids, Real h) {
+    ScopedStage stage(stages_, contact_slot_);
+    for (std::size_t f = 0; f < fluids.size() && f < samples_.size(); ++f) {
+        if (sampleCount(f) == 0) continue;
+        sample_x_.clear(), sample_v_.clear();
+        for (std::size_t k = 0; k < cloths.size(); ++k) {
+            const MembraneSamples& m = samples_[f][k];
+            if (m.size() == 0) continue;
+            const Vec3Array &x0 = cloths[k].startPositions(), &x1 = cloths[k].cloth().positions();
+            m.appendPositions(x0, sample_x_);
+            m.appendVelocities(x0, x1, h, sample_v_);
+        }
+        fluids[f]->setMovingSamples(sample_x_, sample_v_);
+    }
+}
+
 void ContactStage::saveCheckpoint(BinaryWriter& out) const {
     out.u64(impulses_.size());
     for (const Vec3Array& imp : impulses_) out.vec3s(imp);
-    out.vec3(impulse_sum_), out.real(impulse_seconds_);
+    out.vec3(impulse_sum_), out.real(impulse_seconds_), out.vec3(pressure_sum_);
+    for (const Vec3Array& p : pending_) out.vec3s(p);
     out.i64(frame_contacts_), out.i64(frame_leaks_), out.i64(total_contacts_),
         out.i64(total_leaks_);
 }
@@ -61,7 +95,8 @@ void ContactStage::saveCheckpoint(BinaryWriter& out) const {
 void ContactStage::loadCheckpoint(BinaryReader& in) {
     if (in.u64() != impulses_.size()) throw corruptData("the contact stage's cloths differ");
     for (Vec3Array& imp : impulses_) imp = in.vec3s();
-    impulse_sum_ = in.vec3(), impulse_seconds_ = in.real();
+    impulse_sum_ = in.vec3(), impulse_seconds_ = in.real(), pressure_sum_ = in.vec3();
+    for (Vec3Array& p : pending_) p = in.vec3s();
     frame_contacts_ = in.i64(), frame_leaks_ = in.i64();
     total_contacts_ = in.i64(), total_leaks_ = in.i64();
 }
@@ -116,6 +151,40 @@ void ContactStage::run(std::vector<ClothObject>& cloths, const std::vector<fluid
         const long long leaks = leaks_.count(f->startPositions(), f->positions(), membranes);
         frame_contacts_ += hits, total_contacts_ += hits;
         frame_leaks_ += leaks, total_leaks_ += leaks;
+    }
+    // The pressure the fluids put on the membrane samples, by weight to the vertices,
+    // into each cloth's pending pressure impulse, of which the share h / tau goes on
+    // with this step's impulses (a first-order low-pass of the force, time constant
+    // kPressureSeconds): every impulse is passed on in full over the following steps, so
+    // momentum is kept and a steady load arrives unchanged; but the particle-scale
+    // spikes of the incompressible solve no longer kick the light vertices one by one.
+    // Unfiltered, water resting in a 0.1 kg sheet pinned at its corners (the contact
+    // tests' pool) throws itself out within 0.25 s; tau = 0.005 s does too, 0.01 s
+    // barely holds, 0.02-0.04 s settle (0.04 m/s after 2 s), 0.1 s lags the cloth
+    // enough to pump the sloshing again.
+    bool pressure = false;
+    for (std::size_t f = 0; f < fluids.size() && f < samples_.size(); ++f) {
+        if (fluids[f]->movingSampleCount() != sampleCount(f) || sampleCount(f) == 0) continue;
+        const Vec3Array& j = fluids[f]->movingSampleImpulses();
+        Index first = 0;
+        for (std::size_t k = 0; k < cloths.size(); ++k) {
+            const MembraneSamples& m = samples_[f][k];
+            if (m.size() == 0) continue;
+            pending_[k].resize(impulses_[k].size(), Vec3::Zero());
+            m.spreadImpulses(j, first, pending_[k]);
+            first += m.size();
+        }
+        pressure = true;
+    }
+    if (pressure) {
+        const Real share = std::min<Real>(1, h / kPressureSeconds);
+        for (std::size_t k = 0; k < cloths.size(); ++k)
+            for (std::size_t i = 0; i < pending_[k].size(); ++i) {
+                const Vec3 passed = share * pending_[k][i];
+                impulses_[k][i] += passed;
+                pending_[k][i] -= passed;
+                pressure_sum_ += passed;
+            }
     }
     for (const Vec3Array& imp : impulses_)
         for (const Vec3& i : imp) impulse_sum_ += i;

@@ -19,6 +19,7 @@
 #include "core/timer.h"
 #include "fluid/fluid.h"
 #include "scene/cloth_object.h"
+#include "scene/membrane_samples.h"
 #include "scene/obstacles.h"
 #include "spatial/hierarchical_hash.h"
 
@@ -27,9 +28,19 @@ namespace tomato {
 class ContactStage {
   public:
     // obstacle_first[k]: the hash id of obstacle k's first static triangle (-1: none).
+    // cloth_objects: the cloths as built (their vertices are where the membrane samples
+    // are laid out, scene/membrane_samples.h).
     ContactStage(spatial::HierarchicalHash& hash, const std::vector<Obstacle>& obstacles,
                  const std::vector<Index>& obstacle_first, const std::vector<ClothDesc>& cloths,
+                 const std::vector<ClothObject>& cloth_objects,
                  const std::vector<FluidDesc>& fluids, StageTimes& stages);
+
+    // After the cloths predicted a step of length h, before the fluids do: each cloth's
+    // boundary samples at its vertices at t, moving with its linear motion over the step,
+    // become each fluid's moving samples (the membrane in the fluid's pressure). The
+    // impulses the fluids give them join the contacts' in run().
+    void placeSamples(const std::vector<ClothObject>& cloths,
+                      const std::vector<fluid::Fluid*>& fluids, Real h);
 
     // Before the cloths predict a step of length h: last step's impulses become forces
     // I / h added to each cloth's external forces (so the momentum passed on is exactly I).
@@ -53,8 +64,31 @@ class ContactStage {
     }
     long long totalContacts() const { return total_contacts_; }
     long long totalLeaks() const { return total_leaks_; }
-    // The last step's cloth impulses (N s per vertex), before applyImpulses uses them.
+    // The last step's cloth impulses (N s per vertex), before applyImpulses uses them:
+    // the contacts' and the fluid pressure's on the membrane samples.
     const std::vector<Vec3Array>& clothImpulses() const { return impulses_; }
+    // The fluid pressure's share of the impulse passed to all cloths since the last call
+    // (N s; included in takeClothImpulse's). The pressure reaches the cloths through a
+    // low-pass of time constant 0.03 s that keeps the momentum (run()).
+    Vec3 takePressureImpulse() {
+        const Vec3 i = pressure_sum_;
+        pressure_sum_ = Vec3::Zero();
+        return i;
+    }
+    // The fluid pressure's impulse the cloths have received but not passed on yet (N s).
+    Vec3 pendingPressureImpulse() const {
+        Vec3 sum = Vec3::Zero();
+        for (const Vec3Array& p : pending_)
+            for (const Vec3& i : p) sum += i;
+        return sum;
+    }
+    // Membrane samples per fluid, all cloths together (0: the cloths carry none).
+    Index sampleCount(std::size_t fluid) const {
+        Index n = 0;
+        if (fluid < samples_.size())
+            for (const MembraneSamples& m : samples_[fluid]) n += m.size();
+        return n;
+    }
 
     // The state carried from one coupling step to the next (the impulses the cloths
     // receive in the next step, the weight-test sums and the totals), so that a resumed
@@ -74,7 +108,12 @@ class ContactStage {
     std::vector<spatial::CandidatePair> pairs_;
     contact::ContactSolver solver_;
     contact::LeakCheck leaks_;
-    Vec3 impulse_sum_ = Vec3::Zero();
+    std::vector<std::vector<MembraneSamples>> samples_;  // [fluid][cloth]
+    Vec3Array sample_x_, sample_v_;
+    // Per cloth vertex, the fluid pressure's impulse not passed on yet (see run()).
+    std::vector<Vec3Array> pending_;
+    static constexpr Real kPressureSeconds = 0.03;
+    Vec3 impulse_sum_ = Vec3::Zero(), pressure_sum_ = Vec3::Zero();
     Real impulse_seconds_ = 0;
     long long frame_contacts_ = 0, frame_leaks_ = 0, total_contacts_ = 0, total_leaks_ = 0;
 };

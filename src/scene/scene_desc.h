@@ -56,6 +56,10 @@ struct ClothDesc {
     std::string texture;
     // Coulomb friction of particles sliding on the cloth (contact response, eq. 6.13).
     Real static_friction = 0, dynamic_friction = 0;
+    // Boundary samples on the cloth in every fluid's density and pressure (docs/fluid.md
+    // "Moving samples"); false leaves the liquid to feel it through the contacts alone
+    // (tests and benchmarks compare the two; the scene language has no keyword for it).
+    bool fluid_samples = true;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;

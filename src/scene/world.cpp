@@ -63,7 +63,7 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
         for (const FluidDesc& d : scene_.fluids) r = std::max(r, d.settings.radius);
         hash_->setParticleRadius(r);
         contact_ = std::make_unique<ContactStage>(*hash_, obstacles_, obstacle_first, scene_.cloths,
-                                                  scene_.fluids, stages_);
+                                                  cloths_, scene_.fluids, stages_);
     }
     if (scene_.output.surface && !fluids_.empty()) {
         surface::SurfaceSettings s;
@@ -216,6 +216,7 @@ FrameRecord World::advanceFrame() {
         if (contact_) contact_->applyImpulses(cloths_, h);
         if (!cloths_.empty()) predictCloths(t1 >= end - tolerance ? t_end : t1, record);
         if (contact_) contact_->restoreForces(cloths_);
+        if (contact_) contact_->placeSamples(cloths_, fluid_views_, h);
         if (!fluids_.empty()) predictFluids(h);
         // The contact stage corrects the predicted states, before they are committed.
         if (contact_) contact_->run(cloths_, fluid_views_, h);

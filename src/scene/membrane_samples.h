@@ -1,0 +1,41 @@
+#pragma once
+// A cloth's boundary samples for one fluid (docs/fluid.md "Moving samples"; Akinci et al.
+// 2012 for moving boundaries): points fixed on the cloth's triangles by barycentric
+// weights, about the fluid's spacing apart, so that the membrane enters the fluid's
+// density and pressure as a solid's samples do. They lie on the cloth's mid-surface, one
+// layer seen from both sides: a particle on either side feels the layer between it and
+// the other side's liquid, and the pressure of each side pushes the cloth from that side.
+// The impulses the fluid gives the samples go back to the triangle's vertices with the
+// same weights, so the cloth receives exactly the momentum the liquid lost.
+#include <array>
+#include <vector>
+
+#include "core/types.h"
+
+namespace tomato {
+
+class MembraneSamples {
+  public:
+    MembraneSamples() = default;
+    // rest: the cloth's vertices when the World is built (the sampling is fixed on the
+    // material from then on); spacing: the fluid particles' spacing.
+    MembraneSamples(const Vec3Array& rest, const std::vector<std::array<Index, 3>>& triangles,
+                    Real spacing);
+
+    Index size() const { return Index(samples_.size()); }
+    // Appends each sample's position on the cloth with vertices x.
+    void appendPositions(const Vec3Array& x, Vec3Array& out) const;
+    // Appends each sample's velocity over a step from x0 to x1 of length h.
+    void appendVelocities(const Vec3Array& x0, const Vec3Array& x1, Real h, Vec3Array& out) const;
+    // Adds impulses[first + s] of each sample s to its triangle's vertices, by weight.
+    void spreadImpulses(const Vec3Array& impulses, Index first, Vec3Array& vertex_impulses) const;
+
+  private:
+    struct Sample {
+        std::array<Index, 3> vertex;
+        Vec3 weight;
+    };
+    std::vector<Sample> samples_;
+};
+
+}  // namespace tomato
