@@ -63,7 +63,8 @@ TEST(MembraneSamples, ImpulsesGoBackToTheVerticesWithTheirMomentumAndMoment) {
     Vec3Array vertex(x.size(), Vec3::Zero());
     m.spreadImpulses(j, 3, vertex);
     Vec3 vtotal = Vec3::Zero(), vmoment = Vec3::Zero();
-    for (std::size_t i = 0; i < x.size(); ++i) vtotal += vertex[i], vmoment += x[i].cross(vertex[i]);
+    for (std::size_t i = 0; i < x.size(); ++i)
+        vtotal += vertex[i], vmoment += x[i].cross(vertex[i]);
     EXPECT_NEAR((vtotal - total).norm(), 0, 1e-10 * total.norm());
     // Barycentric weights keep the moment too (a force at a point of a triangle is
     // equivalent to its shares at the corners, for a rigid triangle).
@@ -131,9 +132,8 @@ TEST(MembraneSamples, WaterOnARigidlyPinnedSheetIsCarriedByItsPressureWithoutHop
         "samples %lld: carried %.4f N of %.4f N (pressure %.1f %%), vy rms %.4f m/s, "
         "contacts at rest %lld\n"
         "contacts only: carried %.4f N of %.4f N, vy rms %.4f m/s, contacts at rest %lld\n",
-        (long long)with.samples, with.carried, with.weight, 100 * with.pressure_share,
-        with.vy_rms, with.contacts, without.carried, without.weight, without.vy_rms,
-        without.contacts);
+        (long long)with.samples, with.carried, with.weight, 100 * with.pressure_share, with.vy_rms,
+        with.contacts, without.carried, without.weight, without.vy_rms, without.contacts);
     EXPECT_GT(with.samples, 500);
     EXPECT_EQ(without.samples, 0);
     EXPECT_EQ(with.leaks, 0);

@@ -191,14 +191,13 @@ void Fluid::buildNeighbours() {
         std::vector<Index>& room = sample_room_;
         room.resize(std::size_t(n) + 1);
         room[0] = 0;
-        for (Index i = 0; i < n; ++i) room[i + 1] = room[i] + sample_grid_.candidates(p_.x[i]);
+        // Room for each row's candidates and the vector kernel's 4 spare entries.
+        for (Index i = 0; i < n; ++i) room[i + 1] = room[i] + sample_grid_.candidates(p_.x[i]) + 4;
         if (sample_rows_.size() < std::size_t(room[n])) sample_rows_.resize(std::size_t(room[n]));
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
             Index* const first = sample_rows_.data() + room[i];
-            Index* out = first;
-            sample_grid_.forEachNear(p_.x[i], [&](Index j) { *out++ = j; });
-            count[i] = Index(out - first);
+            count[i] = Index(sample_grid_.appendNear(p_.x[i], first) - first);
         }
         spatial::NeighbourLists& sl = sample_lists_;
         sl.offsets.resize(std::size_t(n) + 1);

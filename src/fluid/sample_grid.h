@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "spatial/radius_kernel.h"
 
 namespace tomato::fluid {
 
@@ -68,6 +69,18 @@ class SampleGrid {
         });
     }
 
+    // Writes the samples within the radius of x at dst, in forEachNear's order, with the
+    // neighbour search's vector kernel (spatial/radius_kernel.h); returns the end. dst
+    // has room for candidates(x) + 4 entries.
+    Index* appendNear(const Vec3& x, Index* dst) const {
+        spatial::IndexRange runs[9];
+        int m = 0;
+        forEachRun(x, [&](Index b, Index e) { runs[m++] = {b, e}; });
+        if (m == 0) return dst;
+        return kernel_(x[0], x[1], x[2], r2_, sx_.data(), sy_.data(), sz_.data(), sorted_.data(),
+                       runs, m, dst);
+    }
+
   private:
     // The samples of x's 27 cells as at most 9 runs of the sorted arrays (a row of three
     // cells along x is contiguous in cell order).
@@ -106,6 +119,7 @@ class SampleGrid {
     std::vector<Index> start_, sorted_, fill_;
     std::vector<std::int64_t> cell_of_;
     std::vector<Real> sx_, sy_, sz_;  // sample positions in cell order
+    spatial::RadiusKernel kernel_ = spatial::bestRadiusKernel();
 };
 
 }  // namespace tomato::fluid

@@ -14,8 +14,8 @@ namespace tomato::fluid {
 
 // Appends to `out` the weights (w_a, w_b, w_c) of each sample of triangle abc; the
 // corners and the edges' end points are included (neighbouring triangles share them).
-inline void appendTriangleSampleWeights(const Vec3& a, const Vec3& b, const Vec3& c,
-                                        Real spacing, std::vector<Vec3>& out) {
+inline void appendTriangleSampleWeights(const Vec3& a, const Vec3& b, const Vec3& c, Real spacing,
+                                        std::vector<Vec3>& out) {
     const Vec3 corner[3] = {a, b, c};
     int o = 0;  // the corner opposite the longest edge
     Real longest = 0;

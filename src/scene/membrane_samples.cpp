@@ -20,9 +20,9 @@ MembraneSamples::MembraneSamples(const Vec3Array& rest,
         fluid::appendTriangleSampleWeights(a, b, c, spacing, weights);
         for (const Vec3& w : weights) {
             const Vec3 x = w[0] * a + w[1] * b + w[2] * c;
-            keyed.push_back({{std::llround(x.x() * q), std::llround(x.y() * q),
-                              std::llround(x.z() * q)},
-                             samples_.size()});
+            keyed.push_back(
+                {{std::llround(x.x() * q), std::llround(x.y() * q), std::llround(x.z() * q)},
+                 samples_.size()});
             samples_.push_back({t, w});
         }
     }
