@@ -12,13 +12,16 @@ namespace tomato::bench {
 namespace {
 
 // The pour scene's cloth under a square column of about n particles (spacing s, SPH radius
-// 2 s) whose bottom is half a spacing above the cloth, falling at 1 m/s.
+// 2 s) whose bottom is a spacing above the cloth, falling at 1 m/s. A spacing: the
+// cloth's boundary samples hold the liquid there at rest (docs/fluid.md "Moving
+// samples"); a column starting a tenth of a spacing above them begins compressed to
+// about twice the rest density, which DFSPH at 4 dt does not survive.
 std::string pourText(long n, Real dt) {
     const Real side = 0.3;
     const Real s = side / std::round(std::cbrt(Real(n)));  // a column as tall as wide
     const long per_layer = long(std::floor(side / s + 1e-9)) * long(std::floor(side / s + 1e-9));
     const long layers = std::max<long>(1, long(std::round(Real(n) / Real(per_layer))));
-    const Real y0 = 1 + 0.1 * s, y1 = y0 + layers * s;
+    const Real y0 = 1 + s, y1 = y0 + layers * s;
     std::ostringstream o;
     o.precision(17);
     o << "scene \"pour_bench\" {\n  duration 10 fps " << 1 / dt << " gravity 0 -9.81 0\n"

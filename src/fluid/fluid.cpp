@@ -140,34 +140,43 @@ void Fluid::reorder() {
 }
 
 void Fluid::setMovingSamples(const Vec3Array& x, const Vec3Array& v) {
-    moving_impulses_.assign(x.size(), Vec3::Zero());
-    if (x.empty()) return;
-    moving_.x.assign(x.begin(), x.end());
-    moving_.v.assign(v.begin(), v.end());
-    moving_.psi.resize(x.size());
-    // psi among the moving samples themselves (Akinci 2012 eq. 4, self included): a
-    // membrane's sampling density changes as it stretches or folds.
+    setMovingSamples(x, v, x.empty() ? std::vector<Real>{} : boundaryPsiAt(x));
+}
+
+std::vector<Real> Fluid::boundaryPsiAt(const Vec3Array& x) {
+    BoundarySamples b;
+    b.x = x;
+    b.v.assign(x.size(), Vec3::Zero());
+    b.psi.assign(x.size(), 0);
+    if (x.empty()) return b.psi;
+    // psi among the samples themselves (self included).
     spatial::NeighbourLists& nl = moving_lists_;
-    if (moving_grid_.build(moving_.x, settings_.radius)) {
+    if (moving_grid_.build(b.x, settings_.radius)) {
         const Index m = Index(x.size());
         nl.offsets.resize(std::size_t(m) + 1);
         nl.offsets[0] = 0;
         nl.indices.clear();
-        for (Index b = 0; b < m; ++b) {
-            moving_grid_.forEachNear(moving_.x[b], [&](Index k) { nl.indices.push_back(k); });
-            nl.offsets[b + 1] = Index(nl.indices.size());
+        for (Index k = 0; k < m; ++k) {
+            moving_grid_.forEachNear(b.x[k], [&](Index j) { nl.indices.push_back(j); });
+            nl.offsets[k + 1] = Index(nl.indices.size());
         }
     } else {
-        search_->build(moving_.x, settings_.radius, nl);
+        search_->build(b.x, settings_.radius, nl);
     }
-    solver_->boundaryPsi(moving_, nl);
+    solver_->boundaryPsi(b, nl);
+    return b.psi;
+}
+
+void Fluid::setMovingSamples(const Vec3Array& x, const Vec3Array& v, const std::vector<Real>& psi) {
+    moving_impulses_.assign(x.size(), Vec3::Zero());
+    if (x.empty()) return;
     const BoundarySamples& st = meshes_.samples();
     all_samples_.x.assign(st.x.begin(), st.x.end());
     all_samples_.v.assign(st.v.begin(), st.v.end());
     all_samples_.psi.assign(st.psi.begin(), st.psi.end());
-    all_samples_.x.insert(all_samples_.x.end(), moving_.x.begin(), moving_.x.end());
-    all_samples_.v.insert(all_samples_.v.end(), moving_.v.begin(), moving_.v.end());
-    all_samples_.psi.insert(all_samples_.psi.end(), moving_.psi.begin(), moving_.psi.end());
+    all_samples_.x.insert(all_samples_.x.end(), x.begin(), x.end());
+    all_samples_.v.insert(all_samples_.v.end(), v.begin(), v.end());
+    all_samples_.psi.insert(all_samples_.psi.end(), psi.begin(), psi.end());
 }
 
 void Fluid::buildNeighbours() {

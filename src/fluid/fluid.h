@@ -65,9 +65,15 @@ class Fluid {
     // --- moving boundary samples (a membrane's, docs/fluid.md "Moving samples") ---
     // Samples that move with a membrane, at the coming step's start x(t) with their
     // velocities over it: they join the mesh samples in the density and the pressure
-    // (Akinci 2012), their psi = rho0 / sum_k W_bk recomputed among themselves. Call
+    // (Akinci 2012), their psi = rho0 / sum_k W_bk computed among themselves. Call
     // before each predict() (they stay as set otherwise); empty x removes them.
     void setMovingSamples(const Vec3Array& x, const Vec3Array& v);
+    // The same with psi given (e.g. scaled from boundaryPsiAt() by the membrane's
+    // stretch): no neighbour search among the samples.
+    void setMovingSamples(const Vec3Array& x, const Vec3Array& v, const std::vector<Real>& psi);
+    // psi = rho0 / sum_k W_bk of boundary samples at x among themselves (Akinci 2012
+    // eq. 4), with this fluid's kernel.
+    std::vector<Real> boundaryPsiAt(const Vec3Array& x);
     // After predict(): what the particles' pressure pushed on each moving sample over
     // the step (N s), in setMovingSamples' order (WCSPH and DFSPH; zero for Clavet).
     const Vec3Array& movingSampleImpulses() const { return moving_impulses_; }
@@ -134,7 +140,6 @@ class Fluid {
     bool use_sample_lists_ = false;
     bool static_grid_built_ = false, static_grid_ok_ = false;
     BoundarySamples all_samples_;  // mesh samples, then moving ones (when any)
-    BoundarySamples moving_;       // the moving samples alone (their psi)
     SampleGrid moving_grid_;
     spatial::NeighbourLists moving_lists_;
     Vec3Array moving_impulses_;

@@ -46,6 +46,11 @@ ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Ob
                 samples_[f][k] = MembraneSamples(cloth_objects[k].cloth().positions(),
                                                  cloth_objects[k].cloth().triangles(), spacing);
     }
+    rest_x_.resize(fluids.size());
+    rest_psi_.resize(fluids.size());
+    for (std::size_t f = 0; f < fluids.size(); ++f)
+        for (std::size_t k = 0; k < cloths.size() && k < cloth_objects.size(); ++k)
+            samples_[f][k].appendPositions(cloth_objects[k].cloth().positions(), rest_x_[f]);
     impulses_.resize(cloths.size());
     pending_.resize(cloths.size());
     saved_forces_.resize(cloths.size());
@@ -71,15 +76,20 @@ void ContactStage::placeSamples(const std::vector<ClothObject>& cloths,
     ScopedStage stage(stages_, contact_slot_);
     for (std::size_t f = 0; f < fluids.size() && f < samples_.size(); ++f) {
         if (sampleCount(f) == 0) continue;
-        sample_x_.clear(), sample_v_.clear();
+        if (rest_psi_[f].size() != rest_x_[f].size())
+            rest_psi_[f] = fluids[f]->boundaryPsiAt(rest_x_[f]);
+        sample_x_.clear(), sample_v_.clear(), sample_psi_.clear();
+        std::size_t first = 0;
         for (std::size_t k = 0; k < cloths.size(); ++k) {
             const MembraneSamples& m = samples_[f][k];
             if (m.size() == 0) continue;
             const Vec3Array &x0 = cloths[k].startPositions(), &x1 = cloths[k].cloth().positions();
             m.appendPositions(x0, sample_x_);
             m.appendVelocities(x0, x1, h, sample_v_);
+            m.appendPsi(x0, rest_psi_[f], first, sample_psi_);
+            first += std::size_t(m.size());
         }
-        fluids[f]->setMovingSamples(sample_x_, sample_v_);
+        fluids[f]->setMovingSamples(sample_x_, sample_v_, sample_psi_);
     }
 }
 

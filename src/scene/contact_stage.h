@@ -110,6 +110,11 @@ class ContactStage {
     contact::LeakCheck leaks_;
     std::vector<std::vector<MembraneSamples>> samples_;  // [fluid][cloth]
     Vec3Array sample_x_, sample_v_;
+    std::vector<Real> sample_psi_;
+    // Per fluid: every cloth's samples where they were laid out, and their psi there
+    // (computed by the fluid at the first placeSamples).
+    std::vector<Vec3Array> rest_x_;
+    std::vector<std::vector<Real>> rest_psi_;
     // Per cloth vertex, the fluid pressure's impulse not passed on yet (see run()).
     std::vector<Vec3Array> pending_;
     static constexpr Real kPressureSeconds = 0.03;

@@ -15,7 +15,8 @@ MembraneSamples::MembraneSamples(const Vec3Array& rest,
     const Real q = 1 / (0.25 * spacing);
     for (const auto& t : triangles) {
         const Vec3 &a = rest[t[0]], &b = rest[t[1]], &c = rest[t[2]];
-        if ((b - a).cross(c - a).norm() <= 0) continue;  // degenerate: covers nothing
+        const Real area = 0.5 * (b - a).cross(c - a).norm();
+        if (area <= 0) continue;  // degenerate: covers nothing
         weights.clear();
         fluid::appendTriangleSampleWeights(a, b, c, spacing, weights);
         for (const Vec3& w : weights) {
@@ -23,7 +24,7 @@ MembraneSamples::MembraneSamples(const Vec3Array& rest,
             keyed.push_back(
                 {{std::llround(x.x() * q), std::llround(x.y() * q), std::llround(x.z() * q)},
                  samples_.size()});
-            samples_.push_back({t, w});
+            samples_.push_back({t, w, area});
         }
     }
     // One sample where neighbouring triangles both put one (their shared edges and
@@ -50,6 +51,15 @@ void MembraneSamples::appendVelocities(const Vec3Array& x0, const Vec3Array& x1,
         Vec3 d = Vec3::Zero();
         for (int k = 0; k < 3; ++k) d += s.weight[k] * (x1[s.vertex[k]] - x0[s.vertex[k]]);
         out.push_back(inv * d);
+    }
+}
+
+void MembraneSamples::appendPsi(const Vec3Array& x, const std::vector<Real>& psi_rest,
+                                std::size_t first, std::vector<Real>& out) const {
+    for (std::size_t k = 0; k < samples_.size(); ++k) {
+        const Sample& s = samples_[k];
+        const Vec3 &a = x[s.vertex[0]], &b = x[s.vertex[1]], &c = x[s.vertex[2]];
+        out.push_back(psi_rest[first + k] * (0.5 * (b - a).cross(c - a).norm()) / s.rest_area);
     }
 }
 

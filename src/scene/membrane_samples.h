@@ -27,6 +27,12 @@ class MembraneSamples {
     void appendPositions(const Vec3Array& x, Vec3Array& out) const;
     // Appends each sample's velocity over a step from x0 to x1 of length h.
     void appendVelocities(const Vec3Array& x0, const Vec3Array& x1, Real h, Vec3Array& out) const;
+    // Appends each sample's psi on the cloth with vertices x: psi_rest[first + s] (the
+    // samples' psi where the sampling was laid out) times its triangle's area over its
+    // area then. psi is rho0 times the area a sample stands for (Akinci 2012 eq. 4, in
+    // a layer), so it follows the stretch without a neighbour search every step.
+    void appendPsi(const Vec3Array& x, const std::vector<Real>& psi_rest, std::size_t first,
+                   std::vector<Real>& out) const;
     // Adds impulses[first + s] of each sample s to its triangle's vertices, by weight.
     void spreadImpulses(const Vec3Array& impulses, Index first, Vec3Array& vertex_impulses) const;
 
@@ -34,6 +40,7 @@ class MembraneSamples {
     struct Sample {
         std::array<Index, 3> vertex;
         Vec3 weight;
+        Real rest_area;  // of its triangle where the sampling was laid out
     };
     std::vector<Sample> samples_;
 };
