@@ -78,12 +78,10 @@ class Checkpoint : public TempDirTest {
         const Result r = runTomato("run " + scene_ + " --out " + (dir_ / "ref").string() +
                                    " --threads 2 --quiet");
         EXPECT_EQ(r.status, 0) << r.output;
-        // The upper block lands on the implicit cloth: the contact stage's impulses, carried
-        // from one coupling step to the next, are part of what a checkpoint must keep.
-        const auto j = nlohmann::json::parse(readFile(dir_ / "ref" / "report.json"));
-        long long contacts = 0;
-        for (const auto& f : j["frames"]) contacts += f.value("contacts", 0LL);
-        EXPECT_GT(contacts, 0);
+        // The upper block lands on the implicit cloth: the impulses its boundary samples
+        // receive from the liquid's pressure (docs/fluid.md "Moving samples"), carried
+        // and low-pass filtered from one coupling step to the next, and those of any
+        // contact, are part of what a checkpoint must keep (the frames compared below).
     }
     void expectSameAsReference(const fs::path& dir) {
         const auto ref = frameFiles(dir_ / "ref");

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/error.h"
 #include "scene/scene_parser.h"
 #include "scene/world.h"
 
@@ -73,7 +74,16 @@ nlohmann::json benchPour(const BenchPourOptions& options) {
         // The step of the scene's CFL condition for a 1 m/s impact at this spacing.
         const Real dt = n > 50000 ? 0.001 : 0.002;
         const PourRun r = runPour(n, dt, warmup, steps);
-        const PourRun big = runPour(n, 4 * dt, warmup, steps);
+        // At 4 dt the liquid may blow up against the cloth's boundary samples (1e4
+        // particles: 8 ms, a particle crossing half the SPH radius per step at the
+        // impact): the row then says so instead of counting leaks.
+        PourRun big;
+        std::string big_error;
+        try {
+            big = runPour(n, 4 * dt, warmup, steps);
+        } catch (const InstabilityError& e) {
+            big_error = e.what();
+        }
         nlohmann::json us;
         for (const char* stage : {"cloth", "neighbours", "fluid", "broad_phase", "contact"})
             us[stage] = 1e6 * (r.seconds.count(stage) ? r.seconds.at(stage) : 0) / steps;
@@ -89,7 +99,9 @@ nlohmann::json benchPour(const BenchPourOptions& options) {
                         r.contacts ? 1e6 * r.seconds.at("contact") / double(r.contacts) : 0.0},
                        {"contact_over_fluid", fluid > 0 ? contact / fluid : 0.0},
                        {"leaks_dt", r.leaks},
-                       {"leaks_4dt", big.leaks}});
+                       {"leaks_4dt",
+                        big_error.empty() ? nlohmann::json(big.leaks) : nlohmann::json(nullptr)}});
+        if (!big_error.empty()) out.back()["unstable_4dt"] = big_error;
     }
     return out;
 }

@@ -12,7 +12,7 @@
 //    "contacts_per_step", "us_per_contact" (contact stage / contacts),
 //    "contact_over_fluid" ((broad_phase + contact) / fluid),
 //    "leaks_dt", "leaks_4dt" (leaks over warm-up and timed steps at dt, and the same run
-//    at 4 dt)}
+//    at 4 dt; null when that run went unstable, with "unstable_4dt" its message)}
 #include <nlohmann/json.hpp>
 #include <vector>
 
