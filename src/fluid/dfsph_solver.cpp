@@ -40,7 +40,7 @@ void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
     alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n),
         acc_.resize(n), kr_.resize(n);
-    drho_.resize(n), warm_s_.resize(n), inv_rho_.resize(n);
+    drho_.resize(n), warm_s_.resize(n), inv_rho_.resize(n), moving_rate_.resize(n);
     kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
     warm_.resize(n, 0);
     for (std::size_t i = old; i < std::size_t(n); ++i) warm_[i] = 0;
@@ -96,7 +96,7 @@ Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
     Real drho =
         loops_.rate(pair_.data(), c.nl.begin(i), c.nl.end(i), p.v.data()->data(), vi.data()) +
         vi.dot(boundary_grad_[i]);
-    if (moving_samples_) drho += movingSampleRate(c, i);
+    if (moving_samples_) drho += moving_rate_[i];  // fixed over the step's sweeps
     return drho;
 }
 
@@ -243,6 +243,9 @@ StepResult DfsphSolver::step(const StepContext& c) {
         // divergence (and warm-starting it) kicked them to 10-200 m/s, the runaway
         // that stopped the dam break.
         alpha_div_[i] = rho >= kDeficientDensity * rho0 ? alpha_[i] : 0;
+        // The moving samples' part of D rho_i / Dt depends on x(t) and the samples'
+        // velocities only: once per step, not once per sweep.
+        if (moving_samples_) moving_rate_[i] = movingSampleRate(c, i);
     }
     StepResult result;
     {

@@ -66,6 +66,7 @@ class DfsphSolver final : public FluidSolver {
     DfsphPairLoops loops_;
     WallField walls_;
     std::vector<Real> alpha_, alpha_div_, inv_rho_, kappa_sum_, kappa_v_sum_, error_, drho_;
+    std::vector<Real> moving_rate_;  // the moving samples' part of D rho_i / Dt this step
     std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)
     Real worst_error_ = 0;   // worst particle of the last sweep (predicted compression / rho0)
     // Last step's summed stiffness of the density solve, and smoothed (_s).
