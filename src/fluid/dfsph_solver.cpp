@@ -40,7 +40,7 @@ void DfsphSolver::resize(Index n) {
     const std::size_t old = alpha_.size();
     alpha_.resize(n), alpha_div_.resize(n), error_.resize(n), boundary_grad_.resize(n),
         acc_.resize(n), kr_.resize(n);
-    drho_.resize(n), warm_s_.resize(n), inv_rho_.resize(n);
+    drho_.resize(n), warm_s_.resize(n), inv_rho_.resize(n), moving_rate_.resize(n);
     kappa_sum_.resize(n, 0), kappa_v_sum_.resize(n, 0);
     warm_.resize(n, 0);
     for (std::size_t i = old; i < std::size_t(n); ++i) warm_[i] = 0;
@@ -77,18 +77,13 @@ void DfsphSolver::applyKr(const StepContext& c, Real dt) {
 
 Real DfsphSolver::movingSampleRate(const StepContext& c, Index i) const {
     const FluidParticles& p = c.p;
-    const Index n = p.size();
-    const auto& nl = c.nl;
     const auto& bs = c.boundary;
     Real drho = 0;
-    for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-        const Index j = nl.indices[e];
-        if (j < n) continue;
-        const Index b = j - n;
-        if (bs.v[b].squaredNorm() == 0) continue;
+    forEachSampleOf(c, i, [&](Index b) {
+        if (bs.v[b].squaredNorm() == 0) return;
         const Vec3 r = p.x[i] - bs.x[b];
         drho -= bs.psi[b] * bs.v[b].dot(W_.grad(r, r.norm()));
-    }
+    });
     return drho;
 }
 
@@ -101,7 +96,7 @@ Real DfsphSolver::densityRate(const StepContext& c, Index i) const {
     Real drho =
         loops_.rate(pair_.data(), c.nl.begin(i), c.nl.end(i), p.v.data()->data(), vi.data()) +
         vi.dot(boundary_grad_[i]);
-    if (moving_samples_) drho += movingSampleRate(c, i);
+    if (moving_samples_) drho += moving_rate_[i];  // fixed over the step's sweeps
     return drho;
 }
 
@@ -219,16 +214,13 @@ StepResult DfsphSolver::step(const StepContext& c) {
                            p.mass.data(), warm_.data(), sc, pair_.data(), pair_w_.data());
         Real rho = f.rho, rhob = 0;
         Vec3 gb = Vec3::Zero();
-        if (f.boundary)  // boundary samples: their density and gradient here
-            for (Index e = nl.begin(i); e < nl.end(i); ++e) {
-                const Index j = nl.indices[e];
-                if (j < n) continue;
-                const Index b = j - n;
+        if (f.boundary || c.samples)  // boundary samples: their density and gradient here
+            forEachSampleOf(c, i, [&](Index b) {
                 const Vec3 r = xi - bs.x[b];
                 const Real rl = r.norm();
                 rhob += bs.psi[b] * W_.W(rl);
                 gb += bs.psi[b] * W_.grad(r, rl);
-            }
+            });
         const Vec3 g(f.gx, f.gy, f.gz);
         const Real sw = f.sw, sq = f.sq;
         // Warm-start value smoothed over the fluid neighbours (Shepard, weights m_j W_ij;
@@ -251,6 +243,9 @@ StepResult DfsphSolver::step(const StepContext& c) {
         // divergence (and warm-starting it) kicked them to 10-200 m/s, the runaway
         // that stopped the dam break.
         alpha_div_[i] = rho >= kDeficientDensity * rho0 ? alpha_[i] : 0;
+        // The moving samples' part of D rho_i / Dt depends on x(t) and the samples'
+        // velocities only: once per step, not once per sweep.
+        if (moving_samples_) moving_rate_[i] = movingSampleRate(c, i);
     }
     StepResult result;
     {
@@ -314,6 +309,7 @@ StepResult DfsphSolver::step(const StepContext& c) {
     if (!converged) ++result.capped;
     result.iterations = iters;
 
+    if (c.impulses) sampleImpulses(c);  // from x(t), before the positions move
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
         p.pressure[i] = p.density[i] * (kappa_sum_[i] + kappa_v_sum_[i]);
@@ -321,6 +317,30 @@ StepResult DfsphSolver::step(const StepContext& c) {
         p.x[i] += dt * p.v[i];
     }
     return result;
+}
+
+void DfsphSolver::sampleImpulses(const StepContext& c) const {
+    // Every sweep (the divergence solve, the warm start, the density solve) changed v_i
+    // by -dt kr_i sum_b psi_b grad W_ib, with kr_i = kappa_i / rho_i; summed over the
+    // sweeps that is -dt (kappa_sum + kappa_v_sum) / rho_i times the same sum. Sample b
+    // receives the opposite of its own term (Akinci 2012 eq. 10: the boundary force is
+    // the reaction of the pressure force on the particle), so the momentum the particles
+    // lose to the samples is exactly what the samples gain. Serial, in particle order:
+    // one and two threads add in the same order.
+    const FluidParticles& p = c.p;
+    const Index n = p.size(), first = c.impulse_first;
+    const auto& bs = c.boundary;
+    Vec3Array& out = *c.impulses;
+    for (Index i = 0; i < n; ++i) {
+        const Real k = (kappa_sum_[i] + kappa_v_sum_[i]) * inv_rho_[i];
+        if (k == 0 || boundary_grad_[i].squaredNorm() == 0) continue;
+        const Real s = p.mass[i] * c.dt * k;
+        forEachSampleOf(c, i, [&](Index b) {
+            if (b < first) return;
+            const Vec3 r = p.x[i] - bs.x[b];
+            out[std::size_t(b - first)] += (s * bs.psi[b]) * W_.grad(r, r.norm());
+        });
+    }
 }
 
 // The stiffness of the last density solve is the next step's warm start; the rest is

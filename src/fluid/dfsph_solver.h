@@ -34,6 +34,7 @@ class DfsphSolver final : public FluidSolver {
     Real particleMass(Real spacing) const override;
     void boundaryPsi(BoundarySamples& samples, const spatial::NeighbourLists& nl) const override;
     StepResult step(const StepContext& c) override;
+    bool takesSampleLists() const override { return true; }
     Real cflDt(const FluidParticles& p, Real cfl, const Vec3& gravity) const override;
     void resize(Index n) override;
     void permute(const std::vector<Index>& order) override;
@@ -53,6 +54,8 @@ class DfsphSolver final : public FluidSolver {
     Real densityRate(const StepContext& c, Index i) const;
     // The moving boundary samples' part of it: - sum_b psi_b v_b . grad W_ib.
     Real movingSampleRate(const StepContext& c, Index i) const;
+    // The step's pressure impulse on each sample of c.impulses (fluid_solver.h).
+    void sampleImpulses(const StepContext& c) const;
     // v_i -= dt sum_j (kr_i + kr_j) m_j grad W_ij (+ boundary), kr_ = kappa / rho.
     void applyKr(const StepContext& c, Real dt);
 
@@ -63,6 +66,7 @@ class DfsphSolver final : public FluidSolver {
     DfsphPairLoops loops_;
     WallField walls_;
     std::vector<Real> alpha_, alpha_div_, inv_rho_, kappa_sum_, kappa_v_sum_, error_, drho_;
+    std::vector<Real> moving_rate_;  // the moving samples' part of D rho_i / Dt this step
     std::vector<float> kr_;  // kappa_i / rho_i of the current sweep (float: half the gather)
     Real worst_error_ = 0;   // worst particle of the last sweep (predicted compression / rho0)
     // Last step's summed stiffness of the density solve, and smoothed (_s).

@@ -10,9 +10,9 @@
 // another scene (or of an edited one) is refused. The payload, version 2: the World's
 // counters and events, each cloth (state, history, integrator state, dt, clock) and each
 // fluid (every particle array, emission clock, order, solver warm start) by name, then
-// the run's accumulated report frames (version 2: with each cloth's contacts and intersections) and the RIB
-// camera fixed at the first frame. A later version appends fields and bumps the version;
-// a reader refuses versions it does not know. Every failure to read is a CheckpointError naming the
+// the run's accumulated report frames (version 2: with each cloth's contacts and intersections) and
+// the RIB camera fixed at the first frame. A later version appends fields and bumps the version; a
+// reader refuses versions it does not know. Every failure to read is a CheckpointError naming the
 // file and what is wrong.
 #include <cstdint>
 #include <optional>

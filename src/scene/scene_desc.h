@@ -76,6 +76,10 @@ struct ClothDesc {
     // Whether the cloth collides with itself (vertex–triangle and edge–edge CCD, rigid
     // impact zones). Contact between two cloths is always on.
     bool self_contact = false;
+    // Boundary samples on the cloth in every fluid's density and pressure (docs/fluid.md
+    // "Moving samples"); false leaves the liquid to feel it through the contacts alone
+    // (tests and benchmarks compare the two; the scene language has no keyword for it).
+    bool fluid_samples = true;
 
     Provenance where;
     bool operator==(const ClothDesc&) const = default;
