@@ -284,9 +284,11 @@ TEST(RibWriter, TheFluidSurfaceIsWrittenInPlaceOfTheParticles) {
 TEST(RibWriter, WithoutACameraTheViewFramesTheScene) {
     for (const fs::path& scene : sampleScenes()) {
         SCOPED_TRACE(scene.filename().string());
-        World w(parseSceneFile(scene.string()));
-        ASSERT_FALSE(w.scene().camera)
-            << "a sample scene has a camera: this test needs one without";
+        // The framing without a camera, on every sample scene (a scene's own camera is
+        // dropped).
+        SceneDesc desc = parseSceneFile(scene.string());
+        desc.camera.reset();
+        World w(desc);
         w.advanceFrame();
         for (const auto& size : {std::pair{640, 480}, std::pair{200, 400}}) {
             const io::RibSettings s = settingsFor(w, size.first, size.second, "x.png");

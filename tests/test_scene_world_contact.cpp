@@ -54,7 +54,9 @@ TEST(WorldContact, ParticlesHittingAFreeClothKeepTheTotalMomentum) {
             contacts += *r.contacts;
             EXPECT_EQ(*r.leaks, 0);
         }
-        if (!samples) EXPECT_GT(contacts, 0);  // with samples the pressure stops the block
+        if (!samples) {
+            EXPECT_GT(contacts, 0);  // with samples the pressure stops the block
+        }
         Vec3 pending = w.contactStage()->pendingPressureImpulse();
         for (const Vec3Array& imp : w.contactStage()->clothImpulses())
             for (const Vec3& i : imp) pending += i;
@@ -80,8 +82,10 @@ TEST(WorldContact, ParticlesRestingOnAClothKeepTheRunAdvancing) {
     for (int f = 1; f <= 6; ++f) {
         const FrameRecord r = w.advanceFrame();
         EXPECT_NEAR(r.time, 0.1 * f, 1e-12);
-        EXPECT_EQ(r.coupling_steps, 25);       // 0.1 s / 0.004 s: never a smaller step
-        if (f > 1) EXPECT_GT(*r.contacts, 0);  // the sheet sags away first
+        EXPECT_EQ(r.coupling_steps, 25);  // 0.1 s / 0.004 s: never a smaller step
+        if (f > 1) {
+            EXPECT_GT(*r.contacts, 0);  // the sheet sags away first
+        }
         EXPECT_EQ(*r.leaks, 0);
     }
     // Still on the cloth's upper side: above the lowest vertex of the sagging sheet.

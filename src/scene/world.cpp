@@ -266,7 +266,9 @@ FrameRecord World::advanceFrame() {
     std::vector<long long> cloth_contacts;
     if (cloth_contact_) cloth_contact_->takeFrameCounts(cloth_contacts);
     for (const ClothObject& c : cloths_) {
-        ClothFrameRecord cr{c.name(), c.frameSteps(), c.frameDtMin(), c.frameDtMax(), {}};
+        ClothFrameRecord cr;
+        cr.name = c.name(), cr.steps = c.frameSteps();
+        cr.dt_min = c.frameDtMin(), cr.dt_max = c.frameDtMax();
         if (cloth_contact_) cr.contacts = cloth_contacts[record.cloths.size()];
         record.cloths.push_back(std::move(cr));
         record.kinetic_energy += c.cloth().kineticEnergy();
