@@ -39,12 +39,24 @@ void ClothObstacleContact::setObstacles(std::vector<ObstacleSurface> obstacles) 
     std::sort(ranges_.begin(), ranges_.end());
 }
 
-SurfaceResponse ClothObstacleContact::responseAt(const ObstacleHit& hit, Real thickness) const {
-    // The obstacle's `friction S D` and the cloth's thickness, the same everywhere on the
-    // obstacle. A friction or height map (sec. 6.4.2) is sampled here at the hit's
-    // barycentric weights on its triangle.
+SurfaceResponse ClothObstacleContact::responseAt(const ObstacleHit& hit, Real thickness,
+                                                 const Vec3& n_side) const {
+    // The obstacle's `friction S D` and the cloth's thickness, the same everywhere on an
+    // unmapped obstacle.
     const ObstacleSurface& o = obstacles_[std::size_t(hit.obstacle)];
-    return {o.static_friction, o.dynamic_friction, thickness};
+    SurfaceResponse r{o.static_friction, o.dynamic_friction, thickness};
+    if (!o.map || hit.triangle < 0 || hit.triangle >= o.map->triangleCount()) return r;
+    // Sec. 6.4: the map at the hit's barycentric weights (eq. 6.13's f_t on the cone).
+    const auto& t = (*o.triangles)[std::size_t(hit.triangle)];
+    const Vec3Array& vx = *o.vertices;
+    const MapContact m =
+        o.map->at(hit.triangle, hit.u, hit.v, hit.w, vx[t[0]], vx[t[1]], vx[t[2]], n_side);
+    r.hole = m.hole;
+    r.static_friction *= m.tangential_scale;
+    r.dynamic_friction *= m.tangential_scale;
+    r.offset += m.lift;
+    if (m.normal.squaredNorm() > 0) r.normal = m.normal;
+    return r;
 }
 
 AABB ClothObstacleContact::reach(int k, Real margin) const {
@@ -53,6 +65,7 @@ AABB ClothObstacleContact::reach(int k, Real margin) const {
     switch (o.kind) {
         case ObstacleKind::Mesh:
             b.min = o.min, b.max = o.max;
+            margin += o.max_lift;
             break;
         case ObstacleKind::Box:
             if (o.inside) return b;
@@ -270,17 +283,28 @@ void ClothObstacleContact::meshTriangle(int k, Index tri, const Vec3& x0, const 
         c.hit.u = hit.u, c.hit.v = hit.v, c.hit.w = hit.w;
         c.hit.point = hit.u * a + hit.v * b + hit.w * cc;
         c.n = side * nf;
-        c.response = responseAt(c.hit, thickness);
+        c.response = responseAt(c.hit, thickness, c.n);
+        if (c.response.hole) return;  // through a hole of the map
+        if (c.response.normal.squaredNorm() > 0) c.n = c.response.normal;
     } else {
         // The end within the offset of the triangle: pushed out along the direction from
         // its closest point (a rounded edge or corner), on the side it is on.
         const TrianglePoint q = closestPointOnTriangle(x1, a, b, cc);
         c.hit.u = q.u, c.hit.v = q.v, c.hit.w = q.w;
         c.hit.point = q.point;
-        c.response = responseAt(c.hit, thickness);
         const Real dist = (x1 - q.point).norm();
+        const Vec3 n_end = nf.dot(x1 - q.point) != 0
+                               ? Vec3((nf.dot(x1 - q.point) > 0 ? 1 : -1) * nf)
+                               : Vec3(side * nf);
+        c.response = responseAt(c.hit, thickness, n_end);
+        if (c.response.hole) return;
         if (!(dist < c.response.offset * kInside)) return;
         c.n = dist > 1e-12 * lengthScale(x1) ? Vec3((x1 - q.point) / dist) : Vec3(side * nf);
+        // On a map, inside the triangle: the lifted surface's normal there (sec. 6.4.1);
+        // at an edge or a corner the rounded layer's direction stays.
+        const Real inner = 1e-9;
+        if (c.response.normal.squaredNorm() > 0 && q.u > inner && q.v > inner && q.w > inner)
+            c.n = c.response.normal;
     }
     if (c.n.squaredNorm() == 0) return;  // a degenerate triangle
     c.found = true;

@@ -23,13 +23,19 @@
 // checked again (a vertex pushed from one face onto another), a few passes at most.
 //
 // What a hit looks like at the contact point (friction, offset) comes from one lookup,
-// responseAt(), so that maps (sec. 6.4.2) plug in at one place.
+// responseAt(). On a mesh obstacle with a map (sec. 6.4, mapped_surface.h) it samples the
+// map at the hit's barycentric weights: a hole texel (green 0) is no surface, so the vertex
+// goes through there; blue scales the Coulomb cone; red lifts the contact surface, the
+// offset becoming the thickness plus the height, along the map's normal there (the
+// carrier's tilted by the normal map). Restitution is 0 for cloth, so green's scale of
+// it changes nothing. Analytic shapes carry no map.
 //
 // Deterministic: vertices are resolved independently (in parallel); the corrections are
 // listed in vertex order.
 #include <array>
 #include <vector>
 
+#include "contact/mapped_surface.h"
 #include "core/aabb.h"
 #include "core/types.h"
 #include "spatial/swept_triangles.h"
@@ -50,6 +56,9 @@ struct ObstacleSurface {
     const Vec3Array* vertices = nullptr;
     const std::vector<std::array<Index, 3>>* triangles = nullptr;
     Index first_triangle = -1;
+    // Mesh: its map on its triangles (null: none) and the largest height it gives (m).
+    const MappedSurface* map = nullptr;
+    Real max_lift = 0;
     Real static_friction = 0, dynamic_friction = 0;
 };
 
@@ -66,7 +75,9 @@ struct ObstacleHit {
 // What the response uses at one hit.
 struct SurfaceResponse {
     Real static_friction = 0, dynamic_friction = 0;
-    Real offset = 0;  // m kept between the vertex and the obstacle's surface
+    Real offset = 0;             // m kept between the vertex and the obstacle's surface
+    bool hole = false;           // a map's hole: no surface there, no contact
+    Vec3 normal = Vec3::Zero();  // a map's normal on the side the vertex is (zero: none)
 };
 
 // One cloth's vertices between predict and commit.
@@ -98,10 +109,14 @@ class ClothObstacleContact {
     const std::vector<ObstacleSurface>& obstacles() const { return obstacles_; }
 
     // The per-hit lookup: friction and offset at a hit of a cloth of thickness
-    // `thickness`. Today the obstacle's `friction` and the thickness; a map is sampled here.
-    SurfaceResponse responseAt(const ObstacleHit& hit, Real thickness) const;
+    // `thickness`: the obstacle's `friction` and the thickness, or, on a mapped mesh
+    // triangle, what its map asks there; n_side: the triangle's unit normal on the side
+    // the vertex is (used by a map only).
+    SurfaceResponse responseAt(const ObstacleHit& hit, Real thickness,
+                               const Vec3& n_side = Vec3::Zero()) const;
 
-    // The box around obstacle k within which a vertex can meet it (grown by `margin`);
+    // The box around obstacle k within which a vertex can meet it (grown by `margin` and
+    // a mesh's map's largest height);
     // an empty box for planes and inside boxes (they bound an unbounded region).
     AABB reach(int k, Real margin) const;
     // Whether a vertex whose path lies in `box` can meet obstacle k (offset `margin`).

@@ -47,6 +47,14 @@ ClothContactStage::ClothContactStage(spatial::HierarchicalHash* hash,
             s.vertices = &o.vertices;
             s.triangles = &o.triangles;
             s.first_triangle = hash_ ? obstacle_first[k] : -1;
+            if (o.map) {
+                // Its map laid on its UVs, as the particles' contact stage lays it.
+                maps_.push_back(std::make_unique<contact::MappedSurface>(
+                    o.map, contact::fileTexCoords(o.corner_uvs)));
+                s.map = maps_.back().get();
+                for (Index t = 0; t < s.map->triangleCount(); ++t)
+                    s.max_lift = std::max(s.max_lift, s.map->maxHeight(t));
+            }
         }
         s.static_friction = o.static_friction, s.dynamic_friction = o.dynamic_friction;
         surfaces.push_back(s);

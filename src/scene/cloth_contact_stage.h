@@ -8,7 +8,8 @@
 //     their boxes grown by the cloths' thickness); boxes, planes and spheres are tested
 //     analytically (boxes stay out of the hash on purpose, as for the fluid);
 //   contact: contact::ClothObstacleContact resolves every vertex, and the cloth takes the
-//     corrected vertices (cloth::Cloth::correctVertex).
+//     corrected vertices (cloth::Cloth::correctVertex). A mesh obstacle's `maps` act on
+//     the vertices there (holes, friction, height; docs/contact.md "Maps").
 // Timed into the stage "cloth_contact". The stage keeps nothing from one step to the next
 // but its per-frame counts, which are taken at every frame's end (nothing to checkpoint).
 //
@@ -17,6 +18,7 @@
 // step (stepLimit bounds h by the cloth's dt, split evenly to the frame's end). A cloth
 // far from every obstacle keeps its sub-steps inside a long coupling step, and the fluid
 // its own steps.
+#include <memory>
 #include <vector>
 
 #include "contact/cloth_obstacle_contact.h"
@@ -57,7 +59,8 @@ class ClothContactStage {
     StageTimes& stages_;
     std::size_t slot_;
     contact::ClothObstacleContact solver_;
-    std::vector<Real> thickness_;  // per cloth, m
+    std::vector<std::unique_ptr<contact::MappedSurface>> maps_;  // of the mapped meshes
+    std::vector<Real> thickness_;                                // per cloth, m
     std::vector<long long> frame_contacts_;
     long long total_contacts_ = 0, total_unresolved_ = 0;
     // Per-step scratch, kept warm.

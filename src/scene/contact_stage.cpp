@@ -44,10 +44,12 @@ ContactStage::ContactStage(spatial::HierarchicalHash& hash, const std::vector<Ob
     // The membranes in the fluids' pressure: each cloth sampled at each fluid's spacing,
     // unless its description opts out (ClothDesc::fluid_samples).
     samples_.resize(fluids.size());
+    sample_spacing_.assign(fluids.size(), 0);
     for (std::size_t f = 0; f < fluids.size(); ++f) {
         samples_[f].resize(cloths.size());
         if (fluids[f].emitters.empty()) continue;
         const Real spacing = fluids[f].emitters.front().settings.spacing;
+        sample_spacing_[f] = spacing;
         for (std::size_t k = 0; k < cloths.size() && k < cloth_objects.size(); ++k)
             if (cloths[k].fluid_samples)
                 samples_[f][k] = MembraneSamples(cloth_objects[k].cloth().positions(),
@@ -72,6 +74,22 @@ void ContactStage::setClothMaps(const std::vector<std::shared_ptr<const contact:
         if (maps[k])
             cloth_surfaces_[k] = std::make_unique<contact::MappedSurface>(
                 tomato::clothSurface(maps[k], cloths[k].cloth().mesh()));
+    // A mapped cloth's samples are laid out again without its holes (membrane_samples.h).
+    for (std::size_t f = 0; f < samples_.size(); ++f) {
+        bool changed = false;
+        for (std::size_t k = 0; k < samples_[f].size() && k < cloths.size(); ++k)
+            if (cloth_surfaces_[k] && samples_[f][k].size() > 0) {
+                samples_[f][k] =
+                    MembraneSamples(cloths[k].cloth().positions(), cloths[k].cloth().triangles(),
+                                    sample_spacing_[f], cloth_surfaces_[k].get());
+                changed = true;
+            }
+        if (!changed) continue;
+        rest_x_[f].clear();
+        rest_psi_[f].clear();
+        for (std::size_t k = 0; k < samples_[f].size() && k < cloths.size(); ++k)
+            samples_[f][k].appendPositions(cloths[k].cloth().positions(), rest_x_[f]);
+    }
 }
 
 void ContactStage::applyImpulses(std::vector<ClothObject>& cloths, Real h) {

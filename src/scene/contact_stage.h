@@ -119,6 +119,7 @@ class ContactStage {
     contact::ContactSolver solver_;
     contact::LeakCheck leaks_;
     std::vector<std::vector<MembraneSamples>> samples_;  // [fluid][cloth]
+    std::vector<Real> sample_spacing_;                   // per fluid, m
     Vec3Array sample_x_, sample_v_;
     std::vector<Real> sample_psi_;
     // Per fluid: every cloth's samples where they were laid out, and their psi there

@@ -9,17 +9,22 @@
 namespace tomato {
 
 MembraneSamples::MembraneSamples(const Vec3Array& rest,
-                                 const std::vector<std::array<Index, 3>>& triangles, Real spacing) {
+                                 const std::vector<std::array<Index, 3>>& triangles, Real spacing,
+                                 const contact::MappedSurface* map) {
     std::vector<Vec3> weights;
     std::vector<std::pair<std::array<std::int64_t, 3>, std::size_t>> keyed;
     const Real q = 1 / (0.25 * spacing);
-    for (const auto& t : triangles) {
+    for (std::size_t k = 0; k < triangles.size(); ++k) {
+        const auto& t = triangles[k];
         const Vec3 &a = rest[t[0]], &b = rest[t[1]], &c = rest[t[2]];
         const Real area = 0.5 * (b - a).cross(c - a).norm();
         if (area <= 0) continue;  // degenerate: covers nothing
         weights.clear();
         fluid::appendTriangleSampleWeights(a, b, c, spacing, weights);
         for (const Vec3& w : weights) {
+            if (map && Index(k) < map->triangleCount() &&
+                map->map().sample(map->texCoord(Index(k), w[0], w[1], w[2])).hole)
+                continue;  // over a hole: the liquid goes through there
             const Vec3 x = w[0] * a + w[1] * b + w[2] * c;
             keyed.push_back(
                 {{std::llround(x.x() * q), std::llround(x.y() * q), std::llround(x.z() * q)},

@@ -6,10 +6,13 @@
 // layer seen from both sides: a particle on either side feels the layer between it and
 // the other side's liquid, and the pressure of each side pushes the cloth from that side.
 // The impulses the fluid gives the samples go back to the triangle's vertices with the
-// same weights, so the cloth receives exactly the momentum the liquid lost.
+// same weights, so the cloth receives exactly the momentum the liquid lost. A mapped
+// cloth has no samples over its map's holes (thesis sec. 6.4): the liquid passes there,
+// and samples would close the hole with their pressure.
 #include <array>
 #include <vector>
 
+#include "contact/mapped_surface.h"
 #include "core/types.h"
 
 namespace tomato {
@@ -18,9 +21,10 @@ class MembraneSamples {
   public:
     MembraneSamples() = default;
     // rest: the cloth's vertices when the World is built (the sampling is fixed on the
-    // material from then on); spacing: the fluid particles' spacing.
+    // material from then on); spacing: the fluid particles' spacing; map: the cloth's map
+    // on these triangles (null: none), whose hole texels get no sample.
     MembraneSamples(const Vec3Array& rest, const std::vector<std::array<Index, 3>>& triangles,
-                    Real spacing);
+                    Real spacing, const contact::MappedSurface* map = nullptr);
 
     Index size() const { return Index(samples_.size()); }
     // Appends each sample's position on the cloth with vertices x.

@@ -49,8 +49,11 @@ World::World(const SceneDesc& scene) : scene_(scene), frame_dt_(1.0 / scene.fps)
             // contact. Meshes and spheres are sampled boundaries: the CCD is their guarantee.
             if (o.triangles.empty() || o.shape == ObstacleShape::Box) continue;
             if (scene_.fluids.empty() && o.shape != ObstacleShape::Mesh) continue;
+            // A map's height lifts the surface a cloth vertex meets: the boxes grow by it.
+            const Real lift = cloth_meshes && o.map ? o.map->maxHeight({0, 0}, {1, 1}) : Real(0);
             obstacle_first[k] = hash_->triangles().addStatic(
-                o.vertices, o.triangles, hash_->epsilon() + (cloth_meshes ? cloth_reach : 0));
+                o.vertices, o.triangles,
+                hash_->epsilon() + (cloth_meshes ? cloth_reach + lift : 0));
             has_triangles = true;
         }
     }
