@@ -163,5 +163,27 @@ TEST(ClothMaps, AMappedClothsFluidSamplesLeaveItsHolesEmpty) {
     EXPECT_LT(mapped.size(), all.size() * 6 / 10);
 }
 
+TEST(ClothMaps, TheWorldLaysAMappedClothsSamplesOffItsHoles) {
+    // The strainer's map on a grid cloth: 16 round holes of radius 5 texels on 64 x 64,
+    // 31 % of the cloth; the samples over them are left out.
+    auto samples = [](bool mapped) {
+        const std::string map = std::string(TOMATO_SOURCE_DIR) + "/scenes/maps/strainer.png";
+        World w(parseSceneString(
+            std::string("scene \"s\" {\n  duration 0.1 fps 30\n"
+                        "  cloth \"sieve\" { grid 17 17 size 0.4 0.4 center 0 0.5 0 mass 0.2 "
+                        "pin corners") +
+            (mapped ? " maps \"" + map + "\"" : std::string()) +
+            " }\n"
+            "  fluid \"w\" { block min -0.01 0.55 -0.01 max 0.01 0.57 0.01 spacing 0.01 "
+            "solver dfsph radius 0.02 dt 0.004 }\n}\n"));
+        EXPECT_NE(w.contactStage(), nullptr);
+        return w.contactStage() ? w.contactStage()->sampleCount(0) : Index(0);
+    };
+    const Index all = samples(false), mapped = samples(true);
+    EXPECT_GT(all, 1000);
+    EXPECT_LT(Real(mapped), 0.75 * Real(all));
+    EXPECT_GT(Real(mapped), 0.6 * Real(all));
+}
+
 }  // namespace
 }  // namespace tomato
