@@ -19,7 +19,12 @@
 namespace tomato {
 namespace {
 
-std::string tempPath(const std::string& name) { return testing::TempDir() + "/" + name; }
+// Per test: ctest runs the tests of this file in parallel processes, which must not
+// rewrite each other's files.
+std::string tempPath(const std::string& name) {
+    const testing::TestInfo* test = testing::UnitTest::GetInstance()->current_test_info();
+    return testing::TempDir() + "/" + (test ? std::string(test->name()) + "_" : "") + name;
+}
 
 // A 2 m square at y = 0 facing +y, two triangles, its UVs (x + 1, z + 1) / 2: on the map
 // s = (x + 1) / 2 (a file's v is flipped to t = 1 - v).
