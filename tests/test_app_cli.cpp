@@ -9,29 +9,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app_process.h"
 #include "rib_checker.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int status = -1;
-    std::string output;  // stdout and stderr together
-};
+using tomato_test::Result;
 
-Result tomato(const std::string& args) {
-    const std::string cmd = std::string(TOMATO_BINARY) + " " + args + " 2>&1";
-    Result r;
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    std::array<char, 4096> buf;
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-    const int raw = pclose(p);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
-}
+// The binary with its output; the child-process code is app_process.h's.
+Result tomato(const std::string& args) { return tomato_test::runTomato(args); }
 
 std::string source(const std::string& rel) { return std::string(TOMATO_SOURCE_DIR) + "/" + rel; }
 
